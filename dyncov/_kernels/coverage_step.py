@@ -1,0 +1,70 @@
+"""One forward-Euler step of effective coverage, with the integrals the control laws need.
+
+For every domain point j (weights w_j: trapezoid rule times density phi) and vehicle i, with the
+coverage rate S_ij and its derivative dS_ij/dq_i supplied by a sensor model:
+
+    deficit_j       = C* - P_j
+    error           = sum_j w_j h(deficit_j),          h(x) = max(0, x)^n
+    gradient_i      = sum_j w_j h'(deficit_j) dS_ij/dq_i
+    open_i          = #{j : deficit_j > 0 and S_ij >= footprint_rate}
+    P_next_j        = P_j + dt * sum_i S_ij
+
+The domain is cut into fixed blocks; each block writes its own partial sums (independent
+outputs, so the parallel loop never shares an accumulator) and the caller adds the partials in
+block order. Results therefore do not depend on the thread count.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from ._jit import JIT_OPTIONS
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def coverage_step(
+    rate,
+    rate_gradient,
+    weights,
+    coverage,
+    c_star,
+    exponent,
+    footprint_rate,
+    dt,
+    block_size,
+    out_coverage_next,
+    out_error_partial,
+    out_gradient_partial,
+    out_open_partial,
+):
+    n_vehicles, n_points = rate.shape
+    n_blocks = out_error_partial.shape[0]
+    for b in prange(n_blocks):
+        start = b * block_size
+        stop = min(n_points, start + block_size)
+        width = stop - start
+        slope = np.zeros(width)  # w_j h'(deficit_j), zero where covered
+        is_open = np.zeros(width, dtype=np.bool_)  # deficit_j > 0
+        increment = np.zeros(width)
+        error = 0.0
+        for jj in range(width):
+            deficit = c_star - coverage[start + jj]
+            if deficit > 0.0:
+                power = deficit ** (exponent - 1.0)
+                slope[jj] = weights[start + jj] * exponent * power
+                error += weights[start + jj] * power * deficit
+                is_open[jj] = True
+        out_error_partial[b] = error
+        for i in range(n_vehicles):
+            gradient = 0.0
+            n_open = 0
+            for jj in range(width):
+                r = rate[i, start + jj]
+                increment[jj] += r
+                if is_open[jj]:
+                    gradient += slope[jj] * rate_gradient[i, start + jj]
+                    if r >= footprint_rate:
+                        n_open += 1
+            out_gradient_partial[b, i] = gradient
+            out_open_partial[b, i] = n_open
+        for jj in range(width):
+            out_coverage_next[start + jj] = coverage[start + jj] + dt * increment[jj]

@@ -1,0 +1,124 @@
+"""Controller settings of a coverage mission (validated on construction)."""
+
+import math
+from dataclasses import dataclass
+
+from .errors import DyncovInputError
+
+TARGET_SELECTIONS = ("nearest", "fleet_aware")
+
+
+def _require(condition, name, value, rule):
+    if not condition:
+        raise DyncovInputError(f"{name} = {value!r}: {rule}")
+
+
+def _finite(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Settings of the switching coverage controller (paper §4; MODEL.md §3 for the defaults).
+
+    Parameters
+    ----------
+    c_star : float, > 0
+        Required effective coverage C* at every point (units of P; 6000 in the paper).
+    exponent : float, > 1
+        Penalty exponent n of h(x) = max(0, x)^n (2 in the paper).
+    nominal_gain : float, > 0
+        k_i of the nominal law (7), m/s per unit of the integral (0.05 in the paper).
+    perturbation_gain : float, > 0
+        k-bar_i of the perturbation law (8), 1/s (0.05 in the paper).
+    max_speed : float or None, m/s
+        Speed saturation |u_i| <= max_speed; None runs the literal unsaturated laws.
+    stall_speed : float, >= 0, m/s
+        A nominal command slower than this counts as stalled (MODEL.md §3).
+    footprint_fraction : float in (0, 1)
+        W_i = points whose coverage rate is at least this fraction of the sensor's peak rate
+        (0.5: the -3 dB main lobe, |BP| >= Ns / sqrt 2).
+    target_selection : {"nearest", "fleet_aware"}
+        "nearest": the paper's q*_i, the uncovered point nearest to vehicle i along the line.
+        "fleet_aware": the nearest uncovered point not within claim_radius of another
+        vehicle's position or target (falls back to "nearest" where none is left).
+    claim_radius : float, >= 0, m
+        Radius of the claims of "fleet_aware".
+    time_step : float, > 0, s
+        Forward-Euler step dt.
+    duration : float, > time_step, s
+        Simulated time limit; the run stops earlier when e = 0.
+    line_start, line_end : float, m
+        The vehicles' line is the segment [line_start, line_end]; positions are kept on it.
+    """
+
+    c_star: float = 6000.0
+    exponent: float = 2.0
+    nominal_gain: float = 0.05
+    perturbation_gain: float = 0.05
+    max_speed: float | None = 2.0
+    stall_speed: float = 1e-3
+    footprint_fraction: float = 0.5
+    target_selection: str = "nearest"
+    claim_radius: float = 2.0
+    time_step: float = 0.01
+    duration: float = 1200.0
+    line_start: float = -10.0
+    line_end: float = 10.0
+
+    def __post_init__(self):
+        _require(_finite(self.c_star) and self.c_star > 0, "c_star", self.c_star, "must be > 0")
+        _require(
+            _finite(self.exponent) and self.exponent > 1, "exponent", self.exponent, "must be > 1"
+        )
+        for name in ("nominal_gain", "perturbation_gain"):
+            value = getattr(self, name)
+            _require(_finite(value) and value > 0, name, value, "must be > 0")
+        _require(
+            self.max_speed is None or (_finite(self.max_speed) and self.max_speed > 0),
+            "max_speed",
+            self.max_speed,
+            "must be > 0 m/s (or None for the unsaturated laws)",
+        )
+        _require(
+            _finite(self.stall_speed) and self.stall_speed >= 0,
+            "stall_speed",
+            self.stall_speed,
+            "must be >= 0 m/s",
+        )
+        _require(
+            _finite(self.footprint_fraction) and 0 < self.footprint_fraction < 1,
+            "footprint_fraction",
+            self.footprint_fraction,
+            "must be in (0, 1); 0.5 is the -3 dB main lobe",
+        )
+        _require(
+            self.target_selection in TARGET_SELECTIONS,
+            "target_selection",
+            self.target_selection,
+            f"must be one of {', '.join(TARGET_SELECTIONS)}",
+        )
+        _require(
+            _finite(self.claim_radius) and self.claim_radius >= 0,
+            "claim_radius",
+            self.claim_radius,
+            "must be >= 0 m",
+        )
+        _require(
+            _finite(self.time_step) and self.time_step > 0,
+            "time_step",
+            self.time_step,
+            "must be > 0 s",
+        )
+        _require(
+            _finite(self.duration) and self.duration > self.time_step,
+            "duration",
+            self.duration,
+            "must be longer than time_step",
+        )
+        _require(
+            _finite(self.line_start) and _finite(self.line_end) and self.line_end > self.line_start,
+            "line_end",
+            self.line_end,
+            f"must be finite and greater than line_start = {self.line_start!r}",
+        )

@@ -1,0 +1,221 @@
+"""The closed loop: sensor -> coverage -> supervisor -> laws -> forward Euler, until e = 0."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import finite_vector
+from .coverage import CoverageAccumulator
+from .errors import DyncovInputError
+from .laws import nominal_control, perturbation_control, saturate
+from .supervisor import NO_TARGET, Supervisor
+
+PROGRESS_EVERY = 200
+"""Steps between progress callbacks."""
+
+
+@dataclass(frozen=True)
+class CoverageHistory:
+    """A simulated coverage mission. Index k is time k * dt; the last row is the final state.
+
+    Attributes
+    ----------
+    time : ndarray, shape (T,), s
+    error : ndarray, shape (T,), normalised e(t) (e(0) = 1)
+    positions : ndarray, shape (T, N), m
+    controls : ndarray, shape (T, N), m/s, applied from time[k] to time[k] + dt
+        (zero in the final row once e = 0)
+    modes : ndarray, shape (T, N), int8, dyncov.Mode of each vehicle
+    targets : ndarray, shape (T, N), int, domain index of the perturbation target or -1
+    coverage : ndarray, shape (n_points,), P at time[-1]
+    snapshot_time : ndarray, shape (S,), s
+    snapshots : ndarray, shape (S, n_points), P at snapshot_time
+    time_to_cover : float or None, s: the first time with e = 0
+    """
+
+    time: np.ndarray
+    error: np.ndarray
+    positions: np.ndarray
+    controls: np.ndarray
+    modes: np.ndarray
+    targets: np.ndarray
+    coverage: np.ndarray
+    snapshot_time: np.ndarray
+    snapshots: np.ndarray
+    time_to_cover: float | None
+
+
+class SwitchingController:
+    """The paper's controller: nominal law (7), perturbation law (8), switched by Supervisor.
+
+    Parameters
+    ----------
+    n_vehicles : int
+    config : ControllerConfig
+    domain_x : ndarray, shape (n_points,), m
+    """
+
+    def __init__(self, n_vehicles, config, domain_x):
+        self.config = config
+        self.domain_x = domain_x
+        self.supervisor = Supervisor(n_vehicles, config)
+
+    @property
+    def modes(self):
+        return self.supervisor.modes
+
+    @property
+    def targets(self):
+        return self.supervisor.targets
+
+    def command(self, positions, integrals, coverage):
+        """Velocity commands (m/s, before saturation) from the step's integrals."""
+        nominal = nominal_control(integrals.gradient, self.config.nominal_gain)
+        targets = self.supervisor.update(
+            positions, nominal, integrals.open_in_footprint, coverage, self.domain_x
+        )
+        has_target = targets != NO_TARGET
+        command = nominal.copy()
+        if np.any(has_target):
+            command[has_target] = perturbation_control(
+                positions[has_target],
+                self.domain_x[targets[has_target]],
+                self.config.perturbation_gain,
+            )
+        return command
+
+    def stop(self):
+        self.supervisor.stop()
+
+
+def simulate_coverage(
+    domain, sensor, config, initial_positions, *, snapshot_interval=5.0, progress=None
+):
+    """Run the switching coverage controller of paper §4 on ``domain`` until e = 0.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+    sensor : dyncov.SensorModel
+    config : dyncov.ControllerConfig
+    initial_positions : ndarray, shape (n_vehicles,), m, on [line_start, line_end]
+    snapshot_interval : float, s, time between stored coverage snapshots
+    progress : callable(time_s, error) or None, called every few hundred steps
+
+    Returns
+    -------
+    CoverageHistory
+    """
+    positions = _check_positions(initial_positions, config)
+    controller = SwitchingController(positions.shape[0], config, domain.x)
+    return run_fleet(
+        domain,
+        sensor,
+        config,
+        positions,
+        controller,
+        snapshot_interval=snapshot_interval,
+        progress=progress,
+    )
+
+
+def _check_positions(initial_positions, config):
+    positions = finite_vector(initial_positions, "initial_positions").copy()
+    if positions.shape[0] < 1:
+        raise DyncovInputError("initial_positions: at least one vehicle is needed")
+    outside = (positions < config.line_start) | (positions > config.line_end)
+    if np.any(outside):
+        raise DyncovInputError(
+            f"initial_positions {positions[outside].tolist()} lie outside the line "
+            f"[{config.line_start}, {config.line_end}] m"
+        )
+    return positions
+
+
+def run_fleet(
+    domain, sensor, config, initial_positions, controller, *, snapshot_interval=5.0, progress=None
+):
+    """Forward-Euler loop shared by every controller: sense, cover, command, move.
+
+    At step k (time k dt): the sensor gives S_i(q_k); the accumulator measures e_k and the
+    integrals on P_k; if e_k = 0 every vehicle stops and the run ends; otherwise the
+    controller's command is saturated and applied, q_{k+1} = clip(q_k + dt u_k) on the line,
+    and P_{k+1} = P_k + dt sum_i S_i(q_k).
+
+    Parameters
+    ----------
+    controller : object with ``command(positions, integrals, coverage) -> ndarray``,
+        ``stop()``, and arrays ``modes`` and ``targets`` of shape (n_vehicles,)
+    Other parameters as in :func:`simulate_coverage`.
+    """
+    positions = _check_positions(initial_positions, config)
+    if not (np.isfinite(snapshot_interval) and snapshot_interval > 0):
+        raise DyncovInputError(f"snapshot_interval = {snapshot_interval!r}: must be > 0 s")
+    n_vehicles = positions.shape[0]
+    dt = config.time_step
+    max_steps = int(np.floor(config.duration / dt + 1e-9))
+    snapshot_every = max(1, int(round(snapshot_interval / dt)))
+
+    accumulator = CoverageAccumulator(
+        domain.weights,
+        n_vehicles,
+        c_star=config.c_star,
+        exponent=config.exponent,
+        footprint_rate=config.footprint_fraction * sensor.peak_rate,
+    )
+    error_scale = config.c_star**config.exponent * domain.weighted_length
+    rate = np.empty((n_vehicles, domain.size))
+    rate_gradient = np.empty_like(rate)
+
+    rows = max_steps + 1
+    error = np.empty(rows)
+    position_log = np.empty((rows, n_vehicles))
+    control_log = np.zeros((rows, n_vehicles))
+    mode_log = np.empty((rows, n_vehicles), dtype=np.int8)
+    target_log = np.empty((rows, n_vehicles), dtype=np.int64)
+    snapshot_time, snapshots = [], []
+    time_to_cover = None
+
+    k = 0
+    while True:
+        sensor.evaluate(
+            positions, domain.x, domain.z, out_rate=rate, out_rate_gradient=rate_gradient
+        )
+        integrals = accumulator.step(rate, rate_gradient, dt)
+        error[k] = integrals.error / error_scale
+        position_log[k] = positions
+        if k % snapshot_every == 0:
+            snapshot_time.append(k * dt)
+            snapshots.append(accumulator.coverage.copy())
+        if integrals.error == 0.0:
+            controller.stop()
+            time_to_cover = k * dt
+        else:
+            command = controller.command(positions, integrals, accumulator.coverage)
+            control_log[k] = saturate(command, config.max_speed)
+        mode_log[k] = controller.modes
+        target_log[k] = controller.targets
+        if progress is not None and (k % PROGRESS_EVERY == 0 or time_to_cover is not None):
+            progress(k * dt, error[k])
+        if time_to_cover is not None or k == max_steps:
+            break
+        positions = np.clip(positions + dt * control_log[k], config.line_start, config.line_end)
+        accumulator.commit()
+        k += 1
+
+    if snapshot_time[-1] != k * dt:
+        snapshot_time.append(k * dt)
+        snapshots.append(accumulator.coverage.copy())
+    rows = k + 1
+    return CoverageHistory(
+        time=np.arange(rows) * dt,
+        error=error[:rows],
+        positions=position_log[:rows],
+        controls=control_log[:rows],
+        modes=mode_log[:rows],
+        targets=target_log[:rows],
+        coverage=accumulator.coverage.copy(),
+        snapshot_time=np.asarray(snapshot_time),
+        snapshots=np.asarray(snapshots),
+        time_to_cover=time_to_cover,
+    )

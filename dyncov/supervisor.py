@@ -1,0 +1,112 @@
+"""The switching supervisor of paper §4: which law each vehicle follows, and its target.
+
+Transitions, per vehicle and step (MODEL.md §3):
+- NOMINAL -> PERTURBATION when condition C1 holds (no uncovered point in the footprint W_i)
+  or the nominal command is slower than ``stall_speed``; a target q*_i is chosen then.
+- PERTURBATION: the target is re-selected as soon as it becomes covered (a stale target
+  would park the vehicle forever); back to NOMINAL once W_i holds uncovered points again
+  and the nominal command is at least ``stall_speed``.
+- every vehicle STOPPED (u = 0) once e = 0.
+"""
+
+from enum import IntEnum
+
+import numpy as np
+
+
+class Mode(IntEnum):
+    """The law a vehicle follows during a step (stored as int8 in results)."""
+
+    NOMINAL = 0
+    PERTURBATION = 1
+    STOPPED = 2
+    LAWNMOWER = 3
+
+
+NO_TARGET = -1
+
+
+def nearest_uncovered(position, open_x, open_index, excluded=None):
+    """Index of the uncovered point nearest to ``position`` along the line.
+
+    Parameters
+    ----------
+    position : float, m
+    open_x : ndarray, shape (n_open,), m, positions of the uncovered points
+    open_index : ndarray, shape (n_open,), int, their domain indices
+    excluded : ndarray of bool, shape (n_open,), or None: points not to choose
+    """
+    distance = np.abs(open_x - position)
+    if excluded is not None and not np.all(excluded):
+        distance = np.where(excluded, np.inf, distance)
+    return int(open_index[np.argmin(distance)])
+
+
+class Supervisor:
+    """Keeps each vehicle's mode and target between steps.
+
+    Parameters
+    ----------
+    n_vehicles : int
+    config : ControllerConfig
+    """
+
+    def __init__(self, n_vehicles, config):
+        self.config = config
+        self.modes = np.full(n_vehicles, Mode.NOMINAL, dtype=np.int8)
+        self.targets = np.full(n_vehicles, NO_TARGET, dtype=np.int64)
+
+    def update(self, positions, nominal, open_in_footprint, coverage, domain_x):
+        """Switch modes and pick targets; return the target index of each vehicle (or -1).
+
+        Parameters
+        ----------
+        positions : ndarray, shape (n_vehicles,), m
+        nominal : ndarray, shape (n_vehicles,), m/s, unsaturated nominal commands
+        open_in_footprint : ndarray, shape (n_vehicles,), uncovered points in each W_i
+        coverage : ndarray, shape (n_points,), current P
+        domain_x : ndarray, shape (n_points,), m
+        """
+        cfg = self.config
+        slow = np.abs(nominal) < cfg.stall_speed
+        has_open = open_in_footprint > 0
+        was_nominal = self.modes == Mode.NOMINAL
+        self.modes[~was_nominal & has_open & ~slow] = Mode.NOMINAL
+        self.modes[was_nominal & (~has_open | slow)] = Mode.PERTURBATION
+        perturbed = self.modes == Mode.PERTURBATION
+        self.targets[~perturbed] = NO_TARGET
+        stale = perturbed & (
+            (self.targets == NO_TARGET) | (coverage[np.maximum(self.targets, 0)] >= cfg.c_star)
+        )
+        if np.any(stale):
+            self._select_targets(np.flatnonzero(stale), positions, coverage, domain_x)
+        return self.targets
+
+    def _select_targets(self, vehicles, positions, coverage, domain_x):
+        open_index = np.flatnonzero(coverage < self.config.c_star)
+        if open_index.size == 0:
+            self.targets[vehicles] = NO_TARGET
+            return
+        open_x = domain_x[open_index]
+        for i in vehicles:
+            excluded = None
+            if self.config.target_selection == "fleet_aware":
+                excluded = self._claimed(i, positions, open_x, domain_x)
+            self.targets[i] = nearest_uncovered(positions[i], open_x, open_index, excluded)
+
+    def _claimed(self, vehicle, positions, open_x, domain_x):
+        """Uncovered points within claim_radius of another vehicle's position or target."""
+        others = np.arange(positions.shape[0]) != vehicle
+        claims = [positions[others]]
+        other_targets = self.targets[others]
+        claims.append(domain_x[other_targets[other_targets != NO_TARGET]])
+        centres = np.concatenate(claims)
+        if centres.size == 0:
+            return None
+        distance = np.abs(open_x[:, None] - centres[None, :]).min(axis=1)
+        return distance <= self.config.claim_radius
+
+    def stop(self):
+        """e = 0: every vehicle stops."""
+        self.modes[:] = Mode.STOPPED
+        self.targets[:] = NO_TARGET

@@ -1,0 +1,46 @@
+"""sonarsim: signal-level sonar simulation and the coverage missions of AUV fleets.
+
+Kernels are compiled by Numba on first use and cached on disk.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .array import LineArray, beam_pattern, beam_pattern_derivative
+from .errors import ScenarioError, SonarsimInputError
+from .mission import MissionResult, run_mission
+from .scenario import Scenario, load_scenario, parse_scenario
+from .sensor import BeamPatternSensor
+
+_LAZY = {"RunFileError": "storage", "read_run": "storage", "write_run": "storage"}
+
+
+def __getattr__(name):
+    """Import the HDF5 module (h5py) only when a run file is read or written."""
+    if name in _LAZY:
+        from importlib import import_module
+
+        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+try:
+    __version__ = version("sonarsim")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0+unknown"
+
+__all__ = [
+    "BeamPatternSensor",
+    "LineArray",
+    "MissionResult",
+    "RunFileError",
+    "Scenario",
+    "ScenarioError",
+    "SonarsimInputError",
+    "beam_pattern",
+    "beam_pattern_derivative",
+    "load_scenario",
+    "parse_scenario",
+    "read_run",
+    "run_mission",
+    "write_run",
+]

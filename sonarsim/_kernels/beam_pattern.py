@@ -1,0 +1,96 @@
+"""Beam pattern of a uniform line array (paper eq. 3) and the coverage rate it gives a fleet.
+
+With psi = omega d (sin beta - sin theta) / (2 c), the unnormalised pattern is
+BP = sin(Ns psi) / sin(psi). At psi = k pi the ratio is 0/0; within |psi - k pi| < SERIES_BAND
+it is evaluated from its Taylor series, sign * Ns * (1 + c2 y^2 + c4 y^4), y = psi - k pi,
+c2 = (1 - Ns^2)/6, c4 = (3 Ns^4 - 10 Ns^2 + 7)/360, whose truncation error there is below 1e-11
+relative for Ns <= 100.
+"""
+
+import math
+
+from numba import njit, prange
+
+from ._jit import JIT_OPTIONS
+
+SERIES_BAND = 1e-4
+
+
+@njit(**JIT_OPTIONS)
+def array_factor(psi, n_elements):
+    """Return (sin(n psi)/sin(psi), its derivative with respect to psi)."""
+    k = math.floor(psi / math.pi + 0.5)
+    y = psi - k * math.pi
+    if abs(y) < SERIES_BAND:
+        sign = 1.0 if (k * (n_elements - 1)) % 2 == 0 else -1.0
+        n2 = float(n_elements) * float(n_elements)
+        c2 = (1.0 - n2) / 6.0
+        c4 = (3.0 * n2 * n2 - 10.0 * n2 + 7.0) / 360.0
+        y2 = y * y
+        value = sign * n_elements * (1.0 + y2 * (c2 + c4 * y2))
+        derivative = sign * n_elements * y * (2.0 * c2 + 4.0 * c4 * y2)
+        return value, derivative
+    c = math.cos(psi)
+    s = math.sin(psi)
+    cn, sn = _rotate_power(c, s, n_elements)
+    return sn / s, (n_elements * cn * s - sn * c) / (s * s)
+
+
+@njit(**JIT_OPTIONS)
+def _rotate_power(c, s, n):
+    """(cos n psi, sin n psi) from (cos psi, sin psi) by complex squaring: about log2(n)
+    complex products instead of two more transcendental calls; rounding grows like n eps."""
+    result_c, result_s = 1.0, 0.0
+    base_c, base_s = c, s
+    while n > 0:
+        if n & 1:
+            result_c, result_s = (
+                result_c * base_c - result_s * base_s,
+                result_c * base_s + result_s * base_c,
+            )
+        base_c, base_s = base_c * base_c - base_s * base_s, 2.0 * base_c * base_s
+        n >>= 1
+    return result_c, result_s
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def beam_pattern(beta, sin_theta, half_phase, n_elements, out_value, out_derivative):
+    """BP(beta) and dBP/dbeta for every arrival angle beta (rad); half_phase = omega d / (2 c)."""
+    for j in prange(beta.shape[0]):
+        psi = half_phase * (math.sin(beta[j]) - sin_theta)
+        value, dvalue_dpsi = array_factor(psi, n_elements)
+        out_value[j] = value
+        out_derivative[j] = dvalue_dpsi * half_phase * math.cos(beta[j])
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def beam_coverage_rate(
+    vehicle_x,
+    vehicle_z,
+    point_x,
+    point_z,
+    sin_theta,
+    half_phase,
+    n_elements,
+    out_rate,
+    out_rate_gradient,
+):
+    """Coverage rate BP^2 of vehicle i at point j and its derivative with respect to x_i.
+
+    beta_ij = arctan((x_j - x_i) / (z_i - z_j)) from the downward vertical, so
+    sin beta = dx / r, cos beta = dz / r and d beta / d x_i = -dz / r^2.
+    """
+    n_vehicles = vehicle_x.shape[0]
+    n_points = point_x.shape[0]
+    for ij in prange(n_vehicles * n_points):
+        i = ij // n_points
+        j = ij - i * n_points
+        dx = point_x[j] - vehicle_x[i]
+        dz = vehicle_z[i] - point_z[j]
+        r2 = dx * dx + dz * dz
+        r = math.sqrt(r2)
+        psi = half_phase * (dx / r - sin_theta)
+        value, dvalue_dpsi = array_factor(psi, n_elements)
+        dpsi_dx = -half_phase * (dz / r) * dz / r2
+        out_rate[i, j] = value * value
+        out_rate_gradient[i, j] = 2.0 * value * dvalue_dpsi * dpsi_dx

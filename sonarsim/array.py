@@ -1,0 +1,107 @@
+"""The receiving line array of paper §3: geometry and the beam pattern of eq. 3."""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kernels import beam_pattern as _bp
+from .errors import SonarsimInputError
+
+
+def _positive(name, value):
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise SonarsimInputError(f"{name} = {value!r}: must be a finite number > 0")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class LineArray:
+    """A uniform line array of point elements, centred on the vehicle, unitary weights.
+
+    Parameters
+    ----------
+    n_elements : int, >= 2
+    spacing : float, m, element pitch d
+    frequency : float, Hz, f (omega = 2 pi f)
+    sound_speed : float, m/s, c
+    """
+
+    n_elements: int = 40
+    spacing: float = 1.5e-3
+    frequency: float = 500e3
+    sound_speed: float = 1500.0
+
+    def __post_init__(self):
+        if (
+            isinstance(self.n_elements, bool)
+            or not isinstance(self.n_elements, (int, np.integer))
+            or self.n_elements < 2
+        ):
+            raise SonarsimInputError(f"n_elements = {self.n_elements!r}: must be an integer >= 2")
+        for name in ("spacing", "frequency", "sound_speed"):
+            _positive(name, getattr(self, name))
+
+    @property
+    def wavelength(self):
+        """lambda = c / f, m."""
+        return self.sound_speed / self.frequency
+
+    @property
+    def half_phase(self):
+        """omega d / (2 c): the phase psi per unit of (sin beta - sin theta), rad."""
+        return math.pi * self.frequency * self.spacing / self.sound_speed
+
+    @property
+    def element_x(self):
+        """Element positions x_l = (l - (Ns - 1)/2) d, m, shape (n_elements,)."""
+        return (np.arange(self.n_elements) - 0.5 * (self.n_elements - 1)) * self.spacing
+
+    def pattern(self, beta, theta=0.0):
+        """BP and dBP/dbeta at arrival angles ``beta`` (rad) for steering ``theta`` (rad)."""
+        beta = np.asarray(beta, dtype=np.float64)
+        flat = np.ascontiguousarray(beta.ravel())
+        if not np.all(np.isfinite(flat)):
+            raise SonarsimInputError("beta contains NaN or infinite values")
+        if not math.isfinite(theta):
+            raise SonarsimInputError(f"theta = {theta!r}: must be finite (rad)")
+        value = np.empty_like(flat)
+        derivative = np.empty_like(flat)
+        _bp.beam_pattern(
+            flat, math.sin(theta), self.half_phase, self.n_elements, value, derivative
+        )
+        return value.reshape(beta.shape), derivative.reshape(beta.shape)
+
+
+def beam_pattern(
+    beta, theta=0.0, *, n_elements=40, spacing=1.5e-3, frequency=500e3, sound_speed=1500.0
+):
+    """Beam pattern of paper eq. 3, unnormalised (BP = Ns on the main-lobe axis).
+
+    BP(omega, beta, theta) = sin[omega Ns d (sin beta - sin theta) / 2c]
+                             / sin[omega d (sin beta - sin theta) / 2c]
+
+    Parameters
+    ----------
+    beta : array_like, rad, arrival angle from the downward vertical (positive towards +x)
+    theta : float, rad, steering angle
+    n_elements : int, Ns
+    spacing : float, m, element pitch d
+    frequency : float, Hz
+    sound_speed : float, m/s
+
+    Returns
+    -------
+    ndarray, same shape as ``beta``: BP, dimensionless, in [-Ns, Ns]. The 0/0 points
+    (sin beta = sin theta, and grating directions) give their limit, +-Ns.
+    """
+    array = LineArray(n_elements, spacing, frequency, sound_speed)
+    return array.pattern(beta, theta)[0]
+
+
+def beam_pattern_derivative(
+    beta, theta=0.0, *, n_elements=40, spacing=1.5e-3, frequency=500e3, sound_speed=1500.0
+):
+    """dBP/dbeta of :func:`beam_pattern`, per rad, same shape as ``beta``."""
+    array = LineArray(n_elements, spacing, frequency, sound_speed)
+    return array.pattern(beta, theta)[1]

@@ -1,0 +1,118 @@
+"""The paper's mission: scenario -> beam-pattern sensor -> dyncov controller -> result."""
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from dyncov import coverage_time_lower_bound, simulate_coverage, simulate_lawnmower
+
+from .errors import SonarsimInputError
+from .scenario import Scenario
+
+STRATEGIES = ("controller", "lawnmower")
+
+
+@dataclass(frozen=True)
+class MissionResult:
+    """The outcome of :func:`run_mission`.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    seed : int
+    strategy : str, "controller" (paper §4) or "lawnmower" (baseline)
+    time : ndarray, shape (T,), s
+    error : ndarray, shape (T,), normalised e(t), e(0) = 1
+    positions : ndarray, shape (T, N), m
+    controls : ndarray, shape (T, N), m/s
+    modes : ndarray, shape (T, N), int8: dyncov.Mode (0 nominal, 1 perturbation, 2 stopped,
+        3 lawnmower)
+    targets : ndarray, shape (T, N), int: domain index of the perturbation target, or -1
+    domain_x, domain_z : ndarray, shape (M,), m: the seabed points
+    coverage : ndarray, shape (M,): P at time[-1]
+    snapshot_time : ndarray, shape (S,), s; snapshots : ndarray, shape (S, M): P then
+    c_star : float
+    time_to_cover : float or None, s: first time with e = 0
+    time_lower_bound : float, s: no controller covers D sooner (dyncov.baselines)
+    wall_time : float, s: how long the simulation took
+    """
+
+    scenario: Scenario
+    seed: int
+    strategy: str
+    time: np.ndarray
+    error: np.ndarray
+    positions: np.ndarray
+    controls: np.ndarray
+    modes: np.ndarray
+    targets: np.ndarray
+    domain_x: np.ndarray
+    domain_z: np.ndarray
+    coverage: np.ndarray
+    snapshot_time: np.ndarray
+    snapshots: np.ndarray
+    c_star: float
+    time_to_cover: float | None
+    time_lower_bound: float
+    wall_time: float
+
+
+def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
+    """Simulate a coverage mission.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    seed : int, draws the initial positions when the scenario does not fix them
+    strategy : {"controller", "lawnmower"}
+    progress : callable(time_s, error) or None
+
+    Returns
+    -------
+    MissionResult
+    """
+    if not isinstance(scenario, Scenario):
+        raise SonarsimInputError(
+            f"scenario must be a Scenario (see load_scenario), got {type(scenario).__name__}"
+        )
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SonarsimInputError(f"seed = {seed!r}: must be an integer >= 0")
+    if strategy not in STRATEGIES:
+        raise SonarsimInputError(f"strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}")
+    domain = scenario.domain()
+    sensor = scenario.coverage_sensor()
+    config = scenario.controller_config()
+    initial = scenario.initial_positions(int(seed))
+    simulate = simulate_coverage if strategy == "controller" else simulate_lawnmower
+    started = time.perf_counter()
+    history = simulate(
+        domain,
+        sensor,
+        config,
+        initial,
+        snapshot_interval=scenario.simulation.snapshot_interval,
+        progress=progress,
+    )
+    wall_time = time.perf_counter() - started
+    lower_bound, _, _ = coverage_time_lower_bound(domain, sensor, config, initial.shape[0])
+    return MissionResult(
+        scenario=scenario,
+        seed=int(seed),
+        strategy=strategy,
+        time=history.time,
+        error=history.error,
+        positions=history.positions,
+        controls=history.controls,
+        modes=history.modes,
+        targets=history.targets,
+        domain_x=np.array(domain.x),
+        domain_z=np.array(domain.z),
+        coverage=history.coverage,
+        snapshot_time=history.snapshot_time,
+        snapshots=history.snapshots,
+        c_star=scenario.control.c_star,
+        time_to_cover=history.time_to_cover,
+        time_lower_bound=lower_bound,
+        wall_time=wall_time,
+    )

@@ -1,0 +1,204 @@
+"""Run files: one HDF5 file per mission (h5py), written atomically.
+
+Layout version 1 (netCDF-4 style: named dimensions are HDF5 dimension scales, every dataset
+has a ``units`` attribute):
+
+/                   attrs: format = "sonarsim-run", layout_version, sonarsim_version, seed,
+                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s),
+                    wall_time (s), created (UTC, ISO 8601)
+/scenario           attrs: toml (the scenario as TOML text) and one attribute per key
+                    ("seabed.slope", ...)
+/time (time)                           s
+/vehicle (vehicle)                     index
+/x (x)                                 m, seabed points' horizontal position
+/snapshot_time (snapshot_time)         s
+/error (time)                          normalised e(t)
+/positions, /controls, /modes, /targets (time, vehicle)
+/seabed_z (x)                          m
+/coverage (x)                          P at the final time
+/coverage_snapshots (snapshot_time, x) P at snapshot_time
+
+Files are written to a temporary name in the target folder and renamed, so an interrupted
+write never leaves a partial file under the final name.
+"""
+
+import dataclasses
+import math
+import os
+import tempfile
+from datetime import datetime, timezone
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .errors import SonarsimInputError
+from .mission import MissionResult
+from .scenario import ScenarioError, parse_scenario
+
+FORMAT = "sonarsim-run"
+LAYOUT_VERSION = 1
+
+# name in file -> (MissionResult field, dimensions, units, description)
+VARIABLES = {
+    "time": ("time", ("time",), "s", "simulated time"),
+    "vehicle": (None, ("vehicle",), "1", "vehicle index"),
+    "x": ("domain_x", ("x",), "m", "horizontal position of the seabed points"),
+    "snapshot_time": ("snapshot_time", ("snapshot_time",), "s", "time of coverage snapshots"),
+    "error": ("error", ("time",), "1", "coverage error e(t) normalised by (C*)^n l"),
+    "positions": ("positions", ("time", "vehicle"), "m", "vehicle position on the line"),
+    "controls": ("controls", ("time", "vehicle"), "m s-1", "velocity command applied"),
+    "modes": ("modes", ("time", "vehicle"), "1", "control mode (dyncov.Mode)"),
+    "targets": ("targets", ("time", "vehicle"), "1", "perturbation target index, -1 if none"),
+    "seabed_z": ("domain_z", ("x",), "m", "seabed elevation"),
+    "coverage": ("coverage", ("x",), "1", "effective coverage P at the final time"),
+    "coverage_snapshots": (
+        "snapshots",
+        ("snapshot_time", "x"),
+        "1",
+        "effective coverage P at snapshot_time",
+    ),
+}
+SCALES = ("time", "vehicle", "x", "snapshot_time")
+
+
+class RunFileError(SonarsimInputError):
+    """A file is not a sonarsim run, has an unknown layout version, or is damaged."""
+
+
+def _scenario_attributes(scenario):
+    attrs = {}
+    for table in ("seabed", "fleet", "sensor", "control", "simulation"):
+        for key, value in dataclasses.asdict(getattr(scenario, table)).items():
+            if value is not None:
+                attrs[f"{table}.{key}"] = np.asarray(value) if isinstance(value, tuple) else value
+    return attrs
+
+
+def _write(handle, result):
+    handle.attrs["format"] = FORMAT
+    handle.attrs["layout_version"] = LAYOUT_VERSION
+    from . import __version__
+
+    handle.attrs["sonarsim_version"] = __version__
+    handle.attrs["seed"] = result.seed
+    handle.attrs["strategy"] = result.strategy
+    handle.attrs["c_star"] = result.c_star
+    handle.attrs["time_to_cover"] = (
+        math.nan if result.time_to_cover is None else result.time_to_cover
+    )
+    handle.attrs["time_lower_bound"] = result.time_lower_bound
+    handle.attrs["wall_time"] = result.wall_time
+    handle.attrs["created"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    group = handle.create_group("scenario")
+    group.attrs["toml"] = result.scenario.to_toml()
+    for key, value in _scenario_attributes(result.scenario).items():
+        group.attrs[key] = value
+    n_vehicles = result.positions.shape[1]
+    for name, (field, dims, units, description) in VARIABLES.items():
+        data = np.arange(n_vehicles) if field is None else getattr(result, field)
+        chunked = data.ndim == 2 and data.size > 4096
+        dataset = handle.create_dataset(
+            name,
+            data=data,
+            chunks=True if chunked else None,
+            compression="gzip" if chunked else None,
+            shuffle=chunked,
+        )
+        dataset.attrs["units"] = units
+        dataset.attrs["long_name"] = description
+    for name in SCALES:
+        handle[name].make_scale(name)
+    for name, (_, dims, _, _) in VARIABLES.items():
+        if name in SCALES:
+            continue
+        for axis, dim in enumerate(dims):
+            handle[name].dims[axis].attach_scale(handle[dim])
+
+
+def write_run(path, result, *, overwrite=False):
+    """Write ``result`` to ``path`` (HDF5), atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+    result : MissionResult
+    overwrite : bool, replace an existing file (otherwise an existing file raises)
+
+    Returns
+    -------
+    Path of the written file.
+    """
+    if not isinstance(result, MissionResult):
+        raise SonarsimInputError(f"result must be a MissionResult, got {type(result).__name__}")
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise SonarsimInputError(f"{path} exists; pass overwrite=True (--overwrite) to replace it")
+    folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
+    os.close(descriptor)
+    try:
+        with h5py.File(temporary, "w") as handle:
+            _write(handle, result)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_run(path):
+    """Read a run file written by :func:`write_run`.
+
+    Returns
+    -------
+    MissionResult
+
+    Raises
+    ------
+    RunFileError
+        Missing, not HDF5, not a sonarsim run, unknown layout version, or damaged.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise RunFileError(f"{path}: no such file")
+    try:
+        if not h5py.is_hdf5(path):
+            raise RunFileError(f"{path}: not an HDF5 file")
+        with h5py.File(path, "r") as handle:
+            return _read(handle, path)
+    except RunFileError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise RunFileError(f"{path}: damaged or truncated run file ({exc})") from None
+
+
+def _read(handle, path):
+    if handle.attrs.get("format") != FORMAT:
+        raise RunFileError(f"{path}: not a sonarsim run file (no format = {FORMAT!r})")
+    version = int(handle.attrs.get("layout_version", -1))
+    if version != LAYOUT_VERSION:
+        raise RunFileError(
+            f"{path}: layout version {version} is not supported (this sonarsim reads "
+            f"version {LAYOUT_VERSION})"
+        )
+    missing = [name for name in VARIABLES if name not in handle]
+    if missing or "scenario" not in handle:
+        raise RunFileError(f"{path}: damaged run file, missing {', '.join(missing or ['scenario'])}")
+    try:
+        scenario = parse_scenario(str(handle["scenario"].attrs["toml"]))
+    except ScenarioError as exc:
+        raise RunFileError(f"{path}: the stored scenario is invalid: {exc}") from None
+    fields = {field: handle[name][()] for name, (field, *_) in VARIABLES.items() if field}
+    time_to_cover = float(handle.attrs["time_to_cover"])
+    return MissionResult(
+        scenario=scenario,
+        seed=int(handle.attrs["seed"]),
+        strategy=str(handle.attrs["strategy"]),
+        c_star=float(handle.attrs["c_star"]),
+        time_to_cover=None if math.isnan(time_to_cover) else time_to_cover,
+        time_lower_bound=float(handle.attrs["time_lower_bound"]),
+        wall_time=float(handle.attrs["wall_time"]),
+        **fields,
+    )
