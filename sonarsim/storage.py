@@ -141,6 +141,9 @@ def write_run(path, result, *, overwrite=False):
     try:
         with h5py.File(temporary, "w") as handle:
             _write(handle, result)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)

@@ -1,0 +1,105 @@
+"""The ``sonarsim`` command line."""
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from dyncov import DyncovInputError
+
+from .mission import STRATEGIES, run_mission
+from .scenario import PAPER_SCENARIO, load_scenario
+
+RUN_FILE = "mission.h5"
+
+
+def _parser():
+    parser = argparse.ArgumentParser(
+        prog="sonarsim", description="Sonar imaging and coverage missions of AUV fleets."
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser(
+        "run", help="run a coverage mission; write its figures and its HDF5 run file"
+    )
+    run.add_argument(
+        "scenario", nargs="?", default=None,
+        help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name})",
+    )
+    run.add_argument("--out", default="out", help="output folder (default: ./out)")
+    run.add_argument("--seed", type=int, default=0, help="seed of the initial deployment")
+    run.add_argument("--strategy", choices=STRATEGIES, default="controller")
+    run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
+    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return parser
+
+
+def _prepare_output(folder, overwrite):
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise DyncovInputError(f"--out {folder}: cannot create the folder ({exc.strerror})") from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise DyncovInputError(f"--out {folder}: the folder is not writable")
+    if (folder / RUN_FILE).exists() and not overwrite:
+        raise DyncovInputError(
+            f"--out {folder}: {RUN_FILE} exists; pass --overwrite to replace it"
+        )
+    return folder
+
+
+def _run(args):
+    scenario = load_scenario(args.scenario)
+    folder = _prepare_output(args.out, args.overwrite)
+    from tqdm import tqdm
+
+    duration = scenario.simulation.duration
+    with tqdm(
+        total=duration, unit="s", desc=f"{scenario.name} seed {args.seed}",
+        disable=True if args.no_progress else None,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} s simulated "
+                   "[{elapsed}<{remaining}{postfix}]",
+    ) as bar:
+
+        def progress(time_s, error):
+            bar.update(time_s - bar.n)
+            bar.set_postfix_str(f"e={error:.4f}", refresh=False)
+
+        result = run_mission(
+            scenario, seed=args.seed, strategy=args.strategy, progress=progress
+        )
+    from .plotting import write_mission_figures
+    from .storage import write_run
+
+    run_path = write_run(folder / RUN_FILE, result, overwrite=args.overwrite)
+    figures = write_mission_figures(folder, result)
+    covered = (
+        f"covered at t = {result.time_to_cover:.2f} s"
+        if result.time_to_cover is not None
+        else f"NOT covered within {duration:g} s (final e = {result.error[-1]:.3g})"
+    )
+    print(
+        f"{scenario.name}, seed {args.seed}, {args.strategy}: {covered}; "
+        f"lower bound {result.time_lower_bound:.2f} s; wall time {result.wall_time:.1f} s"
+    )
+    print(f"run file: {run_path}")
+    for path in figures:
+        print(f"figure:   {path}")
+    return 0
+
+
+def main(argv=None):
+    """Entry point; returns the exit status (2 for bad input, with a one-line message)."""
+    args = _parser().parse_args(argv)
+    try:
+        return _run(args)
+    except DyncovInputError as exc:  # every input error of sonarsim and dyncov
+        print(f"sonarsim: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("sonarsim: interrupted; no partial run file was left", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

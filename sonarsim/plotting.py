@@ -1,0 +1,184 @@
+"""The paper's figures (matplotlib, Agg canvas: no display and no global backend change)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from dyncov import Mode
+
+from .array import LineArray
+
+VEHICLE_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+DPI = 120
+
+
+def _figure(*, width=6.4, height=4.0, **subplots):
+    figure = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure, figure.subplots(**subplots)
+
+
+def _save(figure, path):
+    path = Path(path)
+    figure.savefig(path, dpi=DPI)
+    return path
+
+
+def _color(i):
+    return VEHICLE_COLORS[i % len(VEHICLE_COLORS)]
+
+
+def _beam_pattern_axes(ax, array):
+    beta = np.radians(np.linspace(-90.0, 90.0, 7201))
+    value = array.pattern(beta)[0]
+    level = 20.0 * np.log10(np.maximum(np.abs(value) / array.n_elements, 1e-6))
+    ax.plot(np.degrees(beta), level, color="k", lw=1.0)
+    null = math.degrees(math.asin(min(1.0, array.wavelength / (array.n_elements * array.spacing))))
+    for sign in (-1, 1):
+        ax.axvline(sign * null, color="tab:red", lw=0.7, ls=":")
+    outside = np.abs(np.degrees(beta)) > null
+    sidelobe = float(level[outside].max())
+    ax.axhline(-3.0, color="tab:blue", lw=0.7, ls="--", label="-3 dB")
+    ax.axhline(sidelobe, color="tab:gray", lw=0.7, ls="--", label=f"highest sidelobe {sidelobe:.2f} dB")
+    ax.set(xlim=(-90, 90), ylim=(-60, 3), xlabel="arrival angle β (deg)", ylabel="|BP| / Ns (dB)")
+    ax.set_title(
+        f"Beam pattern, Ns = {array.n_elements}, d = {array.spacing * 1e3:g} mm, "
+        f"f = {array.frequency / 1e3:g} kHz (first null ±{null:.3f}°)",
+        fontsize=9,
+    )
+    ax.legend(loc="upper right", fontsize=8)
+
+
+def plot_beam_pattern(path, array=None):
+    """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
+    figure, ax = _figure()
+    _beam_pattern_axes(ax, array or LineArray())
+    return _save(figure, path)
+
+
+def _deployment_axes(ax, result):
+    scenario = result.scenario
+    x, z = result.domain_x, result.domain_z
+    line = scenario.fleet.line_height
+    ax.fill_between(x, z, z.min() - 1.0, color="tan", alpha=0.5, lw=0)
+    ax.plot(x, z, color="saddlebrown", lw=1.5, label="seabed (domain D)")
+    ax.plot(
+        [scenario.fleet.line_start, scenario.fleet.line_end], [line, line], color="k", lw=0.8,
+        label="vehicles' line",
+    )
+    array = scenario.line_array()
+    half_width = math.asin(0.443 * array.wavelength / (array.n_elements * array.spacing))
+    for i, q in enumerate(result.positions[0]):
+        depth = line - np.interp(q, x, z)
+        reach = depth * math.tan(5 * half_width)
+        ax.fill(
+            [q, q - reach, q + reach], [line, line - depth, line - depth], color=_color(i),
+            alpha=0.25, lw=0,
+        )
+        ax.plot(q, line, marker="v", ms=10, color=_color(i), ls="", label=f"vehicle {i + 1}")
+    ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
+    ax.set_title("Initial deployment (beam wedge drawn 5× the -3 dB half-width)", fontsize=9)
+    ax.legend(loc="lower left", fontsize=7)
+
+
+def plot_deployment(path, result):
+    """Fig. 4: seabed, vehicles' line and the initial positions."""
+    figure, ax = _figure()
+    _deployment_axes(ax, result)
+    return _save(figure, path)
+
+
+def _controls_axes(ax, result):
+    for i in range(result.controls.shape[1]):
+        ax.plot(result.time, result.controls[:, i], color=_color(i), lw=0.8, label=f"u{i + 1}")
+    ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
+    ax.set_title("Control effort", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def _positions_axes(ax, result):
+    for i in range(result.positions.shape[1]):
+        q = result.positions[:, i]
+        perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
+        ax.plot(result.time, q, color=_color(i), lw=0.8, label=f"q{i + 1}")
+        ax.plot(result.time, perturbed, color=_color(i), lw=2.5, alpha=0.35)
+    ax.set(xlabel="time (s)", ylabel="position q_i (m)")
+    ax.set_title("Positions (thick: perturbation law (8))", fontsize=9)
+
+
+def plot_controls(path, result):
+    """Fig. 5: control effort u_i(t), with the positions and modes beneath."""
+    figure, (top, bottom) = _figure(height=5.5, nrows=2, sharex=True)
+    _controls_axes(top, result)
+    _positions_axes(bottom, result)
+    return _save(figure, path)
+
+
+def _error_axes(ax, result):
+    ax.plot(result.time, result.error, color="k", lw=1.0, label="e(t)")
+    if result.time_to_cover is not None:
+        ax.axvline(result.time_to_cover, color="tab:green", ls="--", lw=0.8,
+                   label=f"e = 0 at {result.time_to_cover:.1f} s")
+    ax.axvline(result.time_lower_bound, color="tab:red", ls=":", lw=0.8,
+               label=f"lower bound {result.time_lower_bound:.1f} s")
+    ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05))
+    ax.set_title("Coverage error", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def plot_error(path, result):
+    """Fig. 6: the normalised error e(t)."""
+    figure, ax = _figure()
+    _error_axes(ax, result)
+    return _save(figure, path)
+
+
+def snapshot_indices(snapshot_time, count=5):
+    """Indices of ``count`` snapshots spread evenly over the run (first and last included)."""
+    wanted = np.linspace(snapshot_time[0], snapshot_time[-1], count)
+    return np.unique(np.searchsorted(snapshot_time, wanted).clip(0, len(snapshot_time) - 1))
+
+
+def _coverage_axes(ax, result):
+    colors = ("0.8", "0.6", "0.4", "0.2", "k")
+    picks = snapshot_indices(result.snapshot_time)
+    for color, k in zip(colors[-len(picks):], picks, strict=True):
+        ax.plot(result.domain_x, result.snapshots[k], color=color, lw=1.0,
+                label=f"t = {result.snapshot_time[k]:.0f} s")
+    ax.axhline(result.c_star, color="tab:red", ls="--", lw=0.8, label="C*")
+    ax.set(xlabel="x (m)", ylabel="effective coverage P")
+    ax.set_title("Effective coverage at several times", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def plot_coverage(path, result):
+    """Fig. 7: P(x, t) at several times, against C*."""
+    figure, ax = _figure()
+    _coverage_axes(ax, result)
+    return _save(figure, path)
+
+
+def plot_summary(path, result):
+    """Deployment, error, controls and coverage of one run on one page."""
+    figure, axes = _figure(width=11.0, height=7.5, nrows=2, ncols=2)
+    _deployment_axes(axes[0, 0], result)
+    _error_axes(axes[0, 1], result)
+    _positions_axes(axes[1, 0], result)
+    _coverage_axes(axes[1, 1], result)
+    return _save(figure, path)
+
+
+def write_mission_figures(folder, result):
+    """Figs. 3-7 and a summary as PNG files in ``folder``; return their paths."""
+    folder = Path(folder)
+    return [
+        plot_beam_pattern(folder / "fig3_beam_pattern.png", result.scenario.line_array()),
+        plot_deployment(folder / "fig4_deployment.png", result),
+        plot_controls(folder / "fig5_control_effort.png", result),
+        plot_error(folder / "fig6_error.png", result),
+        plot_coverage(folder / "fig7_coverage.png", result),
+        plot_summary(folder / "summary.png", result),
+    ]

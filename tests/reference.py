@@ -1,0 +1,45 @@
+"""Naive NumPy twins of every kernel, written from the equations, not from the kernels."""
+
+import numpy as np
+
+
+def array_factor(psi, n_elements):
+    """sin(n psi)/sin(psi) as the element sum: sum_l cos((n - 1 - 2l) psi), and d/dpsi.
+
+    No 0/0 anywhere: this is the form the closed expression of eq. 3 comes from.
+    """
+    psi = np.asarray(psi, dtype=np.float64)
+    orders = (n_elements - 1 - 2 * np.arange(n_elements)).astype(np.float64)
+    phase = psi[..., None] * orders
+    return np.cos(phase).sum(axis=-1), -(orders * np.sin(phase)).sum(axis=-1)
+
+
+def beam_pattern(beta, theta, *, n_elements, spacing, frequency, sound_speed):
+    """BP(beta) and dBP/dbeta of eq. 3 from the element sum."""
+    half_phase = np.pi * frequency * spacing / sound_speed
+    psi = half_phase * (np.sin(beta) - np.sin(theta))
+    value, dpsi = array_factor(psi, n_elements)
+    return value, dpsi * half_phase * np.cos(beta)
+
+
+def beam_coverage_rate(vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements):
+    """S_ij = BP^2(beta_ij), beta_ij = arctan((x_j - x_i)/(z_i - z_j)), and dS_ij/dx_i."""
+    dx = point_x[None, :] - vehicle_x[:, None]
+    dz = vehicle_z[:, None] - point_z[None, :]
+    beta = np.arctan2(dx, dz)
+    psi = half_phase * (np.sin(beta) - sin_theta)
+    value, dvalue_dpsi = array_factor(psi, n_elements)
+    dbeta_dx = -dz / (dx**2 + dz**2)
+    return value**2, 2 * value * dvalue_dpsi * half_phase * np.cos(beta) * dbeta_dx
+
+
+def coverage_step(rate, rate_gradient, weights, coverage, c_star, exponent, footprint_rate, dt):
+    """(P_next, error integral, gradient integrals, open points in footprints), by NumPy."""
+    deficit = c_star - coverage
+    is_open = deficit > 0
+    positive = np.where(is_open, deficit, 0.0)
+    error = np.sum(weights * positive**exponent)
+    h_prime = np.where(is_open, exponent * positive ** (exponent - 1), 0.0)
+    gradient = (rate_gradient * (weights * h_prime)[None, :]).sum(axis=1)
+    open_count = ((rate >= footprint_rate) & is_open[None, :]).sum(axis=1)
+    return coverage + dt * rate.sum(axis=0), error, gradient, open_count
