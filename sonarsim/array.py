@@ -67,9 +67,7 @@ class LineArray:
             raise SonarsimInputError(f"theta = {theta!r}: must be finite (rad)")
         value = np.empty_like(flat)
         derivative = np.empty_like(flat)
-        _bp.beam_pattern(
-            flat, math.sin(theta), self.half_phase, self.n_elements, value, derivative
-        )
+        _bp.beam_pattern(flat, math.sin(theta), self.half_phase, self.n_elements, value, derivative)
         return value.reshape(beta.shape), derivative.reshape(beta.shape)
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from dyncov import DyncovInputError
 
+from .errors import SonarsimInputError
 from .mission import STRATEGIES, run_mission
 from .scenario import PAPER_SCENARIO, load_scenario
 
@@ -22,7 +23,9 @@ def _parser():
         "run", help="run a coverage mission; write its figures and its HDF5 run file"
     )
     run.add_argument(
-        "scenario", nargs="?", default=None,
+        "scenario",
+        nargs="?",
+        default=None,
         help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name})",
     )
     run.add_argument("--out", default="out", help="output folder (default: ./out)")
@@ -38,11 +41,13 @@ def _prepare_output(folder, overwrite):
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise DyncovInputError(f"--out {folder}: cannot create the folder ({exc.strerror})") from None
+        raise SonarsimInputError(
+            f"--out {folder}: cannot create the folder ({exc.strerror})"
+        ) from None
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise DyncovInputError(f"--out {folder}: the folder is not writable")
+        raise SonarsimInputError(f"--out {folder}: the folder is not writable")
     if (folder / RUN_FILE).exists() and not overwrite:
-        raise DyncovInputError(
+        raise SonarsimInputError(
             f"--out {folder}: {RUN_FILE} exists; pass --overwrite to replace it"
         )
     return folder
@@ -55,19 +60,19 @@ def _run(args):
 
     duration = scenario.simulation.duration
     with tqdm(
-        total=duration, unit="s", desc=f"{scenario.name} seed {args.seed}",
+        total=duration,
+        unit="s",
+        desc=f"{scenario.name} seed {args.seed}",
         disable=True if args.no_progress else None,
         bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} s simulated "
-                   "[{elapsed}<{remaining}{postfix}]",
+        "[{elapsed}<{remaining}{postfix}]",
     ) as bar:
 
         def progress(time_s, error):
             bar.update(time_s - bar.n)
             bar.set_postfix_str(f"e={error:.4f}", refresh=False)
 
-        result = run_mission(
-            scenario, seed=args.seed, strategy=args.strategy, progress=progress
-        )
+        result = run_mission(scenario, seed=args.seed, strategy=args.strategy, progress=progress)
     from .plotting import write_mission_figures
     from .storage import write_run
 

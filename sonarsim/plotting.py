@@ -42,7 +42,9 @@ def _beam_pattern_axes(ax, array):
     outside = np.abs(np.degrees(beta)) > null
     sidelobe = float(level[outside].max())
     ax.axhline(-3.0, color="tab:blue", lw=0.7, ls="--", label="-3 dB")
-    ax.axhline(sidelobe, color="tab:gray", lw=0.7, ls="--", label=f"highest sidelobe {sidelobe:.2f} dB")
+    ax.axhline(
+        sidelobe, color="tab:gray", lw=0.7, ls="--", label=f"highest sidelobe {sidelobe:.2f} dB"
+    )
     ax.set(xlim=(-90, 90), ylim=(-60, 3), xlabel="arrival angle β (deg)", ylabel="|BP| / Ns (dB)")
     ax.set_title(
         f"Beam pattern, Ns = {array.n_elements}, d = {array.spacing * 1e3:g} mm, "
@@ -66,7 +68,10 @@ def _deployment_axes(ax, result):
     ax.fill_between(x, z, z.min() - 1.0, color="tan", alpha=0.5, lw=0)
     ax.plot(x, z, color="saddlebrown", lw=1.5, label="seabed (domain D)")
     ax.plot(
-        [scenario.fleet.line_start, scenario.fleet.line_end], [line, line], color="k", lw=0.8,
+        [scenario.fleet.line_start, scenario.fleet.line_end],
+        [line, line],
+        color="k",
+        lw=0.8,
         label="vehicles' line",
     )
     array = scenario.line_array()
@@ -75,8 +80,11 @@ def _deployment_axes(ax, result):
         depth = line - np.interp(q, x, z)
         reach = depth * math.tan(5 * half_width)
         ax.fill(
-            [q, q - reach, q + reach], [line, line - depth, line - depth], color=_color(i),
-            alpha=0.25, lw=0,
+            [q, q - reach, q + reach],
+            [line, line - depth, line - depth],
+            color=_color(i),
+            alpha=0.25,
+            lw=0,
         )
         ax.plot(q, line, marker="v", ms=10, color=_color(i), ls="", label=f"vehicle {i + 1}")
     ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
@@ -120,10 +128,20 @@ def plot_controls(path, result):
 def _error_axes(ax, result):
     ax.plot(result.time, result.error, color="k", lw=1.0, label="e(t)")
     if result.time_to_cover is not None:
-        ax.axvline(result.time_to_cover, color="tab:green", ls="--", lw=0.8,
-                   label=f"e = 0 at {result.time_to_cover:.1f} s")
-    ax.axvline(result.time_lower_bound, color="tab:red", ls=":", lw=0.8,
-               label=f"lower bound {result.time_lower_bound:.1f} s")
+        ax.axvline(
+            result.time_to_cover,
+            color="tab:green",
+            ls="--",
+            lw=0.8,
+            label=f"e = 0 at {result.time_to_cover:.1f} s",
+        )
+    ax.axvline(
+        result.time_lower_bound,
+        color="tab:red",
+        ls=":",
+        lw=0.8,
+        label=f"lower bound {result.time_lower_bound:.1f} s",
+    )
     ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05))
     ax.set_title("Coverage error", fontsize=9)
     ax.legend(loc="upper right", fontsize=7)
@@ -145,9 +163,14 @@ def snapshot_indices(snapshot_time, count=5):
 def _coverage_axes(ax, result):
     colors = ("0.8", "0.6", "0.4", "0.2", "k")
     picks = snapshot_indices(result.snapshot_time)
-    for color, k in zip(colors[-len(picks):], picks, strict=True):
-        ax.plot(result.domain_x, result.snapshots[k], color=color, lw=1.0,
-                label=f"t = {result.snapshot_time[k]:.0f} s")
+    for color, k in zip(colors[-len(picks) :], picks, strict=True):
+        ax.plot(
+            result.domain_x,
+            result.snapshots[k],
+            color=color,
+            lw=1.0,
+            label=f"t = {result.snapshot_time[k]:.0f} s",
+        )
     ax.axhline(result.c_star, color="tab:red", ls="--", lw=0.8, label="C*")
     ax.set(xlabel="x (m)", ylabel="effective coverage P")
     ax.set_title("Effective coverage at several times", fontsize=9)

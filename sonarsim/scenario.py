@@ -204,8 +204,7 @@ def _validate_fleet(raw, seabed):
         for i, p in enumerate(positions):
             if not line_start <= p <= line_end:
                 raise ScenarioError(
-                    f"{key}[{i}] = {p!r}: vehicle outside the line "
-                    f"[{line_start:g}, {line_end:g}] m"
+                    f"{key}[{i}] = {p!r}: vehicle outside the line [{line_start:g}, {line_end:g}] m"
                 )
     return FleetConfig(n_vehicles, line_height, line_start, line_end, positions)
 
@@ -256,7 +255,7 @@ def _validate_simulation(raw):
 
 @dataclass(frozen=True)
 class Scenario:
-    """A validated mission description. Build with :func:`load_scenario` or :func:`parse_scenario`."""
+    """A validated mission description; build it with load_scenario or parse_scenario."""
 
     name: str
     seabed: SeabedConfig

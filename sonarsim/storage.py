@@ -26,7 +26,7 @@ import dataclasses
 import math
 import os
 import tempfile
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import h5py
@@ -89,13 +89,13 @@ def _write(handle, result):
     )
     handle.attrs["time_lower_bound"] = result.time_lower_bound
     handle.attrs["wall_time"] = result.wall_time
-    handle.attrs["created"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    handle.attrs["created"] = datetime.now(UTC).isoformat(timespec="seconds")
     group = handle.create_group("scenario")
     group.attrs["toml"] = result.scenario.to_toml()
     for key, value in _scenario_attributes(result.scenario).items():
         group.attrs[key] = value
     n_vehicles = result.positions.shape[1]
-    for name, (field, dims, units, description) in VARIABLES.items():
+    for name, (field, _dims, units, description) in VARIABLES.items():
         data = np.arange(n_vehicles) if field is None else getattr(result, field)
         chunked = data.ndim == 2 and data.size > 4096
         dataset = handle.create_dataset(
@@ -188,7 +188,9 @@ def _read(handle, path):
         )
     missing = [name for name in VARIABLES if name not in handle]
     if missing or "scenario" not in handle:
-        raise RunFileError(f"{path}: damaged run file, missing {', '.join(missing or ['scenario'])}")
+        raise RunFileError(
+            f"{path}: damaged run file, missing {', '.join(missing or ['scenario'])}"
+        )
     try:
         scenario = parse_scenario(str(handle["scenario"].attrs["toml"]))
     except ScenarioError as exc:

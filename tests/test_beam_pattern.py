@@ -45,8 +45,12 @@ def test_minus_3db_full_width_2_53_degrees():
 def test_highest_sidelobe_minus_13_24_db():
     grid = np.linspace(3.0, 90.0, 200_001)
     peak = grid[np.argmax(level_db(grid))]
-    refined = minimize_scalar(lambda b: -level_db(b), bounds=(peak - 0.01, peak + 0.01),
-                              method="bounded", options={"xatol": 1e-10})
+    refined = minimize_scalar(
+        lambda b: -level_db(b),
+        bounds=(peak - 0.01, peak + 0.01),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
     assert -refined.fun == pytest.approx(-13.24, abs=0.01)
     assert 3.0 < refined.x < 6.0  # the first sidelobe is the highest
 

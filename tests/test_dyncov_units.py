@@ -91,9 +91,18 @@ def test_perturbation_law_points_to_the_target():
 
 @pytest.mark.parametrize(
     "field, value",
-    [("c_star", 0.0), ("exponent", 1.0), ("nominal_gain", -1.0), ("max_speed", 0.0),
-     ("footprint_fraction", 1.0), ("target_selection", "random"), ("time_step", float("nan")),
-     ("duration", 0.001), ("line_end", -20.0), ("stall_speed", -1.0)],
+    [
+        ("c_star", 0.0),
+        ("exponent", 1.0),
+        ("nominal_gain", -1.0),
+        ("max_speed", 0.0),
+        ("footprint_fraction", 1.0),
+        ("target_selection", "random"),
+        ("time_step", float("nan")),
+        ("duration", 0.001),
+        ("line_end", -20.0),
+        ("stall_speed", -1.0),
+    ],
 )
 def test_controller_config_names_the_bad_field(field, value):
     with pytest.raises(DyncovInputError, match=field):
@@ -115,6 +124,7 @@ def test_condition_c1_switches_to_perturbation_and_picks_the_nearest_uncovered_p
     )
     assert supervisor.modes.tolist() == [Mode.PERTURBATION, Mode.NOMINAL]
     assert targets.tolist() == [2, -1]  # x = -8 is 7 m from -1, x = 7 is 8 m
+
 
 def test_nearest_target_and_reselection_once_covered():
     supervisor, config = make_supervisor(n=1)
@@ -149,8 +159,7 @@ def test_fleet_aware_skips_points_claimed_by_another_vehicle():
     positions = np.array([0.0, 1.0])
     for selection, expected in (("nearest", 1.0), ("fleet_aware", -6.0)):
         supervisor, _ = make_supervisor(selection)
-        targets = supervisor.update(positions, np.array([0.0, 5.0]), np.array([0, 4]),
-                                    coverage, x)
+        targets = supervisor.update(positions, np.array([0.0, 5.0]), np.array([0, 4]), coverage, x)
         assert x[targets[0]] == pytest.approx(expected)
 
 
@@ -159,6 +168,7 @@ def test_fleet_aware_falls_back_to_nearest_when_everything_is_claimed():
     coverage = np.full(201, 7000.0)
     coverage[np.abs(x - 1.0) < 0.05] = 0.0
     supervisor, _ = make_supervisor("fleet_aware")
-    targets = supervisor.update(np.array([0.0, 1.0]), np.array([0.0, 5.0]), np.array([0, 4]),
-                                coverage, x)
+    targets = supervisor.update(
+        np.array([0.0, 1.0]), np.array([0.0, 5.0]), np.array([0, 4]), coverage, x
+    )
     assert x[targets[0]] == pytest.approx(1.0)

@@ -34,8 +34,13 @@ def test_beam_coverage_rate_matches_reference(rng, steering_deg):
     gradient = np.empty_like(rate)
     sensor.evaluate(vehicle_x, point_x, point_z, out_rate=rate, out_rate_gradient=gradient)
     ref_rate, ref_gradient = reference.beam_coverage_rate(
-        vehicle_x, np.full(3, 30.0), point_x, point_z,
-        math.sin(math.radians(steering_deg)), array.half_phase, array.n_elements,
+        vehicle_x,
+        np.full(3, 30.0),
+        point_x,
+        point_z,
+        math.sin(math.radians(steering_deg)),
+        array.half_phase,
+        array.n_elements,
     )
     np.testing.assert_allclose(rate, ref_rate, rtol=1e-9, atol=1e-9 * array.n_elements**2)
     scale = np.abs(ref_gradient).max()
@@ -62,11 +67,17 @@ def test_sensor_rejects_points_above_the_line(rng):
     sensor = BeamPatternSensor(LineArray(), line_height=10.0)
     out = np.empty((1, 2))
     with pytest.raises(SonarsimInputError, match="below the vehicles' line"):
-        sensor.evaluate(np.zeros(1), np.zeros(2), np.array([0.0, 12.0]), out_rate=out,
-                        out_rate_gradient=out.copy())
+        sensor.evaluate(
+            np.zeros(1),
+            np.zeros(2),
+            np.array([0.0, 12.0]),
+            out_rate=out,
+            out_rate_gradient=out.copy(),
+        )
     with pytest.raises(SonarsimInputError, match="out_rate"):
-        sensor.evaluate(np.zeros(1), np.zeros(3), np.zeros(3), out_rate=out,
-                        out_rate_gradient=out.copy())
+        sensor.evaluate(
+            np.zeros(1), np.zeros(3), np.zeros(3), out_rate=out, out_rate_gradient=out.copy()
+        )
 
 
 @pytest.mark.parametrize("n_points", [37, BLOCK_SIZE, 2 * BLOCK_SIZE + 11])
@@ -96,8 +107,9 @@ def test_coverage_step_matches_reference(rng, n_points, exponent):
 
 
 def test_coverage_step_without_commit_keeps_coverage(rng):
-    accumulator = CoverageAccumulator(np.full(50, 0.1), 2, c_star=10.0, exponent=2.0,
-                                      footprint_rate=1.0)
+    accumulator = CoverageAccumulator(
+        np.full(50, 0.1), 2, c_star=10.0, exponent=2.0, footprint_rate=1.0
+    )
     accumulator.coverage[:] = rng.uniform(0, 20, 50)
     before = accumulator.coverage.copy()
     accumulator.step(rng.uniform(0, 5, (2, 50)), rng.normal(size=(2, 50)), 0.1)
@@ -105,8 +117,9 @@ def test_coverage_step_without_commit_keeps_coverage(rng):
 
 
 def test_coverage_step_rejects_wrong_shapes():
-    accumulator = CoverageAccumulator(np.full(10, 0.1), 2, c_star=1.0, exponent=2.0,
-                                      footprint_rate=1.0)
+    accumulator = CoverageAccumulator(
+        np.full(10, 0.1), 2, c_star=1.0, exponent=2.0, footprint_rate=1.0
+    )
     with pytest.raises(DyncovInputError, match="rate must be float64 of shape"):
         accumulator.step(np.ones((3, 10)), np.ones((3, 10)), 0.1)
     with pytest.raises(DyncovInputError, match="rate_gradient"):

@@ -53,8 +53,9 @@ def test_paper_mission_covers_every_point(paper, seed):
 
 @pytest.mark.parametrize("seed", range(3))
 def test_fleet_aware_variant_covers_every_point(paper, seed):
-    scenario = sonarsim.load_scenario(sonarsim.scenario.PAPER_SCENARIO.with_name(
-        "paper_fleet_aware.toml"))
+    scenario = sonarsim.load_scenario(
+        sonarsim.scenario.PAPER_SCENARIO.with_name("paper_fleet_aware.toml")
+    )
     assert scenario.control.target_selection == "fleet_aware"
     check_covering_run(sonarsim.run_mission(scenario, seed=seed))
 
@@ -86,8 +87,9 @@ def test_nominal_law_moves_towards_the_uncovered_side(paper):
     rate = np.empty((1, domain.size))
     gradient = np.empty_like(rate)
     sensor.evaluate(np.array([0.0]), domain.x, domain.z, out_rate=rate, out_rate_gradient=gradient)
-    accumulator = CoverageAccumulator(domain.weights, 1, c_star=6000.0, exponent=2.0,
-                                      footprint_rate=800.0)
+    accumulator = CoverageAccumulator(
+        domain.weights, 1, c_star=6000.0, exponent=2.0, footprint_rate=800.0
+    )
     symmetric = accumulator.step(rate, gradient, 0.01)
     accumulator.coverage[domain.x < 0] = 6000.0
     one_sided = accumulator.step(rate, gradient, 0.01)

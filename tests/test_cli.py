@@ -1,0 +1,79 @@
+"""The command line: a run writes its figures and run file; bad input is one line, exit 2."""
+
+import subprocess
+import sys
+
+import pytest
+
+import sonarsim
+from sonarsim.cli import main
+
+
+def test_run_writes_figures_and_run_file(tmp_path, small_scenario_file, capsys):
+    out = tmp_path / "out"
+    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [
+        "fig3_beam_pattern.png",
+        "fig4_deployment.png",
+        "fig5_control_effort.png",
+        "fig6_error.png",
+        "fig7_coverage.png",
+        "mission.h5",
+        "summary.png",
+    ]
+    for name in names:
+        if name.endswith(".png"):
+            assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    result = sonarsim.read_run(out / "mission.h5")
+    assert result.scenario.name == "small"
+    assert "small, seed 0, controller" in capsys.readouterr().out
+
+
+def test_second_run_needs_overwrite(tmp_path, small_scenario_file, capsys):
+    args = ["run", str(small_scenario_file), "--out", str(tmp_path), "--no-progress"]
+    assert main(args) == 0
+    before = (tmp_path / "mission.h5").read_bytes()
+    assert main(args) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert (tmp_path / "mission.h5").read_bytes() == before
+    assert main(args + ["--overwrite", "--strategy", "lawnmower"]) == 0
+
+
+@pytest.mark.parametrize(
+    "content, fragment",
+    [
+        ("[sensor]\nsound_speed = -1.0\n", "sensor.sound_speed"),
+        ("[fleet]\nwhatever = 1\n", "fleet.whatever"),
+        ("[control\n", "not valid TOML"),
+    ],
+)
+def test_bad_scenario_is_one_line_and_exit_2(tmp_path, content, fragment, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(content)
+    assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err
+    assert err.count("\n") == 1 and err.startswith("sonarsim: error:")
+    assert not (tmp_path / "o" / "mission.h5").exists()
+
+
+def test_unwritable_output_is_refused_before_any_work(tmp_path, small_scenario_file, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("I am a file")
+    assert main(["run", str(small_scenario_file), "--out", str(blocker / "sub")]) == 2
+    assert "--out" in capsys.readouterr().err
+
+
+def test_console_script_prints_no_traceback(tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text("[control]\nc_star = nan\n")
+    done = subprocess.run(
+        [sys.executable, "-m", "sonarsim.cli", "run", str(path)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr
+    assert "control.c_star = nan" in done.stderr

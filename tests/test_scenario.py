@@ -1,0 +1,174 @@
+"""Scenario loading: every bad value gets one clear error naming the key; fuzzed with hypothesis."""
+
+import math
+import tomllib
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import sonarsim
+from sonarsim import ScenarioError, load_scenario, parse_scenario
+from sonarsim.scenario import TABLES
+
+
+def test_paper_scenario_holds_the_papers_numbers(paper):
+    assert paper.fleet.n_vehicles == 2
+    assert paper.control.c_star == 6000.0
+    assert paper.control.nominal_gain == 0.05
+    assert paper.seabed.length == 20.0 and paper.seabed.slope == 2.5
+    assert paper.fleet.line_height == 30.0
+    s = paper.sensor
+    assert (s.n_elements, s.spacing, s.frequency, s.sound_speed) == (40, 1.5e-3, 500e3, 1500.0)
+    assert (paper.fleet.line_start, paper.fleet.line_end) == (-10.0, 10.0)
+    assert paper.domain().size == 2001
+
+
+def test_empty_file_is_the_paper_defaults(paper):
+    assert parse_scenario("", name="paper") == paper
+
+
+def test_to_toml_round_trips(paper):
+    assert parse_scenario(paper.to_toml()) == paper
+    fixed = parse_scenario("[fleet]\ninitial_positions = [-1.5, 2.0]\n")
+    assert parse_scenario(fixed.to_toml()) == fixed
+
+
+@pytest.mark.parametrize(
+    "text, key",
+    [
+        ("[sensor]\nsound_speed = -1500.0", "sensor.sound_speed"),
+        ("[sensor]\nn_elements = 1", "sensor.n_elements"),
+        ("[sensor]\nn_elements = 4.5", "sensor.n_elements"),
+        ("[control]\nc_star = 0.0", "control.c_star"),
+        ("[control]\nc_star = -6000.0", "control.c_star"),
+        ("[control]\nnominal_gain = nan", "control.nominal_gain"),
+        ("[seabed]\nslope = nan", "seabed.slope"),
+        ("[seabed]\nlength = inf", "seabed.length"),
+        ("[fleet]\ninitial_positions = [-3.0, 12.0]", "fleet.initial_positions[1]"),
+        ("[fleet]\ninitial_positions = [0.0]", "fleet.initial_positions"),
+        ("[fleet]\nline_height = 20.0", "fleet.line_height"),
+        ("[fleet]\nline_start = 5.0\nline_end = 1.0", "fleet.line_end"),
+        ("[fleet]\nn_vehicles = 0", "fleet.n_vehicles"),
+        ("[control]\ntarget_selection = 'greedy'", "control.target_selection"),
+        ("[control]\nsaturate = 'yes'", "control.saturate"),
+        ("[simulation]\ntime_step = 0.0", "simulation.time_step"),
+        ("[simulation]\nduration = 0.001", "simulation.duration"),
+        ("[control]\nspeed = 2.0", "control.speed"),
+        ("[sonar]\nn_elements = 40", "sonar"),
+        ("name = 3", "name"),
+        ("control = 5", "control"),
+        ("[sensor]\nn_elements = 99999999999999999999999", "sensor.n_elements"),
+        ("[seabed]\nslope = 99999999999999999999999999999999999999999999999999999999999", None),
+    ],
+)
+def test_bad_values_name_the_key(text, key):
+    if key is None:  # a huge TOML integer: either rejected or (if finite as float) accepted
+        try:
+            parse_scenario(text)
+        except ScenarioError as exc:
+            assert "seabed" in str(exc)
+        return
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text)
+    message = str(info.value)
+    assert key in message
+    assert "\n" not in message
+
+
+def test_unknown_key_lists_the_valid_ones():
+    with pytest.raises(ScenarioError, match="accepts c_star, exponent"):
+        parse_scenario("[control]\nc_stra = 1.0")
+
+
+def test_not_toml_and_missing_file(tmp_path):
+    with pytest.raises(ScenarioError, match="not valid TOML"):
+        parse_scenario("[seabed\nslope = 1")
+    with pytest.raises(ScenarioError, match="cannot read scenario"):
+        load_scenario(tmp_path / "missing.toml")
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(ScenarioError):
+        load_scenario(binary)
+
+
+def test_file_errors_name_the_file(tmp_path):
+    path = tmp_path / "mine.toml"
+    path.write_text("[control]\nc_star = -1.0\n")
+    with pytest.raises(ScenarioError, match=r"mine.toml: control.c_star = -1.0"):
+        load_scenario(path)
+
+
+def test_replace_revalidates(paper):
+    import dataclasses
+
+    with pytest.raises(ScenarioError, match="control.c_star"):
+        paper.replace(control=dataclasses.replace(paper.control, c_star=-1.0))
+
+
+# ---- fuzzing: any input gives a valid scenario or our one clear error, never a crash ----
+FIELDS = {table: [f for f in config.__dataclass_fields__] for table, config in TABLES.items()}
+values = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-(10**30), max_value=10**30),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=8),
+    st.lists(st.floats(min_value=-50, max_value=50), max_size=4),
+    st.sampled_from(["v", "flat", "nearest", "fleet_aware"]),
+)
+
+
+def toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return '"' + value.encode("unicode_escape").decode("ascii").replace('"', '\\"') + '"'
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    return str(value)
+
+
+@st.composite
+def scenario_texts(draw):
+    lines = []
+    for table in draw(st.lists(st.sampled_from(list(FIELDS) + ["extra"]), unique=True)):
+        lines.append(f"[{table}]")
+        keys = FIELDS.get(table, []) + ["unknown_key"]
+        for key in draw(st.lists(st.sampled_from(keys), unique=True, max_size=4)):
+            value = draw(values)
+            if value is not None:
+                lines.append(f"{key} = {toml_value(value)}")
+    return "\n".join(lines)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(scenario_texts())
+def test_fuzzed_scenarios_load_or_raise_scenario_error(text):
+    try:
+        tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        pass
+    try:
+        scenario = parse_scenario(text)
+    except ScenarioError as exc:
+        assert str(exc) and "\n" not in str(exc)
+        return
+    assert isinstance(scenario, sonarsim.Scenario)
+    assert scenario.controller_config().c_star > 0
+    assert scenario.domain().size == scenario.seabed.n_points
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=200))
+def test_fuzzed_text_loads_or_raises_scenario_error(text):
+    try:
+        parse_scenario(text)
+    except ScenarioError:
+        pass

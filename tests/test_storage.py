@@ -1,0 +1,95 @@
+"""Run files: round trip, atomic writes, and clear errors for files that are not ours."""
+
+import dataclasses
+
+import h5py
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim import RunFileError, read_run, storage, write_run
+
+
+@pytest.fixture(scope="module")
+def small_result():
+    from .conftest import SMALL_SCENARIO
+
+    return sonarsim.run_mission(sonarsim.parse_scenario(SMALL_SCENARIO), seed=0)
+
+
+def test_round_trip_every_field(tmp_path, small_result):
+    path = write_run(tmp_path / "run.h5", small_result)
+    back = read_run(path)
+    for field in dataclasses.fields(small_result):
+        a, b = getattr(small_result, field.name), getattr(back, field.name)
+        if isinstance(a, np.ndarray):
+            np.testing.assert_array_equal(a, b)
+            assert a.dtype == b.dtype
+        else:
+            assert a == b, field.name
+
+
+def test_file_has_units_and_dimension_scales(tmp_path, small_result):
+    path = write_run(tmp_path / "run.h5", small_result)
+    with h5py.File(path, "r") as handle:
+        assert handle.attrs["format"] == "sonarsim-run"
+        assert handle["positions"].attrs["units"] == "m"
+        assert handle["positions"].dims[0][0].name == "/time"
+        assert handle["positions"].dims[1][0].name == "/vehicle"
+        assert handle["coverage_snapshots"].dims[1][0].name == "/x"
+        assert handle["scenario"].attrs["control.c_star"] == 6000.0
+        assert "c_star = 6000.0" in handle["scenario"].attrs["toml"]
+
+
+def test_existing_file_is_not_overwritten_silently(tmp_path, small_result):
+    path = tmp_path / "run.h5"
+    path.write_bytes(b"precious")
+    with pytest.raises(sonarsim.SonarsimInputError, match="overwrite"):
+        write_run(path, small_result)
+    assert path.read_bytes() == b"precious"
+    write_run(path, small_result, overwrite=True)
+    assert read_run(path).seed == 0
+
+
+def test_interrupted_write_leaves_no_file(tmp_path, small_result, monkeypatch):
+    path = tmp_path / "run.h5"
+    path.write_bytes(b"previous run")
+
+    def broken(handle, result):
+        handle.create_dataset("time", data=result.time)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(storage, "_write", broken)
+    with pytest.raises(KeyboardInterrupt):
+        write_run(path, small_result, overwrite=True)
+    assert path.read_bytes() == b"previous run"  # the old file survives
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.h5"]  # no temporary left
+
+
+def test_not_ours_unknown_version_truncated(tmp_path, small_result):
+    text = tmp_path / "notes.h5"
+    text.write_text("not hdf5 at all")
+    with pytest.raises(RunFileError, match="not an HDF5 file"):
+        read_run(text)
+    foreign = tmp_path / "foreign.h5"
+    with h5py.File(foreign, "w") as handle:
+        handle["data"] = np.arange(3)
+    with pytest.raises(RunFileError, match="not a sonarsim run"):
+        read_run(foreign)
+    future = write_run(tmp_path / "future.h5", small_result)
+    with h5py.File(future, "r+") as handle:
+        handle.attrs["layout_version"] = 99
+    with pytest.raises(RunFileError, match="layout version 99"):
+        read_run(future)
+    good = write_run(tmp_path / "good.h5", small_result)
+    truncated = tmp_path / "truncated.h5"
+    truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    with pytest.raises(RunFileError):
+        read_run(truncated)
+    missing = write_run(tmp_path / "missing.h5", small_result)
+    with h5py.File(missing, "r+") as handle:
+        del handle["coverage"]
+    with pytest.raises(RunFileError, match="missing coverage"):
+        read_run(missing)
+    with pytest.raises(RunFileError, match="no such file"):
+        read_run(tmp_path / "nothing.h5")
