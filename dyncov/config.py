@@ -60,7 +60,7 @@ class ControllerConfig:
     stall_speed: float = 1e-3
     footprint_fraction: float = 0.5
     target_selection: str = "nearest"
-    claim_radius: float = 2.0
+    claim_radius: float = 1.0
     time_step: float = 0.01
     duration: float = 1200.0
     line_start: float = -10.0

@@ -7,7 +7,7 @@ import numpy as np
 from ._kernels.coverage_step import coverage_step as _coverage_step_kernel
 from .errors import DyncovInputError
 
-BLOCK_SIZE = 2048
+BLOCK_SIZE = 512
 """Domain points per block of the parallel step; fixed so results do not depend on threads."""
 
 

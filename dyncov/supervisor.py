@@ -7,6 +7,11 @@ Transitions, per vehicle and step (MODEL.md §3):
   would park the vehicle forever); back to NOMINAL once W_i holds uncovered points again
   and the nominal command is at least ``stall_speed``.
 - every vehicle STOPPED (u = 0) once e = 0.
+
+"fleet_aware" (this project's variant, not the paper's) adds one rule against bunching: a
+vehicle within claim_radius of a NOMINAL vehicle that has more uncovered points in its
+footprint (ties: the lower index leads) counts as stalled, as long as some uncovered point lies
+outside every other vehicle's claim; its target is then chosen among the unclaimed points.
 """
 
 from enum import IntEnum
@@ -71,8 +76,11 @@ class Supervisor:
         slow = np.abs(nominal) < cfg.stall_speed
         has_open = open_in_footprint > 0
         was_nominal = self.modes == Mode.NOMINAL
-        self.modes[~was_nominal & has_open & ~slow] = Mode.NOMINAL
-        self.modes[was_nominal & (~has_open | slow)] = Mode.PERTURBATION
+        crowded = np.zeros_like(has_open)
+        if cfg.target_selection == "fleet_aware" and positions.shape[0] > 1:
+            crowded = self._crowded(positions, open_in_footprint, was_nominal, coverage, domain_x)
+        self.modes[~was_nominal & has_open & ~slow & ~crowded] = Mode.NOMINAL
+        self.modes[was_nominal & (~has_open | slow | crowded)] = Mode.PERTURBATION
         perturbed = self.modes == Mode.PERTURBATION
         self.targets[~perturbed] = NO_TARGET
         stale = perturbed & (
@@ -93,6 +101,26 @@ class Supervisor:
             if self.config.target_selection == "fleet_aware":
                 excluded = self._claimed(i, positions, open_x, domain_x)
             self.targets[i] = nearest_uncovered(positions[i], open_x, open_index, excluded)
+
+    def _crowded(self, positions, open_in_footprint, was_nominal, coverage, domain_x):
+        """Vehicles that should yield to a nearby nominal vehicle with priority."""
+        n = positions.shape[0]
+        index = np.arange(n)
+        near = np.abs(positions[:, None] - positions[None, :]) < self.config.claim_radius
+        leads = (open_in_footprint[None, :] > open_in_footprint[:, None]) | (
+            (open_in_footprint[None, :] == open_in_footprint[:, None])
+            & (index[None, :] < index[:, None])
+        )
+        yields = np.any(
+            near & leads & was_nominal[None, :] & (index[None, :] != index[:, None]), axis=1
+        )
+        if not np.any(yields):
+            return yields
+        open_x = domain_x[coverage < self.config.c_star]
+        for i in np.flatnonzero(yields):
+            claimed = self._claimed(i, positions, open_x, domain_x)
+            yields[i] = claimed is not None and not np.all(claimed)
+        return yields
 
     def _claimed(self, vehicle, positions, open_x, domain_x):
         """Uncovered points within claim_radius of another vehicle's position or target."""

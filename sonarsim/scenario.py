@@ -130,7 +130,7 @@ class ControlConfig:
     stall_speed: float = 1e-3
     footprint_fraction: float = 0.5
     target_selection: str = "nearest"
-    claim_radius: float = 2.0
+    claim_radius: float = 1.0
 
 
 @dataclass(frozen=True)

@@ -43,3 +43,23 @@ def coverage_step(rate, rate_gradient, weights, coverage, c_star, exponent, foot
     gradient = (rate_gradient * (weights * h_prime)[None, :]).sum(axis=1)
     open_count = ((rate >= footprint_rate) & is_open[None, :]).sum(axis=1)
     return coverage + dt * rate.sum(axis=0), error, gradient, open_count
+
+
+def beam_coverage_rate_closed_form(
+    vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements
+):
+    """The same S_ij and dS_ij/dx_i from eq. 3's closed form, vectorised NumPy (the fair
+    baseline for speed: the element sum above does Ns times more work)."""
+    dx = point_x[None, :] - vehicle_x[:, None]
+    dz = vehicle_z[:, None] - point_z[None, :]
+    r2 = dx * dx + dz * dz
+    r = np.sqrt(r2)
+    psi = half_phase * (dx / r - sin_theta)
+    s, c = np.sin(psi), np.cos(psi)
+    sn, cn = np.sin(n_elements * psi), np.cos(n_elements * psi)
+    axis = np.abs(s) < 1e-12
+    s = np.where(axis, 1.0, s)
+    value = np.where(axis, n_elements, sn / s)
+    dvalue = np.where(axis, 0.0, (n_elements * cn * s - sn * c) / (s * s))
+    dpsi_dx = -half_phase * (dz / r) * dz / r2
+    return value * value, 2.0 * value * dvalue * dpsi_dx

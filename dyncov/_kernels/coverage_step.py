@@ -55,16 +55,32 @@ def coverage_step(
                 is_open[jj] = True
         out_error_partial[b] = error
         for i in range(n_vehicles):
-            gradient = 0.0
+            # branch-free, with four interleaved partial sums (a fixed order, so results stay
+            # deterministic without fastmath) so that the loop can use SIMD lanes
+            g0 = 0.0
+            g1 = 0.0
+            g2 = 0.0
+            g3 = 0.0
             n_open = 0
-            for jj in range(width):
+            jj = 0
+            while jj + 4 <= width:
+                j = start + jj
+                g0 += slope[jj] * rate_gradient[i, j]
+                g1 += slope[jj + 1] * rate_gradient[i, j + 1]
+                g2 += slope[jj + 2] * rate_gradient[i, j + 2]
+                g3 += slope[jj + 3] * rate_gradient[i, j + 3]
+                for u in range(4):
+                    r = rate[i, j + u]
+                    increment[jj + u] += r
+                    n_open += is_open[jj + u] & (r >= footprint_rate)
+                jj += 4
+            while jj < width:
                 r = rate[i, start + jj]
+                g0 += slope[jj] * rate_gradient[i, start + jj]
                 increment[jj] += r
-                if is_open[jj]:
-                    gradient += slope[jj] * rate_gradient[i, start + jj]
-                    if r >= footprint_rate:
-                        n_open += 1
-            out_gradient_partial[b, i] = gradient
+                n_open += is_open[jj] & (r >= footprint_rate)
+                jj += 1
+            out_gradient_partial[b, i] = (g0 + g1) + (g2 + g3)
             out_open_partial[b, i] = n_open
         for jj in range(width):
             out_coverage_next[start + jj] = coverage[start + jj] + dt * increment[jj]
