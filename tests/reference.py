@@ -63,3 +63,64 @@ def beam_coverage_rate_closed_form(
     dvalue = np.where(axis, 0.0, (n_elements * cn * s - sn * c) / (s * s))
     dpsi_dx = -half_phase * (dz / r) * dz / r2
     return value * value, 2.0 * value * dvalue * dpsi_dx
+
+
+def synthesize(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """Element signals by direct evaluation of the analytic pulse at every sample."""
+    t = start_time + np.arange(n_samples) / sample_rate
+    out = np.zeros((element_x.shape[0], n_samples))
+    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
+    for l, ex in enumerate(element_x):
+        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
+        tau = (r_tx + r_rx) / sound_speed
+        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        u = t[None, :] - tau[:, None]
+        pulse = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
+        pulse = np.where(np.abs(u) <= half_span, pulse, 0.0)
+        out[l] = np.real((amplitude * reflectivity)[:, None] * pulse).sum(axis=0)
+    return out
+
+
+def lagrange_weights(fraction, n_taps):
+    """Lagrange weights on nodes -n/2+1 .. n/2 at ``fraction``, by the textbook product."""
+    nodes = np.arange(n_taps) - (n_taps // 2 - 1)
+    weights = np.ones(n_taps)
+    for k in range(n_taps):
+        for j in range(n_taps):
+            if j != k:
+                weights[k] *= (fraction - nodes[j]) / (nodes[k] - nodes[j])
+    return nodes, weights
+
+
+def delay_and_sum(signals, delays, weights, n_taps):
+    """b[a, n] = sum_l w_l p_l(n + delays[a, l]) with Lagrange interpolation, zero outside."""
+    n_elements, n_samples = signals.shape
+    out = np.zeros((delays.shape[0], n_samples))
+    padded_width = n_samples + 2 * (n_taps + int(np.ceil(np.abs(delays).max())) + 1)
+    pad = (padded_width - n_samples) // 2
+    for a in range(delays.shape[0]):
+        for l in range(n_elements):
+            shift = np.floor(delays[a, l])
+            nodes, lw = lagrange_weights(delays[a, l] - shift, n_taps)
+            padded = np.zeros(padded_width)
+            padded[pad : pad + n_samples] = signals[l]
+            for node, weight in zip(nodes, lw, strict=True):
+                start = pad + int(shift) + node
+                out[a] += weights[l] * weight * padded[start : start + n_samples]
+    return out

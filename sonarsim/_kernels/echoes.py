@@ -1,0 +1,79 @@
+"""Time-domain echo synthesis: point scatterers, an ideal point source, a line of receivers.
+
+For element l and scatterer m: tau = (|r_m - source| + |r_m - x_l|) / c, amplitude
+a = gain_m / (r_tx r_rx) * 10^(-alpha (r_tx + r_rx) / 20) (spherical spreading each way and
+absorption), and the element's signal gets Re{a C_m g(t_n - tau) e^{i omega (t_n - tau)}},
+g the Gaussian envelope, at every sample t_n within +-half_span of tau. The delay is exact:
+the analytic pulse is evaluated at t_n - tau, not rounded to a sample.
+
+Per sample the envelope-carrier product is advanced by a recurrence (exact up to rounding):
+c_{n+1} = c_n rho_n e^{i omega dt}, rho_{n+1} = rho_n kappa, with
+rho_n = g(u_n + dt)/g(u_n) and kappa = exp(-dt^2 / sigma^2).
+"""
+
+import math
+
+from numba import njit, prange
+
+from ._jit import JIT_OPTIONS
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity_re,
+    reflectivity_im,
+    sound_speed,
+    absorption_db_per_m,
+    omega,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    out,
+):
+    n_elements, n_samples = out.shape
+    dt = 1.0 / sample_rate
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    rot_re = math.cos(omega * dt)
+    rot_im = math.sin(omega * dt)
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    for l in prange(n_elements):
+        for m in range(scatterer_x.shape[0]):
+            dx_tx = scatterer_x[m] - source_x
+            dz_tx = scatterer_z[m] - source_z
+            r_tx = math.sqrt(dx_tx * dx_tx + dz_tx * dz_tx)
+            dx_rx = scatterer_x[m] - element_x[l]
+            dz_rx = scatterer_z[m] - element_z
+            r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
+            path = r_tx + r_rx
+            tau = path / sound_speed
+            first = math.ceil((tau - half_span - start_time) * sample_rate)
+            last = math.floor((tau + half_span - start_time) * sample_rate)
+            if first < 0:
+                first = 0
+            if last > n_samples - 1:
+                last = n_samples - 1
+            if first > last:
+                continue
+            amplitude = math.exp(-absorption_neper * path) / (r_tx * r_rx)
+            u = start_time + first * dt - tau
+            envelope = amplitude * math.exp(-u * u * inv_two_sigma2)
+            c_re = envelope * math.cos(omega * u)
+            c_im = envelope * math.sin(omega * u)
+            rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
+            a_re = reflectivity_re[m]
+            a_im = reflectivity_im[m]
+            for n in range(first, last + 1):
+                out[l, n] += a_re * c_re - a_im * c_im
+                # advance: c <- c * rho * e^{i omega dt}
+                next_re = (c_re * rot_re - c_im * rot_im) * rho
+                c_im = (c_re * rot_im + c_im * rot_re) * rho
+                c_re = next_re
+                rho *= kappa

@@ -1,0 +1,94 @@
+"""Delay-and-sum beamforming of element signals (paper §3.1; MODEL.md §4)."""
+
+import math
+
+import numpy as np
+
+from ._kernels.das import delay_and_sum_focused, delay_and_sum_plane
+from .errors import SonarsimInputError
+
+DEFAULT_TAPS = 6
+
+
+def plane_wave_delays(element_x, angles, sound_speed):
+    """tau_l(theta) = -x_l sin(theta) / c, s, shape (n_angles, n_elements): a plane wave from
+    theta reaches element l this much later than the array centre."""
+    return -np.sin(np.asarray(angles))[:, None] * np.asarray(element_x)[None, :] / sound_speed
+
+
+def delay_and_sum(
+    signals,
+    *,
+    sample_rate,
+    element_x,
+    angles,
+    sound_speed,
+    weights=None,
+    focus="plane",
+    start_time=0.0,
+    n_taps=DEFAULT_TAPS,
+):
+    """Beam signals b(t, theta) = sum_l w_l p_l(t + tau_l(theta)).
+
+    Parameters
+    ----------
+    signals : ndarray, shape (n_elements, n_samples), float32 or float64
+    sample_rate : float, Hz
+    element_x : ndarray, shape (n_elements,), m, positions relative to the array centre
+    angles : ndarray, shape (n_angles,), rad, steering angles from the downward vertical
+    sound_speed : float, m/s
+    weights : ndarray, shape (n_elements,), or None (unitary, as in the paper)
+    focus : "plane" (far field) or "near" (dynamic focus at range c t / 2 on each beam)
+    start_time : float, s, time of sample 0 after emission (used by focus="near")
+    n_taps : int, even, 2..16: Lagrange interpolation points for fractional delays
+
+    Returns
+    -------
+    ndarray, shape (n_angles, n_samples), dtype of ``signals``
+    """
+    signals = np.asarray(signals)
+    if signals.dtype not in (np.float32, np.float64):
+        raise SonarsimInputError(f"signals must be float32 or float64, got {signals.dtype}")
+    if signals.ndim != 2:
+        raise SonarsimInputError(
+            f"signals must have shape (n_elements, n_samples), got {signals.shape}"
+        )
+    signals = np.ascontiguousarray(signals)
+    if not np.all(np.isfinite(signals)):
+        raise SonarsimInputError("signals contain NaN or infinite values")
+    n_elements = signals.shape[0]
+    element_x = np.ascontiguousarray(element_x, dtype=np.float64)
+    if element_x.shape != (n_elements,):
+        raise SonarsimInputError(
+            f"element_x must have shape ({n_elements},) to match signals, got {element_x.shape}"
+        )
+    angles = np.ascontiguousarray(np.atleast_1d(angles), dtype=np.float64)
+    if angles.ndim != 1 or not np.all(np.abs(angles) <= math.pi / 2):
+        raise SonarsimInputError("angles must be a 1-D array of steering angles in [-pi/2, pi/2]")
+    weights = np.ones(n_elements) if weights is None else np.asarray(weights, dtype=np.float64)
+    if weights.shape != (n_elements,) or not np.all(np.isfinite(weights)):
+        raise SonarsimInputError(f"weights must be {n_elements} finite numbers")
+    for name, value in (("sample_rate", sample_rate), ("sound_speed", sound_speed)):
+        if not (math.isfinite(value) and value > 0):
+            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
+    if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
+        raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
+    out = np.zeros((angles.shape[0], signals.shape[1]), dtype=signals.dtype)
+    if focus == "plane":
+        delays = plane_wave_delays(element_x, angles, sound_speed) * sample_rate
+        delay_and_sum_plane(signals, np.ascontiguousarray(delays), weights, n_taps, out)
+    elif focus == "near":
+        delay_and_sum_focused(
+            signals,
+            element_x,
+            angles,
+            weights,
+            n_taps,
+            float(sample_rate),
+            float(sound_speed),
+            float(start_time),
+            out,
+        )
+    else:
+        raise SonarsimInputError(f"focus = {focus!r}: must be 'plane' or 'near'")
+    return out

@@ -1,0 +1,139 @@
+"""Element signals of one ping: echo synthesis, time-varying gain and sensor noise."""
+
+import math
+
+import numpy as np
+
+from ._kernels.echoes import synthesize
+from .absorption import francois_garrison
+from .array import LineArray
+from .errors import SonarsimInputError
+from .pulse import ToneBurst
+
+
+def sample_times(start_time, n_samples, sample_rate):
+    """t_n = start_time + n / sample_rate, s, shape (n_samples,)."""
+    return start_time + np.arange(n_samples) / sample_rate
+
+
+def time_varying_gain(times, sound_speed, absorption_db_per_m):
+    """Gain g(t) = r^2 10^(alpha 2 r / 20), r = c t / 2: undoes two-way spherical spreading
+    and absorption for a monostatic echo arriving at t (s). Shape of ``times``."""
+    r = 0.5 * sound_speed * np.asarray(times, dtype=np.float64)
+    return r * r * 10.0 ** (absorption_db_per_m * 2.0 * r / 20.0)
+
+
+def synthesize_echoes(
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    *,
+    vehicle_x,
+    vehicle_z,
+    array=None,
+    pulse=None,
+    sample_rate=5e6,
+    start_time=0.0,
+    n_samples,
+    absorption_db_per_m=None,
+    tvg=True,
+    noise_level=0.5,
+    rng=None,
+):
+    """Received time series of every element for one ping (paper §3.1).
+
+    An ideal point source at the array centre (vehicle_x, vehicle_z) emits ``pulse``; each
+    scatterer m returns it with two-way travel time, spherical spreading 1/(r_tx r_rx) and
+    absorption, times its complex reflectivity C_m.
+
+    Parameters
+    ----------
+    scatterer_x, scatterer_z : ndarray, shape (M,), m
+    reflectivity : ndarray, shape (M,), complex (dimensionless; see seabed_scatterers)
+    vehicle_x, vehicle_z : float, m, the array centre
+    array : LineArray (default: the paper's 40 elements, 1.5 mm, 500 kHz, 1500 m/s)
+    pulse : ToneBurst (default: 500 kHz, 100 kHz bandwidth)
+    sample_rate : float, Hz
+    start_time : float, s, time of sample 0 after emission (range gating)
+    n_samples : int
+    absorption_db_per_m : float or None: None = Francois-Garrison at the pulse's carrier
+        (10 degC, 35 ppt, pH 8, surface); 0 disables absorption
+    tvg : bool, apply time_varying_gain
+    noise_level : float, >= 0: additive white Gaussian noise with standard deviation
+        noise_level x the RMS seabed echo amplitude on one element (after TVG, over the
+        samples where the echo is present; MODEL.md §3: 0.5)
+    rng : numpy.random.Generator, required when noise_level > 0
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples), float64: pressure, arbitrary units
+    (1 = a unit-reflectivity scatterer at 1 m without absorption, before TVG).
+    """
+    array = array or LineArray()
+    pulse = pulse or ToneBurst(frequency=array.frequency)
+    x = np.ascontiguousarray(scatterer_x, dtype=np.float64)
+    z = np.ascontiguousarray(scatterer_z, dtype=np.float64)
+    c_m = np.asarray(reflectivity, dtype=np.complex128)
+    if x.ndim != 1 or z.shape != x.shape or c_m.shape != x.shape:
+        raise SonarsimInputError(
+            f"scatterer_x, scatterer_z, reflectivity must be 1-D of one length, got "
+            f"{x.shape}, {z.shape}, {c_m.shape}"
+        )
+    for name, value in (("scatterer_x", x), ("scatterer_z", z)):
+        if not np.all(np.isfinite(value)):
+            raise SonarsimInputError(f"{name} contains NaN or infinite values")
+    if not np.all(np.isfinite(c_m)):
+        raise SonarsimInputError("reflectivity contains NaN or infinite values")
+    if not (isinstance(n_samples, (int, np.integer)) and 0 < n_samples <= 100_000_000):
+        raise SonarsimInputError(f"n_samples = {n_samples!r}: must be an integer in [1, 1e8]")
+    if not (math.isfinite(sample_rate) and sample_rate > 2 * (pulse.frequency + pulse.bandwidth)):
+        raise SonarsimInputError(
+            f"sample_rate = {sample_rate!r}: must exceed 2 (f0 + B) = "
+            f"{2 * (pulse.frequency + pulse.bandwidth):g} Hz for the RF pulse"
+        )
+    if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z) and math.isfinite(start_time)):
+        raise SonarsimInputError("vehicle_x, vehicle_z and start_time must be finite")
+    if not (math.isfinite(noise_level) and noise_level >= 0):
+        raise SonarsimInputError(f"noise_level = {noise_level!r}: must be >= 0")
+    if noise_level > 0 and rng is None:
+        raise SonarsimInputError("noise_level > 0 needs rng (a numpy.random.Generator)")
+    if np.any(z >= vehicle_z):
+        raise SonarsimInputError("scatterers must lie below the array (z < vehicle_z)")
+    if absorption_db_per_m is None:
+        absorption_db_per_m = float(francois_garrison(pulse.frequency))
+    out = np.zeros((array.n_elements, int(n_samples)))
+    synthesize(
+        vehicle_x + array.element_x,
+        float(vehicle_z),
+        float(vehicle_x),
+        float(vehicle_z),
+        x,
+        z,
+        np.ascontiguousarray(c_m.real),
+        np.ascontiguousarray(c_m.imag),
+        array.sound_speed,
+        float(absorption_db_per_m),
+        2 * math.pi * pulse.frequency,
+        pulse.sigma,
+        pulse.half_span,
+        float(start_time),
+        float(sample_rate),
+        out,
+    )
+    if tvg:
+        times = sample_times(start_time, n_samples, sample_rate)
+        out *= time_varying_gain(times, array.sound_speed, absorption_db_per_m)[None, :]
+    if noise_level > 0:
+        out += rng.normal(0.0, noise_level * echo_rms(out), out.shape)
+    return out
+
+
+def echo_rms(signals):
+    """RMS echo amplitude on one element, over the samples where each element's echo is
+    present (first to last non-zero sample), averaged over elements."""
+    levels = []
+    for row in signals:
+        present = np.flatnonzero(row)
+        if present.size:
+            levels.append(np.mean(row[present[0] : present[-1] + 1] ** 2))
+    return math.sqrt(np.mean(levels)) if levels else 0.0

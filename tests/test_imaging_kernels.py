@@ -1,0 +1,165 @@
+"""Echo synthesis and delay-and-sum kernels against their NumPy twins (random inputs)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim.beamforming import delay_and_sum, plane_wave_delays
+from sonarsim.detection import envelope
+from sonarsim.echoes import synthesize_echoes
+from sonarsim.pulse import ToneBurst
+
+from . import reference
+
+pytestmark = pytest.mark.kernel
+
+
+def test_synthesis_matches_direct_evaluation(rng):
+    array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
+    pulse = ToneBurst(bandwidth=rng.uniform(50e3, 200e3))
+    n_scatterers = 40
+    sx = rng.uniform(-0.2, 0.2, n_scatterers)  # ranges 1.92-1.99 m, inside the window
+    sz = rng.uniform(-1.98, -1.92, n_scatterers)
+    reflectivity = rng.normal(size=n_scatterers) + 1j * rng.normal(size=n_scatterers)
+    start, fs, n = 2 * 1.9 / 1500, 5e6, 700
+    absorption = rng.uniform(0, 0.3)
+    signals = synthesize_echoes(
+        sx,
+        sz,
+        reflectivity,
+        vehicle_x=0.3,
+        vehicle_z=0.0,
+        array=array,
+        pulse=pulse,
+        sample_rate=fs,
+        start_time=start,
+        n_samples=n,
+        absorption_db_per_m=absorption,
+        tvg=False,
+        noise_level=0.0,
+    )
+    expected = reference.synthesize(
+        0.3 + array.element_x,
+        0.0,
+        0.3,
+        0.0,
+        sx,
+        sz,
+        reflectivity,
+        1500.0,
+        absorption,
+        pulse.frequency,
+        pulse.sigma,
+        pulse.half_span,
+        start,
+        fs,
+        n,
+    )
+    assert np.abs(expected).max() > 0
+    np.testing.assert_allclose(signals, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("dtype, rtol", [(np.float64, 1e-10), (np.float32, 1e-4)])
+@pytest.mark.parametrize("n_taps", [2, 6])
+def test_delay_and_sum_matches_reference(rng, dtype, rtol, n_taps):
+    n_elements, n_samples = 8, 300
+    signals = rng.normal(size=(n_elements, n_samples)).astype(dtype)
+    element_x = (np.arange(n_elements) - 3.5) * 1.5e-3
+    angles = rng.uniform(-np.pi / 2, np.pi / 2, 5)
+    beams = delay_and_sum(
+        signals,
+        sample_rate=5e6,
+        element_x=element_x,
+        angles=angles,
+        sound_speed=1500.0,
+        n_taps=n_taps,
+    )
+    assert beams.dtype == dtype
+    delays = plane_wave_delays(element_x, angles, 1500.0) * 5e6
+    expected = reference.delay_and_sum(
+        signals.astype(np.float64), delays, np.ones(n_elements), n_taps
+    )
+    scale = np.abs(expected).max()
+    np.testing.assert_allclose(beams, expected, rtol=rtol, atol=rtol * scale)
+
+
+def test_weights_scale_the_sum(rng):
+    signals = rng.normal(size=(4, 100))
+    element_x = np.array([-1.5, -0.5, 0.5, 1.5]) * 1e-3
+    weights = rng.uniform(0.2, 2.0, 4)
+    weighted = delay_and_sum(
+        signals,
+        sample_rate=5e6,
+        element_x=element_x,
+        angles=[0.0],
+        sound_speed=1500.0,
+        weights=weights,
+    )
+    np.testing.assert_allclose(weighted[0], weights @ signals, rtol=1e-12)
+
+
+def test_focused_beam_of_a_near_point_peaks_at_its_range(rng):
+    """Near-field focusing aligns a scatterer at 0.5 m, well inside the Fraunhofer distance."""
+    array = sonarsim.LineArray()
+    fs, c = 5e6, 1500.0
+    angle = math.radians(rng.uniform(-20, 20))
+    r = 0.5
+    sx, sz = r * math.sin(angle), -r * math.cos(angle)
+    signals = synthesize_echoes(
+        np.array([sx]),
+        np.array([sz]),
+        np.array([1.0 + 0j]),
+        vehicle_x=0.0,
+        vehicle_z=0.0,
+        sample_rate=fs,
+        start_time=0.0,
+        n_samples=4000,
+        tvg=False,
+        noise_level=0.0,
+        absorption_db_per_m=0.0,
+    )
+    focused = delay_and_sum(
+        signals,
+        sample_rate=fs,
+        element_x=array.element_x,
+        angles=[angle],
+        sound_speed=c,
+        focus="near",
+    )
+    plane = delay_and_sum(
+        signals, sample_rate=fs, element_x=array.element_x, angles=[angle], sound_speed=c
+    )
+    focused_envelope = envelope(focused[0])
+    peak = np.argmax(focused_envelope)
+    assert abs(peak / fs * c / 2 - r) < 1e-3
+    assert focused_envelope.max() > envelope(plane[0]).max()  # focusing restores coherent gain
+    # Ns elements, each 1 / (r_tx r_rx) with r_rx within 0.2 % of r
+    assert focused_envelope.max() == pytest.approx(array.n_elements / (r * r), rel=0.005)
+
+
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        (dict(signals=np.ones((3, 10), dtype=np.int64)), "float32 or float64"),
+        (dict(signals=np.ones(10)), "shape"),
+        (dict(element_x=np.zeros(2)), "element_x"),
+        (dict(angles=[2.0]), "angles"),
+        (dict(n_taps=3), "n_taps"),
+        (dict(focus="far"), "focus"),
+        (dict(signals=np.full((3, 10), np.nan)), "NaN"),
+    ],
+)
+def test_delay_and_sum_rejects_bad_input(kwargs, fragment):
+    args = dict(
+        signals=np.ones((3, 10)),
+        sample_rate=5e6,
+        element_x=np.zeros(3),
+        angles=[0.0],
+        sound_speed=1500.0,
+    )
+    args.update(kwargs)
+    signals = args.pop("signals")
+    with pytest.raises(sonarsim.SonarsimInputError, match=fragment):
+        delay_and_sum(signals, **args)
