@@ -6,6 +6,13 @@ Two detectors (paper §3.2 and beyond):
   peak where the envelope is above half of it (-6 dB). On an oblique beam the echo is
   spread in time by the footprint on the seabed; the centroid averages the speckle that makes
   the maximum jump within the spread, as multibeam echosounders' amplitude detection does.
+- "phase" (split aperture): the beam is formed twice, by the left and the right half of the
+  array. Their phase difference is omega D (sin beta - sin theta) / c (D = Ns d / 2), zero when
+  the echo arrives exactly along the beam axis; t* is that zero crossing (linearly
+  interpolated) within the -6 dB region around the peak, the crossing with the strongest
+  envelope. Unambiguous inside the main lobe (|phase| < pi up to the first null). Where no
+  crossing is found the centroid is used. This fixes the angle error of the amplitude
+  detectors, which credit the echo of the strongest speckle anywhere in the beam to the axis.
 """
 
 from dataclasses import dataclass
@@ -15,7 +22,7 @@ from scipy.signal import hilbert
 
 from .errors import SonarsimInputError
 
-DETECTORS = ("peak", "centroid")
+DETECTORS = ("peak", "centroid", "phase")
 
 
 def envelope(beams):
@@ -35,22 +42,32 @@ class Triplets:
     angle : ndarray, shape (A,), rad, theta
     range : ndarray, shape (A,), m, R* = c t* / 2
     strength : ndarray, shape (A,), s*, the envelope maximum (units of the beams)
+    valid : ndarray, shape (A,), bool: the detector succeeded (the phase detector marks the
+        beams where it found no main-lobe zero crossing; the amplitude detectors, beams with
+        no echo at all)
     """
 
     angle: np.ndarray
     range: np.ndarray
     strength: np.ndarray
+    valid: np.ndarray
 
     def project(self, vehicle_x, vehicle_z):
-        """Seabed points x* = q_x + R* sin theta, z* = q_z - R* cos theta, m."""
-        return (
-            vehicle_x + self.range * np.sin(self.angle),
-            vehicle_z - self.range * np.cos(self.angle),
-        )
+        """Seabed points x* = q_x + R* sin theta, z* = q_z - R* cos theta, m (NaN if invalid)."""
+        r = np.where(self.valid, self.range, np.nan)
+        return vehicle_x + r * np.sin(self.angle), vehicle_z - r * np.cos(self.angle)
 
 
 def detect(
-    beams, *, angles, sample_rate, sound_speed, start_time=0.0, detector="peak", envelopes=None
+    beams,
+    *,
+    angles,
+    sample_rate,
+    sound_speed,
+    start_time=0.0,
+    detector="peak",
+    envelopes=None,
+    halves=None,
 ):
     """Triplets (theta, R*, s*) from beam signals.
 
@@ -63,6 +80,8 @@ def detect(
     start_time : float, s, time of sample 0 after emission
     detector : "peak" (the paper's) or "centroid"
     envelopes : ndarray, shape (A, N), or None to compute them from ``beams``
+    halves : (ndarray, ndarray), each shape (A, N), complex: analytic signals of the left-
+        and right-half beams; required by detector="phase"
 
     Returns
     -------
@@ -81,14 +100,24 @@ def detect(
     if detector == "peak":
         index = peak.astype(np.float64)
     else:
+        if detector == "phase":
+            if halves is None:
+                raise SonarsimInputError("detector='phase' needs the half-array beams (halves)")
+            phase = np.angle(halves[1] * np.conj(halves[0]))
         index = np.empty(env.shape[0])
         for a in range(env.shape[0]):
-            index[a] = _centroid(env[a], peak[a])
-    t_star = start_time + index / sample_rate
-    return Triplets(angle=angles, range=0.5 * sound_speed * t_star, strength=strength)
+            index[a] = _centroid(env[a], peak[a]) if strength[a] > 0 else peak[a]
+            if detector == "phase":
+                index[a] = _zero_crossing(phase[a], env[a], peak[a], np.nan)
+    valid = (strength > 0) & np.isfinite(index)
+    t_star = start_time + np.where(valid, index, peak) / sample_rate
+    return Triplets(
+        angle=angles, range=0.5 * sound_speed * t_star, strength=strength, valid=valid
+    )
 
 
-def _centroid(row, peak):
+def _region(row, peak):
+    """First and last index of the contiguous samples around ``peak`` above half of it."""
     half = 0.5 * row[peak]
     above = row >= half
     low = peak
@@ -97,5 +126,42 @@ def _centroid(row, peak):
     high = peak
     while high < row.shape[0] - 1 and above[high + 1]:
         high += 1
+    return low, high
+
+
+def _centroid(row, peak):
+    low, high = _region(row, peak)
     energy = row[low : high + 1] ** 2
     return float(np.sum(np.arange(low, high + 1) * energy) / np.sum(energy))
+
+
+PHASE_LIMIT = 1.5
+"""rad: |phase| below this is inside the main lobe (the wrap at the first null is pi)."""
+
+
+def _zero_crossing(phase, row, peak, fallback):
+    """Index where the split-aperture phase crosses zero, from a straight-line fit.
+
+    The span is the run of samples around the envelope peak in which the phase stays inside
+    the main lobe (|phase| < PHASE_LIMIT) wherever the envelope is at least 5 % of its peak
+    (in deeper speckle fades the phase is noise and is ignored). Over that span the phase is
+    fitted by a line, weighted by envelope^2, and t* is its zero. Falls back to ``fallback``
+    where the peak itself lies outside the main lobe or the zero falls outside the span.
+    """
+    faint = row < 0.05 * row[peak]
+    inside = np.abs(phase) < PHASE_LIMIT
+    if not inside[peak]:
+        return fallback
+    breaks = np.flatnonzero(~(inside | faint))
+    position = np.searchsorted(breaks, peak)
+    low = breaks[position - 1] + 1 if position > 0 else 0
+    high = breaks[position] if position < breaks.size else row.shape[0]
+    use = inside[low:high] & ~faint[low:high]
+    if np.count_nonzero(use) < 3:
+        return fallback
+    n = np.arange(low, high, dtype=np.float64)[use]
+    weight = row[low:high][use]  # polyfit squares the weights: envelope^2
+    slope, intercept = np.polyfit(n, phase[low:high][use], 1, w=weight)
+    if slope == 0 or not (low <= -intercept / slope < high):
+        return fallback
+    return float(-intercept / slope)

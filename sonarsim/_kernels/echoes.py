@@ -16,6 +16,38 @@ import math
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
+from .beam_pattern import array_factor
+
+
+@njit(**JIT_OPTIONS)
+def add_pulse(out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate):
+    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span."""
+    n_samples = out_row.shape[0]
+    dt = 1.0 / sample_rate
+    first = math.ceil((tau - half_span - start_time) * sample_rate)
+    last = math.floor((tau + half_span - start_time) * sample_rate)
+    if first < 0:
+        first = 0
+    if last > n_samples - 1:
+        last = n_samples - 1
+    if first > last:
+        return
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    rot_re = math.cos(omega * dt)
+    rot_im = math.sin(omega * dt)
+    u = start_time + first * dt - tau
+    envelope = math.exp(-u * u * inv_two_sigma2)
+    c_re = envelope * math.cos(omega * u)
+    c_im = envelope * math.sin(omega * u)
+    rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
+    for n in range(first, last + 1):
+        out_row[n] += weight_re * c_re - weight_im * c_im
+        # advance: c <- c * rho * e^{i omega dt}
+        next_re = (c_re * rot_re - c_im * rot_im) * rho
+        c_im = (c_re * rot_im + c_im * rot_re) * rho
+        c_re = next_re
+        rho *= kappa
 
 
 @njit(parallel=True, **JIT_OPTIONS)
@@ -37,12 +69,8 @@ def synthesize(
     sample_rate,
     out,
 ):
-    n_elements, n_samples = out.shape
-    dt = 1.0 / sample_rate
-    inv_two_sigma2 = 0.5 / (sigma * sigma)
-    kappa = math.exp(-dt * dt / (sigma * sigma))
-    rot_re = math.cos(omega * dt)
-    rot_im = math.sin(omega * dt)
+    """Element signals (n_elements, n_samples) written into ``out`` (added to it)."""
+    n_elements = out.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     for l in prange(n_elements):
         for m in range(scatterer_x.shape[0]):
@@ -53,27 +81,69 @@ def synthesize(
             dz_rx = scatterer_z[m] - element_z
             r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
             path = r_tx + r_rx
-            tau = path / sound_speed
-            first = math.ceil((tau - half_span - start_time) * sample_rate)
-            last = math.floor((tau + half_span - start_time) * sample_rate)
-            if first < 0:
-                first = 0
-            if last > n_samples - 1:
-                last = n_samples - 1
-            if first > last:
-                continue
             amplitude = math.exp(-absorption_neper * path) / (r_tx * r_rx)
-            u = start_time + first * dt - tau
-            envelope = amplitude * math.exp(-u * u * inv_two_sigma2)
-            c_re = envelope * math.cos(omega * u)
-            c_im = envelope * math.sin(omega * u)
-            rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
-            a_re = reflectivity_re[m]
-            a_im = reflectivity_im[m]
-            for n in range(first, last + 1):
-                out[l, n] += a_re * c_re - a_im * c_im
-                # advance: c <- c * rho * e^{i omega dt}
-                next_re = (c_re * rot_re - c_im * rot_im) * rho
-                c_im = (c_re * rot_im + c_im * rot_re) * rho
-                c_re = next_re
-                rho *= kappa
+            add_pulse(
+                out[l],
+                amplitude * reflectivity_re[m],
+                amplitude * reflectivity_im[m],
+                path / sound_speed,
+                omega,
+                sigma,
+                half_span,
+                start_time,
+                sample_rate,
+            )
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize_beams(
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity_re,
+    reflectivity_im,
+    sin_angles,
+    half_phase,
+    n_elements,
+    centre_offset,
+    sound_speed,
+    absorption_db_per_m,
+    omega,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    out,
+):
+    """Beam signals of paper eq. 2, b(t, theta) = sum_m q(t - 2 r_m / c) C_m BP(beta_m, theta),
+    with q the pulse after two-way spreading and absorption; rows of ``out`` are beams.
+
+    For a sub-array of ``n_elements`` whose centre sits ``centre_offset`` element pitches
+    from the array centre (steering delays still referred to the array centre), the pattern
+    gains the phase e^{i 2 psi centre_offset}: used for split-aperture detection."""
+    n_beams = out.shape[0]
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    for a in prange(n_beams):
+        for m in range(scatterer_x.shape[0]):
+            dx = scatterer_x[m] - source_x
+            dz = scatterer_z[m] - source_z
+            r = math.sqrt(dx * dx + dz * dz)
+            psi = half_phase * (dx / r - sin_angles[a])
+            pattern = array_factor(psi, n_elements)[0]
+            amplitude = pattern * math.exp(-absorption_neper * 2.0 * r) / (r * r)
+            phase_re = math.cos(2.0 * psi * centre_offset)
+            phase_im = math.sin(2.0 * psi * centre_offset)
+            weight_re = amplitude * (reflectivity_re[m] * phase_re - reflectivity_im[m] * phase_im)
+            weight_im = amplitude * (reflectivity_re[m] * phase_im + reflectivity_im[m] * phase_re)
+            add_pulse(
+                out[a],
+                weight_re,
+                weight_im,
+                2.0 * r / sound_speed,
+                omega,
+                sigma,
+                half_span,
+                start_time,
+                sample_rate,
+            )

@@ -1,0 +1,267 @@
+"""One ping of a vehicle's sonar, at signal level or beam level, and its triplets.
+
+Signal level: echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
+-> envelope -> triplets. Beam level (paper eq. 2): the beams are synthesised directly as
+sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m, theta), no element signals, no beamforming.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import hilbert
+
+from ._kernels.echoes import synthesize_beams
+from .absorption import francois_garrison
+from .array import LineArray
+from .beamforming import delay_and_sum
+from .detection import DETECTORS, Triplets, detect
+from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
+from .errors import SonarsimInputError
+from .pulse import ToneBurst
+
+MODES = ("signal", "beam")
+
+
+@dataclass(frozen=True)
+class PingConfig:
+    """How a ping is simulated and processed.
+
+    Parameters
+    ----------
+    mode : "signal" (element signals + delay-and-sum) or "beam" (eq. 2)
+    sample_rate : float, Hz. Default 5 MHz = 10 samples per carrier period: the RF signal's
+        band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point Lagrange delays at 10
+        samples per period keep the beam pattern within 0.02 dB of eq. 3 down to -30 dB.
+    bandwidth : float, Hz, the tone burst's -6 dB bandwidth (range resolution c / 2B)
+    angles_deg : (start, stop, step), deg, the steering fan (stop included)
+    min_range, max_range : float, m, the range gate
+    noise_level : float, noise sigma as a fraction of the RMS echo (MODEL.md §3: 0.5)
+    detector : "peak" (the paper's envelope maximum), "centroid" or "phase" (split aperture)
+    absorption_db_per_m : float or None (None: Francois-Garrison at f0)
+    n_taps : int, Lagrange points of the fractional delays
+    """
+
+    mode: str = "signal"
+    sample_rate: float = 5e6
+    bandwidth: float = 100e3
+    angles_deg: tuple = (-45.0, 45.0, 1.0)
+    min_range: float = 2.0
+    max_range: float = 35.0
+    noise_level: float = 0.5
+    detector: str = "peak"
+    absorption_db_per_m: float | None = None
+    n_taps: int = 6
+
+    def __post_init__(self):
+        if self.mode not in MODES:
+            raise SonarsimInputError(f"mode = {self.mode!r}: must be one of {', '.join(MODES)}")
+        if self.detector not in DETECTORS:
+            raise SonarsimInputError(
+                f"detector = {self.detector!r}: must be one of {', '.join(DETECTORS)}"
+            )
+        start, stop, step = self.angles_deg
+        if not (step > 0 and -90 < start <= stop < 90):
+            raise SonarsimInputError(
+                f"angles_deg = {self.angles_deg!r}: need -90 < start <= stop < 90 and step > 0"
+            )
+        if not (0 < self.min_range < self.max_range):
+            raise SonarsimInputError(
+                f"min_range, max_range = {self.min_range!r}, {self.max_range!r}: need "
+                "0 < min_range < max_range (m)"
+            )
+
+    @property
+    def angles(self):
+        """Steering angles, rad, shape (A,)."""
+        start, stop, step = self.angles_deg
+        count = int(math.floor((stop - start) / step + 1e-9)) + 1
+        return np.radians(start + step * np.arange(count))
+
+    def window(self, sound_speed):
+        """(start_time s, n_samples) of the range gate."""
+        start = 2.0 * self.min_range / sound_speed
+        n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.sample_rate))
+        return start, n
+
+
+@dataclass(frozen=True)
+class Ping:
+    """What one ping measured.
+
+    Attributes
+    ----------
+    vehicle_x, vehicle_z : float, m
+    triplets : Triplets (theta, R*, s*) per steering direction
+    envelopes : ndarray, shape (A, N), beam envelopes (after TVG)
+    start_time : float, s; sample_rate : float, Hz
+    """
+
+    vehicle_x: float
+    vehicle_z: float
+    triplets: Triplets
+    envelopes: np.ndarray
+    start_time: float
+    sample_rate: float
+
+    def soundings(self):
+        """Seabed points (x*, z*) of the triplets, m."""
+        return self.triplets.project(self.vehicle_x, self.vehicle_z)
+
+    def ranges(self, sound_speed):
+        """Range of each envelope sample, m, shape (N,)."""
+        n = self.envelopes.shape[1]
+        return 0.5 * sound_speed * sample_times(self.start_time, n, self.sample_rate)
+
+
+def _beam_level(
+    scatterers,
+    vehicle_x,
+    vehicle_z,
+    angles,
+    pulse,
+    absorption,
+    start,
+    n,
+    config,
+    array,
+    *,
+    n_elements,
+    centre_offset,
+):
+    x, z, reflectivity = scatterers
+    out = np.zeros((angles.shape[0], n))
+    synthesize_beams(
+        float(vehicle_x),
+        float(vehicle_z),
+        np.ascontiguousarray(x),
+        np.ascontiguousarray(z),
+        np.ascontiguousarray(reflectivity.real),
+        np.ascontiguousarray(reflectivity.imag),
+        np.sin(angles),
+        array.half_phase,
+        n_elements,
+        float(centre_offset),
+        array.sound_speed,
+        absorption,
+        2 * math.pi * array.frequency,
+        pulse.sigma,
+        pulse.half_span,
+        start,
+        config.sample_rate,
+        out,
+    )
+    out *= time_varying_gain(
+        sample_times(start, n, config.sample_rate), array.sound_speed, absorption
+    )[None, :]
+    return out
+
+
+def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+    """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
+
+    The full array's beams are their sum (delay-and-sum is linear).
+    """
+    x, z, reflectivity = scatterers
+    pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
+    absorption = config.absorption_db_per_m
+    if absorption is None:
+        absorption = float(francois_garrison(array.frequency))
+    start, n = config.window(array.sound_speed)
+    angles = config.angles
+    half = array.n_elements // 2
+    if config.mode == "signal":
+        signals = synthesize_echoes(
+            x,
+            z,
+            reflectivity,
+            vehicle_x=vehicle_x,
+            vehicle_z=vehicle_z,
+            array=array,
+            pulse=pulse,
+            sample_rate=config.sample_rate,
+            start_time=start,
+            n_samples=n,
+            absorption_db_per_m=absorption,
+            tvg=True,
+            noise_level=config.noise_level,
+            rng=rng,
+        )
+        parts = (slice(0, half), slice(half, array.n_elements))
+        return tuple(
+            delay_and_sum(
+                signals[part],
+                sample_rate=config.sample_rate,
+                element_x=array.element_x[part],
+                angles=angles,
+                sound_speed=array.sound_speed,
+                start_time=start,
+                n_taps=config.n_taps,
+            )
+            for part in parts
+        ) + (start,)
+    # beam level: each half is a sub-array of Ns/2 elements centred Ns/4 pitches off centre
+    offset = 0.5 * half
+    left, right = (
+        _beam_level(
+            scatterers,
+            vehicle_x,
+            vehicle_z,
+            angles,
+            pulse,
+            absorption,
+            start,
+            n,
+            config,
+            array,
+            n_elements=half,
+            centre_offset=sign * offset,
+        )
+        for sign in (-1.0, 1.0)
+    )
+    if config.noise_level > 0:
+        # element noise sigma_e = level x (element echo RMS) gives each half-beam
+        # sqrt(Ns/2) sigma_e; the element echo RMS is the full beam's echo RMS over Ns
+        sigma_e = config.noise_level * echo_rms(left + right) / array.n_elements
+        for part in (left, right):
+            part += rng.normal(0.0, sigma_e * math.sqrt(half), part.shape)
+    return left, right, start
+
+
+def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None):
+    """Simulate and process one ping.
+
+    Parameters
+    ----------
+    scatterers : (x, z, reflectivity) from seabed_scatterers
+    vehicle_x, vehicle_z : float, m, array centre
+    config : PingConfig
+    array : LineArray
+    rng : numpy.random.Generator (noise)
+
+    Returns
+    -------
+    Ping
+    """
+    config = config or PingConfig()
+    array = array or LineArray()
+    if config.noise_level > 0 and rng is None:
+        raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
+    if array.n_elements % 2:
+        raise SonarsimInputError("pings need an even number of elements (split aperture)")
+    left, right, start = half_beams(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+    )
+    halves = (hilbert(left, axis=-1), hilbert(right, axis=-1))
+    envelopes = np.abs(halves[0] + halves[1])
+    triplets = detect(
+        None,
+        envelopes=envelopes,
+        angles=config.angles,
+        sample_rate=config.sample_rate,
+        sound_speed=array.sound_speed,
+        start_time=start,
+        detector=config.detector,
+        halves=halves,
+    )
+    return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, config.sample_rate)
