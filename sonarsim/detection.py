@@ -111,9 +111,7 @@ def detect(
                 index[a] = _zero_crossing(phase[a], env[a], peak[a], np.nan)
     valid = (strength > 0) & np.isfinite(index)
     t_star = start_time + np.where(valid, index, peak) / sample_rate
-    return Triplets(
-        angle=angles, range=0.5 * sound_speed * t_star, strength=strength, valid=valid
-    )
+    return Triplets(angle=angles, range=0.5 * sound_speed * t_star, strength=strength, valid=valid)
 
 
 def _region(row, peak):

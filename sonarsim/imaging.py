@@ -1,8 +1,14 @@
-"""One ping of a vehicle's sonar, at signal level or beam level, and its triplets.
+"""One ping of a vehicle's sonar and its triplets, at one of three levels of fidelity.
 
-Signal level: echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
--> envelope -> triplets. Beam level (paper eq. 2): the beams are synthesised directly as
-sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m, theta), no element signals, no beamforming.
+- "signal": echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
+  -> analytic signal -> triplets (the reference).
+- "beam": the paper's eq. 2, beams synthesised directly as
+  sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m, theta); no element signals, no beamforming.
+- "baseband": eq. 2 in complex baseband at ``baseband_rate`` (the carrier phase
+  e^{-i omega tau} carried by each scatterer's weight), so the pulse spans ~10x fewer samples
+  and no Hilbert transform is needed: the fast mode of closed-loop missions.
+
+Every mode forms the left- and right-half beams (split aperture); the full beam is their sum.
 """
 
 import math
@@ -11,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import hilbert
 
-from ._kernels.echoes import synthesize_beams
+from ._kernels.echoes import synthesize_beams, synthesize_beams_baseband
 from .absorption import francois_garrison
 from .array import LineArray
 from .beamforming import delay_and_sum
@@ -20,7 +26,7 @@ from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
 from .pulse import ToneBurst
 
-MODES = ("signal", "beam")
+MODES = ("signal", "beam", "baseband")
 
 
 @dataclass(frozen=True)
@@ -29,7 +35,7 @@ class PingConfig:
 
     Parameters
     ----------
-    mode : "signal" (element signals + delay-and-sum) or "beam" (eq. 2)
+    mode : "signal" (element signals + delay-and-sum), "beam" (eq. 2) or "baseband"
     sample_rate : float, Hz. Default 5 MHz = 10 samples per carrier period: the RF signal's
         band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point Lagrange delays at 10
         samples per period keep the beam pattern within 0.02 dB of eq. 3 down to -30 dB.
@@ -40,6 +46,8 @@ class PingConfig:
     detector : "peak" (the paper's envelope maximum), "centroid" or "phase" (split aperture)
     absorption_db_per_m : float or None (None: Francois-Garrison at f0)
     n_taps : int, Lagrange points of the fractional delays
+    baseband_rate : float, Hz, complex sample rate of mode "baseband" (default 500 kHz,
+        5 x the pulse bandwidth: 1.5 mm range samples)
     """
 
     mode: str = "signal"
@@ -52,6 +60,7 @@ class PingConfig:
     detector: str = "peak"
     absorption_db_per_m: float | None = None
     n_taps: int = 6
+    baseband_rate: float = 500e3
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -78,10 +87,15 @@ class PingConfig:
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
         return np.radians(start + step * np.arange(count))
 
+    @property
+    def rate(self):
+        """Sample rate of the beams this mode produces, Hz."""
+        return self.baseband_rate if self.mode == "baseband" else self.sample_rate
+
     def window(self, sound_speed):
-        """(start_time s, n_samples) of the range gate."""
+        """(start_time s, n_samples) of the range gate at this mode's rate."""
         start = 2.0 * self.min_range / sound_speed
-        n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.sample_rate))
+        n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.rate))
         return start, n
 
 
@@ -130,8 +144,10 @@ def _beam_level(
     centre_offset,
 ):
     x, z, reflectivity = scatterers
-    out = np.zeros((angles.shape[0], n))
-    synthesize_beams(
+    baseband = config.mode == "baseband"
+    out = np.zeros((angles.shape[0], n), dtype=np.complex128 if baseband else np.float64)
+    kernel = synthesize_beams_baseband if baseband else synthesize_beams
+    kernel(
         float(vehicle_x),
         float(vehicle_z),
         np.ascontiguousarray(x),
@@ -148,19 +164,20 @@ def _beam_level(
         pulse.sigma,
         pulse.half_span,
         start,
-        config.sample_rate,
+        config.rate,
         out,
     )
-    out *= time_varying_gain(
-        sample_times(start, n, config.sample_rate), array.sound_speed, absorption
-    )[None, :]
+    out *= time_varying_gain(sample_times(start, n, config.rate), array.sound_speed, absorption)[
+        None, :
+    ]
     return out
 
 
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
-    The full array's beams are their sum (delay-and-sum is linear).
+    Real RF beams for modes "signal" and "beam", complex baseband for "baseband". The full
+    array's beams are their sum (delay-and-sum is linear).
     """
     x, z, reflectivity = scatterers
     pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
@@ -221,11 +238,31 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     )
     if config.noise_level > 0:
         # element noise sigma_e = level x (element echo RMS) gives each half-beam
-        # sqrt(Ns/2) sigma_e; the element echo RMS is the full beam's echo RMS over Ns
-        sigma_e = config.noise_level * echo_rms(left + right) / array.n_elements
+        # sqrt(Ns/2) sigma_e; the element echo RMS is the full beam's echo RMS over Ns. In
+        # baseband the echo RMS of the real RF signal is |b~| / sqrt 2, and complex noise of
+        # E|n|^2 = 2 sigma^2 keeps the per-sample SNR of the RF analytic signal (no credit is
+        # taken for band-limiting the noise).
+        full = left + right
+        rms = echo_rms(np.abs(full) / math.sqrt(2)) if config.mode == "baseband" else echo_rms(full)
+        sigma = config.noise_level * rms / array.n_elements * math.sqrt(half)
         for part in (left, right):
-            part += rng.normal(0.0, sigma_e * math.sqrt(half), part.shape)
+            if config.mode == "baseband":
+                part += sigma * (
+                    rng.standard_normal(part.shape) + 1j * rng.standard_normal(part.shape)
+                )
+            else:
+                part += rng.normal(0.0, sigma, part.shape)
     return left, right, start
+
+
+def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+    """Complex (analytic or baseband) left/right half beams, the gate's start and their rate."""
+    left, right, start = half_beams(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+    )
+    if config.mode != "baseband":
+        left, right = hilbert(left, axis=-1), hilbert(right, axis=-1)
+    return (left, right), start, config.rate
 
 
 def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None):
@@ -249,19 +286,18 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
     if array.n_elements % 2:
         raise SonarsimInputError("pings need an even number of elements (split aperture)")
-    left, right, start = half_beams(
+    halves, start, rate = analytic_halves(
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
     )
-    halves = (hilbert(left, axis=-1), hilbert(right, axis=-1))
     envelopes = np.abs(halves[0] + halves[1])
     triplets = detect(
         None,
         envelopes=envelopes,
         angles=config.angles,
-        sample_rate=config.sample_rate,
+        sample_rate=rate,
         sound_speed=array.sound_speed,
         start_time=start,
         detector=config.detector,
         halves=halves,
     )
-    return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, config.sample_rate)
+    return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate)

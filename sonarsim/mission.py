@@ -7,6 +7,7 @@ import numpy as np
 
 from dyncov import coverage_time_lower_bound, simulate_coverage, simulate_lawnmower
 
+from .closed_loop import ImagingOutcome, build_imaging_sensor, imaging_outcome
 from .errors import SonarsimInputError
 from .scenario import Scenario
 
@@ -36,6 +37,7 @@ class MissionResult:
     time_to_cover : float or None, s: first time with e = 0
     time_lower_bound : float, s: no controller covers D sooner (dyncov.baselines)
     wall_time : float, s: how long the simulation took
+    imaging : ImagingOutcome or None: soundings, profile and mosaic when [imaging] is enabled
     """
 
     scenario: Scenario
@@ -56,6 +58,7 @@ class MissionResult:
     time_to_cover: float | None
     time_lower_bound: float
     wall_time: float
+    imaging: ImagingOutcome | None = None
 
 
 def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
@@ -81,21 +84,24 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
     if strategy not in STRATEGIES:
         raise SonarsimInputError(f"strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}")
     domain = scenario.domain()
-    sensor = scenario.coverage_sensor()
+    imaging = scenario.imaging.enabled and strategy == "controller"
+    sensor = build_imaging_sensor(scenario, seed=int(seed)) if imaging else None
     config = scenario.controller_config()
     initial = scenario.initial_positions(int(seed))
     simulate = simulate_coverage if strategy == "controller" else simulate_lawnmower
     started = time.perf_counter()
     history = simulate(
         domain,
-        sensor,
+        sensor or scenario.coverage_sensor(),
         config,
         initial,
         snapshot_interval=scenario.simulation.snapshot_interval,
         progress=progress,
     )
     wall_time = time.perf_counter() - started
-    lower_bound, _, _ = coverage_time_lower_bound(domain, sensor, config, initial.shape[0])
+    lower_bound, _, _ = coverage_time_lower_bound(
+        domain, scenario.coverage_sensor(), config, initial.shape[0]
+    )
     return MissionResult(
         scenario=scenario,
         seed=int(seed),
@@ -115,4 +121,5 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         time_to_cover=history.time_to_cover,
         time_lower_bound=lower_bound,
         wall_time=wall_time,
+        imaging=imaging_outcome(sensor, scenario, history.positions) if imaging else None,
     )

@@ -194,10 +194,86 @@ def plot_summary(path, result):
     return _save(figure, path)
 
 
+def plot_profile(path, result):
+    """Fig. 8: the actual seabed against the profile estimated from the soundings."""
+    imaging = result.imaging
+    figure, ax = _figure()
+    valid = np.isfinite(imaging.sounding_x)
+    ax.plot(
+        imaging.sounding_x[valid],
+        imaging.sounding_z[valid],
+        ".",
+        ms=1.0,
+        color="0.7",
+        label=f"soundings ({valid.sum()} of {valid.size} valid)",
+        rasterized=True,
+    )
+    ax.plot(result.domain_x, result.domain_z, color="saddlebrown", lw=1.5, label="actual seabed")
+    profile = imaging.profile
+    filled = profile.count > 0
+    ax.errorbar(
+        profile.x[filled],
+        profile.z[filled],
+        yerr=profile.spread[filled],
+        fmt="o",
+        ms=2.5,
+        lw=0.8,
+        color="tab:blue",
+        label="estimated profile (median per cell)",
+    )
+    ax.set(
+        xlabel="x (m)", ylabel="z (m)", xlim=(result.domain_x[0] - 0.5, result.domain_x[-1] + 0.5)
+    )
+    scenario = result.scenario
+    ax.set_title(
+        f"Actual vs estimated profile: vertical RMSE {imaging.profile_rmse:.3f} m "
+        f"({scenario.imaging.detector} detector, {scenario.imaging.mode} level, "
+        f"noise {scenario.imaging.noise_level:g})",
+        fontsize=9,
+    )
+    ax.legend(loc="upper center", fontsize=7)
+    return _save(figure, path)
+
+
+def plot_mosaic(path, result, *, dynamic_range_db=40.0):
+    """The blended range images of all pings, in dB, with the actual seabed drawn over."""
+    imaging = result.imaging
+    image = np.asarray(imaging.mosaic, dtype=np.float64)
+    finite = np.isfinite(image) & (image > 0)
+    reference = np.percentile(image[finite], 99.5) if np.any(finite) else 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        level = 20 * np.log10(np.where(finite, image, np.nan) / reference)
+    figure, ax = _figure(width=7.0, height=5.5)
+    x, z = imaging.mosaic_x, imaging.mosaic_z
+    shown = ax.imshow(
+        level,
+        origin="lower",
+        extent=(x[0], x[-1], z[0], z[-1]),
+        cmap="inferno",
+        vmin=-dynamic_range_db,
+        vmax=0.0,
+        aspect="equal",
+        interpolation="nearest",
+    )
+    ax.plot(result.domain_x, result.domain_z, color="cyan", lw=0.6, ls="--", label="actual seabed")
+    figure.colorbar(shown, ax=ax, label="echo level (dB re 99.5th percentile)", shrink=0.8)
+    ax.set(xlabel="x (m)", ylabel="z (m)")
+    ax.set_title(f"Mosaic of {imaging.ping_time.size} pings (weighted blend)", fontsize=9)
+    ax.legend(loc="upper center", fontsize=7)
+    return _save(figure, path)
+
+
 def write_mission_figures(folder, result):
-    """Figs. 3-7 and a summary as PNG files in ``folder``; return their paths."""
+    """Figs. 3-7 (and Fig. 8 and the mosaic with imaging in the loop) and a summary, as PNG
+    files in ``folder``; return their paths."""
     folder = Path(folder)
-    return [
+    imaging = []
+    if result.imaging is not None:
+        imaging = [
+            plot_profile(folder / "fig8_profile.png", result),
+            plot_mosaic(folder / "mosaic.png", result),
+        ]
+    return imaging + [
         plot_beam_pattern(folder / "fig3_beam_pattern.png", result.scenario.line_array()),
         plot_deployment(folder / "fig4_deployment.png", result),
         plot_controls(folder / "fig5_control_effort.png", result),

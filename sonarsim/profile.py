@@ -18,8 +18,9 @@ class Profile:
         (NaN where a cell has none). Medians of both keep (x, z) on a straight seabed inside
         the cell, so a steep slope does not bias z by the slope times the cell offset.
     count : ndarray, shape (K,), int, soundings per cell
-    spread : ndarray, shape (K,), m, median absolute deviation of z* - z(x) within the cell
-        (about the cell's line through the medians; NaN where empty)
+    spread : ndarray, shape (K,), m, median absolute deviation of z* about the cell's line
+        through the medians (its slope from the medians of the two halves of the cell, so
+        that outliers do not tilt it; NaN where empty)
     """
 
     edges: np.ndarray
@@ -78,10 +79,15 @@ def grid_profile(x, z, *, edges):
         cx, cz = x[members], z[members]
         out_x[k] = np.median(cx)
         out_z[k] = np.median(cz)
-        if members.size >= 2 and np.ptp(cx) > 0:
-            slope = np.polyfit(cx, cz, 1)[0]
-            residual = cz - (out_z[k] + slope * (cx - out_x[k]))
-        else:
-            residual = cz - out_z[k]
+        residual = cz - out_z[k] - _robust_slope(cx, cz, out_x[k]) * (cx - out_x[k])
         spread[k] = np.median(np.abs(residual - np.median(residual)))
     return Profile(edges=edges, x=out_x, z=out_z, count=count, spread=spread)
+
+
+def _robust_slope(x, z, x_median):
+    """Slope between the medians of the soundings left and right of the cell's median x."""
+    left, right = x < x_median, x > x_median
+    if not (np.any(left) and np.any(right)):
+        return 0.0
+    run = np.median(x[right]) - np.median(x[left])
+    return float((np.median(z[right]) - np.median(z[left])) / run) if run > 0 else 0.0

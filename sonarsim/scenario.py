@@ -11,6 +11,12 @@ project's choice where the paper is silent; see MODEL.md):
 [control]     c_star, exponent, nominal_gain, perturbation_gain, saturate, max_speed (m/s),
               stall_speed (m/s), footprint_fraction, target_selection, claim_radius (m)
 [simulation]  time_step (s), duration (s), snapshot_interval (s)
+[imaging]     enabled (false: the controller knows the seabed, as in the paper; true: it
+              knows only its own soundings), mode ("signal", "beam", "baseband"), detector
+              ("peak", "centroid", "phase"), noise_level, angles ([start, stop, step], deg),
+              min_range / max_range (m), sample_rate / baseband_rate / bandwidth (Hz),
+              ping_interval (s), scatterer_spacing (m), cell_size (m), prior_elevation (m),
+              mosaic_resolution (m)
 
 Any bad value raises ScenarioError naming the key, the value and what would be valid.
 """
@@ -142,12 +148,55 @@ class SimulationConfig:
     snapshot_interval: float = 5.0
 
 
+@dataclass(frozen=True)
+class ImagingConfig:
+    """Imaging in the loop (issue: signal-level imaging; none of it is in the paper).
+
+    Defaults favour speed for closed-loop missions: complex-baseband eq. 2 beams, 2 deg
+    steps, scatterers every 5 mm (still >= 1.5 per range-resolution cell); the split-aperture
+    detector; the paper's sensor noise.
+    """
+
+    enabled: bool = False
+    mode: str = "baseband"
+    detector: str = "phase"
+    noise_level: float = 0.5
+    angles: tuple = (-45.0, 45.0, 2.0)
+    min_range: float = 2.0
+    max_range: float = 35.0
+    sample_rate: float = 5e6
+    baseband_rate: float = 500e3
+    bandwidth: float = 100e3
+    ping_interval: float = 1.0
+    scatterer_spacing: float = 0.005
+    cell_size: float = 0.25
+    prior_elevation: float = 0.0
+    mosaic_resolution: float = 0.05
+
+    def ping_config(self):
+        """The PingConfig of each ping."""
+        from .imaging import PingConfig
+
+        return PingConfig(
+            mode=self.mode,
+            sample_rate=self.sample_rate,
+            bandwidth=self.bandwidth,
+            angles_deg=self.angles,
+            min_range=self.min_range,
+            max_range=self.max_range,
+            noise_level=self.noise_level,
+            detector=self.detector,
+            baseband_rate=self.baseband_rate,
+        )
+
+
 TABLES = {
     "seabed": SeabedConfig,
     "fleet": FleetConfig,
     "sensor": SensorConfig,
     "control": ControlConfig,
     "simulation": SimulationConfig,
+    "imaging": ImagingConfig,
 }
 
 
@@ -253,6 +302,45 @@ def _validate_simulation(raw):
     return SimulationConfig(time_step, duration, snapshot)
 
 
+def _validate_imaging(raw, sensor, simulation):
+    from .detection import DETECTORS
+    from .imaging import MODES
+
+    get = _reader("imaging", raw)
+    key, angles = get("angles")
+    if not (isinstance(angles, (list, tuple)) and len(angles) == 3):
+        raise ScenarioError(f"{key} = {angles!r}: must be [start, stop, step] in degrees")
+    start = _real(f"{key}[0]", angles[0], low=-89.0, high=89.0)
+    stop = _real(f"{key}[1]", angles[1], low=start, high=89.0)
+    step = _real(f"{key}[2]", angles[2], low=0.0, low_open=True, high=90.0)
+    if (stop - start) / step > 2000:
+        raise ScenarioError(f"{key} = {angles!r}: more than 2000 beams")
+    min_range = _real(*get("min_range"), low=0.0, low_open=True)
+    max_range = _real(*get("max_range"), low=min_range, low_open=True, high=1000.0)
+    bandwidth = _real(*get("bandwidth"), low=0.0, low_open=True, high=1.9 * sensor.frequency)
+    sample_rate = _real(
+        *get("sample_rate"), low=2 * (sensor.frequency + bandwidth), low_open=True, high=1e9
+    )
+    ping_interval = _real(*get("ping_interval"), low=simulation.time_step, high=1e6)
+    return ImagingConfig(
+        enabled=_boolean(*get("enabled")),
+        mode=_choice(*get("mode"), MODES),
+        detector=_choice(*get("detector"), DETECTORS),
+        noise_level=_real(*get("noise_level"), low=0.0, high=100.0),
+        angles=(start, stop, step),
+        min_range=min_range,
+        max_range=max_range,
+        sample_rate=sample_rate,
+        baseband_rate=_real(*get("baseband_rate"), low=bandwidth, low_open=True, high=1e9),
+        bandwidth=bandwidth,
+        ping_interval=ping_interval,
+        scatterer_spacing=_real(*get("scatterer_spacing"), low=1e-4, high=1.0),
+        cell_size=_real(*get("cell_size"), low=1e-3, high=100.0),
+        prior_elevation=_real(*get("prior_elevation")),
+        mosaic_resolution=_real(*get("mosaic_resolution"), low=1e-3, high=10.0),
+    )
+
+
 @dataclass(frozen=True)
 class Scenario:
     """A validated mission description; build it with load_scenario or parse_scenario."""
@@ -263,6 +351,7 @@ class Scenario:
     sensor: SensorConfig
     control: ControlConfig
     simulation: SimulationConfig
+    imaging: ImagingConfig = ImagingConfig()
 
     def domain(self):
         """The seabed as a dyncov.Domain (trapezoid weights, phi = 1)."""
@@ -367,13 +456,16 @@ def parse_scenario(text, *, name="scenario"):
             )
         tables[table] = section
     seabed = _validate_seabed(tables["seabed"])
+    sensor = _validate_sensor(tables["sensor"])
+    simulation = _validate_simulation(tables["simulation"])
     return Scenario(
         name=scenario_name,
         seabed=seabed,
         fleet=_validate_fleet(tables["fleet"], seabed),
-        sensor=_validate_sensor(tables["sensor"]),
+        sensor=sensor,
         control=_validate_control(tables["control"]),
-        simulation=_validate_simulation(tables["simulation"]),
+        simulation=simulation,
+        imaging=_validate_imaging(tables["imaging"], sensor, simulation),
     )
 
 

@@ -17,6 +17,10 @@ has a ``units`` attribute):
 /seabed_z (x)                          m
 /coverage (x)                          P at the final time
 /coverage_snapshots (snapshot_time, x) P at snapshot_time
+/imaging            only with imaging in the loop; attrs: profile_rmse (m)
+    sounding_x, sounding_z (sounding) m; ping_time (ping) s, ping_vehicle, ping_position (ping) m;
+    profile_edges (cell_edge) m; profile_x, profile_z, profile_spread (cell) m, profile_count;
+    true_coverage (x); mosaic (mosaic_z, mosaic_x) with mosaic_x, mosaic_z in m
 
 Files are written to a temporary name in the target folder and renamed, so an interrupted
 write never leaves a partial file under the final name.
@@ -68,7 +72,7 @@ class RunFileError(SonarsimInputError):
 
 def _scenario_attributes(scenario):
     attrs = {}
-    for table in ("seabed", "fleet", "sensor", "control", "simulation"):
+    for table in ("seabed", "fleet", "sensor", "control", "simulation", "imaging"):
         for key, value in dataclasses.asdict(getattr(scenario, table)).items():
             if value is not None:
                 attrs[f"{table}.{key}"] = np.asarray(value) if isinstance(value, tuple) else value
@@ -114,6 +118,78 @@ def _write(handle, result):
             continue
         for axis, dim in enumerate(dims):
             handle[name].dims[axis].attach_scale(handle[dim])
+    if result.imaging is not None:
+        _write_imaging(handle, result.imaging)
+
+
+# name in /imaging -> (attribute path on ImagingOutcome, dimensions, units)
+IMAGING_VARIABLES = {
+    "sounding_x": ("sounding_x", ("sounding",), "m"),
+    "sounding_z": ("sounding_z", ("sounding",), "m"),
+    "ping_time": ("ping_time", ("ping",), "s"),
+    "ping_vehicle": ("ping_vehicle", ("ping",), "1"),
+    "ping_position": ("ping_position", ("ping",), "m"),
+    "profile_edges": ("profile.edges", ("cell_edge",), "m"),
+    "profile_x": ("profile.x", ("cell",), "m"),
+    "profile_z": ("profile.z", ("cell",), "m"),
+    "profile_count": ("profile.count", ("cell",), "1"),
+    "profile_spread": ("profile.spread", ("cell",), "m"),
+    "true_coverage": ("true_coverage", ("x",), "1"),
+    "mosaic_x": ("mosaic_x", ("mosaic_x",), "m"),
+    "mosaic_z": ("mosaic_z", ("mosaic_z",), "m"),
+    "mosaic": ("mosaic", ("mosaic_z", "mosaic_x"), "1"),
+}
+IMAGING_SCALES = ("mosaic_x", "mosaic_z")
+
+
+def _attribute(obj, dotted):
+    for part in dotted.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def _write_imaging(handle, outcome):
+    group = handle.create_group("imaging")
+    group.attrs["profile_rmse"] = outcome.profile_rmse
+    for name, (field, _dims, units) in IMAGING_VARIABLES.items():
+        data = _attribute(outcome, field)
+        big = data.ndim == 2
+        dataset = group.create_dataset(
+            name, data=data, chunks=True if big else None, compression="gzip" if big else None
+        )
+        dataset.attrs["units"] = units
+    for name in IMAGING_SCALES:
+        group[name].make_scale(name)
+    group["mosaic"].dims[0].attach_scale(group["mosaic_z"])
+    group["mosaic"].dims[1].attach_scale(group["mosaic_x"])
+    group["true_coverage"].dims[0].attach_scale(handle["x"])
+
+
+def _read_imaging(group):
+    from .closed_loop import ImagingOutcome
+    from .profile import Profile
+
+    data = {name: group[name][()] for name in IMAGING_VARIABLES}
+    profile = Profile(
+        edges=data["profile_edges"],
+        x=data["profile_x"],
+        z=data["profile_z"],
+        count=data["profile_count"],
+        spread=data["profile_spread"],
+    )
+    return ImagingOutcome(
+        sounding_x=data["sounding_x"],
+        sounding_z=data["sounding_z"],
+        ping_time=data["ping_time"],
+        ping_vehicle=data["ping_vehicle"],
+        ping_position=data["ping_position"],
+        profile=profile,
+        profile_rmse=float(group.attrs["profile_rmse"]),
+        mosaic=data["mosaic"],
+        mosaic_x=data["mosaic_x"],
+        mosaic_z=data["mosaic_z"],
+        true_coverage=data["true_coverage"],
+    )
 
 
 def write_run(path, result, *, overwrite=False):
@@ -205,5 +281,6 @@ def _read(handle, path):
         time_to_cover=None if math.isnan(time_to_cover) else time_to_cover,
         time_lower_bound=float(handle.attrs["time_lower_bound"]),
         wall_time=float(handle.attrs["wall_time"]),
+        imaging=_read_imaging(handle["imaging"]) if "imaging" in handle else None,
         **fields,
     )

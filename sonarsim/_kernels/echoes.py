@@ -147,3 +147,71 @@ def synthesize_beams(
                 start_time,
                 sample_rate,
             )
+
+
+@njit(**JIT_OPTIONS)
+def add_envelope(out_row, weight_re, weight_im, tau, sigma, half_span, start_time, sample_rate):
+    """out_row[n] += weight g(t_n - tau) (complex baseband: the carrier is in ``weight``)."""
+    n_samples = out_row.shape[0]
+    dt = 1.0 / sample_rate
+    first = math.ceil((tau - half_span - start_time) * sample_rate)
+    last = math.floor((tau + half_span - start_time) * sample_rate)
+    if first < 0:
+        first = 0
+    if last > n_samples - 1:
+        last = n_samples - 1
+    if first > last:
+        return
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    u = start_time + first * dt - tau
+    g = math.exp(-u * u * inv_two_sigma2)
+    rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
+    for n in range(first, last + 1):
+        out_row[n] += complex(weight_re * g, weight_im * g)
+        g *= rho
+        rho *= kappa
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize_beams_baseband(
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity_re,
+    reflectivity_im,
+    sin_angles,
+    half_phase,
+    n_elements,
+    centre_offset,
+    sound_speed,
+    absorption_db_per_m,
+    omega,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    out,
+):
+    """Complex-baseband beams of eq. 2: b~(t, theta) = sum_m A_m C_m BP e^{-i omega tau_m}
+    g(t - tau_m), tau_m = 2 r_m / c; ``out`` is complex128 (A, N) at the baseband rate."""
+    n_beams = out.shape[0]
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    for a in prange(n_beams):
+        for m in range(scatterer_x.shape[0]):
+            dx = scatterer_x[m] - source_x
+            dz = scatterer_z[m] - source_z
+            r = math.sqrt(dx * dx + dz * dz)
+            psi = half_phase * (dx / r - sin_angles[a])
+            pattern = array_factor(psi, n_elements)[0]
+            tau = 2.0 * r / sound_speed
+            amplitude = pattern * math.exp(-absorption_neper * 2.0 * r) / (r * r)
+            phase = 2.0 * psi * centre_offset - omega * tau
+            p_re = math.cos(phase)
+            p_im = math.sin(phase)
+            weight_re = amplitude * (reflectivity_re[m] * p_re - reflectivity_im[m] * p_im)
+            weight_im = amplitude * (reflectivity_re[m] * p_im + reflectivity_im[m] * p_re)
+            add_envelope(
+                out[a], weight_re, weight_im, tau, sigma, half_span, start_time, sample_rate
+            )

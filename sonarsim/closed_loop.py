@@ -1,0 +1,252 @@
+"""Imaging in the loop: a coverage sensor that knows the seabed only from its own soundings.
+
+``ImagingSensor`` implements dyncov.SensorModel. Every ``ping_every`` evaluations (steps) each
+vehicle pings the true seabed (signal, beam or baseband level, see sonarsim.imaging); the
+triplets' soundings are gridded into a profile (median per cell), and the seabed elevation
+the controller works with is that profile, interpolated onto the domain's x (the prior
+elevation where no sounding has arrived yet). Coverage is then credited as BP^2 on the
+*estimated* seabed: where the triplets say the seabed is, weighted by the beam pattern. The
+true seabed (the domain's z passed in by dyncov) is never used for coverage.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kernels.beam_pattern import beam_coverage_rate
+from .imaging import ping
+from .profile import Profile, grid_profile
+from .range_image import ImageGrid, Mosaic, scan_convert
+from .seabed import seabed_scatterers
+
+
+class ImagingSensor:
+    """Beam-pattern coverage on a seabed estimated from the fleet's own pings.
+
+    Parameters
+    ----------
+    scatterers : (x, z, reflectivity), the true seabed (the world the sonar sees)
+    array : LineArray
+    ping_config : PingConfig
+    line_height : float, m
+    ping_every : int, steps between pings
+    cell_edges : ndarray, m, the profile's cells
+    prior_elevation : float, m, the seabed the controller assumes before any sounding
+    rng : numpy.random.Generator (sensor noise)
+    mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
+    """
+
+    def __init__(
+        self,
+        scatterers,
+        *,
+        array,
+        ping_config,
+        line_height,
+        ping_every,
+        cell_edges,
+        prior_elevation,
+        rng,
+        mosaic_grid=None,
+        local_grid=None,
+    ):
+        self.scatterers = scatterers
+        self.array = array
+        self.ping_config = ping_config
+        self.line_height = float(line_height)
+        self.ping_every = int(ping_every)
+        self.cell_edges = np.asarray(cell_edges, dtype=np.float64)
+        self.prior_elevation = float(prior_elevation)
+        self.rng = rng
+        self.peak_rate = float(array.n_elements) ** 2
+        self.mosaic = Mosaic(mosaic_grid) if mosaic_grid is not None else None
+        self.local_grid = local_grid
+        self.calls = 0
+        self.sounding_x, self.sounding_z = [], []
+        self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
+        self.estimate = None
+        self._estimated_z = None
+
+    def _ping_all(self, vehicle_x, point_x):
+        for i, q in enumerate(vehicle_x):
+            result = ping(
+                self.scatterers,
+                float(q),
+                self.line_height,
+                config=self.ping_config,
+                array=self.array,
+                rng=self.rng,
+            )
+            x, z = result.soundings()
+            self.sounding_x.append(x)
+            self.sounding_z.append(z)
+            self.ping_step.append(self.calls)
+            self.ping_vehicle.append(i)
+            self.ping_position.append(float(q))
+            if self.mosaic is not None:
+                image, weight = scan_convert(
+                    result.envelopes,
+                    angles=self.ping_config.angles,
+                    ranges=result.ranges(self.array.sound_speed),
+                    grid=self.local_grid,
+                )
+                self.mosaic.add(
+                    image,
+                    weight,
+                    local_grid=self.local_grid,
+                    vehicle_x=float(q),
+                    vehicle_z=self.line_height,
+                )
+        self.estimate = grid_profile(
+            np.concatenate(self.sounding_x), np.concatenate(self.sounding_z), edges=self.cell_edges
+        )
+        z = self.estimate.elevation_at(point_x, self.prior_elevation)
+        # never let the estimate reach the vehicles' line (a wild sounding must not break BP^2)
+        self._estimated_z = np.minimum(z, self.line_height - 0.5)
+
+    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is not used)."""
+        vehicle_x = np.ascontiguousarray(vehicle_x, dtype=np.float64)
+        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        if self.calls % self.ping_every == 0:
+            self._ping_all(vehicle_x, point_x)
+        self.calls += 1
+        beam_coverage_rate(
+            vehicle_x,
+            np.full(vehicle_x.shape[0], self.line_height),
+            point_x,
+            self._estimated_z,
+            math.sin(0.0),
+            self.array.half_phase,
+            self.array.n_elements,
+            out_rate,
+            out_rate_gradient,
+        )
+
+    def soundings(self):
+        """All soundings so far, (x*, z*) in m, NaN for invalid detections."""
+        if not self.sounding_x:
+            return np.empty(0), np.empty(0)
+        return np.concatenate(self.sounding_x), np.concatenate(self.sounding_z)
+
+
+def vehicle_frame_grid(ping_config, resolution):
+    """The vehicle-frame ImageGrid that holds a ping's whole fan, m."""
+    reach = ping_config.max_range
+    half_angle = max(abs(a) for a in ping_config.angles_deg[:2])
+    half_width = reach * math.sin(math.radians(half_angle)) + resolution
+    return ImageGrid.covering(
+        (-half_width, half_width),
+        (-reach - resolution, -ping_config.min_range * math.cos(math.radians(half_angle))),
+        resolution,
+    )
+
+
+@dataclass(frozen=True)
+class ImagingOutcome:
+    """What the fleet's sonar measured during a mission with imaging in the loop.
+
+    Attributes
+    ----------
+    sounding_x, sounding_z : ndarray, shape (S,), m (NaN: invalid detection)
+    ping_time : ndarray, shape (P,), s; ping_vehicle : ndarray, shape (P,), int;
+    ping_position : ndarray, shape (P,), m. Ping p produced soundings
+        [p * n_beams, (p + 1) * n_beams).
+    profile : Profile, the final gridded seabed estimate
+    profile_rmse : float, m, its vertical RMSE against the true seabed
+    mosaic : ndarray, shape (H, W), float32, blended range images (NaN: no data)
+    mosaic_x, mosaic_z : ndarray, m, the mosaic's pixel centres
+    true_coverage : ndarray, shape (M,): P at the final time on the *true* seabed, recomputed
+        from the recorded positions (what the controller credited is ``MissionResult.coverage``,
+        on its estimate)
+    """
+
+    sounding_x: np.ndarray
+    sounding_z: np.ndarray
+    ping_time: np.ndarray
+    ping_vehicle: np.ndarray
+    ping_position: np.ndarray
+    profile: Profile
+    profile_rmse: float
+    mosaic: np.ndarray
+    mosaic_x: np.ndarray
+    mosaic_z: np.ndarray
+    true_coverage: np.ndarray
+
+
+def delivered_coverage(sensor, domain, positions, dt, *, chunk=512):
+    """sum over rows k of dt * sum_i S(positions[k, i]) on ``domain``: the coverage that a
+    recorded trajectory delivered, under ``sensor`` (shape (M,))."""
+    flat = np.ascontiguousarray(positions, dtype=np.float64).ravel()
+    total = np.zeros(domain.size)
+    for start in range(0, flat.shape[0], chunk):
+        part = flat[start : start + chunk]
+        rate = np.empty((part.shape[0], domain.size))
+        gradient = np.empty_like(rate)
+        sensor.evaluate(part, domain.x, domain.z, out_rate=rate, out_rate_gradient=gradient)
+        total += rate.sum(axis=0)
+    return dt * total
+
+
+def build_imaging_sensor(scenario, *, seed):
+    """The ImagingSensor of a scenario with [imaging] enabled; the speckle is drawn from
+    ``seed`` (a stream apart from the initial positions')."""
+    imaging = scenario.imaging
+    array = scenario.line_array()
+    rng = np.random.default_rng([seed, 1])
+    half = 0.5 * scenario.seabed.length
+    scatterers = seabed_scatterers(
+        (-half - 0.5, half + 0.5),
+        scenario.seabed.elevation_at,
+        spacing=imaging.scatterer_spacing,
+        rng=rng,
+    )
+    config = imaging.ping_config()
+    n_cells = max(1, int(round(scenario.seabed.length / imaging.cell_size)))
+    z_low = float(np.min(scenario.seabed.elevation_at(np.linspace(-half, half, 101))))
+    mosaic_grid = ImageGrid.covering(
+        (scenario.fleet.line_start - 2.0, scenario.fleet.line_end + 2.0),
+        (
+            min(z_low, scenario.fleet.line_height - imaging.max_range) - 1.0,
+            scenario.fleet.line_height,
+        ),
+        imaging.mosaic_resolution,
+    )
+    return ImagingSensor(
+        scatterers,
+        array=array,
+        ping_config=config,
+        line_height=scenario.fleet.line_height,
+        ping_every=max(1, int(round(imaging.ping_interval / scenario.simulation.time_step))),
+        cell_edges=np.linspace(-half, half, n_cells + 1),
+        prior_elevation=imaging.prior_elevation,
+        rng=rng,
+        mosaic_grid=mosaic_grid,
+        local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
+    )
+
+
+def imaging_outcome(sensor, scenario, positions):
+    """Collect an ImagingSensor's measurements after a mission whose recorded positions are
+    ``positions`` (T, N)."""
+    x, z = sensor.soundings()
+    profile = sensor.estimate
+    return ImagingOutcome(
+        sounding_x=x,
+        sounding_z=z,
+        ping_time=np.asarray(sensor.ping_step, dtype=np.float64) * scenario.simulation.time_step,
+        ping_vehicle=np.asarray(sensor.ping_vehicle, dtype=np.int64),
+        ping_position=np.asarray(sensor.ping_position),
+        profile=profile,
+        profile_rmse=profile.rmse(scenario.seabed.elevation_at),
+        mosaic=sensor.mosaic.image().astype(np.float32),
+        mosaic_x=sensor.mosaic.grid.x,
+        mosaic_z=sensor.mosaic.grid.z,
+        true_coverage=delivered_coverage(
+            scenario.coverage_sensor(),
+            scenario.domain(),
+            positions[:-1],
+            scenario.simulation.time_step,
+        ),
+    )

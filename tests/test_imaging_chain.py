@@ -1,0 +1,215 @@
+"""Pings, detectors, profiles, range images and mosaics, and imaging in the loop."""
+
+import math
+
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim.detection import detect
+from sonarsim.imaging import PingConfig, analytic_halves, half_beams, ping
+from sonarsim.profile import grid_profile
+from sonarsim.range_image import ImageGrid, Mosaic, scan_convert, to_png
+from sonarsim.seabed import seabed_scatterers
+
+ARRAY = sonarsim.LineArray()
+
+
+def v_seabed(x):
+    return 2.5 * np.abs(x)
+
+
+@pytest.fixture(scope="module")
+def right_slope():
+    """Scatterers on the V's right slope only, 2 <= x <= 8 m."""
+    return seabed_scatterers((2.0, 8.0), v_seabed, spacing=1.5e-3, rng=np.random.default_rng(7))
+
+
+def axis_range(angle, q, line=30.0):
+    """Range along a beam from (q, line) to the right slope z = 2.5 x (closed form)."""
+    return (line - 2.5 * q) / (np.cos(angle) + 2.5 * np.sin(angle))
+
+
+def test_signal_level_and_eq2_beams_agree_for_far_field_scatterers():
+    """Measure: relative RMS difference of the full-array beams over the ping. Eq. 2 is the
+    narrowband limit, so the agreement tightens as the pulse's bandwidth shrinks."""
+    scatterers = seabed_scatterers(
+        (-3, 3), lambda x: np.full_like(x, 5.0), spacing=1.5e-3, rng=np.random.default_rng(3)
+    )
+    differences = []
+    for bandwidth in (100e3, 20e3):
+        beams = {}
+        for mode in ("signal", "beam"):
+            config = PingConfig(
+                mode=mode,
+                noise_level=0.0,
+                angles_deg=(-30, 30, 2.0),
+                min_range=24,
+                max_range=27,
+                bandwidth=bandwidth,
+            )
+            left, right, _ = half_beams(scatterers, 0.3, 30.0, config=config, array=ARRAY, rng=None)
+            beams[mode] = left + right
+        d = beams["signal"] - beams["beam"]
+        differences.append(math.sqrt(np.sum(d**2) / np.sum(beams["beam"] ** 2)))
+    assert differences[0] < 0.25  # 20 % fractional bandwidth
+    assert differences[1] < 0.06  # 4 %: close to the narrowband eq. 2
+    assert differences[1] < differences[0] / 2
+
+
+def test_baseband_envelopes_match_rf_envelopes(right_slope):
+    rf = PingConfig(
+        mode="beam", noise_level=0.0, angles_deg=(0, 10, 5.0), min_range=15, max_range=20
+    )
+    bb = PingConfig(
+        mode="baseband", noise_level=0.0, angles_deg=(0, 10, 5.0), min_range=15, max_range=20
+    )
+    (rl, rr), start, rate = analytic_halves(
+        right_slope, 5.0, 30.0, config=rf, array=ARRAY, rng=None
+    )
+    (bl, br), bstart, brate = analytic_halves(
+        right_slope, 5.0, 30.0, config=bb, array=ARRAY, rng=None
+    )
+    assert start == bstart and rate == 10 * brate
+    rf_env = np.abs(rl + rr)[:, ::10][:, : bl.shape[1]]
+    bb_env = np.abs(bl + br)[:, : rf_env.shape[1]]
+    scale = rf_env.max()
+    assert np.max(np.abs(rf_env - bb_env)) < 0.02 * scale
+
+
+@pytest.mark.parametrize("mode", ["signal", "baseband"])
+def test_phase_detector_finds_the_axis_range_on_a_slope(right_slope, mode):
+    config = PingConfig(
+        mode=mode,
+        noise_level=0.0,
+        angles_deg=(-5, 15, 5.0),
+        min_range=12,
+        max_range=22,
+        detector="phase",
+    )
+    result = ping(right_slope, 5.0, 30.0, config=config, array=ARRAY)
+    truth = axis_range(config.angles, 5.0)
+    valid = result.triplets.valid
+    assert valid.sum() >= 3
+    assert np.max(np.abs(result.triplets.range[valid] - truth[valid])) < 0.05
+    # the paper's detector is off by the speckle within the beam footprint on the slope
+    peak = detect(
+        None,
+        envelopes=result.envelopes,
+        angles=config.angles,
+        sample_rate=result.sample_rate,
+        sound_speed=1500.0,
+        start_time=result.start_time,
+        detector="peak",
+    )
+    assert np.mean(np.abs(peak.range - truth)) > np.mean(
+        np.abs(result.triplets.range[valid] - truth[valid])
+    )
+
+
+def test_noisy_ping_needs_rng_and_odd_arrays_are_refused(right_slope):
+    with pytest.raises(sonarsim.SonarsimInputError, match="rng"):
+        ping(right_slope, 5.0, 30.0, config=PingConfig(mode="baseband"))
+    with pytest.raises(sonarsim.SonarsimInputError, match="even"):
+        ping(
+            right_slope,
+            5.0,
+            30.0,
+            config=PingConfig(mode="baseband", noise_level=0.0),
+            array=sonarsim.LineArray(n_elements=41),
+        )
+    with pytest.raises(sonarsim.SonarsimInputError, match="detector='phase' needs"):
+        detect(
+            np.ones((2, 10)),
+            angles=[0.0, 0.1],
+            sample_rate=1e6,
+            sound_speed=1500.0,
+            detector="phase",
+        )
+    with pytest.raises(sonarsim.SonarsimInputError, match="mode"):
+        PingConfig(mode="optical")
+
+
+def test_grid_profile_medians_counts_and_spread(rng):
+    x = rng.uniform(-10, 10, 5000)
+    z = v_seabed(x) + rng.normal(0, 0.05, x.size)
+    z[:50] += 20.0  # outliers: the median ignores them
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 41))
+    assert profile.count.sum() == 5000
+    assert profile.rmse(v_seabed) < 0.05
+    assert np.nanmedian(profile.spread) == pytest.approx(0.05 * 0.6745, rel=0.2)  # MAD of N(0, s)
+    empty = grid_profile(np.array([0.1]), np.array([0.2]), edges=np.array([-1.0, 0.0, 1.0]))
+    assert empty.count.tolist() == [0, 1] and math.isnan(empty.z[0])
+    assert empty.elevation_at(np.array([-5.0, 0.1]), 7.0).tolist() == [7.0, 0.2]
+    with pytest.raises(sonarsim.SonarsimInputError, match="edges"):
+        grid_profile(x, z, edges=np.array([1.0, 0.0]))
+
+
+def test_scan_conversion_puts_a_point_echo_at_its_position():
+    angles = np.radians(np.arange(-45, 46, 1.0))
+    ranges = np.linspace(5, 25, 4001)
+    envelopes = np.zeros((angles.size, ranges.size))
+    a, n = 60, 2000  # +15 deg, 15 m
+    envelopes[a - 1 : a + 2, n - 20 : n + 21] = 1.0
+    grid = ImageGrid.covering((-20, 20), (-26, -3), 0.05)
+    image, weight = scan_convert(envelopes, angles=angles, ranges=ranges, grid=grid)
+    row, col = np.unravel_index(np.argmax(image), image.shape)
+    expected = (15 * math.sin(angles[a]), -15 * math.cos(angles[a]))
+    assert abs(grid.x[col] - expected[0]) < 0.3 and abs(grid.z[row] - expected[1]) < 0.3
+    assert weight[grid.z.searchsorted(-1.0) - 1, 0] == 0.0  # outside the fan
+    assert weight[np.searchsorted(grid.z, -10.0), np.searchsorted(grid.x, 0.0)] == 1.0
+
+
+def test_mosaic_blends_overlapping_images_by_weight(tmp_path):
+    local = ImageGrid.covering((-1, 1), (-1, 1), 0.1)
+    world = ImageGrid.covering((-5, 5), (-5, 5), 0.1)
+    mosaic = Mosaic(world)
+    ones = np.ones((local.height, local.width), dtype=np.float32)
+    mosaic.add(ones * 2.0, ones, local_grid=local, vehicle_x=0.0, vehicle_z=0.0)
+    mosaic.add(ones * 4.0, ones, local_grid=local, vehicle_x=0.5, vehicle_z=0.0)
+    image = mosaic.image()
+    at = (np.searchsorted(world.z, 0.0), np.searchsorted(world.x, 0.25))
+    assert image[at] == pytest.approx(3.0, rel=1e-5)  # the overlap: the mean
+    assert image[np.searchsorted(world.z, 0.0), np.searchsorted(world.x, -0.75)] == (
+        pytest.approx(2.0)
+    )
+    assert np.isnan(image[0, 0])
+    assert to_png(tmp_path / "m.png", image).read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.slow
+def test_imaging_in_the_loop_covers_and_estimates_the_seabed(tmp_path):
+    scenario = sonarsim.parse_scenario("""
+name = "loop"
+[seabed]
+length = 6.0
+n_points = 601
+[fleet]
+initial_positions = [-1.0, 1.2]
+line_height = 16.0
+[simulation]
+duration = 300.0
+[imaging]
+enabled = true
+angles = [-40.0, 40.0, 4.0]
+ping_interval = 2.0
+scatterer_spacing = 0.01
+max_range = 18.0
+""")
+    result = sonarsim.run_mission(scenario, seed=0)
+    assert result.time_to_cover is not None and result.error[-1] == 0.0
+    imaging = result.imaging
+    assert imaging.ping_time.size == 2 * (int(result.time_to_cover // 2.0) + 1)
+    off_apex = (imaging.profile.count > 0) & (np.abs(imaging.profile.x) > 0.75)
+    error = imaging.profile.z[off_apex] - v_seabed(imaging.profile.x[off_apex])
+    assert np.sqrt(np.mean(error**2)) < 0.1
+    assert np.isfinite(imaging.mosaic).mean() > 0.3
+    path = sonarsim.write_run(tmp_path / "loop.h5", result)
+    back = sonarsim.read_run(path)
+    np.testing.assert_array_equal(back.imaging.mosaic, imaging.mosaic)
+    np.testing.assert_array_equal(back.imaging.sounding_z, imaging.sounding_z)
+    assert back.imaging.profile_rmse == imaging.profile_rmse
+    from sonarsim.plotting import write_mission_figures
+
+    names = {p.name for p in write_mission_figures(tmp_path, result)}
+    assert {"fig8_profile.png", "mosaic.png"} <= names
