@@ -61,6 +61,7 @@ def main(argv=None):
                 start_time=start,
                 detector=detector,
                 halves=halves,
+                phase_smoothing=config.phase_smoothing(array),
             )
             x, z = triplets.project(q, 30.0)
             xs.append(x)

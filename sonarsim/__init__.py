@@ -6,9 +6,16 @@ Kernels are compiled by Numba on first use and cached on disk.
 from importlib.metadata import PackageNotFoundError, version
 
 from .array import LineArray, beam_pattern, beam_pattern_derivative
+from .beamforming import delay_and_sum
+from .detection import Triplets, detect, envelope
+from .echoes import synthesize_echoes
 from .errors import ScenarioError, SonarsimInputError
+from .imaging import Ping, PingConfig, ping
 from .mission import MissionResult, run_mission
+from .profile import Profile, grid_profile
+from .pulse import ToneBurst
 from .scenario import Scenario, load_scenario, parse_scenario
+from .seabed import seabed_scatterers
 from .sensor import BeamPatternSensor
 
 _LAZY = {"RunFileError": "storage", "read_run": "storage", "write_run": "storage"}
@@ -32,6 +39,18 @@ __all__ = [
     "BeamPatternSensor",
     "LineArray",
     "MissionResult",
+    "Ping",
+    "PingConfig",
+    "Profile",
+    "ToneBurst",
+    "Triplets",
+    "delay_and_sum",
+    "detect",
+    "envelope",
+    "grid_profile",
+    "ping",
+    "seabed_scatterers",
+    "synthesize_echoes",
     "RunFileError",
     "Scenario",
     "ScenarioError",

@@ -18,6 +18,7 @@ Two detectors (paper §3.2 and beyond):
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 from scipy.signal import hilbert
 
 from .errors import SonarsimInputError
@@ -68,6 +69,7 @@ def detect(
     detector="peak",
     envelopes=None,
     halves=None,
+    phase_smoothing=1,
 ):
     """Triplets (theta, R*, s*) from beam signals.
 
@@ -82,6 +84,8 @@ def detect(
     envelopes : ndarray, shape (A, N), or None to compute them from ``beams``
     halves : (ndarray, ndarray), each shape (A, N), complex: analytic signals of the left-
         and right-half beams; required by detector="phase"
+    phase_smoothing : int, samples: the cross product of the halves is averaged over this
+        many samples before its phase is taken (about one pulse length: less phase noise)
 
     Returns
     -------
@@ -103,7 +107,12 @@ def detect(
         if detector == "phase":
             if halves is None:
                 raise SonarsimInputError("detector='phase' needs the half-array beams (halves)")
-            phase = np.angle(halves[1] * np.conj(halves[0]))
+            cross = halves[1] * np.conj(halves[0])
+            if phase_smoothing > 1:
+                cross = uniform_filter1d(cross.real, phase_smoothing, axis=-1) + 1j * (
+                    uniform_filter1d(cross.imag, phase_smoothing, axis=-1)
+                )
+            phase = np.angle(cross)
         index = np.empty(env.shape[0])
         for a in range(env.shape[0]):
             index[a] = _centroid(env[a], peak[a]) if strength[a] > 0 else peak[a]

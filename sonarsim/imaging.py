@@ -87,6 +87,12 @@ class PingConfig:
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
         return np.radians(start + step * np.arange(count))
 
+    def phase_smoothing(self, array):
+        """Samples in the pulse's -6 dB envelope duration at this mode's rate (at least 1)."""
+        pulse = ToneBurst(frequency=array.frequency, bandwidth=self.bandwidth)
+        duration = 2 * pulse.sigma * math.sqrt(2 * math.log(2))
+        return max(1, int(round(duration * self.rate)))
+
     @property
     def rate(self):
         """Sample rate of the beams this mode produces, Hz."""
@@ -299,5 +305,6 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         start_time=start,
         detector=config.detector,
         halves=halves,
+        phase_smoothing=config.phase_smoothing(array),
     )
     return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate)

@@ -7,7 +7,6 @@ import numpy as np
 
 from dyncov import coverage_time_lower_bound, simulate_coverage, simulate_lawnmower
 
-from .closed_loop import ImagingOutcome, build_imaging_sensor, imaging_outcome
 from .errors import SonarsimInputError
 from .scenario import Scenario
 
@@ -58,7 +57,7 @@ class MissionResult:
     time_to_cover: float | None
     time_lower_bound: float
     wall_time: float
-    imaging: ImagingOutcome | None = None
+    imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.closed_loop, imported lazily)
 
 
 def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
@@ -85,7 +84,11 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         raise SonarsimInputError(f"strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}")
     domain = scenario.domain()
     imaging = scenario.imaging.enabled and strategy == "controller"
-    sensor = build_imaging_sensor(scenario, seed=int(seed)) if imaging else None
+    sensor = None
+    if imaging:  # OpenCV and the imaging chain load only for missions that image
+        from .closed_loop import build_imaging_sensor, imaging_outcome
+
+        sensor = build_imaging_sensor(scenario, seed=int(seed))
     config = scenario.controller_config()
     initial = scenario.initial_positions(int(seed))
     simulate = simulate_coverage if strategy == "controller" else simulate_lawnmower

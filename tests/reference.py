@@ -124,3 +124,40 @@ def delay_and_sum(signals, delays, weights, n_taps):
                 start = pad + int(shift) + node
                 out[a] += weights[l] * weight * padded[start : start + n_samples]
     return out
+
+
+def synthesize_windowed(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """The same element signals, NumPy-vectorised over each scatterer's pulse window only
+    (np.add.at): the fair NumPy baseline for speed."""
+    out = np.zeros((element_x.shape[0], n_samples))
+    width = int(np.ceil(2 * half_span * sample_rate)) + 2
+    offsets = np.arange(width)
+    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
+    for l, ex in enumerate(element_x):
+        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
+        tau = (r_tx + r_rx) / sound_speed
+        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        first = np.ceil((tau - half_span - start_time) * sample_rate).astype(np.int64)
+        index = first[:, None] + offsets[None, :]
+        u = start_time + index / sample_rate - tau[:, None]
+        pulse = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
+        keep = (np.abs(u) <= half_span) & (index >= 0) & (index < n_samples)
+        values = np.real((amplitude * reflectivity)[:, None] * pulse)
+        np.add.at(out[l], index[keep], values[keep])
+    return out

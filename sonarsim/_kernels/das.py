@@ -56,11 +56,14 @@ def delay_and_sum_plane(signals, delays, weights, n_taps, out):
             # outputs whose taps all fall inside the record
             n_low = max(0, -base)
             n_high = min(n_samples, n_samples - base - n_taps + 1)
-            for n in range(n_low, n_high):
-                acc = 0.0
-                for k in range(n_taps):
-                    acc += taps[k] * signals[l, base + n + k]
-                out[a, n] += acc
+            # one streaming multiply-add per tap (vectorises; no reduction to reorder)
+            row = out[a]
+            for k in range(n_taps):
+                tap = taps[k]
+                source = signals[l, base + k + n_low : base + k + n_high]
+                target = row[n_low:n_high]
+                for n in range(n_high - n_low):
+                    target[n] += tap * source[n]
             # the edges, tap by tap
             for n in _edge_indices(n_low, n_high, n_samples):
                 acc = 0.0
