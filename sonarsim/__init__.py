@@ -18,7 +18,14 @@ from .scenario import Scenario, load_scenario, parse_scenario
 from .seabed import seabed_scatterers
 from .sensor import BeamPatternSensor
 
-_LAZY = {"RunFileError": "storage", "read_run": "storage", "write_run": "storage"}
+_LAZY = {
+    "RunFileError": "storage",
+    "open_run": "storage",
+    "read_run": "storage",
+    "write_run": "storage",
+    "read_index": "sweep",
+    "run_sweep": "sweep",
+}
 
 
 def __getattr__(name):
@@ -58,6 +65,9 @@ __all__ = [
     "beam_pattern",
     "beam_pattern_derivative",
     "load_scenario",
+    "open_run",
+    "read_index",
+    "run_sweep",
     "parse_scenario",
     "read_run",
     "run_mission",

@@ -5,6 +5,8 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from dyncov import DyncovInputError
 
 from .errors import SonarsimInputError
@@ -33,7 +35,42 @@ def _parser():
     run.add_argument("--strategy", choices=STRATEGIES, default="controller")
     run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sweep = commands.add_parser(
+        "sweep", help="run a grid of scenarios x seeds on Dask; resumable; writes index.h5"
+    )
+    sweep.add_argument("spec", help="sweep spec TOML file (see sonarsim.sweep)")
+    sweep.add_argument("--out", required=True, help="output folder (one file per run)")
+    sweep.add_argument(
+        "--scheduler",
+        default=None,
+        help="address of an existing Dask scheduler (default: a LocalCluster)",
+    )
+    sweep.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="LocalCluster worker processes (default: the number of cores)",
+    )
+    sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
+
+
+def _sweep(args):
+    from .sweep import read_index, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise SonarsimInputError(f"--workers = {args.workers}: must be >= 1")
+    index = run_sweep(
+        args.spec,
+        args.out,
+        scheduler=args.scheduler,
+        n_workers=args.workers,
+        progress=not args.no_progress,
+    )
+    table = read_index(index)
+    covered = np.isfinite(table["time_to_cover"])
+    print(f"{len(table['file'])} runs ({covered.sum()} covered); index: {index}")
+    return 0
 
 
 def _prepare_output(folder, overwrite):
@@ -97,7 +134,7 @@ def main(argv=None):
     """Entry point; returns the exit status (2 for bad input, with a one-line message)."""
     args = _parser().parse_args(argv)
     try:
-        return _run(args)
+        return _run(args) if args.command == "run" else _sweep(args)
     except DyncovInputError as exc:  # every input error of sonarsim and dyncov
         print(f"sonarsim: error: {exc}", file=sys.stderr)
         return 2

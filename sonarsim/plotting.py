@@ -31,7 +31,7 @@ def _color(i):
     return VEHICLE_COLORS[i % len(VEHICLE_COLORS)]
 
 
-def _beam_pattern_axes(ax, array):
+def draw_beam_pattern(ax, array):
     beta = np.radians(np.linspace(-90.0, 90.0, 7201))
     value = array.pattern(beta)[0]
     level = 20.0 * np.log10(np.maximum(np.abs(value) / array.n_elements, 1e-6))
@@ -57,11 +57,11 @@ def _beam_pattern_axes(ax, array):
 def plot_beam_pattern(path, array=None):
     """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
     figure, ax = _figure()
-    _beam_pattern_axes(ax, array or LineArray())
+    draw_beam_pattern(ax, array or LineArray())
     return _save(figure, path)
 
 
-def _deployment_axes(ax, result):
+def draw_deployment(ax, result):
     scenario = result.scenario
     x, z = result.domain_x, result.domain_z
     line = scenario.fleet.line_height
@@ -95,11 +95,11 @@ def _deployment_axes(ax, result):
 def plot_deployment(path, result):
     """Fig. 4: seabed, vehicles' line and the initial positions."""
     figure, ax = _figure()
-    _deployment_axes(ax, result)
+    draw_deployment(ax, result)
     return _save(figure, path)
 
 
-def _controls_axes(ax, result):
+def draw_controls(ax, result):
     for i in range(result.controls.shape[1]):
         ax.plot(result.time, result.controls[:, i], color=_color(i), lw=0.8, label=f"u{i + 1}")
     ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
@@ -107,7 +107,7 @@ def _controls_axes(ax, result):
     ax.legend(loc="upper right", fontsize=7)
 
 
-def _positions_axes(ax, result):
+def draw_positions(ax, result):
     for i in range(result.positions.shape[1]):
         q = result.positions[:, i]
         perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
@@ -120,12 +120,12 @@ def _positions_axes(ax, result):
 def plot_controls(path, result):
     """Fig. 5: control effort u_i(t), with the positions and modes beneath."""
     figure, (top, bottom) = _figure(height=5.5, nrows=2, sharex=True)
-    _controls_axes(top, result)
-    _positions_axes(bottom, result)
+    draw_controls(top, result)
+    draw_positions(bottom, result)
     return _save(figure, path)
 
 
-def _error_axes(ax, result):
+def draw_error(ax, result):
     ax.plot(result.time, result.error, color="k", lw=1.0, label="e(t)")
     if result.time_to_cover is not None:
         ax.axvline(
@@ -150,7 +150,7 @@ def _error_axes(ax, result):
 def plot_error(path, result):
     """Fig. 6: the normalised error e(t)."""
     figure, ax = _figure()
-    _error_axes(ax, result)
+    draw_error(ax, result)
     return _save(figure, path)
 
 
@@ -160,7 +160,7 @@ def snapshot_indices(snapshot_time, count=5):
     return np.unique(np.searchsorted(snapshot_time, wanted).clip(0, len(snapshot_time) - 1))
 
 
-def _coverage_axes(ax, result):
+def draw_coverage(ax, result):
     colors = ("0.8", "0.6", "0.4", "0.2", "k")
     picks = snapshot_indices(result.snapshot_time)
     for color, k in zip(colors[-len(picks) :], picks, strict=True):
@@ -180,17 +180,17 @@ def _coverage_axes(ax, result):
 def plot_coverage(path, result):
     """Fig. 7: P(x, t) at several times, against C*."""
     figure, ax = _figure()
-    _coverage_axes(ax, result)
+    draw_coverage(ax, result)
     return _save(figure, path)
 
 
 def plot_summary(path, result):
     """Deployment, error, controls and coverage of one run on one page."""
     figure, axes = _figure(width=11.0, height=7.5, nrows=2, ncols=2)
-    _deployment_axes(axes[0, 0], result)
-    _error_axes(axes[0, 1], result)
-    _positions_axes(axes[1, 0], result)
-    _coverage_axes(axes[1, 1], result)
+    draw_deployment(axes[0, 0], result)
+    draw_error(axes[0, 1], result)
+    draw_positions(axes[1, 0], result)
+    draw_coverage(axes[1, 1], result)
     return _save(figure, path)
 
 

@@ -253,6 +253,10 @@ def read_run(path):
         raise RunFileError(f"{path}: damaged or truncated run file ({exc})") from None
 
 
+open_run = read_run
+"""``sonarsim.open_run(path)``: the name the data-set tools use for :func:`read_run`."""
+
+
 def _read(handle, path):
     if handle.attrs.get("format") != FORMAT:
         raise RunFileError(f"{path}: not a sonarsim run file (no format = {FORMAT!r})")

@@ -93,3 +93,21 @@ def test_not_ours_unknown_version_truncated(tmp_path, small_result):
         read_run(missing)
     with pytest.raises(RunFileError, match="no such file"):
         read_run(tmp_path / "nothing.h5")
+
+
+def test_xarray_opens_a_run_with_named_dimensions_and_units(tmp_path, small_result):
+    import xarray
+
+    path = write_run(tmp_path / "run.h5", small_result)
+    with xarray.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds["positions"].dims == ("time", "vehicle")
+        assert ds["coverage_snapshots"].dims == ("snapshot_time", "x")
+        assert ds["positions"].attrs["units"] == "m"
+        np.testing.assert_array_equal(ds["time"].values, small_result.time)
+        np.testing.assert_array_equal(ds["x"].values, small_result.domain_x)
+        np.testing.assert_array_equal(ds["coverage"].values, small_result.coverage)
+        assert ds.attrs["format"] == "sonarsim-run"
+
+
+def test_open_run_is_read_run():
+    assert sonarsim.open_run is sonarsim.read_run

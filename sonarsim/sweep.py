@@ -1,0 +1,338 @@
+"""Sweeps: a grid of scenario parameters x seeds, run in parallel on Dask, resumable.
+
+A sweep spec is a TOML file:
+
+    name = "fleet-size"              # optional
+    base = "paper"                   # a shipped scenario name, or a path relative to the spec
+    seeds = [0, 1, 2]                # default [0]
+    strategy = "controller"          # or "lawnmower"
+    [grid]                           # every combination of these values is run
+    "fleet.n_vehicles" = [1, 2, 4]
+    "control.target_selection" = ["nearest", "fleet_aware"]
+    [set]                            # fixed overrides for every run
+    "simulation.duration" = 600.0
+
+Every run is checked (its scenario validated) before any work starts. Each run is stored as
+``run_<id>.h5`` where id hashes the scenario text, the seed and the strategy, written to a
+temporary name and renamed by the worker, so a sweep killed at any moment loses only the
+runs in flight. Running the same sweep again skips the finished runs after verifying them
+(their stored scenario, seed and strategy must be the expected ones) and computes the rest;
+a file under a run's name that is not that finished run stops the sweep with an error, never
+overwritten. ``index.h5`` holds a table of parameters and outcomes and an HDF5 external link
+to every run file.
+"""
+
+import dataclasses
+import hashlib
+import itertools
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SonarsimInputError
+from .mission import STRATEGIES
+from .scenario import PAPER_SCENARIO, TABLES, ScenarioError, load_scenario, parse_scenario
+
+INDEX_FILE = "index.h5"
+SPEC_KEYS = ("name", "base", "seeds", "strategy", "grid", "set")
+
+
+class SweepSpecError(SonarsimInputError):
+    """A sweep spec is invalid; the message names the key."""
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    """One run of a sweep: its parameters, scenario text, seed, strategy and file name."""
+
+    parameters: dict
+    scenario_toml: str
+    seed: int
+    strategy: str
+
+    @property
+    def run_id(self):
+        text = f"{self.scenario_toml}\nseed={self.seed}\nstrategy={self.strategy}\n"
+        return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+    @property
+    def file_name(self):
+        return f"run_{self.run_id}.h5"
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep: its name and every planned run."""
+
+    name: str
+    runs: tuple
+    grid_keys: tuple
+
+
+def _base_scenario(base, spec_dir):
+    shipped = PAPER_SCENARIO.parent / f"{base}.toml"
+    if "/" not in base and not base.endswith(".toml") and shipped.is_file():
+        return load_scenario(shipped)
+    return load_scenario(spec_dir / base)
+
+
+def _override(scenario, dotted, value):
+    table, _, key = dotted.partition(".")
+    if table not in TABLES or key not in {f.name for f in dataclasses.fields(TABLES[table])}:
+        raise SweepSpecError(f"{dotted!r}: not a scenario key (table.key, e.g. fleet.n_vehicles)")
+    if isinstance(value, list):
+        value = tuple(value)
+    section = dataclasses.replace(getattr(scenario, table), **{key: value})
+    return scenario.replace(**{table: section})
+
+
+def load_sweep_spec(path):
+    """Read and validate a sweep spec; every run's scenario is validated here.
+
+    Raises
+    ------
+    SweepSpecError
+    """
+    path = Path(path)
+    try:
+        raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SweepSpecError(f"cannot read sweep spec {str(path)!r}: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepSpecError(f"{path.name}: not valid TOML: {exc}") from None
+    unknown = sorted(set(raw) - set(SPEC_KEYS))
+    if unknown:
+        raise SweepSpecError(
+            f"{path.name}: unknown key {unknown[0]!r}: a sweep spec has {', '.join(SPEC_KEYS)}"
+        )
+    name = raw.get("name", path.stem)
+    if not isinstance(name, str) or not name:
+        raise SweepSpecError(f"{path.name}: name = {name!r}: must be a non-empty string")
+    base = raw.get("base", "paper")
+    seeds = raw.get("seeds", [0])
+    if not (
+        isinstance(seeds, list)
+        and seeds
+        and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in seeds)
+        and len(set(seeds)) == len(seeds)
+    ):
+        raise SweepSpecError(f"{path.name}: seeds = {seeds!r}: must be distinct integers >= 0")
+    strategy = raw.get("strategy", "controller")
+    if strategy not in STRATEGIES:
+        raise SweepSpecError(
+            f"{path.name}: strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}"
+        )
+    grid = raw.get("grid", {})
+    fixed = raw.get("set", {})
+    for key, table in (("grid", grid), ("set", fixed)):
+        if not isinstance(table, dict):
+            raise SweepSpecError(f"{path.name}: {key} must be a table [{key}]")
+    for key, values in grid.items():
+        if not isinstance(values, list) or not values:
+            raise SweepSpecError(
+                f"{path.name}: grid {key!r} = {values!r}: must be a non-empty list"
+            )
+    try:
+        scenario = _base_scenario(str(base), path.parent)
+        for key, value in fixed.items():
+            scenario = _override(scenario, key, value)
+    except ScenarioError as exc:
+        raise SweepSpecError(f"{path.name}: base or [set]: {exc}") from None
+    keys = tuple(grid)
+    runs = []
+    for combination in itertools.product(*(grid[k] for k in keys)):
+        parameters = dict(zip(keys, combination, strict=True))
+        variant = scenario
+        try:
+            for key, value in parameters.items():
+                variant = _override(variant, key, value)
+        except (ScenarioError, TypeError) as exc:
+            raise SweepSpecError(f"{path.name}: grid {parameters}: {exc}") from None
+        text = variant.to_toml()
+        for seed in seeds:
+            runs.append(PlannedRun(parameters, text, seed, strategy))
+    if len(runs) > 100_000:
+        raise SweepSpecError(f"{path.name}: {len(runs)} runs is more than 100,000")
+    return SweepSpec(name=name, runs=tuple(runs), grid_keys=keys)
+
+
+def run_one(scenario_toml, seed, strategy, path):
+    """Run one mission and write it (a Dask task: module-level and picklable). The mission
+    uses one Numba thread: the parallelism is across Dask workers."""
+    import numba
+
+    from .mission import run_mission
+    from .storage import write_run
+
+    numba.set_num_threads(1)
+    result = run_mission(parse_scenario(scenario_toml), seed=seed, strategy=strategy)
+    write_run(path, result)
+    return _summary(result)
+
+
+def _summary(result):
+    imaging = result.imaging
+    return {
+        "time_to_cover": np.nan if result.time_to_cover is None else result.time_to_cover,
+        "profile_rmse": np.nan if imaging is None else imaging.profile_rmse,
+        "wall_time": result.wall_time,
+    }
+
+
+def verify_run(path, run):
+    """The summary of a finished run file, after checking it is the planned run.
+
+    Raises
+    ------
+    RunFileError
+    """
+    from .storage import RunFileError, read_run
+
+    result = read_run(path)
+    if (
+        result.scenario.to_toml() != parse_scenario(run.scenario_toml).to_toml()
+        or result.seed != run.seed
+        or result.strategy != run.strategy
+    ):
+        raise RunFileError(f"{path}: holds another run than the sweep planned under this name")
+    return _summary(result)
+
+
+def _prepare_folder(folder):
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".write-test-{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise SweepSpecError(f"--out {folder}: not writable ({exc.strerror})") from None
+    for stale in folder.glob(".run_*.h5.*.part"):  # temporaries of runs killed in flight
+        stale.unlink(missing_ok=True)
+    return folder
+
+
+def run_sweep(spec_path, out, *, scheduler=None, n_workers=None, progress=True):
+    """Run (or resume) a sweep. Returns the path of its index file.
+
+    Parameters
+    ----------
+    spec_path : str or Path, the sweep spec (TOML)
+    out : str or Path, output folder
+    scheduler : str or None, address of an existing Dask scheduler; None starts a
+        LocalCluster on this machine (one single-threaded worker process per core)
+    n_workers : int or None, LocalCluster workers (default: the number of cores)
+    progress : bool, show a progress bar over tasks
+    """
+    spec = load_sweep_spec(spec_path)
+    folder = _prepare_folder(out)
+    from .storage import RunFileError
+
+    summaries = {}
+    pending = []
+    for run in spec.runs:
+        path = folder / run.file_name
+        if path.exists():
+            try:
+                summaries[run.run_id] = verify_run(path, run)
+            except RunFileError as exc:
+                raise SweepSpecError(
+                    f"{exc}; it is not overwritten: move it away to recompute that run"
+                ) from None
+        else:
+            pending.append(run)
+    if pending:
+        summaries.update(_compute(pending, folder, scheduler, n_workers, progress))
+    return write_index(folder, spec, summaries)
+
+
+def _compute(pending, folder, scheduler, n_workers, progress):
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
+    if scheduler is None:
+        workers = n_workers or os.cpu_count() or 1
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        client = Client(cluster)
+    else:
+        cluster = None
+        client = Client(scheduler)
+    summaries = {}
+    try:
+        futures = {
+            client.submit(
+                run_one,
+                run.scenario_toml,
+                run.seed,
+                run.strategy,
+                str(folder / run.file_name),
+                key=f"sonarsim-run-{run.run_id}",
+                pure=False,
+            ): run
+            for run in pending
+        }
+        with tqdm(total=len(futures), unit="run", desc="sweep", disable=not progress) as bar:
+            for future in as_completed(futures):
+                run = futures[future]
+                summaries[run.run_id] = future.result()
+                bar.update(1)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return summaries
+
+
+def write_index(folder, spec, summaries):
+    """index.h5: the table of parameters and outcomes, and external links to the runs."""
+    import h5py
+
+    index = folder / INDEX_FILE
+    temporary = folder / f".{INDEX_FILE}.{os.getpid()}.part"
+    runs = spec.runs
+    with h5py.File(temporary, "w") as handle:
+        handle.attrs["format"] = "sonarsim-sweep"
+        handle.attrs["layout_version"] = 1
+        handle.attrs["name"] = spec.name
+        table = handle.create_group("table")
+        table["file"] = np.array([r.file_name for r in runs], dtype=h5py.string_dtype())
+        table["seed"] = np.array([r.seed for r in runs])
+        table["strategy"] = np.array([r.strategy for r in runs], dtype=h5py.string_dtype())
+        for key in spec.grid_keys:
+            values = [r.parameters[key] for r in runs]
+            if all(isinstance(v, str) for v in values):
+                table[key] = np.array(values, dtype=h5py.string_dtype())
+            else:
+                table[key] = np.array(values, dtype=np.float64)
+        for column, units in (("time_to_cover", "s"), ("profile_rmse", "m"), ("wall_time", "s")):
+            table[column] = np.array([summaries[r.run_id][column] for r in runs], dtype=float)
+            table[column].attrs["units"] = units
+        links = handle.create_group("runs")
+        for run in runs:
+            links[run.run_id] = h5py.ExternalLink(run.file_name, "/")
+    os.replace(temporary, index)
+    return index
+
+
+def read_index(path):
+    """The table of a sweep's index file, as a dict of column name -> ndarray."""
+    import h5py
+
+    from .storage import RunFileError
+
+    path = Path(path)
+    try:
+        with h5py.File(path, "r") as handle:
+            if handle.attrs.get("format") != "sonarsim-sweep":
+                raise RunFileError(f"{path}: not a sonarsim sweep index")
+            return {
+                name: (column.asstr()[()] if column.dtype.kind == "O" else column[()])
+                for name, column in handle["table"].items()
+            }
+    except OSError as exc:
+        raise RunFileError(f"{path}: cannot read the sweep index ({exc})") from None

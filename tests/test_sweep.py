@@ -1,0 +1,150 @@
+"""Sweeps on Dask: a 12-run grid completes; a SIGKILLed sweep resumes without recomputing."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import h5py
+import pytest
+
+import sonarsim
+from sonarsim.sweep import SweepSpecError, load_sweep_spec, read_index, run_sweep
+
+pytestmark = pytest.mark.slow
+
+SPEC = """
+name = "test-grid"
+base = "paper"
+seeds = [0, 1, 2]
+[grid]
+"fleet.n_vehicles" = [1, 2]
+"control.target_selection" = ["nearest", "fleet_aware"]
+[set]
+"seabed.n_points" = 401
+"simulation.time_step" = 0.05
+"simulation.duration" = {duration}
+"""
+
+
+def write_spec(folder, duration=10.0, text=None):
+    path = Path(folder) / "spec.toml"
+    path.write_text(text if text is not None else SPEC.format(duration=duration))
+    return path
+
+
+def finished_runs(folder):
+    return sorted(p for p in Path(folder).glob("run_*.h5"))
+
+
+def test_sweep_of_12_runs_on_the_local_cluster(tmp_path):
+    spec = write_spec(tmp_path)
+    index = run_sweep(spec, tmp_path / "out", n_workers=2, progress=False)
+    table = read_index(index)
+    assert len(table["file"]) == 12 == len(finished_runs(tmp_path / "out"))
+    assert sorted(set(table["fleet.n_vehicles"])) == [1.0, 2.0]
+    assert set(table["control.target_selection"]) == {"nearest", "fleet_aware"}
+    with h5py.File(index, "r") as handle:
+        first = next(iter(handle["runs"]))
+        assert handle["runs"][first].attrs["format"] == "sonarsim-run"  # external link resolves
+    runs = {p.name: sonarsim.read_run(p) for p in finished_runs(tmp_path / "out")}
+    for name, n_vehicles, seed in zip(
+        table["file"], table["fleet.n_vehicles"], table["seed"], strict=True
+    ):
+        assert runs[name].positions.shape[1] == n_vehicles and runs[name].seed == seed
+
+
+def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
+    spec = write_spec(tmp_path, duration=150.0)
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "sonarsim.cli",
+            "sweep",
+            str(spec),
+            "--out",
+            str(out),
+            "--workers",
+            "2",
+            "--no-progress",
+        ],
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 240
+    while len(finished_runs(out)) < 3:
+        assert process.poll() is None, "the sweep ended before it could be killed"
+        assert time.monotonic() < deadline, "no run finished in time"
+        time.sleep(0.2)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    time.sleep(0.5)
+    before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
+    assert 3 <= len(before) < 12, "the kill should land half-way"
+    for path in before:
+        sonarsim.read_run(out / path)  # every file left under a final name is complete
+    index = run_sweep(spec, out, n_workers=2, progress=False)
+    after = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
+    assert len(after) == 12
+    for name, stamp in before.items():
+        assert after[name] == stamp, f"{name} was recomputed"
+    assert not list(out.glob(".*.part")), "temporaries of the killed runs are cleaned up"
+    table = read_index(index)
+    assert len(table["file"]) == 12
+    for path in finished_runs(out):
+        sonarsim.read_run(path)
+
+
+def test_a_foreign_file_under_a_run_name_is_never_overwritten(tmp_path):
+    spec = write_spec(tmp_path)
+    plan = load_sweep_spec(spec)
+    out = tmp_path / "out"
+    out.mkdir()
+    squatter = out / plan.runs[0].file_name
+    squatter.write_bytes(b"not a run")
+    with pytest.raises(SweepSpecError, match="not overwritten"):
+        run_sweep(spec, out, n_workers=1, progress=False)
+    assert squatter.read_bytes() == b"not a run"
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ('seeds = [0]\n[grid]\n"fleet.n_vehicles" = [0, 2]\n', "fleet.n_vehicles"),
+        ('[grid]\n"fleet.wheels" = [1]\n', "fleet.wheels"),
+        ('[grid]\n"control.c_star" = []\n', "non-empty list"),
+        ('colour = "red"\n', "unknown key 'colour'"),
+        ("seeds = [-1]\n", "seeds"),
+        ('strategy = "spiral"\n', "strategy"),
+        ('[set]\n"sensor.sound_speed" = -1.0\n', "sensor.sound_speed"),
+        ('base = "nowhere.toml"\n', "cannot read scenario"),
+    ],
+)
+def test_bad_specs_fail_before_any_work(tmp_path, text, fragment):
+    spec = write_spec(tmp_path, text=text)
+    out = tmp_path / "out"
+    with pytest.raises(SweepSpecError, match=fragment):
+        run_sweep(spec, out, progress=False)
+    assert not out.exists()
+
+
+def test_unwritable_output_fails_before_any_work(tmp_path):
+    spec = write_spec(tmp_path)
+    blocker = tmp_path / "file"
+    blocker.write_text("a file, not a folder")
+    with pytest.raises(SweepSpecError, match="not writable"):
+        run_sweep(spec, blocker / "out", progress=False)
+
+
+def test_command_line_reports_bad_spec_in_one_line(tmp_path, capsys):
+    from sonarsim.cli import main
+
+    spec = write_spec(tmp_path, text='[grid]\n"fleet.n_vehicles" = "two"\n')
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "fleet.n_vehicles" in err
