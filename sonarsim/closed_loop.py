@@ -64,6 +64,7 @@ class ImagingSensor:
         self.local_grid = local_grid
         self.calls = 0
         self.sounding_x, self.sounding_z = [], []
+        self.ping_range, self.ping_strength = [], []
         self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
         self.estimate = None
         self._estimated_z = None
@@ -79,6 +80,8 @@ class ImagingSensor:
                 rng=self.rng,
             )
             x, z = result.soundings()
+            self.ping_range.append(np.where(result.triplets.valid, result.triplets.range, np.nan))
+            self.ping_strength.append(result.triplets.strength)
             self.sounding_x.append(x)
             self.sounding_z.append(z)
             self.ping_step.append(self.calls)
@@ -153,6 +156,8 @@ class ImagingOutcome:
     ping_time : ndarray, shape (P,), s; ping_vehicle : ndarray, shape (P,), int;
     ping_position : ndarray, shape (P,), m. Ping p produced soundings
         [p * n_beams, (p + 1) * n_beams).
+    beam_angle : ndarray, shape (A,), rad; ping_range : ndarray, shape (P, A), m (NaN:
+        invalid); ping_strength : ndarray, shape (P, A): the triplets (theta, R*, s*)
     profile : Profile, the final gridded seabed estimate
     profile_rmse : float, m, its vertical RMSE against the true seabed
     mosaic : ndarray, shape (H, W), float32, blended range images (NaN: no data)
@@ -167,6 +172,9 @@ class ImagingOutcome:
     ping_time: np.ndarray
     ping_vehicle: np.ndarray
     ping_position: np.ndarray
+    beam_angle: np.ndarray
+    ping_range: np.ndarray
+    ping_strength: np.ndarray
     profile: Profile
     profile_rmse: float
     mosaic: np.ndarray
@@ -238,6 +246,9 @@ def imaging_outcome(sensor, scenario, positions):
         ping_time=np.asarray(sensor.ping_step, dtype=np.float64) * scenario.simulation.time_step,
         ping_vehicle=np.asarray(sensor.ping_vehicle, dtype=np.int64),
         ping_position=np.asarray(sensor.ping_position),
+        beam_angle=sensor.ping_config.angles,
+        ping_range=np.asarray(sensor.ping_range),
+        ping_strength=np.asarray(sensor.ping_strength),
         profile=profile,
         profile_rmse=profile.rmse(scenario.seabed.elevation_at),
         mosaic=sensor.mosaic.image().astype(np.float32),

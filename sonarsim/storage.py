@@ -3,7 +3,8 @@
 Layout version 1 (netCDF-4 style: named dimensions are HDF5 dimension scales, every dataset
 has a ``units`` attribute):
 
-/                   attrs: format = "sonarsim-run", layout_version, sonarsim_version, seed,
+/                   attrs: format = "sonarsim-run", layout_version, sonarsim_version (and
+                    numpy, numba, scipy, h5py, python versions; machine), seed,
                     strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s),
                     wall_time (s), created (UTC, ISO 8601)
 /scenario           attrs: toml (the scenario as TOML text) and one attribute per key
@@ -19,6 +20,8 @@ has a ``units`` attribute):
 /coverage_snapshots (snapshot_time, x) P at snapshot_time
 /imaging            only with imaging in the loop; attrs: profile_rmse (m)
     sounding_x, sounding_z (sounding) m; ping_time (ping) s, ping_vehicle, ping_position (ping) m;
+    beam (beam) rad, the steering angles; ping_range (ping, beam) m, ping_strength (ping, beam):
+    the triplets (theta, R*, s*);
     profile_edges (cell_edge) m; profile_x, profile_z, profile_spread (cell) m, profile_count;
     true_coverage (x); mosaic (mosaic_z, mosaic_x) with mosaic_x, mosaic_z in m
 
@@ -29,6 +32,7 @@ write never leaves a partial file under the final name.
 import dataclasses
 import math
 import os
+import platform
 import tempfile
 from datetime import UTC, datetime
 from pathlib import Path
@@ -79,12 +83,25 @@ def _scenario_attributes(scenario):
     return attrs
 
 
+def _version(package):
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(package)
+    except PackageNotFoundError:
+        return "unknown"
+
+
 def _write(handle, result):
     handle.attrs["format"] = FORMAT
     handle.attrs["layout_version"] = LAYOUT_VERSION
     from . import __version__
 
     handle.attrs["sonarsim_version"] = __version__
+    for package in ("numpy", "numba", "scipy", "h5py"):
+        handle.attrs[f"{package}_version"] = _version(package)
+    handle.attrs["python_version"] = platform.python_version()
+    handle.attrs["machine"] = platform.platform()
     handle.attrs["seed"] = result.seed
     handle.attrs["strategy"] = result.strategy
     handle.attrs["c_star"] = result.c_star
@@ -129,6 +146,9 @@ IMAGING_VARIABLES = {
     "ping_time": ("ping_time", ("ping",), "s"),
     "ping_vehicle": ("ping_vehicle", ("ping",), "1"),
     "ping_position": ("ping_position", ("ping",), "m"),
+    "beam": ("beam_angle", ("beam",), "rad"),
+    "ping_range": ("ping_range", ("ping", "beam"), "m"),
+    "ping_strength": ("ping_strength", ("ping", "beam"), "1"),
     "profile_edges": ("profile.edges", ("cell_edge",), "m"),
     "profile_x": ("profile.x", ("cell",), "m"),
     "profile_z": ("profile.z", ("cell",), "m"),
@@ -139,7 +159,8 @@ IMAGING_VARIABLES = {
     "mosaic_z": ("mosaic_z", ("mosaic_z",), "m"),
     "mosaic": ("mosaic", ("mosaic_z", "mosaic_x"), "1"),
 }
-IMAGING_SCALES = ("mosaic_x", "mosaic_z")
+IMAGING_SCALES = ("mosaic_x", "mosaic_z", "beam")
+INDEX_SCALES = ("sounding", "ping", "cell", "cell_edge")  # plain index dimensions
 
 
 def _attribute(obj, dotted):
@@ -158,11 +179,22 @@ def _write_imaging(handle, outcome):
             name, data=data, chunks=True if big else None, compression="gzip" if big else None
         )
         dataset.attrs["units"] = units
-    for name in IMAGING_SCALES:
+    for name in INDEX_SCALES:
+        size = {
+            "sounding": outcome.sounding_x.size,
+            "ping": outcome.ping_time.size,
+            "cell": outcome.profile.x.size,
+            "cell_edge": outcome.profile.edges.size,
+        }[name]
+        group[name] = np.arange(size)
+        group[name].attrs["units"] = "1"
+    for name in IMAGING_SCALES + INDEX_SCALES:
         group[name].make_scale(name)
-    group["mosaic"].dims[0].attach_scale(group["mosaic_z"])
-    group["mosaic"].dims[1].attach_scale(group["mosaic_x"])
-    group["true_coverage"].dims[0].attach_scale(handle["x"])
+    for name, (_, dims, _) in IMAGING_VARIABLES.items():
+        if name in IMAGING_SCALES:
+            continue
+        for axis, dim in enumerate(dims):
+            group[name].dims[axis].attach_scale(group[dim] if dim in group else handle[dim])
 
 
 def _read_imaging(group):
@@ -183,6 +215,9 @@ def _read_imaging(group):
         ping_time=data["ping_time"],
         ping_vehicle=data["ping_vehicle"],
         ping_position=data["ping_position"],
+        beam_angle=data["beam"],
+        ping_range=data["ping_range"],
+        ping_strength=data["ping_strength"],
         profile=profile,
         profile_rmse=float(group.attrs["profile_rmse"]),
         mosaic=data["mosaic"],

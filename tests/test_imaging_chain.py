@@ -213,3 +213,37 @@ max_range = 18.0
 
     names = {p.name for p in write_mission_figures(tmp_path, result)}
     assert {"fig8_profile.png", "mosaic.png"} <= names
+
+
+@pytest.mark.slow
+def test_imaging_group_opens_in_xarray(tmp_path):
+    import xarray
+
+    scenario = sonarsim.parse_scenario("""
+[seabed]
+length = 4.0
+n_points = 201
+[fleet]
+initial_positions = [0.5]
+n_vehicles = 1
+line_height = 12.0
+[simulation]
+duration = 4.0
+time_step = 0.05
+[imaging]
+enabled = true
+angles = [-30.0, 30.0, 5.0]
+ping_interval = 1.0
+scatterer_spacing = 0.01
+max_range = 14.0
+""")
+    result = sonarsim.run_mission(scenario)
+    path = sonarsim.write_run(tmp_path / "run.h5", result)
+    with xarray.open_dataset(path, engine="h5netcdf", group="imaging") as ds:
+        assert ds["ping_range"].dims == ("ping", "beam")
+        assert ds["mosaic"].dims == ("mosaic_z", "mosaic_x")
+        np.testing.assert_allclose(ds["beam"].values, np.radians(np.arange(-30, 31, 5.0)))
+        np.testing.assert_array_equal(ds["ping_range"].values, result.imaging.ping_range)
+    back = sonarsim.read_run(path).imaging
+    for name in ("ping_range", "ping_strength", "beam_angle", "true_coverage", "sounding_x"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(result.imaging, name))
