@@ -148,3 +148,11 @@ def test_command_line_reports_bad_spec_in_one_line(tmp_path, capsys):
     assert main(["sweep", str(spec), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "fleet.n_vehicles" in err
+
+
+def test_shipped_sweep_spec_is_valid():
+    spec = load_sweep_spec(Path(__file__).resolve().parent.parent / "data/sweeps/fleet_size.toml")
+    assert len(spec.runs) == 18 and spec.grid_keys == (
+        "fleet.n_vehicles",
+        "control.target_selection",
+    )
