@@ -35,6 +35,7 @@ class ImagingSensor:
     prior_elevation : float, m, the seabed the controller assumes before any sounding
     rng : numpy.random.Generator (sensor noise)
     mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
+    store_envelopes : bool, keep every ping's beam envelopes (float32; large)
     """
 
     def __init__(
@@ -50,6 +51,7 @@ class ImagingSensor:
         rng,
         mosaic_grid=None,
         local_grid=None,
+        store_envelopes=False,
     ):
         self.scatterers = scatterers
         self.array = array
@@ -65,6 +67,8 @@ class ImagingSensor:
         self.calls = 0
         self.sounding_x, self.sounding_z = [], []
         self.ping_range, self.ping_strength = [], []
+        self.envelopes = [] if store_envelopes else None
+        self.envelope_ranges = None
         self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
         self.estimate = None
         self._estimated_z = None
@@ -82,6 +86,9 @@ class ImagingSensor:
             x, z = result.soundings()
             self.ping_range.append(np.where(result.triplets.valid, result.triplets.range, np.nan))
             self.ping_strength.append(result.triplets.strength)
+            if self.envelopes is not None:
+                self.envelopes.append(result.envelopes.astype(np.float32))
+                self.envelope_ranges = result.ranges(self.array.sound_speed)
             self.sounding_x.append(x)
             self.sounding_z.append(z)
             self.ping_step.append(self.calls)
@@ -162,6 +169,8 @@ class ImagingOutcome:
     profile_rmse : float, m, its vertical RMSE against the true seabed
     mosaic : ndarray, shape (H, W), float32, blended range images (NaN: no data)
     mosaic_x, mosaic_z : ndarray, m, the mosaic's pixel centres
+    envelopes : ndarray, shape (P, A, N), float32, or None: every ping's beam envelopes (with
+        [imaging] store_envelopes); envelope_range : ndarray, shape (N,), m, or None
     true_coverage : ndarray, shape (M,): P at the final time on the *true* seabed, recomputed
         from the recorded positions (what the controller credited is ``MissionResult.coverage``,
         on its estimate)
@@ -181,6 +190,8 @@ class ImagingOutcome:
     mosaic_x: np.ndarray
     mosaic_z: np.ndarray
     true_coverage: np.ndarray
+    envelopes: np.ndarray | None = None
+    envelope_range: np.ndarray | None = None
 
 
 def delivered_coverage(sensor, domain, positions, dt, *, chunk=512):
@@ -232,6 +243,7 @@ def build_imaging_sensor(scenario, *, seed):
         rng=rng,
         mosaic_grid=mosaic_grid,
         local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
+        store_envelopes=imaging.store_envelopes,
     )
 
 
@@ -260,4 +272,6 @@ def imaging_outcome(sensor, scenario, positions):
             positions[:-1],
             scenario.simulation.time_step,
         ),
+        envelopes=None if sensor.envelopes is None else np.stack(sensor.envelopes),
+        envelope_range=sensor.envelope_ranges,
     )

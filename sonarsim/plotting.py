@@ -226,8 +226,8 @@ def plot_profile(path, result):
     )
     scenario = result.scenario
     ax.set_title(
-        f"Actual vs estimated profile: vertical RMSE {imaging.profile_rmse:.3f} m "
-        f"({scenario.imaging.detector} detector, {scenario.imaging.mode} level, "
+        f"Actual vs estimated profile: RMSE {imaging.profile_rmse:.3f} m "
+        f"({scenario.imaging.detector}, {scenario.imaging.mode}, "
         f"noise {scenario.imaging.noise_level:g})",
         fontsize=9,
     )

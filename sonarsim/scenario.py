@@ -16,7 +16,7 @@ project's choice where the paper is silent; see MODEL.md):
               ("peak", "centroid", "phase"), noise_level, angles ([start, stop, step], deg),
               min_range / max_range (m), sample_rate / baseband_rate / bandwidth (Hz),
               ping_interval (s), scatterer_spacing (m), cell_size (m), prior_elevation (m),
-              mosaic_resolution (m)
+              mosaic_resolution (m), store_envelopes (keep every ping's beam envelopes)
 
 Any bad value raises ScenarioError naming the key, the value and what would be valid.
 """
@@ -172,6 +172,7 @@ class ImagingConfig:
     cell_size: float = 0.25
     prior_elevation: float = 0.0
     mosaic_resolution: float = 0.05
+    store_envelopes: bool = False
 
     def ping_config(self):
         """The PingConfig of each ping."""
@@ -338,6 +339,7 @@ def _validate_imaging(raw, sensor, simulation):
         cell_size=_real(*get("cell_size"), low=1e-3, high=100.0),
         prior_elevation=_real(*get("prior_elevation")),
         mosaic_resolution=_real(*get("mosaic_resolution"), low=1e-3, high=10.0),
+        store_envelopes=_boolean(*get("store_envelopes")),
     )
 
 

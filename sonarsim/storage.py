@@ -23,7 +23,10 @@ has a ``units`` attribute):
     beam (beam) rad, the steering angles; ping_range (ping, beam) m, ping_strength (ping, beam):
     the triplets (theta, R*, s*);
     profile_edges (cell_edge) m; profile_x, profile_z, profile_spread (cell) m, profile_count;
-    true_coverage (x); mosaic (mosaic_z, mosaic_x) with mosaic_x, mosaic_z in m
+    true_coverage (x); mosaic (mosaic_z, mosaic_x) with mosaic_x, mosaic_z in m;
+    with [imaging] store_envelopes: envelopes (ping, beam, range), float32, chunked one ping
+    per chunk and gzip-compressed, with range (range) in m. Raw element signals are not
+    stored: a run is reproducible from its stored scenario and seed.
 
 Files are written to a temporary name in the target folder and renamed, so an interrupted
 write never leaves a partial file under the final name.
@@ -190,6 +193,20 @@ def _write_imaging(handle, outcome):
         group[name].attrs["units"] = "1"
     for name in IMAGING_SCALES + INDEX_SCALES:
         group[name].make_scale(name)
+    if outcome.envelopes is not None:
+        group["range"] = outcome.envelope_range
+        group["range"].attrs["units"] = "m"
+        group["range"].make_scale("range")
+        envelopes = group.create_dataset(
+            "envelopes",
+            data=outcome.envelopes,
+            chunks=(1,) + outcome.envelopes.shape[1:],
+            compression="gzip",
+            shuffle=True,
+        )
+        envelopes.attrs["units"] = "1"
+        for axis, dim in enumerate(("ping", "beam", "range")):
+            envelopes.dims[axis].attach_scale(group[dim])
     for name, (_, dims, _) in IMAGING_VARIABLES.items():
         if name in IMAGING_SCALES:
             continue
@@ -224,6 +241,8 @@ def _read_imaging(group):
         mosaic_x=data["mosaic_x"],
         mosaic_z=data["mosaic_z"],
         true_coverage=data["true_coverage"],
+        envelopes=group["envelopes"][()] if "envelopes" in group else None,
+        envelope_range=group["range"][()] if "range" in group else None,
     )
 
 

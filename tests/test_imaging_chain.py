@@ -236,14 +236,26 @@ angles = [-30.0, 30.0, 5.0]
 ping_interval = 1.0
 scatterer_spacing = 0.01
 max_range = 14.0
+store_envelopes = true
 """)
     result = sonarsim.run_mission(scenario)
+    assert result.imaging.envelopes.shape[:2] == (5, 13)  # 5 pings x 13 beams
     path = sonarsim.write_run(tmp_path / "run.h5", result)
     with xarray.open_dataset(path, engine="h5netcdf", group="imaging") as ds:
         assert ds["ping_range"].dims == ("ping", "beam")
         assert ds["mosaic"].dims == ("mosaic_z", "mosaic_x")
         np.testing.assert_allclose(ds["beam"].values, np.radians(np.arange(-30, 31, 5.0)))
         np.testing.assert_array_equal(ds["ping_range"].values, result.imaging.ping_range)
+        assert ds["envelopes"].dims == ("ping", "beam", "range")
+        assert ds["range"].attrs["units"] == "m"
     back = sonarsim.read_run(path).imaging
-    for name in ("ping_range", "ping_strength", "beam_angle", "true_coverage", "sounding_x"):
+    for name in (
+        "ping_range",
+        "ping_strength",
+        "beam_angle",
+        "true_coverage",
+        "sounding_x",
+        "envelopes",
+        "envelope_range",
+    ):
         np.testing.assert_array_equal(getattr(back, name), getattr(result.imaging, name))

@@ -156,3 +156,20 @@ def test_shipped_sweep_spec_is_valid():
         "fleet.n_vehicles",
         "control.target_selection",
     )
+
+
+def test_sweep_on_an_existing_scheduler(tmp_path):
+    from dask.distributed import LocalCluster
+
+    spec = write_spec(
+        tmp_path,
+        text='seeds = [0, 1]\n[set]\n"seabed.n_points" = 201\n'
+        '"simulation.duration" = 2.0\n"simulation.time_step" = 0.05\n',
+    )
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        index = run_sweep(
+            spec, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False
+        )
+    assert len(read_index(index)["file"]) == 2
