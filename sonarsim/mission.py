@@ -93,18 +93,17 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
     initial = scenario.initial_positions(int(seed))
     simulate = simulate_coverage if strategy == "controller" else simulate_lawnmower
     started = time.perf_counter()
+    beam_sensor = scenario.coverage_sensor()
     history = simulate(
         domain,
-        sensor or scenario.coverage_sensor(),
+        sensor or beam_sensor,
         config,
         initial,
         snapshot_interval=scenario.simulation.snapshot_interval,
         progress=progress,
     )
     wall_time = time.perf_counter() - started
-    lower_bound, _, _ = coverage_time_lower_bound(
-        domain, scenario.coverage_sensor(), config, initial.shape[0]
-    )
+    lower_bound, _, _ = coverage_time_lower_bound(domain, beam_sensor, config, initial.shape[0])
     return MissionResult(
         scenario=scenario,
         seed=int(seed),

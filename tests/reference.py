@@ -161,3 +161,78 @@ def synthesize_windowed(
         values = np.real((amplitude * reflectivity)[:, None] * pulse)
         np.add.at(out[l], index[keep], values[keep])
     return out
+
+
+def eq2_beams(
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    angles,
+    *,
+    n_elements,
+    spacing,
+    frequency,
+    sound_speed,
+    centre_offset,
+    absorption_db_per_m,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+    baseband=False,
+):
+    """Paper eq. 2 by direct evaluation: RF beams Re{sum_m A_m C_m AF e^{i 2 psi off}
+    s~(t - tau_m)}, or their complex baseband (the analytic pulse times e^{-i omega t})."""
+    t = start_time + np.arange(n_samples) / sample_rate
+    dx, dz = scatterer_x - source_x, scatterer_z - source_z
+    r = np.hypot(dx, dz)
+    tau = 2 * r / sound_speed
+    omega = 2 * np.pi * frequency
+    out = np.zeros((len(angles), n_samples), dtype=complex if baseband else float)
+    for a, angle in enumerate(angles):
+        psi = np.pi * frequency * spacing / sound_speed * (dx / r - np.sin(angle))
+        pattern = array_factor(psi, n_elements)[0]
+        weight = (
+            reflectivity
+            * pattern
+            * np.exp(2j * psi * centre_offset)
+            * 10 ** (-absorption_db_per_m * 2 * r / 20)
+            / r**2
+        )
+        u = t[None, :] - tau[:, None]
+        envelope = np.where(np.abs(u) <= half_span, np.exp(-0.5 * (u / sigma) ** 2), 0.0)
+        if baseband:
+            out[a] = (weight[:, None] * envelope * np.exp(-1j * omega * tau)[:, None]).sum(0)
+        else:
+            out[a] = np.real(weight[:, None] * envelope * np.exp(1j * omega * u)).sum(0)
+    return out
+
+
+def delay_and_sum_focused(
+    signals, element_x, angles, weights, n_taps, sample_rate, sound_speed, start_time
+):
+    """Dynamic-focus DAS: sample n of beam a reads element l at n + (|P - x_l| - R) fs / c,
+    P at range R = c t_n / 2 along angle a, by Lagrange interpolation (zero outside)."""
+    n_elements, n_samples = signals.shape
+    n = np.arange(n_samples)
+    r = 0.5 * sound_speed * (start_time + n / sample_rate)
+    out = np.zeros((len(angles), n_samples))
+    nodes = np.arange(n_taps) - (n_taps // 2 - 1)
+    for a, angle in enumerate(angles):
+        px, pz = r * np.sin(angle), -r * np.cos(angle)
+        for l in range(n_elements):
+            position = n + (np.hypot(px - element_x[l], pz) - r) / sound_speed * sample_rate
+            shift = np.floor(position)
+            fraction = position - shift
+            for k in range(n_taps):
+                weight = np.ones(n_samples)
+                for j in range(n_taps):
+                    if j != k:
+                        weight *= (fraction - nodes[j]) / (nodes[k] - nodes[j])
+                index = (shift + nodes[k]).astype(np.int64)
+                inside = (index >= 0) & (index < n_samples)
+                out[a, inside] += weights[l] * weight[inside] * signals[l, index[inside]]
+    return out

@@ -163,3 +163,74 @@ def test_delay_and_sum_rejects_bad_input(kwargs, fragment):
     signals = args.pop("signals")
     with pytest.raises(sonarsim.SonarsimInputError, match=fragment):
         delay_and_sum(signals, **args)
+
+
+@pytest.mark.parametrize("mode", ["beam", "baseband"])
+def test_eq2_beam_kernels_match_direct_evaluation(rng, mode):
+    from sonarsim.imaging import PingConfig, half_beams
+
+    array = sonarsim.LineArray()
+    n_scatterers = 30
+    sx = rng.uniform(-0.5, 0.5, n_scatterers)
+    sz = rng.uniform(-1.98, -1.92, n_scatterers)
+    reflectivity = rng.normal(size=n_scatterers) + 1j * rng.normal(size=n_scatterers)
+    config = PingConfig(
+        mode=mode,
+        noise_level=0.0,
+        angles_deg=(-20, 20, 10.0),
+        min_range=1.85,
+        max_range=2.1,
+        absorption_db_per_m=0.12,
+    )
+    left, right, start = half_beams(
+        (sx, sz, reflectivity), 0.0, 0.0, config=config, array=array, rng=None
+    )
+    pulse = ToneBurst()
+    times = start + np.arange(left.shape[1]) / config.rate
+    gain = (0.5 * 1500.0 * times) ** 2 * 10 ** (0.12 * 1500.0 * times / 20)  # the TVG
+    for part, offset in ((left, -10.0), (right, 10.0)):
+        expected = (
+            reference.eq2_beams(
+                0.0,
+                0.0,
+                sx,
+                sz,
+                reflectivity,
+                config.angles,
+                n_elements=20,
+                spacing=array.spacing,
+                frequency=array.frequency,
+                sound_speed=1500.0,
+                centre_offset=offset,
+                absorption_db_per_m=0.12,
+                sigma=pulse.sigma,
+                half_span=pulse.half_span,
+                start_time=start,
+                sample_rate=config.rate,
+                n_samples=left.shape[1],
+                baseband=mode == "baseband",
+            )
+            * gain[None, :]
+        )
+        assert np.abs(expected).max() > 0
+        np.testing.assert_allclose(part, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+def test_focused_kernel_matches_reference(rng):
+    signals = rng.normal(size=(6, 400))
+    element_x = (np.arange(6) - 2.5) * 1.5e-3
+    angles = rng.uniform(-0.8, 0.8, 3)
+    start = 2 * 0.3 / 1500
+    beams = delay_and_sum(
+        signals,
+        sample_rate=5e6,
+        element_x=element_x,
+        angles=angles,
+        sound_speed=1500.0,
+        focus="near",
+        start_time=start,
+    )
+    expected = reference.delay_and_sum_focused(
+        signals, element_x, angles, np.ones(6), 6, 5e6, 1500.0, start
+    )
+    np.testing.assert_allclose(beams, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())

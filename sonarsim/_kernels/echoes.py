@@ -20,16 +20,46 @@ from .beam_pattern import array_factor
 
 
 @njit(**JIT_OPTIONS)
-def add_pulse(out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate):
-    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span."""
-    n_samples = out_row.shape[0]
-    dt = 1.0 / sample_rate
+def pulse_window(tau, half_span, start_time, sample_rate, n_samples):
+    """First and last sample index with |t_n - tau| <= half_span, clipped to the record
+    (first > last when the pulse misses it)."""
     first = math.ceil((tau - half_span - start_time) * sample_rate)
     last = math.floor((tau + half_span - start_time) * sample_rate)
-    if first < 0:
-        first = 0
-    if last > n_samples - 1:
-        last = n_samples - 1
+    return max(first, 0), min(last, n_samples - 1)
+
+
+@njit(**JIT_OPTIONS)
+def eq2_weight(
+    dx,
+    dz,
+    sin_angle,
+    half_phase,
+    n_elements,
+    centre_offset,
+    absorption_neper,
+    reflectivity_re,
+    reflectivity_im,
+):
+    """(weight re, weight im, range) of one scatterer in one beam of paper eq. 2: C_m BP
+    e^{i 2 psi centre_offset} over two-way spreading and absorption; (dx, dz) from the array
+    centre to the scatterer."""
+    r = math.sqrt(dx * dx + dz * dz)
+    psi = half_phase * (dx / r - sin_angle)
+    amplitude = array_factor(psi, n_elements)[0] * math.exp(-absorption_neper * 2.0 * r) / (r * r)
+    phase_re = math.cos(2.0 * psi * centre_offset)
+    phase_im = math.sin(2.0 * psi * centre_offset)
+    return (
+        amplitude * (reflectivity_re * phase_re - reflectivity_im * phase_im),
+        amplitude * (reflectivity_re * phase_im + reflectivity_im * phase_re),
+        r,
+    )
+
+
+@njit(**JIT_OPTIONS)
+def add_pulse(out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate):
+    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span."""
+    dt = 1.0 / sample_rate
+    first, last = pulse_window(tau, half_span, start_time, sample_rate, out_row.shape[0])
     if first > last:
         return
     inv_two_sigma2 = 0.5 / (sigma * sigma)
@@ -126,16 +156,17 @@ def synthesize_beams(
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     for a in prange(n_beams):
         for m in range(scatterer_x.shape[0]):
-            dx = scatterer_x[m] - source_x
-            dz = scatterer_z[m] - source_z
-            r = math.sqrt(dx * dx + dz * dz)
-            psi = half_phase * (dx / r - sin_angles[a])
-            pattern = array_factor(psi, n_elements)[0]
-            amplitude = pattern * math.exp(-absorption_neper * 2.0 * r) / (r * r)
-            phase_re = math.cos(2.0 * psi * centre_offset)
-            phase_im = math.sin(2.0 * psi * centre_offset)
-            weight_re = amplitude * (reflectivity_re[m] * phase_re - reflectivity_im[m] * phase_im)
-            weight_im = amplitude * (reflectivity_re[m] * phase_im + reflectivity_im[m] * phase_re)
+            weight_re, weight_im, r = eq2_weight(
+                scatterer_x[m] - source_x,
+                scatterer_z[m] - source_z,
+                sin_angles[a],
+                half_phase,
+                n_elements,
+                centre_offset,
+                absorption_neper,
+                reflectivity_re[m],
+                reflectivity_im[m],
+            )
             add_pulse(
                 out[a],
                 weight_re,
@@ -152,14 +183,8 @@ def synthesize_beams(
 @njit(**JIT_OPTIONS)
 def add_envelope(out_row, weight_re, weight_im, tau, sigma, half_span, start_time, sample_rate):
     """out_row[n] += weight g(t_n - tau) (complex baseband: the carrier is in ``weight``)."""
-    n_samples = out_row.shape[0]
     dt = 1.0 / sample_rate
-    first = math.ceil((tau - half_span - start_time) * sample_rate)
-    last = math.floor((tau + half_span - start_time) * sample_rate)
-    if first < 0:
-        first = 0
-    if last > n_samples - 1:
-        last = n_samples - 1
+    first, last = pulse_window(tau, half_span, start_time, sample_rate, out_row.shape[0])
     if first > last:
         return
     inv_two_sigma2 = 0.5 / (sigma * sigma)
@@ -200,18 +225,28 @@ def synthesize_beams_baseband(
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     for a in prange(n_beams):
         for m in range(scatterer_x.shape[0]):
-            dx = scatterer_x[m] - source_x
-            dz = scatterer_z[m] - source_z
-            r = math.sqrt(dx * dx + dz * dz)
-            psi = half_phase * (dx / r - sin_angles[a])
-            pattern = array_factor(psi, n_elements)[0]
+            weight_re, weight_im, r = eq2_weight(
+                scatterer_x[m] - source_x,
+                scatterer_z[m] - source_z,
+                sin_angles[a],
+                half_phase,
+                n_elements,
+                centre_offset,
+                absorption_neper,
+                reflectivity_re[m],
+                reflectivity_im[m],
+            )
             tau = 2.0 * r / sound_speed
-            amplitude = pattern * math.exp(-absorption_neper * 2.0 * r) / (r * r)
-            phase = 2.0 * psi * centre_offset - omega * tau
-            p_re = math.cos(phase)
-            p_im = math.sin(phase)
-            weight_re = amplitude * (reflectivity_re[m] * p_re - reflectivity_im[m] * p_im)
-            weight_im = amplitude * (reflectivity_re[m] * p_im + reflectivity_im[m] * p_re)
+            # demodulation: the carrier at the arrival, e^{-i omega tau}, goes into the weight
+            c = math.cos(omega * tau)
+            s = -math.sin(omega * tau)
             add_envelope(
-                out[a], weight_re, weight_im, tau, sigma, half_span, start_time, sample_rate
+                out[a],
+                weight_re * c - weight_im * s,
+                weight_re * s + weight_im * c,
+                tau,
+                sigma,
+                half_span,
+                start_time,
+                sample_rate,
             )
