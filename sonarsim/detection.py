@@ -115,9 +115,12 @@ def detect(
             phase = np.angle(cross)
         index = np.empty(env.shape[0])
         for a in range(env.shape[0]):
-            index[a] = _centroid(env[a], peak[a]) if strength[a] > 0 else peak[a]
-            if detector == "phase":
+            if strength[a] <= 0:  # no echo at all: invalid
+                index[a] = np.nan
+            elif detector == "phase":
                 index[a] = _zero_crossing(phase[a], env[a], peak[a], np.nan)
+            else:
+                index[a] = _centroid(env[a], peak[a])
     valid = (strength > 0) & np.isfinite(index)
     t_star = start_time + np.where(valid, index, peak) / sample_rate
     return Triplets(angle=angles, range=0.5 * sound_speed * t_star, strength=strength, valid=valid)
