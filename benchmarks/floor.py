@@ -1,0 +1,121 @@
+"""The machine's floor, and the delay-and-sum kernel as a multiple of it.
+
+Floor: the FLOP/s of a float64 matrix product (numpy's BLAS, all cores) and the GB/s of a
+large copy. The DAS reference problem of the performance issue (40 elements, 20,000 samples
+at 5 MHz, 181 plane-wave beams over +-45 deg) has beams x elements x samples = 144.8 M terms;
+counting 4 flops per term (an interpolated sample: two multiply-adds) at the matrix-product
+rate gives its compute floor; its memory floor is reading the 40 x 20,000 inputs once and
+writing the 181 x 20,000 outputs once. Also measured: cold start (import plus first calls
+with an empty Numba cache) and warm start (a filled cache), each in a fresh interpreter.
+
+    python -m benchmarks.floor
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from benchmarks._timing import median_time  # noqa: E402
+
+START_SCRIPT = """
+import time
+t0 = time.perf_counter()
+import numpy as np
+import sonarsim
+t1 = time.perf_counter()
+sonarsim.beam_pattern(np.linspace(-1, 1, 11))
+s = np.random.default_rng(0).normal(size=(40, 2000))
+sonarsim.delay_and_sum(s, sample_rate=5e6, element_x=sonarsim.LineArray().element_x,
+                       angles=[0.0, 0.1], sound_speed=1500.0)
+sonarsim.run_mission(sonarsim.parse_scenario(
+    "[seabed]\\nn_points = 101\\n[simulation]\\nduration = 0.1\\n"))
+t2 = time.perf_counter()
+print(t1 - t0, t2 - t1)
+"""
+
+
+def matmul_flops(n=2048):
+    a = np.random.default_rng(0).normal(size=(n, n))
+    b = np.random.default_rng(1).normal(size=(n, n))
+    seconds = median_time(lambda: a @ b, repeats=5)
+    return 2 * n**3 / seconds
+
+
+def copy_bandwidth(n_bytes=512 * 2**20):
+    source = np.ones(n_bytes // 8)
+    target = np.empty_like(source)
+    seconds = median_time(lambda: np.copyto(target, source), repeats=5)
+    return 2 * n_bytes / seconds  # read + write
+
+
+def start_times():
+    """(import s, first calls s) with an empty and then with the filled Numba cache."""
+    results = {}
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for label in ("cold", "warm"):
+            done = subprocess.run(
+                [sys.executable, "-c", START_SCRIPT],
+                env=env,
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            results[label] = [float(v) for v in done.stdout.split()]
+    return results
+
+
+def main(argv=None):
+    import sonarsim
+
+    flops = matmul_flops()
+    bandwidth = copy_bandwidth()
+    array = sonarsim.LineArray()
+    angles = np.radians(np.linspace(-45, 45, 181))
+    signals = np.random.default_rng(2).normal(size=(40, 20_000))
+    terms = angles.size * 40 * 20_000
+    compute_floor = 4 * terms / flops
+    memory_floor = (signals.nbytes + angles.size * 20_000 * 8) / bandwidth
+    floor = max(compute_floor, memory_floor)
+    print(f"float64 matrix product: {flops / 1e9:.1f} GFLOP/s; copy: {bandwidth / 1e9:.1f} GB/s")
+    print(
+        f"DAS reference problem: {terms / 1e6:.1f} M terms; floor {floor * 1e3:.2f} ms "
+        f"(compute {compute_floor * 1e3:.2f} ms, memory {memory_floor * 1e3:.2f} ms)"
+    )
+    results = {"matmul_flops": flops, "copy_bytes_per_s": bandwidth, "das_floor_s": floor}
+    for dtype in (np.float64, np.float32):
+        data = signals.astype(dtype)
+        seconds = median_time(
+            lambda data=data: sonarsim.delay_and_sum(
+                data, sample_rate=5e6, element_x=array.element_x, angles=angles, sound_speed=1500.0
+            ),
+            repeats=5,
+        )
+        results[f"das_{np.dtype(dtype).name}_s"] = seconds
+        print(f"DAS {np.dtype(dtype).name}: {seconds * 1e3:.1f} ms = {seconds / floor:.1f} x floor")
+    started = time.perf_counter()
+    starts = start_times()
+    for label, (imported, first) in starts.items():
+        print(
+            f"{label} start: import sonarsim {imported:.2f} s, first calls (beam pattern, "
+            f"DAS, a mission step loop) {first:.2f} s"
+        )
+    results["start"] = starts
+    print(f"(start measurements took {time.perf_counter() - started:.0f} s)")
+    if argv and "--json" in argv:
+        Path(argv[argv.index("--json") + 1]).write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
