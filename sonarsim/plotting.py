@@ -27,6 +27,12 @@ def _save(figure, path):
     return path
 
 
+def _single_panel(path, draw, *args):
+    figure, ax = _figure()
+    draw(ax, *args)
+    return _save(figure, path)
+
+
 def _color(i):
     return VEHICLE_COLORS[i % len(VEHICLE_COLORS)]
 
@@ -56,9 +62,7 @@ def draw_beam_pattern(ax, array):
 
 def plot_beam_pattern(path, array=None):
     """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
-    figure, ax = _figure()
-    draw_beam_pattern(ax, array or LineArray())
-    return _save(figure, path)
+    return _single_panel(path, draw_beam_pattern, array or LineArray())
 
 
 def draw_deployment(ax, result):
@@ -94,9 +98,7 @@ def draw_deployment(ax, result):
 
 def plot_deployment(path, result):
     """Fig. 4: seabed, vehicles' line and the initial positions."""
-    figure, ax = _figure()
-    draw_deployment(ax, result)
-    return _save(figure, path)
+    return _single_panel(path, draw_deployment, result)
 
 
 def draw_controls(ax, result):
@@ -149,9 +151,7 @@ def draw_error(ax, result):
 
 def plot_error(path, result):
     """Fig. 6: the normalised error e(t)."""
-    figure, ax = _figure()
-    draw_error(ax, result)
-    return _save(figure, path)
+    return _single_panel(path, draw_error, result)
 
 
 def snapshot_indices(snapshot_time, count=5):
@@ -179,9 +179,7 @@ def draw_coverage(ax, result):
 
 def plot_coverage(path, result):
     """Fig. 7: P(x, t) at several times, against C*."""
-    figure, ax = _figure()
-    draw_coverage(ax, result)
-    return _save(figure, path)
+    return _single_panel(path, draw_coverage, result)
 
 
 def plot_summary(path, result):
