@@ -49,7 +49,7 @@ def main(argv=None):
 
     # 1. whole pings, three fidelity levels
     repeats = 1 if args.quick else 3
-    for mode in ("signal", "beam", "baseband"):
+    for mode in ("signal", "iq", "beam", "baseband"):
         config = PingConfig(mode=mode, detector="phase")
         ping(scatterers, 0.0, 30.0, config=config, array=array, rng=rng)  # compile, warm
         samples = []

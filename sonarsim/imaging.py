@@ -2,6 +2,9 @@
 
 - "signal": echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
   -> analytic signal -> triplets (the reference).
+- "iq": the same element signals demodulated to complex baseband (mixing, low-pass FIR and
+  decimation to ``baseband_rate``), then delay-and-sum with phase-corrected delays; the
+  envelope is |b|, no Hilbert transform.
 - "beam": the paper's eq. 2, beams synthesised directly as
   sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m, theta); no element signals, no beamforming.
 - "baseband": eq. 2 in complex baseband at ``baseband_rate`` (the carrier phase
@@ -20,13 +23,14 @@ from scipy.signal import hilbert
 from ._kernels.echoes import synthesize_beams, synthesize_beams_baseband
 from .absorption import francois_garrison
 from .array import LineArray
+from .baseband import delay_and_sum_iq, demodulate
 from .beamforming import delay_and_sum
 from .detection import DETECTORS, Triplets, detect
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
 from .pulse import ToneBurst
 
-MODES = ("signal", "beam", "baseband")
+MODES = ("signal", "iq", "beam", "baseband")
 
 
 @dataclass(frozen=True)
@@ -35,7 +39,8 @@ class PingConfig:
 
     Parameters
     ----------
-    mode : "signal" (element signals + delay-and-sum), "beam" (eq. 2) or "baseband"
+    mode : "signal" (element signals + delay-and-sum), "iq" (the same, demodulated to
+        complex baseband before beamforming), "beam" (eq. 2) or "baseband" (eq. 2 in baseband)
     sample_rate : float, Hz. Default 5 MHz = 10 samples per carrier period: the RF signal's
         band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point Lagrange delays at 10
         samples per period keep the beam pattern within 0.02 dB of eq. 3 down to -30 dB.
@@ -96,7 +101,14 @@ class PingConfig:
     @property
     def rate(self):
         """Sample rate of the beams this mode produces, Hz."""
+        if self.mode == "iq":
+            return self.sample_rate / self.decimation
         return self.baseband_rate if self.mode == "baseband" else self.sample_rate
+
+    @property
+    def decimation(self):
+        """RF samples per baseband sample in mode "iq"."""
+        return max(1, int(round(self.sample_rate / self.baseband_rate)))
 
     def window(self, sound_speed):
         """(start_time s, n_samples) of the range gate at this mode's rate."""
@@ -182,7 +194,7 @@ def _beam_level(
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
-    Real RF beams for modes "signal" and "beam", complex baseband for "baseband". The full
+    Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The full
     array's beams are their sum (delay-and-sum is linear).
     """
     x, z, reflectivity = scatterers
@@ -193,7 +205,8 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     start, n = config.window(array.sound_speed)
     angles = config.angles
     half = array.n_elements // 2
-    if config.mode == "signal":
+    if config.mode in ("signal", "iq"):
+        n_rf = n * config.decimation if config.mode == "iq" else n
         signals = synthesize_echoes(
             x,
             z,
@@ -204,13 +217,32 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
             pulse=pulse,
             sample_rate=config.sample_rate,
             start_time=start,
-            n_samples=n,
+            n_samples=n_rf,
             absorption_db_per_m=absorption,
             tvg=True,
             noise_level=config.noise_level,
             rng=rng,
         )
         parts = (slice(0, half), slice(half, array.n_elements))
+        if config.mode == "iq":
+            iq = demodulate(
+                signals,
+                sample_rate=config.sample_rate,
+                carrier=array.frequency,
+                decimation=config.decimation,
+                start_time=start,
+            )
+            return tuple(
+                delay_and_sum_iq(
+                    iq[part],
+                    sample_rate=config.rate,
+                    element_x=array.element_x[part],
+                    angles=angles,
+                    sound_speed=array.sound_speed,
+                    carrier=array.frequency,
+                )
+                for part in parts
+            ) + (start,)
         return tuple(
             delay_and_sum(
                 signals[part],
@@ -266,7 +298,7 @@ def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     left, right, start = half_beams(
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
     )
-    if config.mode != "baseband":
+    if config.mode not in ("baseband", "iq"):  # real RF beams: analytic signal by Hilbert
         left, right = hilbert(left, axis=-1), hilbert(right, axis=-1)
     return (left, right), start, config.rate
 

@@ -12,7 +12,7 @@ project's choice where the paper is silent; see MODEL.md):
               stall_speed (m/s), footprint_fraction, target_selection, claim_radius (m)
 [simulation]  time_step (s), duration (s), snapshot_interval (s)
 [imaging]     enabled (false: the controller knows the seabed, as in the paper; true: it
-              knows only its own soundings), mode ("signal", "beam", "baseband"), detector
+              knows only its own soundings), mode ("signal", "iq", "beam", "baseband"), detector
               ("peak", "centroid", "phase"), noise_level, angles ([start, stop, step], deg),
               min_range / max_range (m), sample_rate / baseband_rate / bandwidth (Hz),
               ping_interval (s), scatterer_spacing (m), cell_size (m), prior_elevation (m),

@@ -236,3 +236,40 @@ def delay_and_sum_focused(
                 inside = (index >= 0) & (index < n_samples)
                 out[a, inside] += weights[l] * weight[inside] * signals[l, index[inside]]
     return out
+
+
+def demodulate(signals, taps, decimation, carrier, start_time, sample_rate):
+    """Mix with e^{-i omega t}, filter with ``taps`` (centred, zero outside), keep every D-th."""
+    t = start_time + np.arange(signals.shape[1]) / sample_rate
+    mixed = signals * np.exp(-2j * np.pi * carrier * t)[None, :]
+    centre = (len(taps) - 1) // 2
+    n_out = -(-mixed.shape[1] // decimation)
+    return np.array(
+        [
+            [np.sum(taps * _window(row, m * decimation - centre, len(taps))) for m in range(n_out)]
+            for row in mixed
+        ]
+    )
+
+
+def _window(row, first, width):
+    out = np.zeros(width, dtype=row.dtype)
+    lo, hi = max(first, 0), min(first + width, row.shape[0])
+    if hi > lo:
+        out[lo - first : hi - first] = row[lo:hi]
+    return out
+
+
+def delay_and_sum_iq(iq, delays, phases, weights, n_taps):
+    """b[a, n] = sum_l w_l phases[a, l] q_l(n + delays[a, l]), Lagrange, zero outside."""
+    n_elements, n_samples = iq.shape
+    out = np.zeros((delays.shape[0], n_samples), dtype=complex)
+    for a in range(delays.shape[0]):
+        for l in range(n_elements):
+            shift = np.floor(delays[a, l])
+            nodes, lw = lagrange_weights(delays[a, l] - shift, n_taps)
+            for node, weight in zip(nodes, lw, strict=True):
+                index = np.arange(n_samples) + int(shift) + node
+                inside = (index >= 0) & (index < n_samples)
+                out[a, inside] += weights[l] * phases[a, l] * weight * iq[l, index[inside]]
+    return out

@@ -1,0 +1,61 @@
+"""Complex baseband: demodulation with decimation, and phase-corrected delay-and-sum.
+
+Demodulation of element l: q[l, m] = sum_k h[k] x[l, m D + k - c] e^{-i omega t_(m D + k - c)},
+c = (K - 1) / 2 for an odd low-pass FIR h of K taps: mixing to baseband, filtering and keeping
+every D-th sample in one pass (only the kept outputs are computed).
+
+Delay-and-sum at baseband: b[a, n] = sum_l w_l e^{i omega tau_l} q_l(n + D[a, l]), the
+fractional index by Lagrange interpolation of the (slowly varying) complex envelope; the
+carrier phase the delay removed is put back by e^{i omega tau_l}.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ._jit import JIT_OPTIONS
+from .das import lagrange_coefficients
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
+    """signals (L, N) real, mixer = e^{-i omega t_n} (N,) -> out (L, M) complex128,
+    M = ceil(N / decimation)."""
+    n_elements, n_samples = signals.shape
+    n_taps = taps.shape[0]
+    centre = (n_taps - 1) // 2
+    for l in prange(n_elements):
+        for m in range(out.shape[1]):
+            acc_re = 0.0
+            acc_im = 0.0
+            first = m * decimation - centre
+            for k in range(n_taps):
+                n = first + k
+                if 0 <= n < n_samples:
+                    value = taps[k] * signals[l, n]
+                    acc_re += value * mixer_re[n]
+                    acc_im += value * mixer_im[n]
+            out[l, m] = complex(acc_re, acc_im)
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def delay_and_sum_baseband(signals, delays, phases, weights, n_taps, out):
+    """signals (L, N) complex, delays (A, L) samples, phases (A, L) complex, out (A, N)."""
+    n_beams = delays.shape[0]
+    n_elements, n_samples = signals.shape
+    offset = n_taps // 2 - 1
+    for a in prange(n_beams):
+        coefficients = np.empty(n_taps)
+        for l in range(n_elements):
+            shift = math.floor(delays[a, l])
+            lagrange_coefficients(delays[a, l] - shift, n_taps, coefficients)
+            scale = weights[l] * phases[a, l]
+            base = shift - offset
+            for n in range(n_samples):
+                acc = 0j
+                for k in range(n_taps):
+                    index = base + n + k
+                    if 0 <= index < n_samples:
+                        acc += coefficients[k] * signals[l, index]
+                out[a, n] += scale * acc
