@@ -42,3 +42,11 @@ def small_scenario_file(tmp_path):
     path = tmp_path / "small.toml"
     path.write_text(SMALL_SCENARIO)
     return path
+
+
+@pytest.fixture(scope="session")
+def right_slope():
+    """Scatterers on the V's right slope only, 2 <= x <= 8 m."""
+    return sonarsim.seabed_scatterers(
+        (2.0, 8.0), lambda x: 2.5 * np.abs(x), spacing=1.5e-3, rng=np.random.default_rng(7)
+    )

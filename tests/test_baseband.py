@@ -101,13 +101,9 @@ def test_iq_path_gives_the_rf_triplets(rng):
         assert iq_t.strength[best] == pytest.approx(rf_t.strength[best], rel=0.05)
 
 
-def test_iq_ping_mode_matches_signal_mode_on_a_slope():
+def test_iq_ping_mode_matches_signal_mode_on_a_slope(right_slope):
     from sonarsim.imaging import PingConfig, ping
-    from sonarsim.seabed import seabed_scatterers
 
-    scatterers = seabed_scatterers(
-        (2.0, 8.0), lambda x: 2.5 * np.abs(x), spacing=1.5e-3, rng=np.random.default_rng(7)
-    )
     ranges = {}
     for mode in ("signal", "iq"):
         config = PingConfig(
@@ -118,7 +114,7 @@ def test_iq_ping_mode_matches_signal_mode_on_a_slope():
             max_range=22,
             detector="phase",
         )
-        result = ping(scatterers, 5.0, 30.0, config=config)
+        result = ping(right_slope, 5.0, 30.0, config=config)
         ranges[mode] = np.where(result.triplets.valid, result.triplets.range, np.nan)
     both = np.isfinite(ranges["signal"]) & np.isfinite(ranges["iq"])
     assert both.sum() >= 3

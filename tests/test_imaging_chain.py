@@ -19,12 +19,6 @@ def v_seabed(x):
     return 2.5 * np.abs(x)
 
 
-@pytest.fixture(scope="module")
-def right_slope():
-    """Scatterers on the V's right slope only, 2 <= x <= 8 m."""
-    return seabed_scatterers((2.0, 8.0), v_seabed, spacing=1.5e-3, rng=np.random.default_rng(7))
-
-
 def axis_range(angle, q, line=30.0):
     """Range along a beam from (q, line) to the right slope z = 2.5 x (closed form)."""
     return (line - 2.5 * q) / (np.cos(angle) + 2.5 * np.sin(angle))
