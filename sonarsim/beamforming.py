@@ -5,9 +5,15 @@ import math
 import numpy as np
 
 from ._kernels.das import delay_and_sum_focused, delay_and_sum_plane
+from ._kernels.das_polyphase import delay_and_sum_polyphase
 from .errors import SonarsimInputError
 
 DEFAULT_TAPS = 6
+DEFAULT_UPSAMPLING = 8
+INTERPOLATIONS = ("polyphase", "lagrange")
+# output samples per thread task of the polyphase kernel (measured: 768-2048 are equally fast
+# on the reference problem; smaller blocks pay per-beam overhead, larger ones leave L2)
+POLYPHASE_BLOCK = 1024
 
 
 def plane_wave_delays(element_x, angles, sound_speed):
@@ -27,6 +33,8 @@ def delay_and_sum(
     focus="plane",
     start_time=0.0,
     n_taps=DEFAULT_TAPS,
+    interpolation="polyphase",
+    upsampling=DEFAULT_UPSAMPLING,
 ):
     """Beam signals b(t, theta) = sum_l w_l p_l(t + tau_l(theta)).
 
@@ -41,6 +49,11 @@ def delay_and_sum(
     focus : "plane" (far field) or "near" (dynamic focus at range c t / 2 on each beam)
     start_time : float, s, time of sample 0 after emission (used by focus="near")
     n_taps : int, even, 2..16: Lagrange interpolation points for fractional delays
+    interpolation : "polyphase" (plane waves: each element interpolated once onto
+        ``upsampling`` sub-sample phases with n_taps-point Lagrange, then 2 linear taps per
+        beam; about 4x faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or
+        "lagrange" (n_taps-point Lagrange per beam and element; always used by focus="near")
+    upsampling : int, 2..64: sub-sample phases of the polyphase bank
 
     Returns
     -------
@@ -73,10 +86,22 @@ def delay_and_sum(
             raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
     if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
         raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
+    if interpolation not in INTERPOLATIONS:
+        raise SonarsimInputError(
+            f"interpolation = {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}"
+        )
+    if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
+        raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
     out = np.zeros((angles.shape[0], signals.shape[1]), dtype=signals.dtype)
     if focus == "plane":
-        delays = plane_wave_delays(element_x, angles, sound_speed) * sample_rate
-        delay_and_sum_plane(signals, np.ascontiguousarray(delays), weights, n_taps, out)
+        delays = np.ascontiguousarray(plane_wave_delays(element_x, angles, sound_speed))
+        delays *= sample_rate
+        if interpolation == "polyphase":
+            delay_and_sum_polyphase(
+                signals, delays, weights, n_taps, upsampling, POLYPHASE_BLOCK, out
+            )
+        else:
+            delay_and_sum_plane(signals, delays, weights, n_taps, out)
     elif focus == "near":
         delay_and_sum_focused(
             signals,

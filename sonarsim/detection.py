@@ -15,12 +15,14 @@ Two detectors (paper §3.2 and beyond):
   detectors, which credit the echo of the strongest speckle anywhere in the beam to the axis.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import hilbert
+from scipy.signal import firwin, hilbert
 
+from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
 from .errors import SonarsimInputError
 
 DETECTORS = ("peak", "centroid", "phase")
@@ -32,6 +34,61 @@ def envelope(beams):
     if beams.ndim < 1 or beams.shape[-1] < 2:
         raise SonarsimInputError(f"beams must have samples along the last axis, got {beams.shape}")
     return np.abs(hilbert(beams, axis=-1))
+
+
+def envelope_filter(sample_rate, carrier):
+    """The fused detector's low-pass FIR, gain 1: cut-off at the carrier (midway between the
+    baseband signal and the mixing image at 2 f0), Kaiser beta 6 (60 dB), transition about
+    one carrier wide: 2 ceil(1.8 fs / f0) + 1 taps (37 at 10 samples per carrier period)."""
+    n_taps = 2 * math.ceil(1.8 * sample_rate / carrier) + 1
+    return firwin(n_taps, carrier, window=("kaiser", 6.0), fs=sample_rate)
+
+
+def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
+    """Envelope (every D-th sample) and the full-rate peak of real RF beams, in one kernel.
+
+    The envelope is 2 |h * (b e^{-i omega t})| (``envelope_filter``), which equals the
+    Hilbert envelope |b + i H b| for beams whose band lies within f0 +- f0/2; out-of-band noise
+    is filtered out instead of kept. The peak is the exact full-rate maximum, searched within
+    D samples of the maximum of the decimated envelope.
+
+    Parameters
+    ----------
+    beams : ndarray, shape (A, N), real
+    sample_rate : float, Hz; carrier : float, Hz
+    start_time : float, s, time of sample 0 (the mixing phase is referred to t = 0)
+    decimation : int or None: D (None: one carrier period, round(fs / f0))
+
+    Returns
+    -------
+    (envelope (A, ceil(N / D)) at sample_rate / D, peak_index (A,) int, peak_value (A,))
+    """
+    beams = np.ascontiguousarray(beams, dtype=np.float64)
+    if beams.ndim != 2 or beams.shape[1] < 2:
+        raise SonarsimInputError(f"beams must have shape (n_angles, n_samples), got {beams.shape}")
+    if not (math.isfinite(carrier) and 0 < carrier < 0.5 * sample_rate):
+        raise SonarsimInputError(
+            f"carrier = {carrier!r} Hz: must be in (0, sample_rate / 2 = {0.5 * sample_rate!r})"
+        )
+    if decimation is None:
+        decimation = max(1, round(sample_rate / carrier))
+    if not (isinstance(decimation, int) and decimation >= 1):
+        raise SonarsimInputError(f"decimation = {decimation!r}: must be a positive integer")
+    phase = 2 * math.pi * carrier * (start_time + np.arange(beams.shape[1]) / sample_rate)
+    envelope_out = np.empty((beams.shape[0], -(-beams.shape[1] // decimation)))
+    peak_index = np.empty(beams.shape[0], dtype=np.int64)
+    peak_value = np.empty(beams.shape[0])
+    _envelope_peaks_kernel(
+        beams,
+        envelope_filter(sample_rate, carrier),
+        decimation,
+        np.cos(phase),
+        -np.sin(phase),
+        envelope_out,
+        peak_index,
+        peak_value,
+    )
+    return envelope_out, peak_index, peak_value
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ from .absorption import francois_garrison
 from .array import LineArray
 from .baseband import delay_and_sum_iq, demodulate
 from .beamforming import delay_and_sum
-from .detection import DETECTORS, Triplets, detect
+from .detection import DETECTORS, Triplets, detect, envelope_peaks
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
 from .pulse import ToneBurst
@@ -191,6 +191,61 @@ def _beam_level(
     return out
 
 
+def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+    """Element signals (Ns, N_rf) of one ping over the range gate, after TVG and noise."""
+    x, z, reflectivity = scatterers
+    start, n = config.window(array.sound_speed)
+    absorption = config.absorption_db_per_m
+    if absorption is None:
+        absorption = float(francois_garrison(array.frequency))
+    return synthesize_echoes(
+        x,
+        z,
+        reflectivity,
+        vehicle_x=vehicle_x,
+        vehicle_z=vehicle_z,
+        array=array,
+        pulse=ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth),
+        sample_rate=config.sample_rate,
+        start_time=start,
+        n_samples=n * config.decimation if config.mode == "iq" else n,
+        absorption_db_per_m=absorption,
+        tvg=True,
+        noise_level=config.noise_level,
+        rng=rng,
+    )
+
+
+def _peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+    """The paper's chain with the peak detector: one full-array delay-and-sum, then the fused
+    envelope/peak kernel (no Hilbert transform, no half-array beams)."""
+    signals = element_signals(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
+    start, _ = config.window(array.sound_speed)
+    beams = delay_and_sum(
+        signals,
+        sample_rate=config.sample_rate,
+        element_x=array.element_x,
+        angles=config.angles,
+        sound_speed=array.sound_speed,
+        n_taps=config.n_taps,
+    )
+    decimation = max(1, round(config.sample_rate / array.frequency))
+    envelopes, index, strength = envelope_peaks(
+        beams,
+        sample_rate=config.sample_rate,
+        carrier=array.frequency,
+        start_time=start,
+        decimation=decimation,
+    )
+    valid = strength > 0
+    t_star = start + index / config.sample_rate
+    triplets = Triplets(
+        angle=config.angles, range=0.5 * array.sound_speed * t_star, strength=strength, valid=valid
+    )
+    rate = config.sample_rate / decimation
+    return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate)
+
+
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
@@ -206,22 +261,8 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     angles = config.angles
     half = array.n_elements // 2
     if config.mode in ("signal", "iq"):
-        n_rf = n * config.decimation if config.mode == "iq" else n
-        signals = synthesize_echoes(
-            x,
-            z,
-            reflectivity,
-            vehicle_x=vehicle_x,
-            vehicle_z=vehicle_z,
-            array=array,
-            pulse=pulse,
-            sample_rate=config.sample_rate,
-            start_time=start,
-            n_samples=n_rf,
-            absorption_db_per_m=absorption,
-            tvg=True,
-            noise_level=config.noise_level,
-            rng=rng,
+        signals = element_signals(
+            scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
         )
         parts = (slice(0, half), slice(half, array.n_elements))
         if config.mode == "iq":
@@ -324,6 +365,8 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
     if array.n_elements % 2:
         raise SonarsimInputError("pings need an even number of elements (split aperture)")
+    if config.mode == "signal" and config.detector == "peak":
+        return _peak_ping(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
     halves, start, rate = analytic_halves(
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
     )

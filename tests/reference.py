@@ -126,6 +126,31 @@ def delay_and_sum(signals, delays, weights, n_taps):
     return out
 
 
+def delay_and_sum_polyphase(signals, delays, weights, n_taps, upsampling):
+    """The polyphase DAS: each element's record (zero-padded) interpolated at p / U with
+    Lagrange (reference.delay_and_sum of one element), then linear between adjacent phases."""
+    n_elements, n_samples = signals.shape
+    pad = int(np.ceil(np.abs(delays).max())) + n_taps + 2
+    out = np.zeros((delays.shape[0], n_samples))
+    for l in range(n_elements):
+        padded = np.pad(signals[l], pad)[None, :]
+        bank = np.array(
+            [
+                delay_and_sum(padded, np.array([[p / upsampling]]), np.ones(1), n_taps)[0]
+                for p in range(upsampling + 1)
+            ]
+        )
+        n = np.arange(n_samples)
+        for a in range(delays.shape[0]):
+            whole = np.floor(delays[a, l])
+            fine = (delays[a, l] - whole) * upsampling
+            phase = min(int(np.floor(fine)), upsampling - 1)
+            beta = fine - phase
+            index = n + int(whole) + pad
+            out[a] += weights[l] * ((1 - beta) * bank[phase, index] + beta * bank[phase + 1, index])
+    return out
+
+
 def synthesize_windowed(
     element_x,
     element_z,
@@ -273,3 +298,19 @@ def delay_and_sum_iq(iq, delays, phases, weights, n_taps):
                 inside = (index >= 0) & (index < n_samples)
                 out[a, inside] += weights[l] * phases[a, l] * weight * iq[l, index[inside]]
     return out
+
+
+def envelope_peaks(beams, taps, decimation, carrier, sample_rate, start_time):
+    """Full-rate 2 |h * (b e^{-i omega t})| by np.convolve; coarse samples every D-th; the peak
+    as the full-rate maximum within D samples of the coarse maximum."""
+    n_samples = beams.shape[1]
+    t = start_time + np.arange(n_samples) / sample_rate
+    mixed = beams * np.exp(-2j * np.pi * carrier * t)[None, :]
+    full = np.array([2 * np.abs(np.convolve(row, taps, mode="same")) for row in mixed])
+    coarse = full[:, ::decimation]
+    best = np.argmax(coarse, axis=1) * decimation
+    index = np.empty(beams.shape[0], dtype=np.int64)
+    for a, centre in enumerate(best):
+        first, last = max(0, centre - decimation), min(n_samples, centre + decimation + 1)
+        index[a] = first + np.argmax(full[a, first:last])
+    return coarse, index, full[np.arange(beams.shape[0]), index]

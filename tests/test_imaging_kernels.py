@@ -75,6 +75,7 @@ def test_delay_and_sum_matches_reference(rng, dtype, rtol, n_taps):
         angles=angles,
         sound_speed=1500.0,
         n_taps=n_taps,
+        interpolation="lagrange",
     )
     assert beams.dtype == dtype
     delays = plane_wave_delays(element_x, angles, 1500.0) * 5e6
@@ -83,6 +84,53 @@ def test_delay_and_sum_matches_reference(rng, dtype, rtol, n_taps):
     )
     scale = np.abs(expected).max()
     np.testing.assert_allclose(beams, expected, rtol=rtol, atol=rtol * scale)
+
+
+@pytest.mark.parametrize("dtype, rtol", [(np.float64, 1e-10), (np.float32, 1e-4)])
+@pytest.mark.parametrize("n_elements, n_taps, upsampling", [(13, 6, 8), (5, 4, 3), (16, 2, 8)])
+def test_polyphase_delay_and_sum_matches_reference(
+    rng, dtype, rtol, n_elements, n_taps, upsampling
+):
+    """Element counts off the kernel's group of 8, several blocks, delays of both signs."""
+    n_samples = 2500
+    signals = rng.normal(size=(n_elements, n_samples)).astype(dtype)
+    element_x = (np.arange(n_elements) - (n_elements - 1) / 2) * 1.5e-3
+    angles = rng.uniform(-np.pi / 2, np.pi / 2, 7)
+    weights = rng.uniform(0.5, 1.5, n_elements)
+    beams = delay_and_sum(
+        signals,
+        sample_rate=5e6,
+        element_x=element_x,
+        angles=angles,
+        sound_speed=1500.0,
+        weights=weights,
+        n_taps=n_taps,
+        upsampling=upsampling,
+    )
+    assert beams.dtype == dtype
+    delays = plane_wave_delays(element_x, angles, 1500.0) * 5e6
+    expected = reference.delay_and_sum_polyphase(
+        signals.astype(np.float64), delays, weights, n_taps, upsampling
+    )
+    scale = np.abs(expected).max()
+    np.testing.assert_allclose(beams, expected, rtol=rtol, atol=rtol * scale)
+
+
+def test_polyphase_agrees_with_lagrange_on_a_band_limited_signal(rng):
+    """At 10 samples per carrier period the linear step between phases U = 8 apart adds at
+    most (2 pi / 80)^2 / 8 = 7.7e-4 of the amplitude to the Lagrange interpolant."""
+    times = np.arange(4000) / 5e6
+    element_x = (np.arange(40) - 19.5) * 1.5e-3
+    phases = rng.uniform(0, 2 * np.pi, 40)
+    signals = np.cos(2 * np.pi * 500e3 * times[None, :] + phases[:, None])
+    angles = np.radians(rng.uniform(-45, 45, 9))
+    common = dict(sample_rate=5e6, element_x=element_x, angles=angles, sound_speed=1500.0)
+    fast = delay_and_sum(signals, interpolation="polyphase", **common)
+    exact = delay_and_sum(signals, interpolation="lagrange", **common)
+    inside = slice(200, 3800)  # away from the record's edges
+    error = np.abs(fast[:, inside] - exact[:, inside]).max()
+    assert error <= 7.7e-4 * 40
+    assert error > 0  # the two are different schemes
 
 
 def test_weights_scale_the_sum(rng):
@@ -148,6 +196,8 @@ def test_focused_beam_of_a_near_point_peaks_at_its_range(rng):
         (dict(angles=[2.0]), "angles"),
         (dict(n_taps=3), "n_taps"),
         (dict(focus="far"), "focus"),
+        (dict(interpolation="sinc"), "interpolation"),
+        (dict(upsampling=1), "upsampling"),
         (dict(signals=np.full((3, 10), np.nan)), "NaN"),
     ],
 )

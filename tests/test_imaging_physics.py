@@ -50,7 +50,13 @@ def test_linear_interpolation_is_not_enough():
     signals = plane_wave(phi, np.arange(3000) / FS)
     angles = np.radians(np.linspace(-90, 90, 361))
     beams = delay_and_sum(
-        signals, sample_rate=FS, element_x=ARRAY.element_x, angles=angles, sound_speed=C, n_taps=2
+        signals,
+        sample_rate=FS,
+        element_x=ARRAY.element_x,
+        angles=angles,
+        sound_speed=C,
+        n_taps=2,
+        interpolation="lagrange",
     )
     amplitude = np.sqrt(2 * np.mean(beams[:, 400:2600] ** 2, axis=1))
     expected = np.abs(sonarsim.beam_pattern(angles, phi))

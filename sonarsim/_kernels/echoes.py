@@ -46,38 +46,95 @@ def eq2_weight(
     r = math.sqrt(dx * dx + dz * dz)
     psi = half_phase * (dx / r - sin_angle)
     amplitude = array_factor(psi, n_elements)[0] * math.exp(-absorption_neper * 2.0 * r) / (r * r)
-    phase_re = math.cos(2.0 * psi * centre_offset)
-    phase_im = math.sin(2.0 * psi * centre_offset)
+    phasc_re = math.cos(2.0 * psi * centre_offset)
+    phasc_im = math.sin(2.0 * psi * centre_offset)
     return (
-        amplitude * (reflectivity_re * phase_re - reflectivity_im * phase_im),
-        amplitude * (reflectivity_re * phase_im + reflectivity_im * phase_re),
+        amplitude * (reflectivity_re * phasc_re - reflectivity_im * phasc_im),
+        amplitude * (reflectivity_re * phasc_im + reflectivity_im * phasc_re),
         r,
     )
 
 
+STREAMS = 4  # interleaved recurrences per pulse: independent chains the CPU overlaps
+
+
 @njit(**JIT_OPTIONS)
-def add_pulse(out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate):
-    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span."""
+def pulse_constants(omega, sigma, sample_rate):
+    """What every pulse of a record shares: kappa = exp(-dt^2 / sigma^2) and the rotations
+    e^{i omega dt} and e^{i omega 4 dt} (computed once per kernel call, not per pulse)."""
+    dt = 1.0 / sample_rate
+    step = STREAMS * dt
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    return (
+        kappa,
+        math.cos(omega * dt),
+        math.sin(omega * dt),
+        math.cos(omega * step),
+        math.sin(omega * step),
+    )
+
+
+@njit(**JIT_OPTIONS)
+def add_pulse(
+    out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate, constants
+):
+    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span.
+
+    The window's samples are split into STREAMS interleaved sequences (n = first + s + 4 j),
+    each advanced by the recurrence with step 4 dt; their start values come from the 1-step
+    recurrence. Four independent multiply chains instead of one: the loop is no longer bound
+    by the latency of a complex multiply."""
     dt = 1.0 / sample_rate
     first, last = pulse_window(tau, half_span, start_time, sample_rate, out_row.shape[0])
     if first > last:
         return
     inv_two_sigma2 = 0.5 / (sigma * sigma)
-    kappa = math.exp(-dt * dt / (sigma * sigma))
-    rot_re = math.cos(omega * dt)
-    rot_im = math.sin(omega * dt)
+    kappa, rot_re, rot_im, rot4_re, rot4_im = constants
     u = start_time + first * dt - tau
     envelope = math.exp(-u * u * inv_two_sigma2)
-    c_re = envelope * math.cos(omega * u)
-    c_im = envelope * math.sin(omega * u)
-    rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
-    for n in range(first, last + 1):
-        out_row[n] += weight_re * c_re - weight_im * c_im
-        # advance: c <- c * rho * e^{i omega dt}
-        next_re = (c_re * rot_re - c_im * rot_im) * rho
-        c_im = (c_re * rot_im + c_im * rot_re) * rho
-        c_re = next_re
-        rho *= kappa
+    a_re = envelope * math.cos(omega * u)
+    a_im = envelope * math.sin(omega * u)
+    rho1 = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)  # g(u + dt) / g(u)
+    # a 4-sample step: ra = g(u + 4 dt) / g(u) = rho1^4 kappa^6; kappa^4 larger per stream
+    # and kappa^16 larger per step
+    kappa2 = kappa * kappa
+    kappa_stream = kappa2 * kappa2
+    kappa_step = kappa_stream * kappa_stream * kappa_stream * kappa_stream
+    rho2 = rho1 * rho1
+    ra = rho2 * rho2 * kappa_stream * kappa2
+    rb = ra * kappa_stream
+    rc = rb * kappa_stream
+    rd = rc * kappa_stream
+    # streams b, c, d start 1, 2, 3 samples later: one 1-step recurrence each
+    b_re, b_im = (a_re * rot_re - a_im * rot_im) * rho1, (a_re * rot_im + a_im * rot_re) * rho1
+    rho1 *= kappa
+    c_re, c_im = (b_re * rot_re - b_im * rot_im) * rho1, (b_re * rot_im + b_im * rot_re) * rho1
+    rho1 *= kappa
+    d_re, d_im = (c_re * rot_re - c_im * rot_im) * rho1, (c_re * rot_im + c_im * rot_re) * rho1
+    count = last - first + 1
+    n = first
+    for _ in range(count // STREAMS):
+        out_row[n] += weight_re * a_re - weight_im * a_im
+        out_row[n + 1] += weight_re * b_re - weight_im * b_im
+        out_row[n + 2] += weight_re * c_re - weight_im * c_im
+        out_row[n + 3] += weight_re * d_re - weight_im * d_im
+        a_re, a_im = (a_re * rot4_re - a_im * rot4_im) * ra, (a_re * rot4_im + a_im * rot4_re) * ra
+        b_re, b_im = (b_re * rot4_re - b_im * rot4_im) * rb, (b_re * rot4_im + b_im * rot4_re) * rb
+        c_re, c_im = (c_re * rot4_re - c_im * rot4_im) * rc, (c_re * rot4_im + c_im * rot4_re) * rc
+        d_re, d_im = (d_re * rot4_re - d_im * rot4_im) * rd, (d_re * rot4_im + d_im * rot4_re) * rd
+        ra *= kappa_step
+        rb *= kappa_step
+        rc *= kappa_step
+        rd *= kappa_step
+        n += STREAMS
+    # the last count % 4 samples continue streams a, b, c in order
+    tail = count % STREAMS
+    if tail > 0:
+        out_row[n] += weight_re * a_re - weight_im * a_im
+    if tail > 1:
+        out_row[n + 1] += weight_re * b_re - weight_im * b_im
+    if tail > 2:
+        out_row[n + 2] += weight_re * c_re - weight_im * c_im
 
 
 @njit(parallel=True, **JIT_OPTIONS)
@@ -102,6 +159,7 @@ def synthesize(
     """Element signals (n_elements, n_samples) written into ``out`` (added to it)."""
     n_elements = out.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    constants = pulse_constants(omega, sigma, sample_rate)
     for l in prange(n_elements):
         for m in range(scatterer_x.shape[0]):
             dx_tx = scatterer_x[m] - source_x
@@ -122,6 +180,7 @@ def synthesize(
                 half_span,
                 start_time,
                 sample_rate,
+                constants,
             )
 
 
@@ -154,6 +213,7 @@ def synthesize_beams(
     gains the phase e^{i 2 psi centre_offset}: used for split-aperture detection."""
     n_beams = out.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    constants = pulse_constants(omega, sigma, sample_rate)
     for a in prange(n_beams):
         for m in range(scatterer_x.shape[0]):
             weight_re, weight_im, r = eq2_weight(
@@ -177,6 +237,7 @@ def synthesize_beams(
                 half_span,
                 start_time,
                 sample_rate,
+                constants,
             )
 
 
