@@ -7,9 +7,10 @@ from importlib.metadata import PackageNotFoundError, version
 
 from .array import LineArray, beam_pattern, beam_pattern_derivative
 from .beamforming import delay_and_sum
-from .detection import Triplets, detect, envelope
+from .detection import Triplets, detect, envelope, envelope_peaks
 from .echoes import synthesize_echoes
 from .errors import ScenarioError, SonarsimInputError
+from .gpu import gpu_status
 from .imaging import Ping, PingConfig, ping
 from .mission import MissionResult, run_mission
 from .profile import Profile, grid_profile
@@ -54,6 +55,8 @@ __all__ = [
     "delay_and_sum",
     "detect",
     "envelope",
+    "envelope_peaks",
+    "gpu_status",
     "grid_profile",
     "ping",
     "seabed_scatterers",

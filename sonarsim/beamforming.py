@@ -7,6 +7,7 @@ import numpy as np
 from ._kernels.das import delay_and_sum_focused, delay_and_sum_plane
 from ._kernels.das_polyphase import delay_and_sum_polyphase
 from .errors import SonarsimInputError
+from .gpu import delay_and_sum_gpu
 
 DEFAULT_TAPS = 6
 DEFAULT_UPSAMPLING = 8
@@ -35,6 +36,7 @@ def delay_and_sum(
     n_taps=DEFAULT_TAPS,
     interpolation="polyphase",
     upsampling=DEFAULT_UPSAMPLING,
+    device="cpu",
 ):
     """Beam signals b(t, theta) = sum_l w_l p_l(t + tau_l(theta)).
 
@@ -54,6 +56,8 @@ def delay_and_sum(
         beam; about 4x faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or
         "lagrange" (n_taps-point Lagrange per beam and element; always used by focus="near")
     upsampling : int, 2..64: sub-sample phases of the polyphase bank
+    device : "cpu" or "gpu" (plane waves, numba.cuda, n_taps-point Lagrange; a clear error
+        where no CUDA GPU is present: see sonarsim.gpu_status())
 
     Returns
     -------
@@ -93,9 +97,15 @@ def delay_and_sum(
     if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
         raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
     out = np.zeros((angles.shape[0], signals.shape[1]), dtype=signals.dtype)
+    if device not in ("cpu", "gpu"):
+        raise SonarsimInputError(f"device = {device!r}: must be 'cpu' or 'gpu'")
+    if device == "gpu" and focus != "plane":
+        raise SonarsimInputError("device='gpu' beamforms plane waves only (focus='plane')")
     if focus == "plane":
         delays = np.ascontiguousarray(plane_wave_delays(element_x, angles, sound_speed))
         delays *= sample_rate
+        if device == "gpu":
+            return delay_and_sum_gpu(signals, delays, weights, n_taps)
         if interpolation == "polyphase":
             delay_and_sum_polyphase(
                 signals, delays, weights, n_taps, upsampling, POLYPHASE_BLOCK, out

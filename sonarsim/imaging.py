@@ -53,6 +53,9 @@ class PingConfig:
     n_taps : int, Lagrange points of the fractional delays
     baseband_rate : float, Hz, complex sample rate of mode "baseband" (default 500 kHz,
         5 x the pulse bandwidth: 1.5 mm range samples)
+    range_gating : bool, modes "signal" and "iq": synthesise, beamform and detect only the
+        part of the range gate where echoes can arrive (see ``echo_gate``); the beams and
+        envelopes are zero elsewhere, where without gating they would hold noise only
     """
 
     mode: str = "signal"
@@ -66,6 +69,7 @@ class PingConfig:
     absorption_db_per_m: float | None = None
     n_taps: int = 6
     baseband_rate: float = 500e3
+    range_gating: bool = True
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -191,10 +195,46 @@ def _beam_level(
     return out
 
 
-def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
-    """Element signals (Ns, N_rf) of one ping over the range gate, after TVG and noise."""
+GATE_MARGIN = 256
+"""RF samples kept beyond the span where echoes can arrive: more than the largest steering
+delay across the array (69 samples at +-45 deg), the interpolation taps and the envelope
+filter's half length, so the gated beams equal the ungated ones inside the gate."""
+
+
+def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
+    """(first, count): the RF samples of the range gate where echoes can arrive.
+
+    Conservative bounds from the geometry: an echo of scatterer m reaches element l at
+    (r_tx + r_rx) / c with |r_rx - r_tx| <= max |x_l|, and lasts +- the pulse's half span;
+    GATE_MARGIN samples are added on both sides and ``first`` is rounded down to a multiple
+    of ``align`` (so decimated samples stay on the ungated grid). Without range gating, or
+    when no echo can reach the gate, the whole gate."""
+    start, n = config.window(array.sound_speed)
+    n_rf = n * config.decimation if config.mode == "iq" else n
+    x, z, _ = scatterers
+    if not config.range_gating or x.size == 0:
+        return 0, n_rf
+    r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
+    aperture = float(np.max(np.abs(array.element_x)))
+    half_span = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth).half_span
+    earliest = (2.0 * r_tx.min() - aperture) / array.sound_speed - half_span
+    latest = (2.0 * r_tx.max() + aperture) / array.sound_speed + half_span
+    first = math.floor((earliest - start) * config.sample_rate) - GATE_MARGIN
+    last = math.ceil((latest - start) * config.sample_rate) + GATE_MARGIN
+    first = max(0, first // align * align)
+    last = min(n_rf, last)
+    if last <= first:
+        return 0, n_rf
+    return first, last - first
+
+
+def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng, gate=None):
+    """Element signals (Ns, count) of one ping over ``gate`` = (first, count) RF samples of
+    the range gate (None: all of it), after TVG and noise."""
     x, z, reflectivity = scatterers
     start, n = config.window(array.sound_speed)
+    if gate is None:
+        gate = (0, n * config.decimation if config.mode == "iq" else n)
     absorption = config.absorption_db_per_m
     if absorption is None:
         absorption = float(francois_garrison(array.frequency))
@@ -207,8 +247,8 @@ def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         array=array,
         pulse=ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth),
         sample_rate=config.sample_rate,
-        start_time=start,
-        n_samples=n * config.decimation if config.mode == "iq" else n,
+        start_time=start + gate[0] / config.sample_rate,
+        n_samples=gate[1],
         absorption_db_per_m=absorption,
         tvg=True,
         noise_level=config.noise_level,
@@ -218,9 +258,13 @@ def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
 
 def _peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """The paper's chain with the peak detector: one full-array delay-and-sum, then the fused
-    envelope/peak kernel (no Hilbert transform, no half-array beams)."""
-    signals = element_signals(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
-    start, _ = config.window(array.sound_speed)
+    envelope/peak kernel (no Hilbert transform, no half-array beams); range-gated."""
+    decimation = max(1, round(config.sample_rate / array.frequency))
+    gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=decimation)
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
+    )
+    start, n = config.window(array.sound_speed)
     beams = delay_and_sum(
         signals,
         sample_rate=config.sample_rate,
@@ -229,21 +273,30 @@ def _peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         sound_speed=array.sound_speed,
         n_taps=config.n_taps,
     )
-    decimation = max(1, round(config.sample_rate / array.frequency))
-    envelopes, index, strength = envelope_peaks(
+    gated, index, strength = envelope_peaks(
         beams,
         sample_rate=config.sample_rate,
         carrier=array.frequency,
-        start_time=start,
+        start_time=start + gate[0] / config.sample_rate,
         decimation=decimation,
     )
+    envelopes = np.zeros((beams.shape[0], -(-n // decimation)))
+    offset = gate[0] // decimation
+    envelopes[:, offset : offset + gated.shape[1]] = gated[:, : envelopes.shape[1] - offset]
     valid = strength > 0
-    t_star = start + index / config.sample_rate
+    t_star = start + (gate[0] + index) / config.sample_rate
     triplets = Triplets(
         angle=config.angles, range=0.5 * array.sound_speed * t_star, strength=strength, valid=valid
     )
     rate = config.sample_rate / decimation
     return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate)
+
+
+def _embed(gated, offset, length):
+    """``gated`` (A, m) placed at ``offset`` in zeros of shape (A, length)."""
+    full = np.zeros((gated.shape[0], length), dtype=gated.dtype)
+    full[:, offset : offset + gated.shape[1]] = gated[:, : length - offset]
+    return full
 
 
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
@@ -261,8 +314,10 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     angles = config.angles
     half = array.n_elements // 2
     if config.mode in ("signal", "iq"):
+        align = config.decimation if config.mode == "iq" else 1
+        gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=align)
         signals = element_signals(
-            scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+            scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
         )
         parts = (slice(0, half), slice(half, array.n_elements))
         if config.mode == "iq":
@@ -271,28 +326,35 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
                 sample_rate=config.sample_rate,
                 carrier=array.frequency,
                 decimation=config.decimation,
-                start_time=start,
+                start_time=start + gate[0] / config.sample_rate,
             )
             return tuple(
-                delay_and_sum_iq(
-                    iq[part],
-                    sample_rate=config.rate,
-                    element_x=array.element_x[part],
-                    angles=angles,
-                    sound_speed=array.sound_speed,
-                    carrier=array.frequency,
+                _embed(
+                    delay_and_sum_iq(
+                        iq[part],
+                        sample_rate=config.rate,
+                        element_x=array.element_x[part],
+                        angles=angles,
+                        sound_speed=array.sound_speed,
+                        carrier=array.frequency,
+                    ),
+                    gate[0] // config.decimation,
+                    n,
                 )
                 for part in parts
             ) + (start,)
         return tuple(
-            delay_and_sum(
-                signals[part],
-                sample_rate=config.sample_rate,
-                element_x=array.element_x[part],
-                angles=angles,
-                sound_speed=array.sound_speed,
-                start_time=start,
-                n_taps=config.n_taps,
+            _embed(
+                delay_and_sum(
+                    signals[part],
+                    sample_rate=config.sample_rate,
+                    element_x=array.element_x[part],
+                    angles=angles,
+                    sound_speed=array.sound_speed,
+                    n_taps=config.n_taps,
+                ),
+                gate[0],
+                n,
             )
             for part in parts
         ) + (start,)

@@ -16,7 +16,8 @@ project's choice where the paper is silent; see MODEL.md):
               ("peak", "centroid", "phase"), noise_level, angles ([start, stop, step], deg),
               min_range / max_range (m), sample_rate / baseband_rate / bandwidth (Hz),
               ping_interval (s), scatterer_spacing (m), cell_size (m), prior_elevation (m),
-              mosaic_resolution (m), store_envelopes (keep every ping's beam envelopes)
+              mosaic_resolution (m), store_envelopes (keep every ping's beam envelopes),
+              range_gating (signal/iq modes: process only the samples where echoes can arrive)
 
 Any bad value raises ScenarioError naming the key, the value and what would be valid.
 """
@@ -173,6 +174,7 @@ class ImagingConfig:
     prior_elevation: float = 0.0
     mosaic_resolution: float = 0.05
     store_envelopes: bool = False
+    range_gating: bool = True
 
     def ping_config(self):
         """The PingConfig of each ping."""
@@ -188,6 +190,7 @@ class ImagingConfig:
             noise_level=self.noise_level,
             detector=self.detector,
             baseband_rate=self.baseband_rate,
+            range_gating=self.range_gating,
         )
 
 
@@ -340,6 +343,7 @@ def _validate_imaging(raw, sensor, simulation):
         prior_elevation=_real(*get("prior_elevation")),
         mosaic_resolution=_real(*get("mosaic_resolution"), low=1e-3, high=10.0),
         store_envelopes=_boolean(*get("store_envelopes")),
+        range_gating=_boolean(*get("range_gating")),
     )
 
 

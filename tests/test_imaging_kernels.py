@@ -198,6 +198,7 @@ def test_focused_beam_of_a_near_point_peaks_at_its_range(rng):
         (dict(focus="far"), "focus"),
         (dict(interpolation="sinc"), "interpolation"),
         (dict(upsampling=1), "upsampling"),
+        (dict(device="tpu"), "device"),
         (dict(signals=np.full((3, 10), np.nan)), "NaN"),
     ],
 )

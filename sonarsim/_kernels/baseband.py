@@ -41,21 +41,39 @@ def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
 
 @njit(parallel=True, **JIT_OPTIONS)
 def delay_and_sum_baseband(signals, delays, phases, weights, n_taps, out):
-    """signals (L, N) complex, delays (A, L) samples, phases (A, L) complex, out (A, N)."""
+    """signals (L, N) complex, delays (A, L) samples, phases (A, L) complex, out (A, N).
+
+    Per (beam, element): the complex taps scale x Lagrange weights, then one streaming
+    multiply-add per tap over the outputs whose taps all fall inside the record (no bounds
+    tests, no reduction to reorder), and the few edge outputs tap by tap."""
     n_beams = delays.shape[0]
     n_elements, n_samples = signals.shape
     offset = n_taps // 2 - 1
     for a in prange(n_beams):
         coefficients = np.empty(n_taps)
+        taps = np.empty(n_taps, dtype=np.complex128)
+        row = out[a]
         for l in range(n_elements):
             shift = math.floor(delays[a, l])
             lagrange_coefficients(delays[a, l] - shift, n_taps, coefficients)
             scale = weights[l] * phases[a, l]
+            for k in range(n_taps):
+                taps[k] = scale * coefficients[k]
             base = shift - offset
+            n_low = min(n_samples, max(0, -base))
+            n_high = max(n_low, min(n_samples, n_samples - base - n_taps + 1))
+            for k in range(n_taps):
+                tap = taps[k]
+                source = signals[l, base + k + n_low : base + k + n_high]
+                target = row[n_low:n_high]
+                for n in range(n_high - n_low):
+                    target[n] += tap * source[n]
             for n in range(n_samples):
+                if n_low <= n < n_high:
+                    continue
                 acc = 0j
                 for k in range(n_taps):
                     index = base + n + k
                     if 0 <= index < n_samples:
-                        acc += coefficients[k] * signals[l, index]
-                out[a, n] += scale * acc
+                        acc += taps[k] * signals[l, index]
+                row[n] += acc

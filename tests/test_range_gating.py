@@ -1,0 +1,72 @@
+"""Range gating: only the samples where echoes can arrive are synthesised and processed, and
+inside them the result is the ungated one."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim.errors import ScenarioError
+from sonarsim.imaging import GATE_MARGIN, PingConfig, echo_gate, element_signals, ping
+
+ARRAY = sonarsim.LineArray()
+
+
+def patch_of_seabed(rng):
+    """Scatterers on a random 1.5 m patch of a random slope below a vehicle at 30 m."""
+    x0 = rng.uniform(-8, 6.5)
+    slope = rng.uniform(-2.5, 2.5)
+    return sonarsim.seabed_scatterers(
+        (x0, x0 + 1.5), lambda x: 5.0 + slope * x, spacing=1.5e-3, rng=rng
+    )
+
+
+@pytest.mark.parametrize("mode", ["signal", "iq"])
+def test_the_gate_holds_every_echo_sample_with_margin(rng, mode):
+    scatterers = patch_of_seabed(rng)
+    config = PingConfig(mode=mode, noise_level=0.0)
+    vehicle_x = rng.uniform(-2, 2)
+    full = element_signals(scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None)
+    first, count = echo_gate(scatterers, vehicle_x, 30.0, config=config, array=ARRAY)
+    present = np.flatnonzero(np.any(full != 0, axis=0))
+    assert present.size > 0
+    assert first + GATE_MARGIN <= present[0] and present[-1] < first + count - GATE_MARGIN
+    assert count < full.shape[1] / 4  # the point: most of the 2-35 m gate is empty water
+    # synthesised over the gate only: the same samples
+    gated = element_signals(
+        scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None, gate=(first, count)
+    )
+    # (the same up to the rounding of t_n - tau, which starts from another sample 0)
+    np.testing.assert_allclose(
+        gated, full[:, first : first + count], rtol=0, atol=1e-9 * np.abs(full).max()
+    )
+
+
+@pytest.mark.parametrize(
+    "mode, detector", [("signal", "peak"), ("signal", "phase"), ("iq", "peak")]
+)
+def test_gated_ping_equals_the_ungated_ping_without_noise(rng, mode, detector):
+    scatterers = patch_of_seabed(rng)
+    config = PingConfig(mode=mode, detector=detector, noise_level=0.0, angles_deg=(-40, 40, 4))
+    ungated_config = dataclasses.replace(config, range_gating=False)
+    vehicle_x = rng.uniform(-2, 2)
+    gated = ping(scatterers, vehicle_x, 30.0, config=config)
+    ungated = ping(scatterers, vehicle_x, 30.0, config=ungated_config)
+    assert gated.envelopes.shape == ungated.envelopes.shape
+    scale = ungated.envelopes.max()
+    np.testing.assert_allclose(gated.envelopes, ungated.envelopes, atol=1e-9 * scale)
+    for field in ("range", "strength"):
+        np.testing.assert_allclose(
+            getattr(gated.triplets, field), getattr(ungated.triplets, field), rtol=1e-9
+        )
+    np.testing.assert_array_equal(gated.triplets.valid, ungated.triplets.valid)
+
+
+def test_scenario_switches_gating(paper):
+    on = sonarsim.parse_scenario("[imaging]\nenabled = true\n")
+    off = sonarsim.parse_scenario("[imaging]\nenabled = true\nrange_gating = false\n")
+    assert on.imaging.ping_config().range_gating
+    assert not off.imaging.ping_config().range_gating
+    with pytest.raises(ScenarioError, match="range_gating"):
+        sonarsim.parse_scenario("[imaging]\nrange_gating = 3\n")
