@@ -1,8 +1,9 @@
 """Scaling: time against beams, samples and elements (delay-and-sum) and scatterers (echo
 synthesis), each varied alone around the reference problem; each should be linear.
 
-Prints, per series, the log-log slope (1 = linear) and the R^2 of a straight line
-t = t0 + b x, and draws docs/scaling.png (or --plot PATH).
+Prints, per series, the R^2 of a straight line t = t0 + b x (1 = linear; t0 is the fixed
+cost, e.g. the polyphase bank that does not depend on the number of beams) and the log-log
+slope, and draws docs/scaling.png (or --plot PATH): the points and the fitted lines.
 
     python -m benchmarks.scaling [--quick] [--plot PATH] [--json PATH]
 """
@@ -94,12 +95,16 @@ def plot(results, path):
         "scatterers": "synthesis: scatterers (40 el., 20k)",
     }
     for ax, (name, series) in zip(axes, results.items(), strict=True):
-        x, t = np.array(series["x"], float), np.array(series["seconds"])
-        ax.loglog(x, t * 1e3, "o-", label="measured")
-        ax.loglog(x, t[0] * 1e3 * x / x[0], "--", color="0.5", label="linear from the first")
+        x, t = np.array(series["x"], float), np.array(series["seconds"]) * 1e3
+        slope, intercept = np.polyfit(x, t, 1)
+        line = np.linspace(0, x.max() * 1.05, 50)
+        ax.plot(line, intercept + slope * line, "--", color="0.5", label="t0 + b x (fit)")
+        ax.plot(x, t, "o", label="measured")
+        ax.set_xlim(0, None)
+        ax.set_ylim(0, None)
         ax.set_xlabel(labels[name])
-        ax.set_title(f"slope {series['slope']:.2f}, R² {series['r2']:.4f}", fontsize=10)
-        ax.grid(True, which="both", alpha=0.3)
+        ax.set_title(f"R² {series['r2']:.4f}; t0 = {intercept:.1f} ms", fontsize=10)
+        ax.grid(True, alpha=0.3)
     axes[0].set_ylabel("median time, ms")
     axes[0].legend(fontsize=8)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -341,8 +341,8 @@ def peer_section(table, array, signals, beams, peer_root, repeats, results):
         )
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def main(argv=None, prog="python -m benchmarks"):
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, no slow twins")
     parser.add_argument("--peers", action="store_true", help="also run acoular, arlpy, PyMUST")
     parser.add_argument("--peer-envs", type=Path, default=ROOT / ".peers")

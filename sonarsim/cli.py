@@ -52,7 +52,28 @@ def _parser():
         help="LocalCluster worker processes (default: the number of cores)",
     )
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    commands.add_parser(
+        "bench",
+        help="the benchmark suite (source checkout only): kernels, twins, peers, floors",
+        description="Runs python -m benchmarks from the source checkout; options as there "
+        "(--quick, --peers, --peer-envs DIR, --json PATH, --no-start).",
+    )
     return parser
+
+
+def _bench(args):
+    """The suite lives in benchmarks/ of the source tree, which is not installed."""
+    root = Path(__file__).resolve().parent.parent
+    if not (root / "benchmarks" / "suite.py").is_file():
+        raise SonarsimInputError(
+            "sonarsim bench needs the source checkout (benchmarks/ is not part of the "
+            "installed package): pip install -e . from a clone"
+        )
+    if str(root) not in sys.path:
+        sys.path.insert(0, str(root))
+    from benchmarks.suite import main as suite_main
+
+    return suite_main(args.options, prog="sonarsim bench")
 
 
 def _sweep(args):
@@ -132,9 +153,14 @@ def _run(args):
 
 def main(argv=None):
     """Entry point; returns the exit status (2 for bad input, with a one-line message)."""
-    args = _parser().parse_args(argv)
+    parser = _parser()
+    args, options = parser.parse_known_args(argv)
+    if options and args.command != "bench":
+        parser.error(f"unrecognized arguments: {' '.join(options)}")
+    args.options = options  # the suite's own options (sonarsim bench ...)
     try:
-        return _run(args) if args.command == "run" else _sweep(args)
+        commands = {"run": _run, "sweep": _sweep, "bench": _bench}
+        return commands[args.command](args)
     except DyncovInputError as exc:  # every input error of sonarsim and dyncov
         print(f"sonarsim: error: {exc}", file=sys.stderr)
         return 2
