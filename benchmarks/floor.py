@@ -27,19 +27,36 @@ sys.path.insert(0, str(ROOT))
 from benchmarks._timing import median_time  # noqa: E402
 
 START_SCRIPT = """
-import time
+import json, time
 t0 = time.perf_counter()
 import numpy as np
 import sonarsim
-t1 = time.perf_counter()
-sonarsim.beam_pattern(np.linspace(-1, 1, 11))
-s = np.random.default_rng(0).normal(size=(40, 2000))
-sonarsim.delay_and_sum(s, sample_rate=5e6, element_x=sonarsim.LineArray().element_x,
-                       angles=[0.0, 0.1], sound_speed=1500.0)
-sonarsim.run_mission(sonarsim.parse_scenario(
-    "[seabed]\\nn_points = 101\\n[simulation]\\nduration = 0.1\\n"))
-t2 = time.perf_counter()
-print(t1 - t0, t2 - t1)
+from sonarsim.baseband import delay_and_sum_iq, demodulate
+imported = time.perf_counter() - t0
+rng = np.random.default_rng(0)
+array = sonarsim.LineArray()
+signals = rng.normal(size=(40, 2000))
+das = dict(sample_rate=5e6, element_x=array.element_x, angles=[0.0, 0.1], sound_speed=1500.0)
+calls = {
+    "beam pattern": lambda: sonarsim.beam_pattern(np.linspace(-1, 1, 11)),
+    "DAS polyphase": lambda: sonarsim.delay_and_sum(signals, **das),
+    "DAS Lagrange": lambda: sonarsim.delay_and_sum(signals, interpolation="lagrange", **das),
+    "echo synthesis": lambda: sonarsim.synthesize_echoes(
+        np.array([0.1]), np.array([-2.0]), np.array([1.0 + 0j]), vehicle_x=0.0,
+        vehicle_z=0.0, n_samples=2000, start_time=2 * 1.5 / 1500, noise_level=0.0),
+    "envelope/peak": lambda: sonarsim.envelope_peaks(signals, sample_rate=5e6, carrier=5e5),
+    "baseband": lambda: delay_and_sum_iq(
+        demodulate(signals, sample_rate=5e6, carrier=5e5), sample_rate=5e5,
+        element_x=array.element_x, angles=[0.0], sound_speed=1500.0, carrier=5e5),
+    "mission step loop": lambda: sonarsim.run_mission(sonarsim.parse_scenario(
+        "[seabed]\\nn_points = 101\\n[simulation]\\nduration = 0.1\\n")),
+}
+first = {}
+for name, call in calls.items():
+    start = time.perf_counter()
+    call()
+    first[name] = time.perf_counter() - start
+print(json.dumps({"import": imported, "first_calls": first}))
 """
 
 
@@ -58,7 +75,8 @@ def copy_bandwidth(n_bytes=512 * 2**20):
 
 
 def start_times():
-    """(import s, first calls s) with an empty and then with the filled Numba cache."""
+    """{"cold": ..., "warm": ...}: import sonarsim and the first call of each kernel (s), in
+    a fresh interpreter with an empty Numba cache, then again with the cache it filled."""
     results = {}
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
@@ -71,8 +89,18 @@ def start_times():
                 text=True,
                 check=True,
             )
-            results[label] = [float(v) for v in done.stdout.split()]
+            results[label] = json.loads(done.stdout.strip().splitlines()[-1])
     return results
+
+
+def print_start_times(starts):
+    for label, times in starts.items():
+        calls = ", ".join(f"{name} {t:.2f}" for name, t in times["first_calls"].items())
+        total = sum(times["first_calls"].values())
+        print(
+            f"{label} start: import sonarsim {times['import']:.2f} s; first calls "
+            f"{total:.2f} s ({calls})"
+        )
 
 
 def main(argv=None):
@@ -105,11 +133,7 @@ def main(argv=None):
         print(f"DAS {np.dtype(dtype).name}: {seconds * 1e3:.1f} ms = {seconds / floor:.1f} x floor")
     started = time.perf_counter()
     starts = start_times()
-    for label, (imported, first) in starts.items():
-        print(
-            f"{label} start: import sonarsim {imported:.2f} s, first calls (beam pattern, "
-            f"DAS, a mission step loop) {first:.2f} s"
-        )
+    print_start_times(starts)
     results["start"] = starts
     print(f"(start measurements took {time.perf_counter() - started:.0f} s)")
     if argv and "--json" in argv:

@@ -25,7 +25,12 @@ if str(ROOT) not in sys.path:
 
 from benchmarks import problems  # noqa: E402
 from benchmarks._timing import median_time  # noqa: E402
-from benchmarks.floor import copy_bandwidth, matmul_flops, start_times  # noqa: E402
+from benchmarks.floor import (  # noqa: E402
+    copy_bandwidth,
+    matmul_flops,
+    print_start_times,
+    start_times,
+)
 
 
 def once(function):
@@ -232,6 +237,75 @@ def ping_section(table, array, rng, quick, results):
         results[f"ping_{mode}_s"] = seconds
 
 
+def processing_section(table, array, rng, repeats, results):
+    """After echo synthesis: RF (DAS + fused envelope/peak) against complex baseband
+    (demodulation + phase-corrected DAS + |b| and its maximum), on the same element signals
+    of one gated paper ping."""
+    from sonarsim.baseband import delay_and_sum_iq, demodulate
+    from sonarsim.beamforming import delay_and_sum
+    from sonarsim.detection import envelope_peaks
+    from sonarsim.imaging import PingConfig, echo_gate, element_signals
+    from sonarsim.seabed import seabed_scatterers
+
+    scatterers = seabed_scatterers(
+        (-10.5, 10.5), lambda x: 2.5 * np.abs(x), spacing=array.wavelength / 2, rng=rng
+    )
+    config = PingConfig(mode="iq", detector="peak")
+    gate = echo_gate(scatterers, 0.0, 30.0, config=config, array=array, align=config.decimation)
+    signals = element_signals(scatterers, 0.0, 30.0, config=config, array=array, rng=rng, gate=gate)
+    start = config.window(array.sound_speed)[0] + gate[0] / config.sample_rate
+    angles = config.angles
+
+    def rf():
+        beams = delay_and_sum(
+            signals,
+            sample_rate=config.sample_rate,
+            element_x=array.element_x,
+            angles=angles,
+            sound_speed=array.sound_speed,
+        )
+        return envelope_peaks(
+            beams, sample_rate=config.sample_rate, carrier=array.frequency, start_time=start
+        )
+
+    def iq():
+        baseband = demodulate(
+            signals,
+            sample_rate=config.sample_rate,
+            carrier=array.frequency,
+            decimation=config.decimation,
+            start_time=start,
+        )
+        beams = delay_and_sum_iq(
+            baseband,
+            sample_rate=config.rate,
+            element_x=array.element_x,
+            angles=angles,
+            sound_speed=array.sound_speed,
+            carrier=array.frequency,
+        )
+        envelope = np.abs(beams)
+        return envelope, np.argmax(envelope, axis=1)
+
+    name = f"ping processing {angles.size} x 40 x {signals.shape[1]:,}"
+    t_rf = median_time(rf, repeats=repeats)
+    t_iq = median_time(iq, repeats=repeats)
+    table.add(name, "RF: DAS + fused envelope", t_rf)
+    table.add(name, "IQ: demod + IQ DAS + |b|", t_iq, ours=t_rf, note="(ratio to RF)")
+    # the same triplets: ranges within the range resolution where both see an echo
+    _, index_rf, _ = rf()
+    _, index_iq = iq()
+    range_rf = 0.5 * array.sound_speed * index_rf / config.sample_rate
+    range_iq = 0.5 * array.sound_speed * index_iq / config.rate
+    resolution = 0.5 * array.sound_speed / config.bandwidth
+    within = float(np.mean(np.abs(range_rf - range_iq) <= resolution))
+    print(
+        f"  RF and IQ ranges within the {resolution * 1e3:.1f} mm resolution on "
+        f"{within * 100:.0f} % of the beams"
+    )
+    results.update(processing_rf_s=t_rf, processing_iq_s=t_iq, rf_iq_range_agreement=within)
+
+
 def coverage_section(table, array, rng, repeats, results):
     from benchmarks.bench_coverage_step import measure_case
     from sonarsim import BeamPatternSensor
@@ -378,6 +452,7 @@ def main(argv=None, prog="python -m benchmarks"):
     beams = envelope_section(table, floor, array, signals, repeats, results)
     synthesis_section(table, floor, array, rng, repeats, args.quick, results)
     ping_section(table, array, rng, args.quick, results)
+    processing_section(table, array, rng, repeats, results)
     coverage_section(table, array, rng, repeats, results)
     if args.peers:
         peer_section(table, array, signals, beams, args.peer_envs, 3, results)
@@ -387,8 +462,7 @@ def main(argv=None, prog="python -m benchmarks"):
     if not args.no_start:
         starts = start_times()
         results["start"] = starts
-        for label, (imported, first) in starts.items():
-            print(f"{label} start: import sonarsim {imported:.2f} s, first calls {first:.2f} s")
+        print_start_times(starts)
     results["rows"] = table.rows
     results["wall_s"] = time.perf_counter() - started
     print(

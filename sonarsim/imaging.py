@@ -1,7 +1,9 @@
 """One ping of a vehicle's sonar and its triplets, at one of three levels of fidelity.
 
 - "signal": echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
-  -> analytic signal -> triplets (the reference).
+  -> envelope -> triplets (the reference). With the paper's peak detector the full array is
+  beamformed once and the fused envelope/peak kernel finds the maxima; the other detectors
+  form the half-array beams and their analytic signals (FFT Hilbert).
 - "iq": the same element signals demodulated to complex baseband (mixing, low-pass FIR and
   decimation to ``baseband_rate``), then delay-and-sum with phase-corrected delays; the
   envelope is |b|, no Hilbert transform.
@@ -11,7 +13,9 @@
   e^{-i omega tau} carried by each scatterer's weight), so the pulse spans ~10x fewer samples
   and no Hilbert transform is needed: the fast mode of closed-loop missions.
 
-Every mode forms the left- and right-half beams (split aperture); the full beam is their sum.
+Every mode but "signal" with the peak detector forms the left- and right-half beams (split
+aperture); the full beam is their sum. Modes "signal" and "iq" are range-gated by default:
+only the samples where echoes can arrive are synthesised and processed (``echo_gate``).
 """
 
 import math

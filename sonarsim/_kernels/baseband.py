@@ -30,12 +30,21 @@ def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
             acc_re = 0.0
             acc_im = 0.0
             first = m * decimation - centre
-            for k in range(n_taps):
-                n = first + k
-                if 0 <= n < n_samples:
-                    value = taps[k] * signals[l, n]
-                    acc_re += value * mixer_re[n]
-                    acc_im += value * mixer_im[n]
+            if 0 <= first and first + n_taps <= n_samples:  # inside: no bounds tests
+                window = signals[l, first : first + n_taps]
+                cosine = mixer_re[first : first + n_taps]
+                sine = mixer_im[first : first + n_taps]
+                for k in range(n_taps):
+                    value = taps[k] * window[k]
+                    acc_re += value * cosine[k]
+                    acc_im += value * sine[k]
+            else:
+                for k in range(n_taps):
+                    n = first + k
+                    if 0 <= n < n_samples:
+                        value = taps[k] * signals[l, n]
+                        acc_re += value * mixer_re[n]
+                        acc_im += value * mixer_im[n]
             out[l, m] = complex(acc_re, acc_im)
 
 
@@ -43,9 +52,9 @@ def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
 def delay_and_sum_baseband(signals, delays, phases, weights, n_taps, out):
     """signals (L, N) complex, delays (A, L) samples, phases (A, L) complex, out (A, N).
 
-    Per (beam, element): the complex taps scale x Lagrange weights, then one streaming
-    multiply-add per tap over the outputs whose taps all fall inside the record (no bounds
-    tests, no reduction to reorder), and the few edge outputs tap by tap."""
+    Per (beam, element): the complex taps scale x Lagrange weights, then one streaming pass
+    over the outputs whose taps all fall inside the record (the 4 default taps fused; no
+    bounds tests), and the few edge outputs tap by tap."""
     n_beams = delays.shape[0]
     n_elements, n_samples = signals.shape
     offset = n_taps // 2 - 1
@@ -62,12 +71,21 @@ def delay_and_sum_baseband(signals, delays, phases, weights, n_taps, out):
             base = shift - offset
             n_low = min(n_samples, max(0, -base))
             n_high = max(n_low, min(n_samples, n_samples - base - n_taps + 1))
-            for k in range(n_taps):
-                tap = taps[k]
-                source = signals[l, base + k + n_low : base + k + n_high]
-                target = row[n_low:n_high]
+            target = row[n_low:n_high]
+            if n_taps == 4:  # the default: one pass, the four taps fused
+                t0, t1, t2, t3 = taps[0], taps[1], taps[2], taps[3]
+                s0 = signals[l, base + n_low : base + n_high]
+                s1 = signals[l, base + 1 + n_low : base + 1 + n_high]
+                s2 = signals[l, base + 2 + n_low : base + 2 + n_high]
+                s3 = signals[l, base + 3 + n_low : base + 3 + n_high]
                 for n in range(n_high - n_low):
-                    target[n] += tap * source[n]
+                    target[n] += (t0 * s0[n] + t1 * s1[n]) + (t2 * s2[n] + t3 * s3[n])
+            else:
+                for k in range(n_taps):
+                    tap = taps[k]
+                    source = signals[l, base + k + n_low : base + k + n_high]
+                    for n in range(n_high - n_low):
+                        target[n] += tap * source[n]
             for n in range(n_samples):
                 if n_low <= n < n_high:
                     continue
