@@ -24,6 +24,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from benchmarks._stream_kernel import stream_fma  # noqa: E402
 from benchmarks._timing import median_time  # noqa: E402
 
 START_SCRIPT = """
@@ -58,6 +59,22 @@ for name, call in calls.items():
     first[name] = time.perf_counter() - start
 print(json.dumps({"import": imported, "first_calls": first}))
 """
+
+
+def stream_flops(n=1024, repeats=2000):
+    """FLOP/s of the DAS's inner loop shape: 16 float64 streams from L2 multiply-added into
+    one in L1 (2 flops per stream element), on every thread: the rate a streaming kernel can
+    reach here, as opposed to the matrix product's register-blocked rate."""
+    import numba
+
+    threads = numba.get_num_threads()
+    rng = np.random.default_rng(3)
+    target = np.zeros((threads, n))
+    # rows n + 24 long: a power-of-two stride would put all 16 streams in the same cache sets
+    source = rng.random((threads, 16, n + 24))
+    coefficients = rng.random(16)
+    seconds = median_time(lambda: stream_fma(target, source, coefficients, repeats), repeats=5)
+    return threads * repeats * n * 32 / seconds
 
 
 def matmul_flops(n=2048):

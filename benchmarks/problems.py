@@ -4,6 +4,11 @@ How the floors are counted (the suite divides each time by its floor):
 
 - Compute floor = flops / (float64 matrix-product FLOP/s); memory floor = bytes that must
   move once / (large-copy bytes/s, read + write). A kernel's floor is the larger of the two.
+- The streaming floor of the DAS: the same flops at the rate of a loop shaped like its inner
+  loop (16 streams from L2 multiply-added into one, floor.stream_flops). A matrix product
+  reuses each load in registers many times; a delay-and-sum term cannot (each input sample
+  meets each weight once per beam), so about half the matrix-product rate is what any
+  streaming kernel reaches here.
 - DAS (plane wave): T = beams x elements x samples terms; 4 flops per term (an interpolated
   sample: two multiply-adds), as the issue counts; bytes: the element signals read once and the
   beams written once. The 6-tap Lagrange kernel does 12 flops per term; the polyphase kernel
@@ -72,9 +77,18 @@ def agreement_signals(array):
     )
 
 
-def das_floor(floor, *, n_beams=N_BEAMS, n_elements=40, n_samples=N_SAMPLES, itemsize=8):
+def das_floor(
+    floor,
+    *,
+    n_beams=N_BEAMS,
+    n_elements=40,
+    n_samples=N_SAMPLES,
+    itemsize=8,
+    flops_key="matmul_flops",
+):
+    """Seconds: the larger of 4 flops per term at ``floor[flops_key]`` and the bytes."""
     terms = n_beams * n_elements * n_samples
-    compute = 4 * terms / floor["matmul_flops"]
+    compute = 4 * terms / floor[flops_key]
     memory = (n_elements + n_beams) * n_samples * itemsize / floor["copy_bytes_per_s"]
     return max(compute, memory)
 

@@ -30,6 +30,7 @@ from benchmarks.floor import (  # noqa: E402
     matmul_flops,
     print_start_times,
     start_times,
+    stream_flops,
 )
 
 
@@ -93,7 +94,16 @@ def das_section(table, floor, array, rng, repeats, quick, results):
         data = signals.astype(dtype)
         times[label] = median_time(lambda data=data: delay_and_sum(data, **common), repeats=repeats)
         das_floor = problems.das_floor(floor, itemsize=np.dtype(dtype).itemsize)
-        table.add(name, f"ours polyphase {label}", times[label], floor=das_floor)
+        stream = problems.das_floor(
+            floor, itemsize=np.dtype(dtype).itemsize, flops_key="stream_flops"
+        )
+        table.add(
+            name,
+            f"ours polyphase {label}",
+            times[label],
+            floor=das_floor,
+            note=f"{times[label] / stream:.1f}x the streaming floor",
+        )
     ours = times["float64"]
     das_floor = problems.das_floor(floor)
     lagrange = median_time(
@@ -431,7 +441,11 @@ def main(argv=None, prog="python -m benchmarks"):
     repeats = 3 if args.quick else 7
     rng = np.random.default_rng(2026)
     array = sonarsim.LineArray()
-    floor = {"matmul_flops": matmul_flops(), "copy_bytes_per_s": copy_bandwidth()}
+    floor = {
+        "matmul_flops": matmul_flops(),
+        "copy_bytes_per_s": copy_bandwidth(),
+        "stream_flops": stream_flops(),
+    }
     results = {
         "machine": {
             "platform": platform.platform(),
@@ -444,7 +458,8 @@ def main(argv=None, prog="python -m benchmarks"):
     }
     print(
         f"floor: float64 matrix product {floor['matmul_flops'] / 1e9:.1f} GFLOP/s, copy "
-        f"{floor['copy_bytes_per_s'] / 1e9:.1f} GB/s; numba {numba.__version__}, "
+        f"{floor['copy_bytes_per_s'] / 1e9:.1f} GB/s, 16-stream multiply-add "
+        f"{floor['stream_flops'] / 1e9:.1f} GFLOP/s; numba {numba.__version__}, "
         f"{numba.get_num_threads()} threads"
     )
     table = Table()

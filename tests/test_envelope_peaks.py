@@ -8,6 +8,8 @@ from sonarsim.errors import SonarsimInputError
 
 from . import reference
 
+pytestmark = pytest.mark.kernel
+
 FS, F0 = 5e6, 500e3
 
 

@@ -8,11 +8,12 @@ floor assumes. At 10 samples per carrier period and U = 8 the linear step adds a
 (2 pi / 80)^2 / 8 = 8e-4 relative error (0.007 dB) to the Lagrange interpolant.
 
 Loop order, for the caches: the record is cut into blocks of ``block`` output samples, one
-block per thread task (no two tasks write the same output). Inside a block, per group of 4
+block per thread task (no two tasks write the same output). Inside a block, per group of 8
 elements: the group's bank, only over the input span that block's delays reach (L2), then all
-beams accumulate the group's 4 elements into the block's outputs (A x block, L2 resident), one
-streaming loop of 8 multiply-adds per output sample. Multiply-adds may be fused (fastmath
-"contract" only: no reassociation, no change to NaN/inf semantics).
+beams accumulate the group's 8 elements into the block's outputs (A x block): one streaming
+loop of 16 multiply-adds (16 loads) per output sample, which runs at the rate of the
+suite's streaming floor (benchmarks/floor.py). Multiply-adds may be fused
+(_jit.STREAMING_JIT_OPTIONS).
 """
 
 import math
@@ -20,10 +21,10 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from ._jit import STREAMING_JIT_OPTIONS as _OPTIONS
 from .das import lagrange_coefficients
 
 GROUP = 8  # elements accumulated per pass over a block's outputs
-_OPTIONS = {"cache": True, "fastmath": {"contract"}}
 
 
 @njit(**_OPTIONS)
