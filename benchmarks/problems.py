@@ -17,6 +17,10 @@ How the floors are counted (the suite divides each time by its floor):
 - Echo synthesis: per (scatterer, element) pair, the samples of the pulse window inside the
   record (S = 2 half_span fs, 150 at 5 MHz), 13 flops each (the output update: 3; the complex
   recurrence: 10); bytes: the record written once.
+- Complex baseband (ping processing): demodulation, K-tap FIR at every D-th sample on the
+  mixed signal, 4 K flops per output (two real planes) + 3 per input sample (the mixing);
+  the phase-corrected DAS, 16 flops per term (two complex multiply-adds, the polyphase count),
+  at the decimated rate. Bytes as for the DAS (complex: 16 per sample).
 - Envelope/peak: bytes: the beams read once (the envelope at every D-th sample is 10x smaller);
   the flops of the fused kernel are below that memory time.
 """
@@ -101,3 +105,16 @@ def synthesis_floor(floor, pairs, pulse_samples, n_elements=40, n_samples=N_SAMP
 
 def envelope_floor(floor, *, n_beams=N_BEAMS, n_samples=N_SAMPLES):
     return n_beams * n_samples * 8 / floor["copy_bytes_per_s"]
+
+
+def demodulation_floor(floor, *, n_elements, n_samples, n_taps, decimation):
+    n_out = -(-n_samples // decimation)
+    compute = n_elements * (4 * n_taps * n_out + 3 * n_samples) / floor["matmul_flops"]
+    memory = n_elements * (n_samples * 8 + n_out * 16) / floor["copy_bytes_per_s"]
+    return max(compute, memory)
+
+
+def iq_das_floor(floor, *, n_beams, n_elements, n_samples, flops_key="matmul_flops"):
+    compute = 16 * n_beams * n_elements * n_samples / floor[flops_key]
+    memory = (n_elements + n_beams) * n_samples * 16 / floor["copy_bytes_per_s"]
+    return max(compute, memory)

@@ -247,11 +247,11 @@ def ping_section(table, array, rng, quick, results):
         results[f"ping_{mode}_s"] = seconds
 
 
-def processing_section(table, array, rng, repeats, results):
+def processing_section(table, floor, array, rng, repeats, results):
     """After echo synthesis: RF (DAS + fused envelope/peak) against complex baseband
     (demodulation + phase-corrected DAS + |b| and its maximum), on the same element signals
     of one gated paper ping."""
-    from sonarsim.baseband import delay_and_sum_iq, demodulate
+    from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
     from sonarsim.beamforming import delay_and_sum
     from sonarsim.detection import envelope_peaks
     from sonarsim.imaging import PingConfig, echo_gate, element_signals
@@ -302,6 +302,69 @@ def processing_section(table, array, rng, repeats, results):
     t_iq = median_time(iq, repeats=repeats)
     table.add(name, "RF: DAS + fused envelope", t_rf)
     table.add(name, "IQ: demod + IQ DAS + |b|", t_iq, ours=t_rf, note="(ratio to RF)")
+    # the IQ kernels one by one, against their floors
+    demodulated = demodulate(
+        signals,
+        sample_rate=config.sample_rate,
+        carrier=array.frequency,
+        decimation=config.decimation,
+        start_time=start,
+    )
+    n_taps = lowpass_taps(config.sample_rate, config.decimation).size
+    t_demod = median_time(
+        lambda: demodulate(
+            signals,
+            sample_rate=config.sample_rate,
+            carrier=array.frequency,
+            decimation=config.decimation,
+            start_time=start,
+        ),
+        repeats=repeats,
+    )
+    table.add(
+        name,
+        "IQ: demodulation",
+        t_demod,
+        floor=problems.demodulation_floor(
+            floor,
+            n_elements=signals.shape[0],
+            n_samples=signals.shape[1],
+            n_taps=n_taps,
+            decimation=config.decimation,
+        ),
+        note=f"{n_taps}-tap FIR, D = {config.decimation}, polyphase",
+    )
+    iq_times = {}
+    for interpolation in ("polyphase", "lagrange"):
+        iq_times[interpolation] = median_time(
+            lambda interpolation=interpolation: delay_and_sum_iq(
+                demodulated,
+                sample_rate=config.rate,
+                element_x=array.element_x,
+                angles=angles,
+                sound_speed=array.sound_speed,
+                carrier=array.frequency,
+                interpolation=interpolation,
+            ),
+            repeats=repeats,
+        )
+    shape = dict(n_beams=angles.size, n_elements=40, n_samples=demodulated.shape[1])
+    iq_floor = problems.iq_das_floor(floor, **shape)
+    iq_stream = problems.iq_das_floor(floor, **shape, flops_key="stream_flops")
+    table.add(
+        name,
+        "IQ: DAS polyphase",
+        iq_times["polyphase"],
+        floor=iq_floor,
+        note=f"{iq_times['polyphase'] / iq_stream:.1f}x the streaming floor",
+    )
+    table.add(
+        name,
+        "IQ: DAS 4-tap Lagrange",
+        iq_times["lagrange"],
+        ours=iq_times["polyphase"],
+        floor=iq_floor,
+    )
     # the same triplets: ranges within the range resolution where both see an echo
     _, index_rf, _ = rf()
     _, index_iq = iq()
@@ -313,7 +376,14 @@ def processing_section(table, array, rng, repeats, results):
         f"  RF and IQ ranges within the {resolution * 1e3:.1f} mm resolution on "
         f"{within * 100:.0f} % of the beams"
     )
-    results.update(processing_rf_s=t_rf, processing_iq_s=t_iq, rf_iq_range_agreement=within)
+    results.update(
+        processing_rf_s=t_rf,
+        processing_iq_s=t_iq,
+        demodulation_s=t_demod,
+        iq_das_polyphase_s=iq_times["polyphase"],
+        iq_das_lagrange_s=iq_times["lagrange"],
+        rf_iq_range_agreement=within,
+    )
 
 
 def coverage_section(table, array, rng, repeats, results):
@@ -467,7 +537,7 @@ def main(argv=None, prog="python -m benchmarks"):
     beams = envelope_section(table, floor, array, signals, repeats, results)
     synthesis_section(table, floor, array, rng, repeats, args.quick, results)
     ping_section(table, array, rng, args.quick, results)
-    processing_section(table, array, rng, repeats, results)
+    processing_section(table, floor, array, rng, repeats, results)
     coverage_section(table, array, rng, repeats, results)
     if args.peers:
         peer_section(table, array, signals, beams, args.peer_envs, 3, results)

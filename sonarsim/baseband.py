@@ -12,12 +12,22 @@ import math
 import numpy as np
 from scipy.signal import firwin
 
-from ._kernels.baseband import delay_and_sum_baseband as _das_kernel
+from ._kernels.baseband import delay_and_sum_baseband as _lagrange_kernel
 from ._kernels.baseband import demodulate as _demodulate_kernel
-from .beamforming import plane_wave_delays
+from ._kernels.das_baseband_polyphase import GROUP as BASEBAND_GROUP
+from ._kernels.das_baseband_polyphase import (
+    delay_and_sum_baseband_polyphase as _polyphase_kernel,
+)
+from .beamforming import (
+    DEFAULT_TAPS,
+    DEFAULT_UPSAMPLING,
+    INTERPOLATIONS,
+    POLYPHASE_BLOCK,
+    plane_wave_delays,
+)
 from .errors import SonarsimInputError
 
-BASEBAND_TAPS = 4  # Lagrange points for the oversampled envelope
+BASEBAND_TAPS = 4  # Lagrange points of interpolation="lagrange" for the oversampled envelope
 
 
 def lowpass_taps(sample_rate, decimation, *, n_taps=None):
@@ -50,13 +60,36 @@ def demodulate(signals, *, sample_rate, carrier, decimation=10, start_time=0.0):
         raise SonarsimInputError(f"decimation = {decimation!r}: must be an integer in [1, 1000]")
     taps = lowpass_taps(sample_rate, decimation)
     out = np.empty((signals.shape[0], -(-signals.shape[1] // decimation)), dtype=np.complex128)
-    phase = 2 * math.pi * carrier * (start_time + np.arange(signals.shape[1]) / sample_rate)
-    _demodulate_kernel(signals, taps, decimation, np.cos(phase), -np.sin(phase), out)
+    mixer = _mixer(signals.shape[1], sample_rate, carrier, start_time)
+    _demodulate_kernel(signals, taps, decimation, mixer.real.copy(), mixer.imag.copy(), out)
     return out
 
 
+MIXER_ROW = 1024  # samples per row of the mixer's outer product
+
+
+def _mixer(n_samples, sample_rate, carrier, start_time):
+    """e^{-i omega (t0 + n / fs)}, n = 0..N-1, as the outer product of the row starts'
+    phasors and one row's: N/1024 + 1024 complex exponentials instead of N (rounding only)."""
+    omega = 2 * math.pi * carrier
+    rows = -(-n_samples // MIXER_ROW)
+    start = np.exp(-1j * omega * (start_time + np.arange(rows) * MIXER_ROW / sample_rate))
+    within = np.exp(-1j * omega * np.arange(MIXER_ROW) / sample_rate)
+    return (start[:, None] * within[None, :]).ravel()[:n_samples]
+
+
 def delay_and_sum_iq(
-    iq, *, sample_rate, element_x, angles, sound_speed, carrier, weights=None, n_taps=BASEBAND_TAPS
+    iq,
+    *,
+    sample_rate,
+    element_x,
+    angles,
+    sound_speed,
+    carrier,
+    weights=None,
+    n_taps=None,
+    interpolation="polyphase",
+    upsampling=DEFAULT_UPSAMPLING,
 ):
     """Beams from complex-baseband element signals: b(t, theta) =
     sum_l w_l e^{i omega tau_l(theta)} q_l(t + tau_l(theta)).
@@ -64,8 +97,15 @@ def delay_and_sum_iq(
     Parameters
     ----------
     iq : ndarray, shape (n_elements, n_samples), complex, at ``sample_rate`` (Hz)
-    element_x : ndarray, shape (n_elements,), m; angles : ndarray, rad
+    element_x : ndarray, shape (n_elements,), m; angles : ndarray, rad, in [-pi/2, pi/2]
+    sound_speed : float, m/s
     carrier : float, Hz, the frequency the signals were demodulated with
+    weights : ndarray, shape (n_elements,), or None (unitary)
+    n_taps : even int, 2..16, Lagrange points (default 6 for "polyphase", 4 for "lagrange")
+    interpolation : "polyphase" (each element's real and imaginary parts interpolated once
+        onto ``upsampling`` sub-sample phases, then 2 complex linear taps per beam: about 5x
+        faster) or "lagrange" (n_taps-point complex Lagrange per beam and element)
+    upsampling : int, 2..64, sub-sample phases of the polyphase bank
 
     Returns
     -------
@@ -77,10 +117,49 @@ def delay_and_sum_iq(
         raise SonarsimInputError(
             f"iq must have shape (n_elements, n_samples) with n_elements = {element_x.shape}"
         )
+    if not np.all(np.isfinite(iq)):
+        raise SonarsimInputError("iq contains NaN or infinite values")
     angles = np.ascontiguousarray(np.atleast_1d(angles), dtype=np.float64)
+    if angles.ndim != 1 or not np.all(np.abs(angles) <= math.pi / 2):
+        raise SonarsimInputError("angles must be a 1-D array of steering angles in [-pi/2, pi/2]")
     weights = np.ones(iq.shape[0]) if weights is None else np.asarray(weights, dtype=np.float64)
+    if weights.shape != (iq.shape[0],) or not np.all(np.isfinite(weights)):
+        raise SonarsimInputError(f"weights must be {iq.shape[0]} finite numbers")
+    for name, value in (
+        ("sample_rate", sample_rate),
+        ("sound_speed", sound_speed),
+        ("carrier", carrier),
+    ):
+        if not (math.isfinite(value) and value > 0):
+            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
+    if interpolation not in INTERPOLATIONS:
+        raise SonarsimInputError(
+            f"interpolation = {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}"
+        )
+    if n_taps is None:
+        n_taps = DEFAULT_TAPS if interpolation == "polyphase" else BASEBAND_TAPS
+    if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
+        raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
+    if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
+        raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
     tau = plane_wave_delays(element_x, angles, sound_speed)
     phases = np.exp(2j * math.pi * carrier * tau)
+    delays = np.ascontiguousarray(tau * sample_rate)
     out = np.zeros((angles.shape[0], iq.shape[1]), dtype=np.complex128)
-    _das_kernel(iq, np.ascontiguousarray(tau * sample_rate), phases, weights, n_taps, out)
+    if interpolation == "polyphase":
+        _polyphase_kernel(
+            np.ascontiguousarray(iq.real),
+            np.ascontiguousarray(iq.imag),
+            delays,
+            np.ascontiguousarray(phases.real),
+            np.ascontiguousarray(phases.imag),
+            weights,
+            n_taps,
+            upsampling,
+            POLYPHASE_BLOCK,
+            BASEBAND_GROUP,
+            out,
+        )
+    else:
+        _lagrange_kernel(iq, delays, phases, weights, n_taps, out)
     return out

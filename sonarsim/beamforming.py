@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 from ._kernels.das import delay_and_sum_focused, delay_and_sum_plane
+from ._kernels.das_polyphase import GROUP as POLYPHASE_GROUP
 from ._kernels.das_polyphase import delay_and_sum_polyphase
 from .errors import SonarsimInputError
 from .gpu import delay_and_sum_gpu
@@ -108,7 +109,7 @@ def delay_and_sum(
             return delay_and_sum_gpu(signals, delays, weights, n_taps)
         if interpolation == "polyphase":
             delay_and_sum_polyphase(
-                signals, delays, weights, n_taps, upsampling, POLYPHASE_BLOCK, out
+                signals, delays, weights, n_taps, upsampling, POLYPHASE_BLOCK, POLYPHASE_GROUP, out
             )
         else:
             delay_and_sum_plane(signals, delays, weights, n_taps, out)

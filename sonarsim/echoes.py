@@ -8,6 +8,7 @@ from ._kernels.echoes import synthesize
 from .absorption import francois_garrison
 from .array import LineArray
 from .errors import SonarsimInputError
+from .noise import add_gaussian_noise
 from .pulse import ToneBurst
 
 
@@ -124,7 +125,7 @@ def synthesize_echoes(
         times = sample_times(start_time, n_samples, sample_rate)
         out *= time_varying_gain(times, array.sound_speed, absorption_db_per_m)[None, :]
     if noise_level > 0:
-        out += rng.normal(0.0, noise_level * echo_rms(out), out.shape)
+        add_gaussian_noise(out, noise_level * echo_rms(out), rng)
     return out
 
 

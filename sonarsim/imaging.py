@@ -32,6 +32,7 @@ from .beamforming import delay_and_sum
 from .detection import DETECTORS, Triplets, detect, envelope_peaks
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
+from .noise import add_gaussian_noise
 from .pulse import ToneBurst
 
 MODES = ("signal", "iq", "beam", "baseband")
@@ -391,12 +392,7 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         rms = echo_rms(np.abs(full) / math.sqrt(2)) if config.mode == "baseband" else echo_rms(full)
         sigma = config.noise_level * rms / array.n_elements * math.sqrt(half)
         for part in (left, right):
-            if config.mode == "baseband":
-                part += sigma * (
-                    rng.standard_normal(part.shape) + 1j * rng.standard_normal(part.shape)
-                )
-            else:
-                part += rng.normal(0.0, sigma, part.shape)
+            add_gaussian_noise(part, sigma, rng)  # complex in baseband: sigma on each part
     return left, right, start
 
 

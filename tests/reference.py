@@ -300,6 +300,18 @@ def delay_and_sum_iq(iq, delays, phases, weights, n_taps):
     return out
 
 
+def delay_and_sum_iq_polyphase(iq, delays, phases, weights, n_taps, upsampling):
+    """The polyphase baseband DAS: each element's real and imaginary parts interpolated by the
+    RF polyphase twin, times w_l phases[a, l], summed over the elements."""
+    out = np.zeros((delays.shape[0], iq.shape[1]), dtype=complex)
+    for l in range(iq.shape[0]):
+        one = delays[:, l : l + 1]
+        real = delay_and_sum_polyphase(iq[l : l + 1].real, one, np.ones(1), n_taps, upsampling)
+        imag = delay_and_sum_polyphase(iq[l : l + 1].imag, one, np.ones(1), n_taps, upsampling)
+        out += weights[l] * phases[:, l : l + 1] * (real + 1j * imag)
+    return out
+
+
 def envelope_peaks(beams, taps, decimation, carrier, sample_rate, start_time):
     """Full-rate 2 |h * (b e^{-i omega t})| by np.convolve; coarse samples every D-th; the peak
     as the full-rate maximum within D samples of the coarse maximum."""

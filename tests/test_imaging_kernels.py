@@ -91,7 +91,7 @@ def test_delay_and_sum_matches_reference(rng, dtype, rtol, n_taps):
 def test_polyphase_delay_and_sum_matches_reference(
     rng, dtype, rtol, n_elements, n_taps, upsampling
 ):
-    """Element counts off the kernel's group of 8, several blocks, delays of both signs."""
+    """Element counts off the kernel's groups of 8 and 4, several blocks, delays of both signs."""
     n_samples = 2500
     signals = rng.normal(size=(n_elements, n_samples)).astype(dtype)
     element_x = (np.arange(n_elements) - (n_elements - 1) / 2) * 1.5e-3
@@ -114,6 +114,23 @@ def test_polyphase_delay_and_sum_matches_reference(
     )
     scale = np.abs(expected).max()
     np.testing.assert_allclose(beams, expected, rtol=rtol, atol=rtol * scale)
+
+
+@pytest.mark.kernel
+@pytest.mark.parametrize("group", [8, 4])
+def test_polyphase_kernel_matches_reference_for_each_group_size(rng, group):
+    """Both element-group layouts (the host picks one: das_polyphase.GROUP), called directly,
+    with 11 elements (a short last group either way) and 3 blocks of 1024."""
+    from sonarsim._kernels.das_polyphase import delay_and_sum_polyphase as kernel
+
+    signals = rng.normal(size=(11, 2300))
+    element_x = np.sort(rng.uniform(-0.05, 0.05, 11))
+    delays = plane_wave_delays(element_x, rng.uniform(-1.5, 1.5, 6), 1500.0) * 5e6
+    weights = rng.uniform(0.5, 1.5, 11)
+    out = np.zeros((6, 2300))
+    kernel(signals, np.ascontiguousarray(delays), weights, 6, 8, 1024, group, out)
+    expected = reference.delay_and_sum_polyphase(signals, delays, weights, 6, 8)
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-12 * np.abs(expected).max())
 
 
 def test_polyphase_agrees_with_lagrange_on_a_band_limited_signal(rng):

@@ -14,38 +14,90 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from ._jit import JIT_OPTIONS, STREAMING_JIT_OPTIONS
 from .das import lagrange_coefficients
 
+DEMODULATION_CHUNK = 1024  # output samples accumulated in L1 per pass over the taps
 
-@njit(parallel=True, **JIT_OPTIONS)
+
+@njit(**STREAMING_JIT_OPTIONS)
+def _split_phases(signal, mixer_re, mixer_im, decimation, centre, phase_re, phase_im):
+    """phase[r, s] = signal[n] mixer[n] at n = s D + r - centre (zero outside the record):
+    the mixed signal cut into its D decimation phases, each contiguous."""
+    n_samples = signal.shape[0]
+    for s in range(phase_re.shape[1]):
+        base = s * decimation - centre
+        if base >= 0 and base + decimation <= n_samples:  # inside: no bounds tests
+            for r in range(decimation):
+                value = signal[base + r]
+                phase_re[r, s] = value * mixer_re[base + r]
+                phase_im[r, s] = value * mixer_im[base + r]
+        else:
+            for r in range(decimation):
+                n = base + r
+                inside = 0 <= n < n_samples
+                value = signal[n] if inside else 0.0
+                phase_re[r, s] = value * mixer_re[n] if inside else 0.0
+                phase_im[r, s] = value * mixer_im[n] if inside else 0.0
+
+
+@njit(**STREAMING_JIT_OPTIONS)
+def _phase_taps(taps, decimation, r, j, source, m0, width, target):
+    """target[m] += sum over the taps k = (j + i) D + r, i = 0..3, of h[k] source[r, m0 + j + i + m]
+    (4 taps fused where there are 4 left, else one)."""
+    n_taps = taps.shape[0]
+    if (j + 3) * decimation + r < n_taps:
+        w0, w1 = taps[j * decimation + r], taps[(j + 1) * decimation + r]
+        w2, w3 = taps[(j + 2) * decimation + r], taps[(j + 3) * decimation + r]
+        s0 = source[r, m0 + j : m0 + j + width]
+        s1 = source[r, m0 + j + 1 : m0 + j + 1 + width]
+        s2 = source[r, m0 + j + 2 : m0 + j + 2 + width]
+        s3 = source[r, m0 + j + 3 : m0 + j + 3 + width]
+        for m in range(width):
+            target[m] += (w0 * s0[m] + w1 * s1[m]) + (w2 * s2[m] + w3 * s3[m])
+        return 4
+    weight = taps[j * decimation + r]
+    s0 = source[r, m0 + j : m0 + j + width]
+    for m in range(width):
+        target[m] += weight * s0[m]
+    return 1
+
+
+@njit(parallel=True, **STREAMING_JIT_OPTIONS)
 def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
     """signals (L, N) real, mixer = e^{-i omega t_n} (N,) -> out (L, M) complex128,
-    M = ceil(N / decimation)."""
-    n_elements, n_samples = signals.shape
+    M = ceil(N / decimation).
+
+    Polyphase form of the decimating filter: with k = j D + r and y = x e^{-i omega t},
+    q[m] = sum_r sum_j h[j D + r] y_r[m + j], y_r[s] = y[s D + r - c], so the mixed signal
+    is cut once into its D phases and every tap is then a multiply-add streaming over
+    contiguous outputs, 4 taps per pass (a per-output sum over the taps would be a serial
+    reduction, which does not vectorise)."""
+    n_elements = signals.shape[0]
     n_taps = taps.shape[0]
     centre = (n_taps - 1) // 2
+    n_out = out.shape[1]
+    length = n_out + (n_taps + decimation - 1) // decimation  # samples per phase stream
     for l in prange(n_elements):
-        for m in range(out.shape[1]):
-            acc_re = 0.0
-            acc_im = 0.0
-            first = m * decimation - centre
-            if 0 <= first and first + n_taps <= n_samples:  # inside: no bounds tests
-                window = signals[l, first : first + n_taps]
-                cosine = mixer_re[first : first + n_taps]
-                sine = mixer_im[first : first + n_taps]
-                for k in range(n_taps):
-                    value = taps[k] * window[k]
-                    acc_re += value * cosine[k]
-                    acc_im += value * sine[k]
-            else:
-                for k in range(n_taps):
-                    n = first + k
-                    if 0 <= n < n_samples:
-                        value = taps[k] * signals[l, n]
-                        acc_re += value * mixer_re[n]
-                        acc_im += value * mixer_im[n]
-            out[l, m] = complex(acc_re, acc_im)
+        phase_re = np.empty((decimation, length))
+        phase_im = np.empty((decimation, length))
+        _split_phases(signals[l], mixer_re, mixer_im, decimation, centre, phase_re, phase_im)
+        acc_re = np.empty(DEMODULATION_CHUNK)
+        acc_im = np.empty(DEMODULATION_CHUNK)
+        for m0 in range(0, n_out, DEMODULATION_CHUNK):
+            width = min(DEMODULATION_CHUNK, n_out - m0)
+            target_re = acc_re[:width]
+            target_im = acc_im[:width]
+            target_re[:] = 0.0
+            target_im[:] = 0.0
+            for r in range(decimation):
+                j = 0
+                while j * decimation + r < n_taps:
+                    _phase_taps(taps, decimation, r, j, phase_re, m0, width, target_re)
+                    j += _phase_taps(taps, decimation, r, j, phase_im, m0, width, target_im)
+            row = out[l, m0 : m0 + width]
+            for m in range(width):
+                row[m] = complex(target_re[m], target_im[m])
 
 
 @njit(parallel=True, **JIT_OPTIONS)

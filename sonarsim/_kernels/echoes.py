@@ -13,6 +13,7 @@ rho_n = g(u_n + dt)/g(u_n) and kappa = exp(-dt^2 / sigma^2).
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
@@ -241,24 +242,6 @@ def synthesize_beams(
             )
 
 
-@njit(**JIT_OPTIONS)
-def add_envelope(out_row, weight_re, weight_im, tau, sigma, half_span, start_time, sample_rate):
-    """out_row[n] += weight g(t_n - tau) (complex baseband: the carrier is in ``weight``)."""
-    dt = 1.0 / sample_rate
-    first, last = pulse_window(tau, half_span, start_time, sample_rate, out_row.shape[0])
-    if first > last:
-        return
-    inv_two_sigma2 = 0.5 / (sigma * sigma)
-    kappa = math.exp(-dt * dt / (sigma * sigma))
-    u = start_time + first * dt - tau
-    g = math.exp(-u * u * inv_two_sigma2)
-    rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
-    for n in range(first, last + 1):
-        out_row[n] += complex(weight_re * g, weight_im * g)
-        g *= rho
-        rho *= kappa
-
-
 @njit(parallel=True, **JIT_OPTIONS)
 def synthesize_beams_baseband(
     source_x,
@@ -281,33 +264,58 @@ def synthesize_beams_baseband(
     out,
 ):
     """Complex-baseband beams of eq. 2: b~(t, theta) = sum_m A_m C_m BP e^{-i omega tau_m}
-    g(t - tau_m), tau_m = 2 r_m / c; ``out`` is complex128 (A, N) at the baseband rate."""
-    n_beams = out.shape[0]
+    g(t - tau_m), tau_m = 2 r_m / c; ``out`` is complex128 (A, N) at the baseband rate.
+
+    Only the pattern BP (and the sub-array phase) depends on the beam: the range, spreading,
+    absorption, carrier phase and the envelope's samples in the pulse window (about 16 at
+    500 kHz) are computed once per scatterer, then each (beam, scatterer) pair costs one
+    array factor and a short multiply-add over the window. Memory: 8 bytes x window per
+    scatterer."""
+    n_beams, n_samples = out.shape
+    n_scatterers = scatterer_x.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    dt = 1.0 / sample_rate
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    width = int(math.floor(2.0 * half_span * sample_rate)) + 2  # >= samples in any window
+    direction = np.empty(n_scatterers)  # sin of the scatterer's angle from the vertical
+    amplitude_re = np.empty(n_scatterers)
+    amplitude_im = np.empty(n_scatterers)
+    first = np.zeros(n_scatterers, dtype=np.int64)
+    count = np.zeros(n_scatterers, dtype=np.int64)
+    envelope = np.zeros((n_scatterers, width))
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        r = math.sqrt(dx * dx + dz * dz)
+        direction[m] = dx / r
+        tau = 2.0 * r / sound_speed
+        loss = math.exp(-absorption_neper * 2.0 * r) / (r * r)
+        # demodulation: the carrier at the arrival, e^{-i omega tau}, goes into the amplitude
+        c = math.cos(omega * tau)
+        s = -math.sin(omega * tau)
+        amplitude_re[m] = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+        amplitude_im[m] = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+        low, high = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
+        first[m] = low
+        count[m] = max(0, high - low + 1)
+        for j in range(count[m]):
+            u = start_time + (low + j) * dt - tau
+            envelope[m, j] = math.exp(-u * u * inv_two_sigma2)
     for a in prange(n_beams):
-        for m in range(scatterer_x.shape[0]):
-            weight_re, weight_im, r = eq2_weight(
-                scatterer_x[m] - source_x,
-                scatterer_z[m] - source_z,
-                sin_angles[a],
-                half_phase,
-                n_elements,
-                centre_offset,
-                absorption_neper,
-                reflectivity_re[m],
-                reflectivity_im[m],
-            )
-            tau = 2.0 * r / sound_speed
-            # demodulation: the carrier at the arrival, e^{-i omega tau}, goes into the weight
-            c = math.cos(omega * tau)
-            s = -math.sin(omega * tau)
-            add_envelope(
-                out[a],
-                weight_re * c - weight_im * s,
-                weight_re * s + weight_im * c,
-                tau,
-                sigma,
-                half_span,
-                start_time,
-                sample_rate,
-            )
+        row = out[a]
+        for m in range(n_scatterers):
+            if count[m] == 0:
+                continue
+            psi = half_phase * (direction[m] - sin_angles[a])
+            pattern = array_factor(psi, n_elements)[0]
+            if centre_offset != 0.0:  # a sub-array: e^{i 2 psi centre_offset}
+                phase_re = math.cos(2.0 * psi * centre_offset)
+                phase_im = math.sin(2.0 * psi * centre_offset)
+            else:
+                phase_re, phase_im = 1.0, 0.0
+            weight_re = pattern * (amplitude_re[m] * phase_re - amplitude_im[m] * phase_im)
+            weight_im = pattern * (amplitude_re[m] * phase_im + amplitude_im[m] * phase_re)
+            low = first[m]
+            window = envelope[m]
+            for j in range(count[m]):
+                row[low + j] += complex(weight_re * window[j], weight_im * window[j])
