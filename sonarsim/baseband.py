@@ -103,8 +103,9 @@ def delay_and_sum_iq(
     weights : ndarray, shape (n_elements,), or None (unitary)
     n_taps : even int, 2..16, Lagrange points (default 6 for "polyphase", 4 for "lagrange")
     interpolation : "polyphase" (each element's real and imaginary parts interpolated once
-        onto ``upsampling`` sub-sample phases, then 2 complex linear taps per beam: about 5x
-        faster) or "lagrange" (n_taps-point complex Lagrange per beam and element)
+        onto ``upsampling`` sub-sample phases, then 2 complex linear taps per beam: 4.4x
+        faster on the suite's ping) or "lagrange" (n_taps-point complex Lagrange per beam and
+        element)
     upsampling : int, 2..64, sub-sample phases of the polyphase bank
 
     Returns

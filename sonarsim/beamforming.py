@@ -54,7 +54,7 @@ def delay_and_sum(
     n_taps : int, even, 2..16: Lagrange interpolation points for fractional delays
     interpolation : "polyphase" (plane waves: each element interpolated once onto
         ``upsampling`` sub-sample phases with n_taps-point Lagrange, then 2 linear taps per
-        beam; about 4x faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or
+        beam; 4-5x faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or
         "lagrange" (n_taps-point Lagrange per beam and element; always used by focus="near")
     upsampling : int, 2..64: sub-sample phases of the polyphase bank
     device : "cpu" or "gpu" (plane waves, numba.cuda, n_taps-point Lagrange; a clear error
