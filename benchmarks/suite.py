@@ -278,23 +278,28 @@ def processing_section(table, floor, array, rng, repeats, results):
             beams, sample_rate=config.sample_rate, carrier=array.frequency, start_time=start
         )
 
-    def iq():
-        baseband = demodulate(
+    def demodulated():
+        return demodulate(
             signals,
             sample_rate=config.sample_rate,
             carrier=array.frequency,
             decimation=config.decimation,
             start_time=start,
         )
-        beams = delay_and_sum_iq(
+
+    def iq_beams(baseband, interpolation="polyphase"):
+        return delay_and_sum_iq(
             baseband,
             sample_rate=config.rate,
             element_x=array.element_x,
             angles=angles,
             sound_speed=array.sound_speed,
             carrier=array.frequency,
+            interpolation=interpolation,
         )
-        envelope = np.abs(beams)
+
+    def iq():
+        envelope = np.abs(iq_beams(demodulated()))
         return envelope, np.argmax(envelope, axis=1)
 
     name = f"ping processing {angles.size} x 40 x {signals.shape[1]:,}"
@@ -303,24 +308,9 @@ def processing_section(table, floor, array, rng, repeats, results):
     table.add(name, "RF: DAS + fused envelope", t_rf)
     table.add(name, "IQ: demod + IQ DAS + |b|", t_iq, ours=t_rf, note="(ratio to RF)")
     # the IQ kernels one by one, against their floors
-    demodulated = demodulate(
-        signals,
-        sample_rate=config.sample_rate,
-        carrier=array.frequency,
-        decimation=config.decimation,
-        start_time=start,
-    )
+    baseband = demodulated()
     n_taps = lowpass_taps(config.sample_rate, config.decimation).size
-    t_demod = median_time(
-        lambda: demodulate(
-            signals,
-            sample_rate=config.sample_rate,
-            carrier=array.frequency,
-            decimation=config.decimation,
-            start_time=start,
-        ),
-        repeats=repeats,
-    )
+    t_demod = median_time(demodulated, repeats=repeats)
     table.add(
         name,
         "IQ: demodulation",
@@ -334,21 +324,11 @@ def processing_section(table, floor, array, rng, repeats, results):
         ),
         note=f"{n_taps}-tap FIR, D = {config.decimation}, polyphase",
     )
-    iq_times = {}
-    for interpolation in ("polyphase", "lagrange"):
-        iq_times[interpolation] = median_time(
-            lambda interpolation=interpolation: delay_and_sum_iq(
-                demodulated,
-                sample_rate=config.rate,
-                element_x=array.element_x,
-                angles=angles,
-                sound_speed=array.sound_speed,
-                carrier=array.frequency,
-                interpolation=interpolation,
-            ),
-            repeats=repeats,
-        )
-    shape = dict(n_beams=angles.size, n_elements=40, n_samples=demodulated.shape[1])
+    iq_times = {
+        interpolation: median_time(lambda i=interpolation: iq_beams(baseband, i), repeats=repeats)
+        for interpolation in ("polyphase", "lagrange")
+    }
+    shape = dict(n_beams=angles.size, n_elements=40, n_samples=baseband.shape[1])
     iq_floor = problems.iq_das_floor(floor, **shape)
     iq_stream = problems.iq_das_floor(floor, **shape, flops_key="stream_flops")
     table.add(

@@ -28,8 +28,7 @@ from numba import njit, prange
 
 from ._jit import STREAMING_JIT_OPTIONS as _OPTIONS
 from ._jit import WIDE_VECTOR_REGISTERS
-from .das import lagrange_coefficients
-from .das_polyphase import _fill_bank, _tables
+from .das_polyphase import _fill_bank, _tables, phase_coefficients
 
 # elements per pass over a block's outputs: 4 (16 weights) where numba targets AVX-512's 32
 # vector registers; with AVX2's 16, 2 is 1.45x faster than 4 on the suite's ping (AMD EPYC, Zen 1)
@@ -110,9 +109,7 @@ def delay_and_sum_baseband_polyphase(
     (GROUP is the host's best); out (A, N) complex128, zeroed by the caller."""
     n_beams, n_samples = out.shape
     n_elements = real.shape[0]
-    coefficients = np.empty((upsampling + 1, n_taps))
-    for p in range(upsampling + 1):
-        lagrange_coefficients(p / upsampling, n_taps, coefficients[p])
+    coefficients = phase_coefficients(upsampling, n_taps)
     n_groups = (n_elements + group - 1) // group
     slots = n_groups * group
     low_shift, shift_span, offset, phase, c0, c1 = _tables(

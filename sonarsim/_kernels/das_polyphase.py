@@ -72,6 +72,15 @@ def _fill_bank(signal, first, width, n_taps, coefficients, padded, bank):
 
 
 @njit(**_OPTIONS)
+def phase_coefficients(upsampling, n_taps):
+    """(U + 1, n_taps): the Lagrange weights of each bank phase's fraction p / U."""
+    coefficients = np.empty((upsampling + 1, n_taps))
+    for p in range(upsampling + 1):
+        lagrange_coefficients(p / upsampling, n_taps, coefficients[p])
+    return coefficients
+
+
+@njit(**_OPTIONS)
 def _tables(delays, weights, upsampling, slots, dtype):
     """Per (beam, element slot): bank offset, phase and the two linear weights; per element:
     the lowest whole-sample shift over the beams and the span of shifts. ``slots`` >= the
@@ -167,9 +176,7 @@ def delay_and_sum_polyphase(signals, delays, weights, n_taps, upsampling, block,
     n_beams, n_samples = out.shape
     n_elements = signals.shape[0]
     dtype = signals.dtype
-    coefficients = np.empty((upsampling + 1, n_taps))
-    for p in range(upsampling + 1):
-        lagrange_coefficients(p / upsampling, n_taps, coefficients[p])
+    coefficients = phase_coefficients(upsampling, n_taps)
     n_groups = (n_elements + group - 1) // group
     low_shift, shift_span, offset, phase, c0, c1 = _tables(
         delays, weights, upsampling, n_groups * group, dtype
