@@ -168,13 +168,17 @@ def _beam_level(
     array,
     *,
     n_elements,
-    centre_offset,
+    centre_offsets,
 ):
+    """Eq. 2 beams (K, A, n) of the sub-arrays centred ``centre_offsets`` (K) pitches from the
+    array centre, after TVG: in baseband all K from one kernel pass, at RF one pass each."""
     x, z, reflectivity = scatterers
+    offsets = np.asarray(centre_offsets, dtype=np.float64)
     baseband = config.mode == "baseband"
-    out = np.zeros((angles.shape[0], n), dtype=np.complex128 if baseband else np.float64)
-    kernel = synthesize_beams_baseband if baseband else synthesize_beams
-    kernel(
+    out = np.zeros(
+        (offsets.shape[0], angles.shape[0], n), dtype=np.complex128 if baseband else np.float64
+    )
+    common = (
         float(vehicle_x),
         float(vehicle_z),
         np.ascontiguousarray(x),
@@ -184,7 +188,8 @@ def _beam_level(
         np.sin(angles),
         array.half_phase,
         n_elements,
-        float(centre_offset),
+    )
+    physics = (
         array.sound_speed,
         absorption,
         2 * math.pi * array.frequency,
@@ -192,10 +197,14 @@ def _beam_level(
         pulse.half_span,
         start,
         config.rate,
-        out,
     )
+    if baseband:
+        synthesize_beams_baseband(*common, offsets, *physics, out)
+    else:
+        for k, offset in enumerate(offsets):
+            synthesize_beams(*common, float(offset), *physics, out[k])
     out *= time_varying_gain(sample_times(start, n, config.rate), array.sound_speed, absorption)[
-        None, :
+        None, None, :
     ]
     return out
 
@@ -365,22 +374,19 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         ) + (start,)
     # beam level: each half is a sub-array of Ns/2 elements centred Ns/4 pitches off centre
     offset = 0.5 * half
-    left, right = (
-        _beam_level(
-            scatterers,
-            vehicle_x,
-            vehicle_z,
-            angles,
-            pulse,
-            absorption,
-            start,
-            n,
-            config,
-            array,
-            n_elements=half,
-            centre_offset=sign * offset,
-        )
-        for sign in (-1.0, 1.0)
+    left, right = _beam_level(
+        scatterers,
+        vehicle_x,
+        vehicle_z,
+        angles,
+        pulse,
+        absorption,
+        start,
+        n,
+        config,
+        array,
+        n_elements=half,
+        centre_offsets=(-offset, offset),
     )
     if config.noise_level > 0:
         # element noise sigma_e = level x (element echo RMS) gives each half-beam

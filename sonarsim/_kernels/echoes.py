@@ -253,7 +253,7 @@ def synthesize_beams_baseband(
     sin_angles,
     half_phase,
     n_elements,
-    centre_offset,
+    centre_offsets,
     sound_speed,
     absorption_db_per_m,
     omega,
@@ -264,14 +264,16 @@ def synthesize_beams_baseband(
     out,
 ):
     """Complex-baseband beams of eq. 2: b~(t, theta) = sum_m A_m C_m BP e^{-i omega tau_m}
-    g(t - tau_m), tau_m = 2 r_m / c; ``out`` is complex128 (A, N) at the baseband rate.
+    g(t - tau_m), tau_m = 2 r_m / c, for K sub-arrays of ``n_elements`` centred
+    centre_offsets[k] pitches from the array centre (BP gains e^{i 2 psi centre_offset}, as in
+    synthesize_beams); ``out`` is complex128 (K, A, N) at the baseband rate.
 
-    Only the pattern BP (and the sub-array phase) depends on the beam: the range, spreading,
+    Only the pattern BP and the sub-array phases depend on the beam: the range, spreading,
     absorption, carrier phase and the envelope's samples in the pulse window (about 16 at
     500 kHz) are computed once per scatterer, then each (beam, scatterer) pair costs one
-    array factor and a short multiply-add over the window. Memory: 8 bytes x window per
-    scatterer."""
-    n_beams, n_samples = out.shape
+    array factor (shared by the K sub-arrays) and K short multiply-adds over the window.
+    Memory: 8 bytes x window per scatterer."""
+    n_beams, n_samples = out.shape[1], out.shape[2]
     n_scatterers = scatterer_x.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     dt = 1.0 / sample_rate
@@ -302,20 +304,21 @@ def synthesize_beams_baseband(
             u = start_time + (low + j) * dt - tau
             envelope[m, j] = math.exp(-u * u * inv_two_sigma2)
     for a in prange(n_beams):
-        row = out[a]
         for m in range(n_scatterers):
             if count[m] == 0:
                 continue
             psi = half_phase * (direction[m] - sin_angles[a])
             pattern = array_factor(psi, n_elements)[0]
-            if centre_offset != 0.0:  # a sub-array: e^{i 2 psi centre_offset}
-                phase_re = math.cos(2.0 * psi * centre_offset)
-                phase_im = math.sin(2.0 * psi * centre_offset)
-            else:
-                phase_re, phase_im = 1.0, 0.0
-            weight_re = pattern * (amplitude_re[m] * phase_re - amplitude_im[m] * phase_im)
-            weight_im = pattern * (amplitude_re[m] * phase_im + amplitude_im[m] * phase_re)
             low = first[m]
             window = envelope[m]
-            for j in range(count[m]):
-                row[low + j] += complex(weight_re * window[j], weight_im * window[j])
+            for k in range(centre_offsets.shape[0]):
+                if centre_offsets[k] != 0.0:  # a sub-array: e^{i 2 psi centre_offset}
+                    phase_re = math.cos(2.0 * psi * centre_offsets[k])
+                    phase_im = math.sin(2.0 * psi * centre_offsets[k])
+                else:
+                    phase_re, phase_im = 1.0, 0.0
+                weight_re = pattern * (amplitude_re[m] * phase_re - amplitude_im[m] * phase_im)
+                weight_im = pattern * (amplitude_re[m] * phase_im + amplitude_im[m] * phase_re)
+                row = out[k, a]
+                for j in range(count[m]):
+                    row[low + j] += complex(weight_re * window[j], weight_im * window[j])
