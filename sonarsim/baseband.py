@@ -21,8 +21,8 @@ from ._kernels.das_baseband_polyphase import (
 from .beamforming import (
     DEFAULT_TAPS,
     DEFAULT_UPSAMPLING,
-    INTERPOLATIONS,
     POLYPHASE_BLOCK,
+    checked_beam_arguments,
     plane_wave_delays,
 )
 from .errors import SonarsimInputError
@@ -120,29 +120,17 @@ def delay_and_sum_iq(
         )
     if not np.all(np.isfinite(iq)):
         raise SonarsimInputError("iq contains NaN or infinite values")
-    angles = np.ascontiguousarray(np.atleast_1d(angles), dtype=np.float64)
-    if angles.ndim != 1 or not np.all(np.abs(angles) <= math.pi / 2):
-        raise SonarsimInputError("angles must be a 1-D array of steering angles in [-pi/2, pi/2]")
-    weights = np.ones(iq.shape[0]) if weights is None else np.asarray(weights, dtype=np.float64)
-    if weights.shape != (iq.shape[0],) or not np.all(np.isfinite(weights)):
-        raise SonarsimInputError(f"weights must be {iq.shape[0]} finite numbers")
-    for name, value in (
-        ("sample_rate", sample_rate),
-        ("sound_speed", sound_speed),
-        ("carrier", carrier),
-    ):
-        if not (math.isfinite(value) and value > 0):
-            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
-    if interpolation not in INTERPOLATIONS:
-        raise SonarsimInputError(
-            f"interpolation = {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}"
-        )
     if n_taps is None:
-        n_taps = DEFAULT_TAPS if interpolation == "polyphase" else BASEBAND_TAPS
-    if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
-        raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
-    if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
-        raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
+        n_taps = BASEBAND_TAPS if interpolation == "lagrange" else DEFAULT_TAPS
+    angles, weights = checked_beam_arguments(
+        iq.shape[0],
+        angles=angles,
+        weights=weights,
+        positive={"sample_rate": sample_rate, "sound_speed": sound_speed, "carrier": carrier},
+        n_taps=n_taps,
+        interpolation=interpolation,
+        upsampling=upsampling,
+    )
     tau = plane_wave_delays(element_x, angles, sound_speed)
     phases = np.exp(2j * math.pi * carrier * tau)
     delays = np.ascontiguousarray(tau * sample_rate)

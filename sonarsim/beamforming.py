@@ -24,6 +24,32 @@ def plane_wave_delays(element_x, angles, sound_speed):
     return -np.sin(np.asarray(angles))[:, None] * np.asarray(element_x)[None, :] / sound_speed
 
 
+def checked_beam_arguments(
+    n_elements, *, angles, weights, positive, n_taps, interpolation, upsampling
+):
+    """The arguments every delay-and-sum shares (RF and complex baseband), checked: returns
+    (angles as a contiguous float64 array, weights, ones where None); ``positive`` maps names
+    to values that must be finite and > 0. Raises SonarsimInputError naming the argument."""
+    angles = np.ascontiguousarray(np.atleast_1d(angles), dtype=np.float64)
+    if angles.ndim != 1 or not np.all(np.abs(angles) <= math.pi / 2):
+        raise SonarsimInputError("angles must be a 1-D array of steering angles in [-pi/2, pi/2]")
+    weights = np.ones(n_elements) if weights is None else np.asarray(weights, dtype=np.float64)
+    if weights.shape != (n_elements,) or not np.all(np.isfinite(weights)):
+        raise SonarsimInputError(f"weights must be {n_elements} finite numbers")
+    for name, value in positive.items():
+        if not (math.isfinite(value) and value > 0):
+            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
+    if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
+        raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
+    if interpolation not in INTERPOLATIONS:
+        raise SonarsimInputError(
+            f"interpolation = {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}"
+        )
+    if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
+        raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
+    return angles, weights
+
+
 def delay_and_sum(
     signals,
     *,
@@ -80,23 +106,15 @@ def delay_and_sum(
         raise SonarsimInputError(
             f"element_x must have shape ({n_elements},) to match signals, got {element_x.shape}"
         )
-    angles = np.ascontiguousarray(np.atleast_1d(angles), dtype=np.float64)
-    if angles.ndim != 1 or not np.all(np.abs(angles) <= math.pi / 2):
-        raise SonarsimInputError("angles must be a 1-D array of steering angles in [-pi/2, pi/2]")
-    weights = np.ones(n_elements) if weights is None else np.asarray(weights, dtype=np.float64)
-    if weights.shape != (n_elements,) or not np.all(np.isfinite(weights)):
-        raise SonarsimInputError(f"weights must be {n_elements} finite numbers")
-    for name, value in (("sample_rate", sample_rate), ("sound_speed", sound_speed)):
-        if not (math.isfinite(value) and value > 0):
-            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
-    if not (isinstance(n_taps, int) and n_taps % 2 == 0 and 2 <= n_taps <= 16):
-        raise SonarsimInputError(f"n_taps = {n_taps!r}: must be an even integer from 2 to 16")
-    if interpolation not in INTERPOLATIONS:
-        raise SonarsimInputError(
-            f"interpolation = {interpolation!r}: must be one of {', '.join(INTERPOLATIONS)}"
-        )
-    if not (isinstance(upsampling, int) and 2 <= upsampling <= 64):
-        raise SonarsimInputError(f"upsampling = {upsampling!r}: must be an integer from 2 to 64")
+    angles, weights = checked_beam_arguments(
+        n_elements,
+        angles=angles,
+        weights=weights,
+        positive={"sample_rate": sample_rate, "sound_speed": sound_speed},
+        n_taps=n_taps,
+        interpolation=interpolation,
+        upsampling=upsampling,
+    )
     out = np.zeros((angles.shape[0], signals.shape[1]), dtype=signals.dtype)
     if device not in ("cpu", "gpu"):
         raise SonarsimInputError(f"device = {device!r}: must be 'cpu' or 'gpu'")
