@@ -19,7 +19,7 @@ only the samples where echoes can arrive are synthesised and processed (``echo_g
 """
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.signal import hilbert
@@ -87,6 +87,15 @@ class PingConfig:
         if not (step > 0 and -90 < start <= stop < 90):
             raise SonarsimInputError(
                 f"angles_deg = {self.angles_deg!r}: need -90 < start <= stop < 90 and step > 0"
+            )
+        if not (
+            isinstance(self.noise_level, (int, float, np.floating, np.integer))
+            and math.isfinite(self.noise_level)
+            and self.noise_level >= 0
+        ):
+            raise SonarsimInputError(
+                f"noise_level = {self.noise_level!r}: must be a finite number >= 0 (a fraction "
+                "of the element echo RMS; 0 for no noise)"
             )
         if not (0 < self.min_range < self.max_range):
             raise SonarsimInputError(
@@ -209,6 +218,48 @@ def _beam_level(
     return out
 
 
+def element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array):
+    """RMS echo amplitude (after TVG) on one element at the array centre, as ``echo_rms``
+    measures it on the element signals of mode "signal": eq. 2 for a one-element "array"
+    (BP = 1) in complex baseband, whose RF signal has RMS |b~| / sqrt 2 over the echo."""
+    baseband = replace(config, mode="baseband")
+    start, n = baseband.window(array.sound_speed)
+    element = _beam_level(
+        scatterers,
+        vehicle_x,
+        vehicle_z,
+        np.zeros(1),
+        pulse,
+        absorption,
+        start,
+        n,
+        baseband,
+        array,
+        n_elements=1,
+        centre_offsets=(0.0,),
+    )
+    return echo_rms(np.abs(element[0]) / math.sqrt(2))
+
+
+def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array):
+    """Noise sigma of one half-array beam in modes "beam" and "baseband", calibrated at the
+    element level as mode "signal" is (MODEL.md section 3).
+
+    Each element gets white noise of sigma_e = noise_level x (element echo RMS) per RF sample
+    at ``sample_rate`` f_s; a beam of Ns/2 elements sums Ns/2 independent noises, so a real
+    RF half-beam carries sigma_e sqrt(Ns/2). (Not Ns x the beam's echo RMS: seabed speckle
+    arrives from many directions, so the beam echo grows like sqrt(Ns), not Ns.) In complex
+    baseband at f_b the same in-band noise density (one-sided 2 sigma^2 / f_s at RF, i.e. a
+    complex envelope of two-sided density 4 sigma^2 / f_s) needs E|n|^2 = 4 sigma^2 f_b / f_s:
+    sigma sqrt(2 f_b / f_s) on each part, the noise that mode "iq" measures after its
+    demodulation filter."""
+    rms = element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array)
+    sigma = config.noise_level * rms * math.sqrt(array.n_elements // 2)
+    if config.mode == "baseband":
+        sigma *= math.sqrt(2.0 * config.baseband_rate / config.sample_rate)
+    return sigma
+
+
 GATE_MARGIN = 256
 """RF samples kept beyond the span where echoes can arrive: more than the largest steering
 delay across the array (69 samples at +-45 deg), the interpolation taps and the envelope
@@ -313,13 +364,43 @@ def _embed(gated, offset, length):
     return full
 
 
+def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
+    """The one geometry check of every ping mode: finite positions, scatterer arrays of one
+    length, every scatterer strictly below the array (z < vehicle_z; eq. 2's angle from the
+    vertical and the TVG assume it)."""
+    if len(scatterers) != 3:
+        raise SonarsimInputError("scatterers must be (x, z, reflectivity) from seabed_scatterers")
+    x, z, reflectivity = (np.asarray(part) for part in scatterers)
+    if not (x.ndim == z.ndim == reflectivity.ndim == 1 and x.shape == z.shape == reflectivity.shape):
+        raise SonarsimInputError(
+            f"scatterers: x, z and reflectivity must be 1-D of one length, got shapes "
+            f"{x.shape}, {z.shape}, {reflectivity.shape}"
+        )
+    if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z)):
+        raise SonarsimInputError(f"vehicle at ({vehicle_x!r}, {vehicle_z!r}): must be finite (m)")
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z)) and np.all(np.isfinite(reflectivity))):
+        raise SonarsimInputError("scatterers: x, z and reflectivity must be finite")
+    above = z >= vehicle_z
+    if np.any(above):
+        raise SonarsimInputError(
+            f"scatterers must lie below the array (z < vehicle_z = {vehicle_z:g} m): "
+            f"{int(above.sum())} of {z.size} are at or above it (highest z = {z.max():g} m)"
+        )
+
+
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
     Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The full
     array's beams are their sum (delay-and-sum is linear).
     """
+    check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     x, z, reflectivity = scatterers
+    if array.n_elements % 2:
+        raise SonarsimInputError(
+            f"n_elements = {array.n_elements}: split-aperture detectors and the half-array "
+            "beams need an even number of elements (the peak detector in mode 'signal' does not)"
+        )
     pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
     absorption = config.absorption_db_per_m
     if absorption is None:
@@ -389,14 +470,9 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         centre_offsets=(-offset, offset),
     )
     if config.noise_level > 0:
-        # element noise sigma_e = level x (element echo RMS) gives each half-beam
-        # sqrt(Ns/2) sigma_e; the element echo RMS is the full beam's echo RMS over Ns. In
-        # baseband the echo RMS of the real RF signal is |b~| / sqrt 2, and complex noise of
-        # E|n|^2 = 2 sigma^2 keeps the per-sample SNR of the RF analytic signal (no credit is
-        # taken for band-limiting the noise).
-        full = left + right
-        rms = echo_rms(np.abs(full) / math.sqrt(2)) if config.mode == "baseband" else echo_rms(full)
-        sigma = config.noise_level * rms / array.n_elements * math.sqrt(half)
+        sigma = beam_level_noise_sigma(
+            scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array
+        )
         for part in (left, right):
             add_gaussian_noise(part, sigma, rng)  # complex in baseband: sigma on each part
     return left, right, start
@@ -431,8 +507,7 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     array = array or LineArray()
     if config.noise_level > 0 and rng is None:
         raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
-    if array.n_elements % 2:
-        raise SonarsimInputError("pings need an even number of elements (split aperture)")
+    check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     if config.mode == "signal" and config.detector == "peak":
         return _peak_ping(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
     halves, start, rate = analytic_halves(

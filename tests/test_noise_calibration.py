@@ -1,0 +1,126 @@
+"""The same noise in every ping mode: in-band beam noise = sigma_e sqrt(Ns), sigma_e = noise_level
+x the element echo RMS measured on the signal-level element signals (MODEL.md section 3).
+
+The expected level is built here from the element signals and a periodogram written in the test:
+for a real RF beam of white noise with variance s^2 at f_s the one-sided density is 2 s^2 / f_s;
+a complex envelope z (RF = Re z e^{i omega t}) maps to one-sided RF density S_z / 2. Either way
+the equivalent RF variance is (one-sided in-band density) x f_s / 2.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim.imaging import PingConfig, half_beams
+from sonarsim.seabed import seabed_scatterers
+
+ARRAY = sonarsim.LineArray()
+VEHICLE_Z = 10.0
+BAND = 50e3  # Hz either side of the carrier: well inside the pulse's -6 dB band (100 kHz)
+
+
+def _config(mode, noise_level):
+    return PingConfig(
+        mode=mode,
+        noise_level=noise_level,
+        angles_deg=(-30.0, 30.0, 3.0),
+        min_range=8.0,
+        max_range=13.0,
+        detector="phase",
+    )
+
+
+def _equivalent_rf_variance(noise, rate, *, complex_envelope, sample_rate, carrier):
+    """In-band noise of beams (A, n) as the variance of white RF noise at ``sample_rate``
+    with the same density within +-BAND of the carrier."""
+    spectrum = np.abs(np.fft.fft(noise, axis=-1)) ** 2 / (noise.shape[-1] * rate)  # two-sided
+    freqs = np.fft.fftfreq(noise.shape[-1], 1.0 / rate)
+    if complex_envelope:
+        one_sided = 0.5 * spectrum[:, np.abs(freqs) < BAND].mean()
+    else:
+        one_sided = 2.0 * spectrum[:, np.abs(freqs - carrier) < BAND].mean()
+    return one_sided * sample_rate / 2.0
+
+
+def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
+    scatterers = seabed_scatterers(
+        (-4.0, 4.0), lambda x: 0.3 * x, spacing=1.5e-3, rng=np.random.default_rng(11)
+    )
+    x, z, reflectivity = scatterers
+    noise_level = rng.uniform(0.3, 0.8)
+    # sigma_e from the signal-level element signals (noise-free, after TVG), per element over
+    # its echo (first to last non-zero sample), as MODEL.md defines it
+    clean_signal = _config("signal", 0.0)
+    start, n = clean_signal.window(ARRAY.sound_speed)
+    elements = sonarsim.synthesize_echoes(
+        x, z, reflectivity, vehicle_x=0.0, vehicle_z=VEHICLE_Z, array=ARRAY,
+        sample_rate=clean_signal.sample_rate, start_time=start, n_samples=n, tvg=True,
+        noise_level=0.0,
+    )
+    power = []
+    for row in elements:
+        present = np.flatnonzero(row)
+        power.append(np.mean(row[present[0] : present[-1] + 1] ** 2))
+    sigma_e = noise_level * math.sqrt(np.mean(power))
+    expected = sigma_e**2 * ARRAY.n_elements
+    # the span where every mode has its noise (inside the signal modes' range gate)
+    r = np.hypot(x, z - VEHICLE_Z)
+    t_low, t_high = 2 * r.min() / ARRAY.sound_speed, 2 * r.max() / ARRAY.sound_speed
+    levels = {}
+    for mode in ("signal", "iq", "beam", "baseband"):
+        noisy_config, clean_config = _config(mode, noise_level), _config(mode, 0.0)
+        seed = int(rng.integers(2**32))
+        noisy = half_beams(
+            scatterers, 0.0, VEHICLE_Z, config=noisy_config, array=ARRAY,
+            rng=np.random.default_rng(seed),
+        )
+        clean = half_beams(scatterers, 0.0, VEHICLE_Z, config=clean_config, array=ARRAY, rng=None)
+        noise = (noisy[0] + noisy[1]) - (clean[0] + clean[1])
+        rate = noisy_config.rate
+        first = int(math.ceil((t_low - noisy[2]) * rate))
+        last = int(math.floor((t_high - noisy[2]) * rate))
+        levels[mode] = _equivalent_rf_variance(
+            noise[:, first:last], rate, complex_envelope=mode in ("iq", "baseband"),
+            sample_rate=noisy_config.sample_rate, carrier=ARRAY.frequency,
+        )
+    decibels = {mode: 10 * math.log10(level / expected) for mode, level in levels.items()}
+    for mode, db in decibels.items():
+        assert abs(db) < 0.5, f"{mode}: in-band beam noise {db:+.2f} dB re sigma_e sqrt(Ns) {decibels}"
+
+
+def test_noise_scales_the_beam_noise_not_the_echo(rng):
+    """Twice the noise level: twice the beam-noise amplitude (+6.02 dB) in the beam-level modes."""
+    scatterers = seabed_scatterers(
+        (-2.0, 2.0), lambda x: np.zeros_like(x), spacing=1.5e-3, rng=np.random.default_rng(5)
+    )
+    for mode in ("beam", "baseband"):
+        clean = half_beams(scatterers, 0.0, VEHICLE_Z, config=_config(mode, 0.0), array=ARRAY, rng=None)
+        powers = []
+        for level in (0.25, 0.5):
+            noisy = half_beams(
+                scatterers, 0.0, VEHICLE_Z, config=_config(mode, level), array=ARRAY,
+                rng=np.random.default_rng(int(rng.integers(2**32))),
+            )
+            powers.append(np.mean(np.abs(noisy[0] - clean[0]) ** 2))
+        assert 10 * math.log10(powers[1] / powers[0]) == pytest.approx(6.02, abs=0.1)
+
+
+@pytest.mark.parametrize("mode", ["signal", "iq", "beam", "baseband"])
+def test_every_mode_refuses_scatterers_at_or_above_the_array(mode, rng):
+    x = rng.uniform(-2.0, 2.0, 50)
+    z = rng.uniform(0.0, 5.0, 50)
+    z[int(rng.integers(50))] = VEHICLE_Z + rng.uniform(0.0, 1.0)  # one at or above the array
+    reflectivity = rng.normal(size=50) + 1j * rng.normal(size=50)
+    for detector in ("peak", "phase"):
+        config = PingConfig(mode=mode, detector=detector, noise_level=0.0, min_range=2.0, max_range=15.0)
+        with pytest.raises(sonarsim.SonarsimInputError, match="below the array"):
+            sonarsim.ping((x, z, reflectivity), 0.0, VEHICLE_Z, config=config, array=ARRAY)
+
+
+def test_ping_config_refuses_a_negative_or_nan_noise_level():
+    for bad in (-0.1, float("nan"), float("inf")):
+        with pytest.raises(sonarsim.SonarsimInputError, match="noise_level"):
+            PingConfig(noise_level=bad)
+    assert PingConfig(noise_level=np.float32(0.25)).noise_level == pytest.approx(0.25)
