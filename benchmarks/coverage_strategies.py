@@ -1,13 +1,19 @@
-"""time_to_cover of the paper's controller, the fleet-aware variant and a lawnmower survey,
-against the lower bound T_lb = C* l / (N max_q R(q)), on the paper's scenario.
+"""time_to_cover of every strategy on the paper's scenario for N = 1, 2, 4, 8 vehicles, against
+the dwell-time limit T_LP (dyncov.dose) computed in the same run.
 
-    python -m benchmarks.coverage_strategies [--seeds 0-4] [--json FILE]
+Strategies: the depth-matched lawnmower (planned), the paper's laws (7)+(8) with the nearest
+target, the fleet-aware target selection, and the coverage-front law (dyncov.front). Each cell
+is time_to_cover and its ratio to T_LP; "min sep" is the least gap between vehicles after 10 s.
+
+    python -m benchmarks.coverage_strategies [--fleets 1,2,4,8] [--seeds 0-4] [--skip-paper]
+                                             [--json FILE]
 """
 
 import argparse
 import dataclasses
 import json
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -21,59 +27,71 @@ def seeds(text):
     return list(range(int(low), int(high or low) + 1))
 
 
+def fleets(text):
+    return [int(n) for n in text.split(",")]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fleets", type=fleets, default=fleets("1,2,4,8"))
     parser.add_argument("--seeds", type=seeds, default=seeds("0-4"))
+    parser.add_argument(
+        "--skip-paper", action="store_true", help="leave out the paper's laws (slow: ~500 s each)"
+    )
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     import sonarsim
 
     paper = sonarsim.load_scenario()
-    fleet_aware = paper.replace(
-        control=dataclasses.replace(paper.control, target_selection="fleet_aware")
-    )
-
-    def fast(scenario):  # perturbation gain 0.5 1/s instead of the paper's 0.05
-        return scenario.replace(
-            control=dataclasses.replace(scenario.control, perturbation_gain=0.5)
+    report = {"seeds": args.seeds, "fleets": {}}
+    for n in args.fleets:
+        base = paper.replace(
+            fleet=dataclasses.replace(paper.fleet, n_vehicles=n),
+            simulation=dataclasses.replace(paper.simulation, duration=1500.0),
         )
 
-    variants = {
-        "paper (nearest q*)": (paper, "controller"),
-        "fleet-aware": (fleet_aware, "controller"),
-        "lawnmower": (paper, "lawnmower"),
-        "paper, kbar=0.5": (fast(paper), "controller"),
-        "fleet-aware, kbar=0.5": (fast(fleet_aware), "controller"),
-    }
-    table = {name: [] for name in variants}
-    bound = None
-    print(
-        f"{'seed':>4} {'initial positions (m)':>24} | " + " | ".join(f"{n:>21}" for n in variants)
-    )
-    for seed in args.seeds:
-        cells = []
-        for name, (scenario, strategy) in variants.items():
-            result = sonarsim.run_mission(scenario, seed=seed, strategy=strategy)
-            bound = result.time_lower_bound
-            t = result.time_to_cover
-            table[name].append(t)
-            cells.append(f"{t:>10.2f} s ({t / bound:>4.1f}x)" if t is not None else "not covered")
-        q0 = np.array2string(paper.initial_positions(seed), precision=2)
-        print(f"{seed:>4} {q0:>24} | " + " | ".join(f"{c:>21}" for c in cells), flush=True)
-    print(f"lower bound T_lb = {bound:.2f} s (same for every seed); (Nx) = time_to_cover / T_lb")
-    for name, times in table.items():
-        done = [t for t in times if t is not None]
-        if done:
-            print(
-                f"{name:>22}: median {np.median(done):.1f} s, max {max(done):.1f} s, "
-                f"covered {len(done)}/{len(times)}"
-            )
+        def control(**changes):
+            return base.replace(control=dataclasses.replace(base.control, **changes))  # noqa: B023
+
+        variants = {"lawnmower": (base, "lawnmower")}
+        if not args.skip_paper:
+            variants["paper (7)+(8)"] = (base, "controller")
+            variants["fleet-aware"] = (control(target_selection="fleet_aware"), "controller")
+        variants["front law"] = (control(law="front"), "controller")
+        table = {name: [] for name in variants}
+        separation = {name: [] for name in variants}
+        limit = None
+        print(f"\nN = {n}", flush=True)
+        for seed in args.seeds:
+            cells = []
+            for name, (scenario, strategy) in variants.items():
+                started = time.perf_counter()
+                result = sonarsim.run_mission(scenario, seed=seed, strategy=strategy)
+                limit = result.time_lower_bound
+                t = result.time_to_cover
+                table[name].append(t)
+                separation[name].append(result.min_separation)
+                cell = f"{t:8.2f} s ({t / limit:4.2f}x)" if t is not None else "not covered"
+                cells.append(f"{name}: {cell} [{time.perf_counter() - started:.0f} s wall]")
+            print(f"  seed {seed}: " + " | ".join(cells), flush=True)
+        print(f"  dwell-time limit T_LP = {limit:.2f} s")
+        for name, times in table.items():
+            done = [t for t in times if t is not None]
+            seps = [s for s in separation[name] if np.isfinite(s)]
+            if done:
+                print(
+                    f"  {name:>14}: median {np.median(done):7.2f} s ({np.median(done) / limit:.2f}x)"
+                    f", max {max(done):7.2f} s ({max(done) / limit:.2f}x), covered "
+                    f"{len(done)}/{len(times)}"
+                    + (f", min sep after 10 s {min(seps):.3g} m" if seps else "")
+                )
+        report["fleets"][n] = {
+            "dwell_time_limit_s": limit,
+            "time_to_cover_s": table,
+            "min_separation_m": separation,
+        }
     if args.json:
-        args.json.write_text(
-            json.dumps(
-                {"lower_bound_s": bound, "seeds": args.seeds, "time_to_cover_s": table}, indent=2
-            )
-        )
+        args.json.write_text(json.dumps(report, indent=2))
     return 0
 
 

@@ -9,17 +9,22 @@ so no controller finishes before
 
 The bound ignores transit and overshoot (P > C*), so it is not attainable in general.
 
-Lawnmower. The line is cut into N equal sectors, the k-th vehicle from the left takes the k-th
-sector, transits to its nearer end at full speed, and, once all have arrived, every vehicle
-sweeps its sector at one common constant speed, the fastest at which the sweeps alone deliver
-C* to every point (computed from the sensor model by quadrature).
+Lawnmower (depth-matched, planned at t = 0). The line is cut into contiguous sectors by the
+same least-makespan partition as the coverage-front law (dyncov.front: equal work, transit
+from the initial positions included); each vehicle transits at full speed to the nearer end
+of its sector and sweeps it once to the far end at the planned speed v(q), the speed profile
+at which a single pass over the whole line gives every point at least C*: starting from
+v = D(q) / C* (D the dose of one pass per unit inverse speed, dyncov.dose), v(q) is corrected
+by P(q) / C* a few times and finally scaled so that min P = C* (by quadrature on the grid).
 """
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
 from .errors import DyncovInputError
+from .dose import one_pass_speed
 from .fleet import _check_positions, run_fleet
+from .front import partition
 from .supervisor import NO_TARGET, Mode
 
 CHUNK = 256
@@ -87,87 +92,90 @@ def coverage_time_lower_bound(domain, sensor, config, n_vehicles, *, grid_spacin
 
 
 class LawnmowerController:
-    """Transit to the sector start at full speed, wait for the fleet, sweep at ``sweep_speed``.
+    """Transit to the sector start at full speed, then sweep at the planned speed v(q).
 
     Parameters
     ----------
     starts, ends : ndarray, shape (n_vehicles,), m, each vehicle's sweep from start to end
-    sweep_speed : float, m/s
+    profile_x, profile_speed : ndarray, shape (J,), m and m/s: v(q) on a grid
     transit_speed : float, m/s
     dt : float, s
     """
 
-    def __init__(self, starts, ends, sweep_speed, transit_speed, dt):
+    def __init__(self, starts, ends, profile_x, profile_speed, transit_speed, dt):
         self.starts = starts
         self.ends = ends
-        self.sweep_speed = sweep_speed
+        self.profile_x = profile_x
+        self.profile_speed = profile_speed
         self.transit_speed = transit_speed
         self.dt = dt
         n = starts.shape[0]
         self.modes = np.full(n, Mode.LAWNMOWER, dtype=np.int8)
         self.targets = np.full(n, NO_TARGET, dtype=np.int64)
-        self.sweeping = False
+        self.sweeping = np.zeros(n, dtype=bool)
+        self.active = np.ones(n, dtype=bool)
+
+    def fail(self, vehicle):
+        self.active[vehicle] = False
 
     def command(self, positions, integrals, coverage):
-        if not self.sweeping:
-            gap = self.starts - positions
-            if np.all(np.abs(gap) < 1e-9):
-                self.sweeping = True
-            else:
-                return np.clip(gap / self.dt, -self.transit_speed, self.transit_speed)
+        gap = self.starts - positions
+        self.sweeping |= np.abs(gap) < 1e-9
+        transit = np.clip(gap / self.dt, -self.transit_speed, self.transit_speed)
         remaining = self.ends - positions
-        step = np.sign(remaining) * self.sweep_speed
-        return np.where(np.abs(remaining) <= self.sweep_speed * self.dt, remaining / self.dt, step)
+        speed = np.interp(positions, self.profile_x, self.profile_speed)
+        sweep = np.where(
+            np.abs(remaining) <= speed * self.dt, remaining / self.dt, np.sign(remaining) * speed
+        )
+        return np.where(self.active, np.where(self.sweeping, sweep, transit), 0.0)
 
     def stop(self):
         self.modes[:] = Mode.STOPPED
 
 
-def plan_lawnmower(domain, sensor, config, initial_positions, *, quadrature_spacing=0.002):
-    """Sectors, sweep directions and the common sweep speed of the lawnmower survey.
+def plan_lawnmower(domain, sensor, config, initial_positions):
+    """Sectors and sweep directions of the depth-matched lawnmower, and its speed profile.
 
     Returns
     -------
     starts, ends : ndarray, shape (n_vehicles,), m (in the order of ``initial_positions``)
-    sweep_speed : float, m/s
+    profile_x, profile_speed : ndarray, shape (J,), m and m/s
     """
     positions = _check_positions(initial_positions, config)
-    n = positions.shape[0]
-    edges = np.linspace(config.line_start, config.line_end, n + 1)
-    order = np.argsort(positions, kind="stable")
-    starts = np.empty(n)
-    ends = np.empty(n)
-    delivered_at_unit_speed = np.zeros(domain.size)
-    for sector, vehicle in enumerate(order):
-        a, b = edges[sector], edges[sector + 1]
+    profile_x, profile_speed = one_pass_speed(domain, sensor, config)
+    transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
+    density = 1.0 / np.interp(domain.x, profile_x, profile_speed)  # s per m of sweep
+    is_open = domain.weights > 0
+    order, ends_index, _ = partition(positions, domain.x, density, is_open, transit)
+    starts_index = np.concatenate(([0], ends_index[:-1] + 1))
+    starts = np.empty(positions.shape[0])
+    ends = np.empty(positions.shape[0])
+    for k, vehicle in enumerate(order):
+        if ends_index[k] < starts_index[k]:  # no sector: stay put
+            starts[vehicle] = ends[vehicle] = positions[vehicle]
+            continue
+        a, b = domain.x[starts_index[k]], domain.x[ends_index[k]]
         near_a = abs(positions[vehicle] - a) <= abs(positions[vehicle] - b)
         starts[vehicle], ends[vehicle] = (a, b) if near_a else (b, a)
-        n_q = max(3, int(np.ceil((b - a) / quadrature_spacing)) + 1)
-        path = np.linspace(a, b, n_q)
-        weights = np.full(n_q, (b - a) / (n_q - 1))
-        weights[[0, -1]] *= 0.5
-        for part, rate in _rates(sensor, domain, path):
-            delivered_at_unit_speed += weights[part] @ rate
-    needed = domain.weights > 0
-    # 0.1 % margin for the difference between the quadrature and the Euler steps
-    sweep_speed = 0.999 * float(np.min(delivered_at_unit_speed[needed])) / config.c_star
-    return starts, ends, sweep_speed
+    return starts, ends, profile_x, profile_speed
 
 
 def simulate_lawnmower(
     domain, sensor, config, initial_positions, *, snapshot_interval=5.0, progress=None
 ):
-    """Run the lawnmower survey through the same coverage loop as the controller.
+    """Run the depth-matched lawnmower survey through the same coverage loop as the controllers.
 
     Returns
     -------
     CoverageHistory, with modes LAWNMOWER (then STOPPED once e = 0).
     """
-    starts, ends, sweep_speed = plan_lawnmower(domain, sensor, config, initial_positions)
+    starts, ends, profile_x, profile_speed = plan_lawnmower(
+        domain, sensor, config, initial_positions
+    )
     transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
-    if config.max_speed is not None:
-        sweep_speed = min(sweep_speed, config.max_speed)
-    controller = LawnmowerController(starts, ends, sweep_speed, transit, config.time_step)
+    controller = LawnmowerController(
+        starts, ends, profile_x, profile_speed, transit, config.time_step
+    )
     return run_fleet(
         domain,
         sensor,

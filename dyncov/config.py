@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from .errors import DyncovInputError
 
 TARGET_SELECTIONS = ("nearest", "fleet_aware")
+LAWS = ("paper", "front")
 
 
 def _require(condition, name, value, rule):
@@ -50,6 +51,18 @@ class ControllerConfig:
         Simulated time limit; the run stops earlier when e = 0.
     line_start, line_end : float, m
         The vehicles' line is the segment [line_start, line_end]; positions are kept on it.
+    law : {"paper", "front"}
+        "paper": laws (7) and (8) switched by the supervisor, as in the paper. "front": this
+        project's coverage-front law (dyncov.front), not the paper's.
+    coverage_margin : float, >= 0
+        "front" aims at C* (1 + coverage_margin) while a point is open (a point counts as
+        done at C*): the margin absorbs discretisation and a wrong seabed estimate.
+    min_separation : float, >= 0, m
+        "front": gaps between neighbours are never commanded below this.
+    partition_interval : float, > 0, s
+        "front": how often the sectors are recomputed from P and the positions.
+    failures : tuple of (vehicle index, time s)
+        Vehicles lost at those times: from then on they neither move nor cover.
     """
 
     c_star: float = 6000.0
@@ -65,8 +78,43 @@ class ControllerConfig:
     duration: float = 1200.0
     line_start: float = -10.0
     line_end: float = 10.0
+    law: str = "paper"
+    coverage_margin: float = 0.01
+    min_separation: float = 0.2
+    partition_interval: float = 0.1
+    failures: tuple = ()
 
     def __post_init__(self):
+        _require(self.law in LAWS, "law", self.law, f"must be one of {', '.join(LAWS)}")
+        _require(
+            _finite(self.coverage_margin) and 0 <= self.coverage_margin <= 1,
+            "coverage_margin",
+            self.coverage_margin,
+            "must be in [0, 1]",
+        )
+        _require(
+            _finite(self.min_separation) and self.min_separation >= 0,
+            "min_separation",
+            self.min_separation,
+            "must be >= 0 m",
+        )
+        _require(
+            _finite(self.partition_interval) and self.partition_interval > 0,
+            "partition_interval",
+            self.partition_interval,
+            "must be > 0 s",
+        )
+        for failure in self.failures:
+            ok = (
+                isinstance(failure, tuple)
+                and len(failure) == 2
+                and isinstance(failure[0], int)
+                and not isinstance(failure[0], bool)
+                and failure[0] >= 0
+                and _finite(failure[1])
+                and failure[1] >= 0
+            )
+            _require(ok, "failures", self.failures, "must be (vehicle index >= 0, time >= 0 s) pairs")
         _require(_finite(self.c_star) and self.c_star > 0, "c_star", self.c_star, "must be > 0")
         _require(
             _finite(self.exponent) and self.exponent > 1, "exponent", self.exponent, "must be > 1"

@@ -8,7 +8,7 @@ from ._validate import finite_vector
 from .coverage import CoverageAccumulator
 from .errors import DyncovInputError
 from .laws import nominal_control, perturbation_control, saturate
-from .supervisor import NO_TARGET, Supervisor
+from .supervisor import NO_TARGET, Mode, Supervisor
 
 PROGRESS_EVERY = 200
 """Steps between progress callbacks."""
@@ -91,7 +91,8 @@ class SwitchingController:
 def simulate_coverage(
     domain, sensor, config, initial_positions, *, snapshot_interval=5.0, progress=None
 ):
-    """Run the switching coverage controller of paper §4 on ``domain`` until e = 0.
+    """Run a coverage controller on ``domain`` until e = 0: the paper's switching controller
+    of §4 (``config.law = "paper"``) or the coverage-front law (``"front"``, dyncov.front).
 
     Parameters
     ----------
@@ -107,7 +108,12 @@ def simulate_coverage(
     CoverageHistory
     """
     positions = _check_positions(initial_positions, config)
-    controller = SwitchingController(positions.shape[0], config, domain.x)
+    if config.law == "front":
+        from .front import FrontController
+
+        controller = FrontController(positions.shape[0], config, domain, sensor)
+    else:
+        controller = SwitchingController(positions.shape[0], config, domain.x)
     return run_fleet(
         domain,
         sensor,
@@ -140,7 +146,9 @@ def run_fleet(
     At step k (time k dt): the sensor gives S_i(q_k); the accumulator measures e_k and the
     integrals on P_k; if e_k = 0 every vehicle stops and the run ends; otherwise the
     controller's command is saturated and applied, q_{k+1} = clip(q_k + dt u_k) on the line,
-    and P_{k+1} = P_k + dt sum_i S_i(q_k).
+    and P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
+    from its failure time on: its rate and command are zero (the controller is told through
+    ``fail(i)`` where it has one).
 
     Parameters
     ----------
@@ -149,6 +157,14 @@ def run_fleet(
     Other parameters as in :func:`simulate_coverage`.
     """
     positions = _check_positions(initial_positions, config)
+    fail_time = np.full(positions.shape[0], np.inf)
+    for vehicle, when in config.failures:
+        if vehicle >= positions.shape[0]:
+            raise DyncovInputError(
+                f"failures: vehicle {vehicle} does not exist ({positions.shape[0]} vehicles)"
+            )
+        fail_time[vehicle] = min(fail_time[vehicle], when)
+    failed = np.zeros(positions.shape[0], dtype=bool)
     if not (np.isfinite(snapshot_interval) and snapshot_interval > 0):
         raise DyncovInputError(f"snapshot_interval = {snapshot_interval!r}: must be > 0 s")
     n_vehicles = positions.shape[0]
@@ -181,6 +197,14 @@ def run_fleet(
         sensor.evaluate(
             positions, domain.x, domain.z, out_rate=rate, out_rate_gradient=rate_gradient
         )
+        newly_failed = ~failed & (k * dt >= fail_time - 1e-12)
+        for vehicle in np.flatnonzero(newly_failed):
+            failed[vehicle] = True
+            if hasattr(controller, "fail"):
+                controller.fail(vehicle)
+        if np.any(failed):
+            rate[failed] = 0.0
+            rate_gradient[failed] = 0.0
         integrals = accumulator.step(rate, rate_gradient, dt)
         error[k] = integrals.error / error_scale
         position_log[k] = positions
@@ -193,7 +217,9 @@ def run_fleet(
         else:
             command = controller.command(positions, integrals, accumulator.coverage)
             control_log[k] = saturate(command, config.max_speed)
+            control_log[k, failed] = 0.0
         mode_log[k] = controller.modes
+        mode_log[k, failed] = Mode.FAILED
         target_log[k] = controller.targets
         if progress is not None and (k % PROGRESS_EVERY == 0 or time_to_cover is not None):
             progress(k * dt, error[k])

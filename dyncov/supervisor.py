@@ -26,6 +26,8 @@ class Mode(IntEnum):
     PERTURBATION = 1
     STOPPED = 2
     LAWNMOWER = 3
+    SWEEP = 4  # the coverage-front law (dyncov.front)
+    FAILED = 5  # a vehicle lost at its failure time (ControllerConfig.failures)
 
 
 NO_TARGET = -1

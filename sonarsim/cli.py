@@ -143,7 +143,18 @@ def _run(args):
     )
     print(
         f"{scenario.name}, seed {args.seed}, {args.strategy}: {covered}; "
-        f"lower bound {result.time_lower_bound:.2f} s; wall time {result.wall_time:.1f} s"
+        f"dwell-time limit {result.time_lower_bound:.2f} s"
+        + (
+            f" ({result.time_to_cover / result.time_lower_bound:.2f}x)"
+            if result.time_to_cover is not None
+            else ""
+        )
+        + (
+            f"; least separation after 10 s {result.min_separation:.3g} m"
+            if np.isfinite(result.min_separation)
+            else ""
+        )
+        + f"; wall time {result.wall_time:.1f} s"
     )
     print(f"run file: {run_path}")
     for path in figures:

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dyncov import coverage_time_lower_bound, simulate_coverage, simulate_lawnmower
+from dyncov.dose import dwell_time_limit
 
 from .errors import SonarsimInputError
 from .scenario import Scenario
@@ -34,7 +35,11 @@ class MissionResult:
     snapshot_time : ndarray, shape (S,), s; snapshots : ndarray, shape (S, M): P then
     c_star : float
     time_to_cover : float or None, s: first time with e = 0
-    time_lower_bound : float, s: no controller covers D sooner (dyncov.baselines)
+    time_lower_bound : float, s: the dwell-time limit T_LP (dyncov.dose): no controller of the
+        surviving vehicles covers D sooner, travel ignored
+    energy_bound : float, s: the looser bound C* l / (N max R) (dyncov.baselines)
+    min_separation : float, m: least gap between two vehicles after the first 10 s (NaN for
+        one vehicle)
     wall_time : float, s: how long the simulation took
     imaging : ImagingOutcome or None: soundings, profile and mosaic when [imaging] is enabled
     """
@@ -58,6 +63,8 @@ class MissionResult:
     time_lower_bound: float
     wall_time: float
     imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.closed_loop, imported lazily)
+    energy_bound: float = float("nan")
+    min_separation: float = float("nan")
 
 
 def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
@@ -103,7 +110,9 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         progress=progress,
     )
     wall_time = time.perf_counter() - started
-    lower_bound, _, _ = coverage_time_lower_bound(domain, beam_sensor, config, initial.shape[0])
+    survivors = initial.shape[0] - len(config.failures)
+    limit = dwell_time_limit(domain, beam_sensor, config, max(survivors, 1))
+    energy_bound, _, _ = coverage_time_lower_bound(domain, beam_sensor, config, max(survivors, 1))
     return MissionResult(
         scenario=scenario,
         seed=int(seed),
@@ -121,7 +130,23 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         snapshots=history.snapshots,
         c_star=scenario.control.c_star,
         time_to_cover=history.time_to_cover,
-        time_lower_bound=lower_bound,
+        time_lower_bound=limit.time,
         wall_time=wall_time,
         imaging=imaging_outcome(sensor, scenario, history.positions) if imaging else None,
+        energy_bound=energy_bound,
+        min_separation=minimum_separation(history.positions, config.time_step),
     )
+
+
+SEPARATION_AFTER = 10.0
+"""s: the least gap between vehicles is measured after this start-up time."""
+
+
+def minimum_separation(positions, time_step):
+    """Least distance between two vehicles after SEPARATION_AFTER s, m (NaN for one vehicle)."""
+    if positions.shape[1] < 2:
+        return float("nan")
+    later = positions[int(round(SEPARATION_AFTER / time_step)) :]
+    if later.shape[0] == 0:
+        later = positions[-1:]
+    return float(np.min(np.diff(np.sort(later, axis=1), axis=1)))

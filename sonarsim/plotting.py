@@ -142,8 +142,16 @@ def draw_error(ax, result):
         color="tab:red",
         ls=":",
         lw=0.8,
-        label=f"lower bound {result.time_lower_bound:.1f} s",
+        label=f"dwell-time limit (LP) {result.time_lower_bound:.1f} s",
     )
+    if np.isfinite(result.energy_bound):
+        ax.axvline(
+            result.energy_bound,
+            color="tab:purple",
+            ls="-.",
+            lw=0.8,
+            label=f"energy bound {result.energy_bound:.1f} s",
+        )
     ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05))
     ax.set_title("Coverage error", fontsize=9)
     ax.legend(loc="upper right", fontsize=7)

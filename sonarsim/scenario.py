@@ -9,7 +9,10 @@ project's choice where the paper is silent; see MODEL.md):
               initial_positions (m; omitted: uniform random on the line, from the seed)
 [sensor]      n_elements, spacing (m), frequency (Hz), sound_speed (m/s), steering_angle (deg)
 [control]     c_star, exponent, nominal_gain, perturbation_gain, saturate, max_speed (m/s),
-              stall_speed (m/s), footprint_fraction, target_selection, claim_radius (m)
+              stall_speed (m/s), footprint_fraction, target_selection, claim_radius (m),
+              law ("paper": laws (7)+(8); "front": the coverage-front law, dyncov.front),
+              coverage_margin (front: aim at C*(1 + margin)), min_separation (m, front),
+              failures ([[vehicle, time s], ...]: vehicles lost at those times)
 [simulation]  time_step (s), duration (s), snapshot_interval (s)
 [imaging]     enabled (false: the controller knows the seabed, as in the paper; true: it
               knows only its own soundings), mode ("signal", "iq", "beam", "baseband"), detector
@@ -31,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from dyncov import ControllerConfig, Domain
-from dyncov.config import TARGET_SELECTIONS
+from dyncov.config import LAWS, TARGET_SELECTIONS
 
 from .array import LineArray
 from .errors import ScenarioError
@@ -138,6 +141,10 @@ class ControlConfig:
     footprint_fraction: float = 0.5
     target_selection: str = "nearest"
     claim_radius: float = 1.0
+    law: str = "paper"
+    coverage_margin: float = 0.01
+    min_separation: float = 0.2
+    failures: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -273,7 +280,24 @@ def _validate_sensor(raw):
     )
 
 
-def _validate_control(raw):
+def _failures(key, value, n_vehicles):
+    rule = (
+        f"must be a list of [vehicle, time] pairs: an integer index from 0 to {n_vehicles - 1} "
+        "and a failure time >= 0 s"
+    )
+    _check(key, value, isinstance(value, (list, tuple)), rule)
+    pairs = []
+    for pair in value:
+        ok = isinstance(pair, (list, tuple)) and len(pair) == 2
+        ok = ok and isinstance(pair[0], int) and not isinstance(pair[0], bool)
+        ok = ok and 0 <= pair[0] < n_vehicles and _number(pair[1]) and math.isfinite(pair[1])
+        _check(key, value, ok and pair[1] >= 0, rule)
+        pairs.append((int(pair[0]), float(pair[1])))
+    _check(key, value, len({p[0] for p in pairs}) == len(pairs), "lists a vehicle twice")
+    return tuple(pairs)
+
+
+def _validate_control(raw, n_vehicles):
     get = _reader("control", raw)
     return ControlConfig(
         c_star=_real(*get("c_star"), low=0.0, low_open=True),
@@ -286,6 +310,10 @@ def _validate_control(raw):
         footprint_fraction=_real(*get("footprint_fraction"), low=0.0, low_open=True, high=0.999),
         target_selection=_choice(*get("target_selection"), TARGET_SELECTIONS),
         claim_radius=_real(*get("claim_radius"), low=0.0),
+        law=_choice(*get("law"), LAWS),
+        coverage_margin=_real(*get("coverage_margin"), low=0.0, high=1.0),
+        min_separation=_real(*get("min_separation"), low=0.0),
+        failures=_failures(*get("failures"), n_vehicles),
     )
 
 
@@ -391,6 +419,10 @@ class Scenario:
             footprint_fraction=c.footprint_fraction,
             target_selection=c.target_selection,
             claim_radius=c.claim_radius,
+            law=c.law,
+            coverage_margin=c.coverage_margin,
+            min_separation=c.min_separation,
+            failures=c.failures,
             time_step=self.simulation.time_step,
             duration=self.simulation.duration,
             line_start=self.fleet.line_start,
@@ -464,12 +496,13 @@ def parse_scenario(text, *, name="scenario"):
     seabed = _validate_seabed(tables["seabed"])
     sensor = _validate_sensor(tables["sensor"])
     simulation = _validate_simulation(tables["simulation"])
+    fleet = _validate_fleet(tables["fleet"], seabed)
     return Scenario(
         name=scenario_name,
         seabed=seabed,
-        fleet=_validate_fleet(tables["fleet"], seabed),
+        fleet=fleet,
         sensor=sensor,
-        control=_validate_control(tables["control"]),
+        control=_validate_control(tables["control"], fleet.n_vehicles),
         simulation=simulation,
         imaging=_validate_imaging(tables["imaging"], sensor, simulation),
     )

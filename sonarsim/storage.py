@@ -5,7 +5,7 @@ has a ``units`` attribute):
 
 /                   attrs: format = "sonarsim-run", layout_version, sonarsim_version (and
                     numpy, numba, scipy, h5py, python versions; machine), seed,
-                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s),
+                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s, the dwell-time limit), energy_bound (s), min_separation (m),
                     wall_time (s), created (UTC, ISO 8601)
 /scenario           attrs: toml (the scenario as TOML text) and one attribute per key
                     ("seabed.slope", ...)
@@ -112,6 +112,8 @@ def _write(handle, result):
         math.nan if result.time_to_cover is None else result.time_to_cover
     )
     handle.attrs["time_lower_bound"] = result.time_lower_bound
+    handle.attrs["energy_bound"] = result.energy_bound
+    handle.attrs["min_separation"] = result.min_separation
     handle.attrs["wall_time"] = result.wall_time
     handle.attrs["created"] = datetime.now(UTC).isoformat(timespec="seconds")
     group = handle.create_group("scenario")
@@ -338,6 +340,8 @@ def _read(handle, path):
         c_star=float(handle.attrs["c_star"]),
         time_to_cover=None if math.isnan(time_to_cover) else time_to_cover,
         time_lower_bound=float(handle.attrs["time_lower_bound"]),
+        energy_bound=float(handle.attrs.get("energy_bound", math.nan)),
+        min_separation=float(handle.attrs.get("min_separation", math.nan)),
         wall_time=float(handle.attrs["wall_time"]),
         imaging=_read_imaging(handle["imaging"]) if "imaging" in handle else None,
         **fields,
