@@ -80,7 +80,8 @@ def main(argv=None):
             seps = [s for s in separation[name] if np.isfinite(s)]
             if done:
                 print(
-                    f"  {name:>14}: median {np.median(done):7.2f} s ({np.median(done) / limit:.2f}x)"
+                    f"  {name:>14}: median {np.median(done):7.2f} s "
+                    f"({np.median(done) / limit:.2f}x)"
                     f", max {max(done):7.2f} s ({max(done) / limit:.2f}x), covered "
                     f"{len(done)}/{len(times)}"
                     + (f", min sep after 10 s {min(seps):.3g} m" if seps else "")

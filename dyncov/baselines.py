@@ -21,8 +21,8 @@ by P(q) / C* a few times and finally scaled so that min P = C* (by quadrature on
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .errors import DyncovInputError
 from .dose import one_pass_speed
+from .errors import DyncovInputError
 from .fleet import _check_positions, run_fleet
 from .front import partition
 from .supervisor import NO_TARGET, Mode

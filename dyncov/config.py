@@ -114,7 +114,9 @@ class ControllerConfig:
                 and _finite(failure[1])
                 and failure[1] >= 0
             )
-            _require(ok, "failures", self.failures, "must be (vehicle index >= 0, time >= 0 s) pairs")
+            _require(
+                ok, "failures", self.failures, "must be (vehicle index >= 0, time >= 0 s) pairs"
+            )
         _require(_finite(self.c_star) and self.c_star > 0, "c_star", self.c_star, "must be > 0")
         _require(
             _finite(self.exponent) and self.exponent > 1, "exponent", self.exponent, "must be > 1"

@@ -40,7 +40,10 @@ def rate_table(sensor, point_x, point_z, positions):
         chunk = positions[start : start + CHUNK]
         gradient = np.empty((chunk.shape[0], point_x.shape[0]))
         sensor.evaluate(
-            chunk, point_x, point_z, out_rate=table[start : start + chunk.shape[0]],
+            chunk,
+            point_x,
+            point_z,
+            out_rate=table[start : start + chunk.shape[0]],
             out_rate_gradient=gradient,
         )
     return table
@@ -121,8 +124,9 @@ class DwellLimit:
     dwell: np.ndarray
 
 
-def dwell_time_limit(domain, sensor, config, n_vehicles, *, position_spacing=None,
-                     max_constraints=800):
+def dwell_time_limit(
+    domain, sensor, config, n_vehicles, *, position_spacing=None, max_constraints=800
+):
     """T_LP, the least time in which ``n_vehicles`` can deliver C* to every point of ``domain``.
 
     Parameters
@@ -189,7 +193,9 @@ def one_pass_speed(domain, sensor, config, *, dose=None, iterations=8):
     limit = config.max_speed if config.max_speed is not None else np.inf
     for _ in range(iterations):
         coverage = (weights / speed) @ rate
-        speed = np.minimum(speed * np.interp(dose.positions, domain.x, coverage) / config.c_star, limit)
+        speed = np.minimum(
+            speed * np.interp(dose.positions, domain.x, coverage) / config.c_star, limit
+        )
     coverage = (weights / speed) @ rate
     # 0.1 % margin for the difference between the quadrature and the Euler steps
     speed = np.minimum(speed * 0.999 * float(np.min(coverage[needed])) / config.c_star, limit)

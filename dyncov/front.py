@@ -10,18 +10,23 @@ Every step it reads only the coverage P and the positions q_i (no precomputed pl
    t_i = (distance from q_i to the nearer end of the open points of its sector) / u_max
    + integral of tau over them (greedy cut for a trial time, bisection on it; recomputed
    every ``partition_interval``).
-3. Direction. A vehicle keeps its direction while open ground of its sector lies ahead of its
-   main lobe, or while its main lobe still holds open points; otherwise it turns towards the
-   nearer end of its sector's open points.
-4. Speed: the front. With s_i its direction and R_s the dose still to come in the rest of a
-   pass, the vehicle moves at
+3. Legs. A vehicle that is sweeping keeps its direction while open ground of its sector lies
+   beyond its main lobe ahead, or its main lobe still holds open points. Otherwise it plans a
+   leg: from outside its open ground it sweeps into it; from inside, it first moves at u_max to
+   the nearer end (until its whole main lobe is past that end, or the line ends there), then
+   sweeps the open ground once from there (transit first: sweeping out and coming back would
+   pass the main lobe twice over the ground round the starting point).
+4. Speed: the front. With s_i the direction, v_1(q) the one-pass pace (dyncov.dose: a whole
+   pass at v_1 gives every point C*) and R_s the dose still to come in this pass,
 
-       v_i = min(u_max, min over open points x of its sector in its main lobe of R_s(q_i, x) / d(x)),
+       v_i = min(u_max,  v_1(q_i) C* / max d(lead points),
+                 min over trailing points x of R_s(q_i, x) / d(x)),
 
-   the fastest speed at which every point now in its beam still receives its need before the
-   beam's trailing first null leaves it (the main lobe is the contiguous run of falling rate
-   around the rate's maximum: sensor-agnostic). Open points ahead enter the beam and slow the
-   vehicle there; ground that is done is crossed at u_max.
+   lead points: the open points of its sector within LEAD_SPAN beyond the leading edge of its
+   main lobe (the main lobe is the contiguous run of falling rate around the rate's maximum:
+   sensor-agnostic); trailing points: the open points of its sector in the main lobe behind the
+   beam's axis, except those whose limit is below TRAIL_FLOOR v_1 (points it passed without
+   sweeping, left as gaps for a later leg). Ground that is done is crossed at u_max.
 5. Separation: no vehicle is commanded past the midpoint of its gap to a neighbour less half
    of ``min_separation``, so gaps never close below it.
 """
@@ -34,10 +39,14 @@ from .supervisor import NO_TARGET, Mode
 BISECTION_STEPS = 40
 LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
-TRAIL_FRACTION = 0.2
-"""A point behind the beam's axis still limits the speed while at least this fraction of a
-pass's dose is to come; with less it is left as a gap for a later pass (a vehicle starting
-inside open ground cannot finish the points behind it without crawling)."""
+TURN_HYSTERESIS = 1.0
+"""m: a vehicle on its way to the nearer end of its open ground turns round only when the other
+end is nearer by this much (the sectors move a little at every re-partition)."""
+TRAIL_FLOOR = 0.7
+"""A point behind the beam's axis limits the speed only while finishing it allows at least this
+fraction of the one-pass pace; a point that would hold the vehicle slower (one it passed
+without sweeping it, such as those behind its starting position) is left as a gap for a later
+pass instead of being finished by crawling."""
 
 
 def main_lobe(rate):
@@ -83,12 +92,15 @@ def partition(positions, x, time_density, is_open, speed):
     order = np.argsort(positions, kind="stable")
     m = x.shape[0]
     gaps = np.diff(x)
-    cum_time = np.concatenate(([0.0], np.cumsum(0.5 * (time_density[:-1] + time_density[1:]) * gaps)))
+    cum_time = np.concatenate(
+        ([0.0], np.cumsum(0.5 * (time_density[:-1] + time_density[1:]) * gaps))
+    )
     index = np.arange(m)
     prev_open = np.maximum.accumulate(np.where(is_open, index, -1))
     following = np.where(is_open, index, m)
     next_open = np.minimum.accumulate(following[::-1])[::-1]
     next_open = np.where(next_open == m, -1, next_open)
+
     def cut(limit):
         ends = np.empty(order.shape[0], dtype=np.int64)
         start = 0
@@ -107,7 +119,9 @@ def partition(positions, x, time_density, is_open, speed):
 
     low, high = 0.0, 0.0
     for vehicle in order:  # one vehicle doing everything is always feasible
-        high = max(high, sector_costs(0, positions[vehicle], x, cum_time, next_open, prev_open, speed)[-1])
+        high = max(
+            high, sector_costs(0, positions[vehicle], x, cum_time, next_open, prev_open, speed)[-1]
+        )
     high = high + 1e-9
     best, _ = cut(high)
     for _ in range(BISECTION_STEPS):
@@ -144,6 +158,7 @@ class FrontController:
         self.modes = np.full(n_vehicles, Mode.SWEEP, dtype=np.int8)
         self.targets = np.full(n_vehicles, NO_TARGET, dtype=np.int64)
         self.direction = np.zeros(n_vehicles, dtype=np.int64)
+        self.transit = np.zeros(n_vehicles, dtype=bool)
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self._version = object()
         self._dose = None
@@ -174,7 +189,9 @@ class FrontController:
         is_open = (coverage < config.c_star) & self.needed
         if self._steps_to_partition <= 0:
             total = np.maximum(dose.total, 1e-300)
-            density = np.where(is_open, np.maximum(need / total, 1.0 / self.speed), 1.0 / self.speed)
+            density = np.where(
+                is_open, np.maximum(need / total, 1.0 / self.speed), 1.0 / self.speed
+            )
             alive = np.flatnonzero(self.active)
             order, ends, _ = partition(positions[alive], x, density, is_open, self.speed)
             starts = np.concatenate(([0], ends[:-1] + 1))
@@ -199,41 +216,54 @@ class FrontController:
         if open_index.size == 0:
             self.modes[i] = Mode.STOPPED
             self.direction[i] = 0
+            self.transit[i] = False
             return 0.0
-        self.modes[i] = Mode.SWEEP
         lobe_first, lobe_last = main_lobe(dose.rate_at(q))
-        x_lo, x_hi = x[open_index[0]], x[open_index[-1]]
-        in_lobe = open_index[(open_index >= lobe_first) & (open_index <= lobe_last)]
+        lo, hi = open_index[0], open_index[-1]
+        in_lobe = (open_index >= lobe_first) & (open_index <= lobe_last)
         s = self.direction[i]
-        ahead = (s > 0 and x_hi > x[lobe_last]) or (s < 0 and x_lo < x[lobe_first])
-        if not (ahead or (s != 0 and in_lobe.size)):
-            if q <= x_lo:
-                s = 1
-            elif q >= x_hi:
-                s = -1
+        sweeping = s != 0 and not self.transit[i]
+        ahead = (s > 0 and hi > lobe_last) or (s < 0 and lo < lobe_first)
+        if not (sweeping and (ahead or np.any(in_lobe))):
+            # plan a leg: from outside the open ground, sweep into it; from inside, first go
+            # to the nearer end (until the whole beam is past it, or the line ends) at full
+            # speed, then sweep the open ground once from there
+            at_line_end = q <= self.config.line_start + 1e-9 or q >= self.config.line_end - 1e-9
+            if lobe_last <= lo or (at_line_end and q < x[hi] and lobe_first <= lo):
+                s, transit = 1, False
+            elif lobe_first >= hi or (at_line_end and q > x[lo] and lobe_last >= hi):
+                s, transit = -1, False
             else:
-                s = -1 if q - x_lo < x_hi - q else 1
+                to_lo, to_hi = q - x[lo], x[hi] - q
+                if not (self.transit[i] and s != 0 and abs(to_lo - to_hi) < TURN_HYSTERESIS):
+                    s = -1 if to_lo < to_hi else 1
+                transit = True
+            self.transit[i] = transit
         self.direction[i] = s
+        if self.transit[i]:
+            self.modes[i] = Mode.TRANSIT
+            return s * self.speed
+        self.modes[i] = Mode.SWEEP
         return s * self._front_speed(q, s, dose, need, mine, lobe_first, lobe_last)
 
     def _front_speed(self, q, s, dose, need, mine, lobe_first, lobe_last):
-        """Step 4 of the module docstring: lead and trail limits of the front's speed."""
+        """Step 4 of the module docstring: the lead and trail limits of the front's speed."""
         x = self.domain.x
         speed = self.speed
+        pace = float(np.interp(q, *self._pace))  # one whole pass at this pace gives C*
         edge = x[lobe_last] if s > 0 else x[lobe_first]
         beyond = s * (x - edge)
         lead = np.flatnonzero(mine & (beyond > 0) & (beyond <= LEAD_SPAN))
-        if lead.size:  # the points about to enter: one pass at this speed gives them their need
-            pace = float(np.interp(q, *self._pace))  # one pass at this pace gives C*
+        if lead.size:  # the points about to enter: a pass at this speed gives them their need
             speed = min(speed, pace * self.config.c_star / float(np.max(need[lead])))
         axis = lobe_first + int(np.argmax(dose.rate_at(q)[lobe_first : lobe_last + 1]))
         index = np.arange(lobe_first, lobe_last + 1)
         trail = index[mine[lobe_first : lobe_last + 1] & (s * (index - axis) <= 0)]
         if trail.size:  # the points leaving: what is still to come must cover their need
-            remaining = dose.remaining(q, s, trail)
-            keep = remaining >= TRAIL_FRACTION * dose.total[trail]
+            limits = dose.remaining(q, s, trail) / need[trail]
+            keep = limits >= TRAIL_FLOOR * pace
             if np.any(keep):
-                speed = min(speed, float(np.min(remaining[keep] / need[trail][keep])))
+                speed = min(speed, float(np.min(limits[keep])))
         return max(speed, 0.0)
 
     def _keep_apart(self, positions, command):

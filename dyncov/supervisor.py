@@ -28,6 +28,7 @@ class Mode(IntEnum):
     LAWNMOWER = 3
     SWEEP = 4  # the coverage-front law (dyncov.front)
     FAILED = 5  # a vehicle lost at its failure time (ControllerConfig.failures)
+    TRANSIT = 6  # the coverage-front law, on its way to the start of a sweep at full speed
 
 
 NO_TARGET = -1

@@ -371,14 +371,18 @@ def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
     if len(scatterers) != 3:
         raise SonarsimInputError("scatterers must be (x, z, reflectivity) from seabed_scatterers")
     x, z, reflectivity = (np.asarray(part) for part in scatterers)
-    if not (x.ndim == z.ndim == reflectivity.ndim == 1 and x.shape == z.shape == reflectivity.shape):
+    if not (
+        x.ndim == z.ndim == reflectivity.ndim == 1 and x.shape == z.shape == reflectivity.shape
+    ):
         raise SonarsimInputError(
             f"scatterers: x, z and reflectivity must be 1-D of one length, got shapes "
             f"{x.shape}, {z.shape}, {reflectivity.shape}"
         )
     if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z)):
         raise SonarsimInputError(f"vehicle at ({vehicle_x!r}, {vehicle_z!r}): must be finite (m)")
-    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z)) and np.all(np.isfinite(reflectivity))):
+    if not (
+        np.all(np.isfinite(x)) and np.all(np.isfinite(z)) and np.all(np.isfinite(reflectivity))
+    ):
         raise SonarsimInputError("scatterers: x, z and reflectivity must be finite")
     above = z >= vehicle_z
     if np.any(above):

@@ -5,7 +5,8 @@ has a ``units`` attribute):
 
 /                   attrs: format = "sonarsim-run", layout_version, sonarsim_version (and
                     numpy, numba, scipy, h5py, python versions; machine), seed,
-                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s, the dwell-time limit), energy_bound (s), min_separation (m),
+                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s,
+                    the dwell-time limit), energy_bound (s), min_separation (m),
                     wall_time (s), created (UTC, ISO 8601)
 /scenario           attrs: toml (the scenario as TOML text) and one attribute per key
                     ("seabed.slope", ...)

@@ -55,8 +55,16 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
     clean_signal = _config("signal", 0.0)
     start, n = clean_signal.window(ARRAY.sound_speed)
     elements = sonarsim.synthesize_echoes(
-        x, z, reflectivity, vehicle_x=0.0, vehicle_z=VEHICLE_Z, array=ARRAY,
-        sample_rate=clean_signal.sample_rate, start_time=start, n_samples=n, tvg=True,
+        x,
+        z,
+        reflectivity,
+        vehicle_x=0.0,
+        vehicle_z=VEHICLE_Z,
+        array=ARRAY,
+        sample_rate=clean_signal.sample_rate,
+        start_time=start,
+        n_samples=n,
+        tvg=True,
         noise_level=0.0,
     )
     power = []
@@ -73,7 +81,11 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
         noisy_config, clean_config = _config(mode, noise_level), _config(mode, 0.0)
         seed = int(rng.integers(2**32))
         noisy = half_beams(
-            scatterers, 0.0, VEHICLE_Z, config=noisy_config, array=ARRAY,
+            scatterers,
+            0.0,
+            VEHICLE_Z,
+            config=noisy_config,
+            array=ARRAY,
             rng=np.random.default_rng(seed),
         )
         clean = half_beams(scatterers, 0.0, VEHICLE_Z, config=clean_config, array=ARRAY, rng=None)
@@ -82,12 +94,17 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
         first = int(math.ceil((t_low - noisy[2]) * rate))
         last = int(math.floor((t_high - noisy[2]) * rate))
         levels[mode] = _equivalent_rf_variance(
-            noise[:, first:last], rate, complex_envelope=mode in ("iq", "baseband"),
-            sample_rate=noisy_config.sample_rate, carrier=ARRAY.frequency,
+            noise[:, first:last],
+            rate,
+            complex_envelope=mode in ("iq", "baseband"),
+            sample_rate=noisy_config.sample_rate,
+            carrier=ARRAY.frequency,
         )
     decibels = {mode: 10 * math.log10(level / expected) for mode, level in levels.items()}
     for mode, db in decibels.items():
-        assert abs(db) < 0.5, f"{mode}: in-band beam noise {db:+.2f} dB re sigma_e sqrt(Ns) {decibels}"
+        assert abs(db) < 0.5, (
+            f"{mode}: in-band beam noise {db:+.2f} dB re sigma_e sqrt(Ns) {decibels}"
+        )
 
 
 def test_noise_scales_the_beam_noise_not_the_echo(rng):
@@ -96,11 +113,17 @@ def test_noise_scales_the_beam_noise_not_the_echo(rng):
         (-2.0, 2.0), lambda x: np.zeros_like(x), spacing=1.5e-3, rng=np.random.default_rng(5)
     )
     for mode in ("beam", "baseband"):
-        clean = half_beams(scatterers, 0.0, VEHICLE_Z, config=_config(mode, 0.0), array=ARRAY, rng=None)
+        clean = half_beams(
+            scatterers, 0.0, VEHICLE_Z, config=_config(mode, 0.0), array=ARRAY, rng=None
+        )
         powers = []
         for level in (0.25, 0.5):
             noisy = half_beams(
-                scatterers, 0.0, VEHICLE_Z, config=_config(mode, level), array=ARRAY,
+                scatterers,
+                0.0,
+                VEHICLE_Z,
+                config=_config(mode, level),
+                array=ARRAY,
                 rng=np.random.default_rng(int(rng.integers(2**32))),
             )
             powers.append(np.mean(np.abs(noisy[0] - clean[0]) ** 2))
@@ -114,7 +137,9 @@ def test_every_mode_refuses_scatterers_at_or_above_the_array(mode, rng):
     z[int(rng.integers(50))] = VEHICLE_Z + rng.uniform(0.0, 1.0)  # one at or above the array
     reflectivity = rng.normal(size=50) + 1j * rng.normal(size=50)
     for detector in ("peak", "phase"):
-        config = PingConfig(mode=mode, detector=detector, noise_level=0.0, min_range=2.0, max_range=15.0)
+        config = PingConfig(
+            mode=mode, detector=detector, noise_level=0.0, min_range=2.0, max_range=15.0
+        )
         with pytest.raises(sonarsim.SonarsimInputError, match="below the array"):
             sonarsim.ping((x, z, reflectivity), 0.0, VEHICLE_Z, config=config, array=ARRAY)
 

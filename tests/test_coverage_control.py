@@ -1,0 +1,147 @@
+"""The dwell-time limit, the depth-matched lawnmower, the coverage-front law and vehicle failures,
+checked from outside: coverage is recomputed from the recorded positions with eq. 3 written
+here, and the LP limits are the values an independent computation gave (issue 9)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import sonarsim
+from dyncov import Mode, coverage_time_lower_bound
+from dyncov.dose import dwell_time_limit
+
+WAVELENGTH = 1500.0 / 500e3
+SPACING = 1.5e-3
+NS = 40
+
+
+def beam_power(vehicle_x, x, z, line=30.0):
+    """BP^2 of eq. 3 at theta = 0, written out: sin(Ns psi) / sin(psi),
+    psi = pi d sin(beta) / lambda."""
+    beta = np.arctan2(x[None, :] - vehicle_x[:, None], line - z[None, :])
+    psi = np.pi * SPACING * np.sin(beta) / WAVELENGTH
+    small = np.abs(np.sin(psi)) < 1e-12
+    ratio = np.where(small, NS, np.sin(NS * psi) / np.where(small, 1.0, np.sin(psi)))
+    return ratio**2
+
+
+def recomputed_coverage(result):
+    """P at the end, from the recorded positions: P_{k+1} = P_k + dt sum_i BP^2(q_i(k))."""
+    dt = result.scenario.simulation.time_step
+    x, z = result.domain_x, result.domain_z
+    total = np.zeros_like(x)
+    for positions in result.positions[:-1]:
+        total += dt * beam_power(positions, x, z).sum(axis=0)
+    return total
+
+
+def paper(n_vehicles=2, **control):
+    scenario = sonarsim.load_scenario()
+    return scenario.replace(
+        fleet=dataclasses.replace(scenario.fleet, n_vehicles=n_vehicles),
+        control=dataclasses.replace(scenario.control, **control),
+        simulation=dataclasses.replace(scenario.simulation, duration=400.0),
+    )
+
+
+def test_dwell_time_limit_matches_the_independent_programme():
+    scenario = sonarsim.load_scenario()
+    domain, sensor = scenario.domain(), scenario.coverage_sensor()
+    config = scenario.controller_config()
+    expected = {1: 110.5, 2: 55.25, 4: 27.62, 8: 13.81}  # s, issue 9, 1 cm grids
+    for n, seconds in expected.items():
+        limit = dwell_time_limit(domain, sensor, config, n)
+        assert limit.time == pytest.approx(seconds, rel=0.02)
+        assert np.all(limit.dwell >= -1e-9)
+    # the energy bound is the looser one
+    energy = 6000.0 * 20.0 / (2 * coverage_time_lower_bound(domain, sensor, config, 1)[2])
+    assert energy < 55.25
+
+
+def test_front_law_covers_the_true_seabed_without_collapse():
+    result = sonarsim.run_mission(paper(law="front"), seed=0)
+    assert result.time_to_cover is not None
+    assert result.time_to_cover <= 1.3 * result.time_lower_bound
+    coverage = recomputed_coverage(result)
+    np.testing.assert_allclose(coverage, result.coverage, rtol=1e-9, atol=1e-6)
+    assert coverage.min() >= 6000.0
+    later = result.positions[int(10.0 / 0.01) :]
+    assert np.min(np.abs(later[:, 0] - later[:, 1])) >= 0.1
+    assert result.min_separation >= 0.1
+
+
+def test_paper_laws_collapse_the_fleet_into_one_vehicle():
+    """The documented behaviour of laws (7)+(8) with the nearest target: after a few seconds
+    the vehicles close in on one another (the fleet acts as one vehicle): after 100 s their
+    median gap is centimetres or less, inside one -3 dB footprint (half-width >= 0.1 m)."""
+    scenario = paper()
+    scenario = scenario.replace(simulation=dataclasses.replace(scenario.simulation, duration=150.0))
+    result = sonarsim.run_mission(scenario, seed=0)
+    gap = np.abs(result.positions[:, 0] - result.positions[:, 1])
+    assert np.median(gap[int(100.0 / 0.01) :]) < 0.05  # m
+
+
+def test_lawnmower_is_depth_matched_and_covers():
+    result = sonarsim.run_mission(paper(), seed=1, strategy="lawnmower")
+    assert result.time_to_cover is not None
+    assert result.time_to_cover <= 1.3 * result.time_lower_bound
+    assert recomputed_coverage(result).min() >= 6000.0
+    # the sweep is slower over the shallow ends than over the deep apex: speed tracks depth
+    speed = np.abs(result.controls)
+    sweeping = (speed > 0) & (speed < 1.9)
+    q = result.positions[sweeping]
+    v = speed[sweeping]
+    assert np.median(v[np.abs(q) > 8]) < 0.5 * np.median(v[np.abs(q) < 2])
+
+
+def test_a_lost_vehicle_leaves_the_rest_to_finish():
+    failure_time = 10.0
+    result = sonarsim.run_mission(paper(law="front", failures=[(1, failure_time)]), seed=2)
+    assert result.time_to_cover is not None
+    k = int(round(failure_time / 0.01))
+    assert np.all(result.positions[k:, 1] == result.positions[k, 1])
+    assert np.all(result.modes[k:-1, 1] == Mode.FAILED)
+    # reported against the survivor's limit (one vehicle)
+    assert result.time_lower_bound == pytest.approx(110.5, rel=0.02)
+    assert recomputed_coverage_without(result, vehicle=1, from_step=k).min() >= 6000.0
+
+
+def recomputed_coverage_without(result, *, vehicle, from_step):
+    dt = result.scenario.simulation.time_step
+    x, z = result.domain_x, result.domain_z
+    total = np.zeros_like(x)
+    for k, positions in enumerate(result.positions[:-1]):
+        power = beam_power(positions, x, z)
+        if k >= from_step:
+            power[vehicle] = 0.0
+        total += dt * power.sum(axis=0)
+    return total
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ('law = "fastest"', "control.law"),
+        ("failures = [[2, 1.0]]", "control.failures"),
+        ("failures = [[0, -1.0]]", "control.failures"),
+        ("failures = [[0, 1.0], [0, 2.0]]", "control.failures"),
+        ("coverage_margin = -0.1", "control.coverage_margin"),
+        ("min_separation = nan", "control.min_separation"),
+    ],
+)
+def test_bad_control_keys_are_named(text, key):
+    with pytest.raises(sonarsim.ScenarioError, match=key.replace(".", r"\.")):
+        sonarsim.parse_scenario(f"[control]\n{text}\n")
+
+
+def test_shipped_efficient_scenario_is_the_paper_with_the_front_law():
+    efficient = sonarsim.load_scenario(
+        sonarsim.scenario.PAPER_SCENARIO.parent / "paper_efficient.toml"
+    )
+    base = sonarsim.load_scenario()
+    assert efficient.control.law == "front"
+    assert efficient.seabed == base.seabed and efficient.sensor == base.sensor
+    assert efficient.fleet == base.fleet and efficient.control.c_star == base.control.c_star
+    assert math.isclose(efficient.control.coverage_margin, 0.01)
