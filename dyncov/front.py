@@ -145,8 +145,10 @@ class FrontController:
     config : ControllerConfig (c_star, max_speed, coverage_margin, min_separation,
         partition_interval, time_step, line_start, line_end)
     domain : dyncov.Domain
-    sensor : dyncov.SensorModel; when it has an ``estimate_version`` attribute (a sensor whose
-        rates change as it learns the seabed), the pass-dose table is rebuilt when that changes
+    sensor : dyncov.SensorModel. A sensor whose rates change as it learns the seabed may have
+        ``estimate_version`` (the pass-dose table is rebuilt when it changes) and
+        ``coverage_model()``, a side-effect-free model of its current rates that the table is
+        built from (evaluate itself may ping)
     """
 
     def __init__(self, n_vehicles, config, domain, sensor):
@@ -168,10 +170,13 @@ class FrontController:
     def _pass_dose(self):
         version = getattr(self.sensor, "estimate_version", None)
         if self._dose is None or version != self._version:
-            self._dose = PassDose(
-                self.domain, self.sensor, self.config.line_start, self.config.line_end
+            model = (
+                self.sensor.coverage_model()
+                if hasattr(self.sensor, "coverage_model")
+                else self.sensor
             )
-            self._pace = one_pass_speed(self.domain, self.sensor, self.config, dose=self._dose)
+            self._dose = PassDose(self.domain, model, self.config.line_start, self.config.line_end)
+            self._pace = one_pass_speed(self.domain, model, self.config, dose=self._dose)
             self._version = version
         return self._dose
 

@@ -141,6 +141,13 @@ def _run(args):
         if result.time_to_cover is not None
         else f"NOT covered within {duration:g} s (final e = {result.error[-1]:.3g})"
     )
+    if result.imaging is not None:
+        truth = result.true_min_coverage
+        covered = (
+            f"{covered} on the estimate; true seabed min P = {truth:.3f} C* ("
+            + ("covered" if result.covered_on_true_seabed else "NOT covered on the true seabed")
+            + ")"
+        )
     print(
         f"{scenario.name}, seed {args.seed}, {args.strategy}: {covered}; "
         f"dwell-time limit {result.time_lower_bound:.2f} s"

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._kernels.beam_pattern import beam_coverage_rate
+from .errors import SonarsimInputError
 from .imaging import ping
 from .profile import Profile, grid_profile
 from .range_image import ImageGrid, Mosaic, scan_convert
@@ -36,6 +37,11 @@ class ImagingSensor:
     rng : numpy.random.Generator (sensor noise)
     mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
     store_envelopes : bool, keep every ping's beam envelopes (float32; large)
+    steering_angle : float, rad, theta of the coverage beam (as BeamPatternSensor)
+
+    Attributes
+    ----------
+    estimate_version : int, incremented at every round of pings (the estimate changed)
     """
 
     def __init__(
@@ -52,8 +58,11 @@ class ImagingSensor:
         mosaic_grid=None,
         local_grid=None,
         store_envelopes=False,
+        steering_angle=0.0,
     ):
         self.scatterers = scatterers
+        self.steering_angle = float(steering_angle)
+        self.estimate_version = 0
         self.array = array
         self.ping_config = ping_config
         self.line_height = float(line_height)
@@ -114,6 +123,7 @@ class ImagingSensor:
         z = self.estimate.elevation_at(point_x, self.prior_elevation)
         # never let the estimate reach the vehicles' line (a wild sounding must not break BP^2)
         self._estimated_z = np.minimum(z, self.line_height - 0.5)
+        self.estimate_version += 1
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
         """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is not used)."""
@@ -122,12 +132,34 @@ class ImagingSensor:
         if self.calls % self.ping_every == 0:
             self._ping_all(vehicle_x, point_x)
         self.calls += 1
+        self._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
+
+    def coverage_model(self):
+        """A side-effect-free SensorModel of the current estimate (no pings, no counting):
+        what a controller may query for planning, e.g. dyncov.front's pass-dose table."""
+        return _EstimateModel(self)
+
+    def _rates_on_estimate(self, vehicle_x, point_x, out_rate, out_rate_gradient):
+        vehicle_x = np.ascontiguousarray(vehicle_x, dtype=np.float64)
+        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        if self._estimated_z is None or point_x.shape != self._estimated_z.shape:
+            raise SonarsimInputError(
+                f"point_x has shape {point_x.shape}; the estimate is on "
+                f"{None if self._estimated_z is None else self._estimated_z.shape} points"
+            )
+        expected = (vehicle_x.shape[0], point_x.shape[0])
+        for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
+            if out.shape != expected or out.dtype != np.float64 or not out.flags.c_contiguous:
+                raise SonarsimInputError(
+                    f"{name} must be C-contiguous float64 of shape {expected}, "
+                    f"got {out.dtype} {out.shape}"
+                )
         beam_coverage_rate(
             vehicle_x,
             np.full(vehicle_x.shape[0], self.line_height),
             point_x,
             self._estimated_z,
-            math.sin(0.0),
+            math.sin(self.steering_angle),
             self.array.half_phase,
             self.array.n_elements,
             out_rate,
@@ -151,6 +183,17 @@ def vehicle_frame_grid(ping_config, resolution):
         (-reach - resolution, -ping_config.min_range * math.cos(math.radians(half_angle))),
         resolution,
     )
+
+
+class _EstimateModel:
+    """ImagingSensor's rates on its current estimated seabed, without pinging."""
+
+    def __init__(self, sensor):
+        self._sensor = sensor
+        self.peak_rate = sensor.peak_rate
+
+    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        self._sensor._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
 
 
 @dataclass(frozen=True)
@@ -244,6 +287,7 @@ def build_imaging_sensor(scenario, *, seed):
         mosaic_grid=mosaic_grid,
         local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
         store_envelopes=imaging.store_envelopes,
+        steering_angle=math.radians(scenario.sensor.steering_angle),
     )
 
 

@@ -8,10 +8,10 @@ Two detectors (paper §3.2 and beyond):
   the maximum jump within the spread, as multibeam echosounders' amplitude detection does.
 - "phase" (split aperture): the beam is formed twice, by the left and the right half of the
   array. Their phase difference is omega D (sin beta - sin theta) / c (D = Ns d / 2), zero when
-  the echo arrives exactly along the beam axis; t* is that zero crossing (linearly
-  interpolated) within the -6 dB region around the peak, the crossing with the strongest
-  envelope. Unambiguous inside the main lobe (|phase| < pi up to the first null). Where no
-  crossing is found the centroid is used. This fixes the angle error of the amplitude
+  the echo arrives exactly along the beam axis; t* is the zero of a line fitted to the phase
+  over the echo's main lobe (the contiguous samples around the envelope peak above ECHO_FLOOR
+  of it, with the phase inside the beam's main lobe). Where the zero does not fall inside that
+  span the beam's triplet is invalid (no fallback). This fixes the angle error of the amplitude
   detectors, which credit the echo of the strongest speckle anywhere in the beam to the axis.
 """
 
@@ -206,29 +206,33 @@ PHASE_LIMIT = 1.5
 """rad: |phase| below this is inside the main lobe (the wrap at the first null is pi)."""
 
 
+ECHO_FLOOR = 0.05
+"""The phase detector's span ends where the envelope falls below this fraction of its peak."""
+
+
 def _zero_crossing(phase, row, peak, fallback):
     """Index where the split-aperture phase crosses zero, from a straight-line fit.
 
-    The span is the run of samples around the envelope peak in which the phase stays inside
-    the main lobe (|phase| < PHASE_LIMIT) wherever the envelope is at least 5 % of its peak
-    (in deeper speckle fades the phase is noise and is ignored). Over that span the phase is
-    fitted by a line, weighted by envelope^2, and t* is its zero. Falls back to ``fallback``
-    where the peak itself lies outside the main lobe or the zero falls outside the span.
+    The span is the echo's main lobe: the contiguous samples around the envelope peak where
+    the envelope is at least ECHO_FLOOR of the peak and the phase is inside the beam's main
+    lobe (|phase| < PHASE_LIMIT); the first sample that fails either test ends it, so isolated
+    samples away from the echo never join the fit. Over the span the phase is fitted by a line,
+    weighted by envelope^2, and t* is its zero. Returns ``fallback`` (NaN: the triplet is
+    invalid) where the peak itself is outside the main lobe, the span has fewer than 3 samples
+    or the zero falls outside the span.
     """
-    faint = row < 0.05 * row[peak]
-    inside = np.abs(phase) < PHASE_LIMIT
+    inside = (np.abs(phase) < PHASE_LIMIT) & (row >= ECHO_FLOOR * row[peak])
     if not inside[peak]:
         return fallback
-    breaks = np.flatnonzero(~(inside | faint))
+    breaks = np.flatnonzero(~inside)
     position = np.searchsorted(breaks, peak)
     low = breaks[position - 1] + 1 if position > 0 else 0
     high = breaks[position] if position < breaks.size else row.shape[0]
-    use = inside[low:high] & ~faint[low:high]
-    if np.count_nonzero(use) < 3:
+    if high - low < 3:
         return fallback
-    n = np.arange(low, high, dtype=np.float64)[use]
-    weight = row[low:high][use]  # polyfit squares the weights: envelope^2
-    slope, intercept = np.polyfit(n, phase[low:high][use], 1, w=weight)
-    if slope == 0 or not (low <= -intercept / slope < high):
+    n = np.arange(low, high, dtype=np.float64)
+    weight = row[low:high]  # polyfit squares the weights: envelope^2
+    slope, intercept = np.polyfit(n, phase[low:high], 1, w=weight)
+    if slope == 0 or not (low <= -intercept / slope <= high - 1):
         return fallback
     return float(-intercept / slope)

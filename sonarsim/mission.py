@@ -66,6 +66,24 @@ class MissionResult:
     energy_bound: float = float("nan")
     min_separation: float = float("nan")
 
+    @property
+    def true_coverage(self):
+        """P on the true seabed at time[-1], shape (M,): with imaging in the loop recomputed
+        from the recorded positions with the beam pattern on the true seabed (the controller
+        only knew its estimate); otherwise the controller's own P, which is on the true seabed."""
+        return self.imaging.true_coverage if self.imaging is not None else self.coverage
+
+    @property
+    def true_min_coverage(self):
+        """min over the seabed of the true P, as a fraction of C*."""
+        needed = self.scenario.domain().weights > 0
+        return float(np.min(self.true_coverage[needed]) / self.c_star)
+
+    @property
+    def covered_on_true_seabed(self):
+        """The verdict checked against the truth: e reached 0 and the true P >= C* everywhere."""
+        return self.time_to_cover is not None and self.true_min_coverage >= 1.0 - 1e-9
+
 
 def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
     """Simulate a coverage mission.

@@ -7,6 +7,7 @@ has a ``units`` attribute):
                     numpy, numba, scipy, h5py, python versions; machine), seed,
                     strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s,
                     the dwell-time limit), energy_bound (s), min_separation (m),
+                    true_min_coverage (min P / C* on the true seabed), covered_on_true_seabed,
                     wall_time (s), created (UTC, ISO 8601)
 /scenario           attrs: toml (the scenario as TOML text) and one attribute per key
                     ("seabed.slope", ...)
@@ -115,6 +116,8 @@ def _write(handle, result):
     handle.attrs["time_lower_bound"] = result.time_lower_bound
     handle.attrs["energy_bound"] = result.energy_bound
     handle.attrs["min_separation"] = result.min_separation
+    handle.attrs["true_min_coverage"] = result.true_min_coverage
+    handle.attrs["covered_on_true_seabed"] = result.covered_on_true_seabed
     handle.attrs["wall_time"] = result.wall_time
     handle.attrs["created"] = datetime.now(UTC).isoformat(timespec="seconds")
     group = handle.create_group("scenario")

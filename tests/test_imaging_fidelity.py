@@ -1,4 +1,5 @@
-"""The same noise in every ping mode: in-band beam noise = sigma_e sqrt(Ns), sigma_e = noise_level
+"""Imaging fidelity (issue 10): the same noise in every ping mode, one geometry check, and a
+phase detector whose span is the echo. In-band beam noise = sigma_e sqrt(Ns), sigma_e = noise_level
 x the element echo RMS measured on the signal-level element signals (MODEL.md section 3).
 
 The expected level is built here from the element signals and a periodogram written in the test:
@@ -149,3 +150,44 @@ def test_ping_config_refuses_a_negative_or_nan_noise_level():
         with pytest.raises(sonarsim.SonarsimInputError, match="noise_level"):
             PingConfig(noise_level=bad)
     assert PingConfig(noise_level=np.float32(0.25)).noise_level == pytest.approx(0.25)
+
+
+def test_phase_detector_ignores_zero_crossings_away_from_the_echo():
+    """One echo at 0.30 m whose split-aperture phase never crosses zero, and two isolated
+    samples at 6 % of its peak 1 and 2 m further whose phase would pull a line fit through
+    zero: the beam has no valid sounding (before the fix: R* = 1.261 m, valid)."""
+    rate, c = 500e3, 1500.0
+    n = 4000
+    samples = np.arange(n)
+    echo = int(round(2 * 0.30 / c * rate))
+    envelope = np.exp(-0.5 * ((samples - echo) / 3.0) ** 2)
+    phase = np.full(n, 0.6)  # inside the main lobe, no zero
+    for distance, value in ((1.0, -1.0), (2.0, -1.2)):
+        k = echo + int(round(2 * distance / c * rate))
+        envelope[k] = 0.06
+        phase[k] = value
+    left = 0.5 * envelope * np.exp(-0.5j * phase)
+    right = 0.5 * envelope * np.exp(0.5j * phase)
+    triplets = sonarsim.detect(
+        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
+        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
+        phase_smoothing=1,
+    )
+    assert not triplets.valid[0] or abs(triplets.range[0] - 0.30) < 7.5e-3
+
+
+def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
+    rate, c = 500e3, 1500.0
+    samples = np.arange(2000)
+    centre = rng.uniform(800, 1200)
+    envelope = np.exp(-0.5 * ((samples - centre) / 4.0) ** 2)
+    phase = 0.05 * (samples - centre)  # crosses zero at the echo's centre
+    left = 0.5 * envelope * np.exp(-0.5j * phase)
+    right = 0.5 * envelope * np.exp(0.5j * phase)
+    triplets = sonarsim.detect(
+        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
+        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
+        phase_smoothing=1,
+    )
+    assert triplets.valid[0]
+    assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
