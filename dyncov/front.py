@@ -229,7 +229,10 @@ class FrontController:
         s = self.direction[i]
         sweeping = s != 0 and not self.transit[i]
         ahead = (s > 0 and hi > lobe_last) or (s < 0 and lo < lobe_first)
-        if not (sweeping and (ahead or np.any(in_lobe))):
+        pushing_end = (s > 0 and q >= self.config.line_end - 1e-9) or (
+            s < 0 and q <= self.config.line_start + 1e-9
+        )  # a sweep that has reached the line's end dwells no longer: plan the next leg
+        if not (sweeping and not pushing_end and (ahead or np.any(in_lobe))):
             # plan a leg: from outside the open ground, sweep into it; from inside, first go
             # to the nearer end (until the whole beam is past it, or the line ends) at full
             # speed, then sweep the open ground once from there

@@ -136,6 +136,25 @@ def _run(args):
 
     run_path = write_run(folder / RUN_FILE, result, overwrite=args.overwrite)
     figures = write_mission_figures(folder, result)
+    comparison = None
+    if (
+        args.strategy == "controller"
+        and scenario.control.law == "paper"
+        and not scenario.imaging.enabled
+    ):
+        # the main command's comparison: the same scenario and seed under the front law
+        import dataclasses
+
+        from .plotting import plot_error_comparison
+
+        front = scenario.replace(control=dataclasses.replace(scenario.control, law="front"))
+        comparison = run_mission(front, seed=args.seed)
+        figures.append(
+            plot_error_comparison(
+                folder / "fig6_error_comparison.png",
+                {"paper's laws (7)+(8)": result, "coverage-front law": comparison},
+            )
+        )
     covered = (
         f"covered at t = {result.time_to_cover:.2f} s"
         if result.time_to_cover is not None
@@ -163,6 +182,11 @@ def _run(args):
         )
         + f"; wall time {result.wall_time:.1f} s"
     )
+    if comparison is not None:
+        covered_front = (
+            f"{comparison.time_to_cover:.2f} s" if comparison.time_to_cover is not None else "never"
+        )
+        print(f'the same with control.law = "front": covered at {covered_front}')
     print(f"run file: {run_path}")
     for path in figures:
         print(f"figure:   {path}")

@@ -269,6 +269,30 @@ def plot_mosaic(path, result, *, dynamic_range_db=40.0):
     return _save(figure, path)
 
 
+def plot_error_comparison(path, results):
+    """e(t) of several strategies on one scenario against their common dwell-time limit.
+
+    Parameters
+    ----------
+    results : dict, label -> MissionResult (same scenario and fleet size)
+    """
+    figure, ax = _figure()
+    limit = None
+    for i, (label, result) in enumerate(results.items()):
+        done = (
+            f"e = 0 at {result.time_to_cover:.1f} s"
+            if result.time_to_cover is not None
+            else "not covered"
+        )
+        ax.plot(result.time, result.error, color=_color(i), lw=1.0, label=f"{label}: {done}")
+        limit = result.time_lower_bound
+    ax.axvline(limit, color="tab:red", ls=":", lw=0.8, label=f"dwell-time limit (LP) {limit:.1f} s")
+    ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05), xscale="log")
+    ax.set_title("Coverage error: the paper's laws and the coverage-front law", fontsize=9)
+    ax.legend(loc="lower left", fontsize=7)
+    return _save(figure, path)
+
+
 def write_mission_figures(folder, result):
     """Figs. 3-7 (and Fig. 8 and the mosaic with imaging in the loop) and a summary, as PNG
     files in ``folder``; return their paths."""

@@ -11,6 +11,7 @@ import pytest
 import sonarsim
 from dyncov import Mode, coverage_time_lower_bound
 from dyncov.dose import dwell_time_limit
+from sonarsim.cli import main
 
 WAVELENGTH = 1500.0 / 500e3
 SPACING = 1.5e-3
@@ -145,3 +146,28 @@ def test_shipped_efficient_scenario_is_the_paper_with_the_front_law():
     assert efficient.seabed == base.seabed and efficient.sensor == base.sensor
     assert efficient.fleet == base.fleet and efficient.control.c_star == base.control.c_star
     assert math.isclose(efficient.control.coverage_margin, 0.01)
+
+
+def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsys):
+    """The controller credits coverage on its estimate; the verdict is checked on the truth:
+    the run file and the CLI line carry the true seabed's least coverage, recomputed here."""
+    path = tmp_path / "front_imaging.toml"
+    path.write_text(
+        "\n".join(
+            [
+                'name = "front_imaging"',
+                "[seabed]\nlength = 4.0\nn_points = 401",
+                '[control]\nlaw = "front"',
+                "[simulation]\nduration = 60.0",
+                "[imaging]\nenabled = true\nping_interval = 2.0\nangles = [-30.0, 30.0, 3.0]",
+            ]
+        )
+    )
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    back = sonarsim.open_run(tmp_path / "out" / "mission.h5")
+    truth = recomputed_coverage(back).min() / 6000.0
+    assert back.true_min_coverage == pytest.approx(truth, rel=1e-9)
+    assert back.covered_on_true_seabed == (back.time_to_cover is not None and truth >= 1.0)
+    assert f"true seabed min P = {truth:.3f} C*" in line
+    assert ("NOT covered on the true seabed" in line) == (not back.covered_on_true_seabed)
