@@ -9,10 +9,11 @@ Two detectors (paper §3.2 and beyond):
 - "phase" (split aperture): the beam is formed twice, by the left and the right half of the
   array. Their phase difference is omega D (sin beta - sin theta) / c (D = Ns d / 2), zero when
   the echo arrives exactly along the beam axis; t* is the zero of a line fitted to the phase
-  over the echo's main lobe (the contiguous samples around the envelope peak above ECHO_FLOOR
-  of it, with the phase inside the beam's main lobe). Where the zero does not fall inside that
-  span the beam's triplet is invalid (no fallback). This fixes the angle error of the amplitude
-  detectors, which credit the echo of the strongest speckle anywhere in the beam to the axis.
+  over the echo's main lobe (the samples around the envelope peak above ECHO_FLOOR of it, with
+  the phase inside the beam's main lobe; fades shorter than two pulse lengths are bridged).
+  Where the zero does not fall inside that span the beam's triplet is invalid (no fallback).
+  This fixes the angle error of the amplitude detectors, which credit the echo of the
+  strongest speckle anywhere in the beam to the axis.
 """
 
 import math
@@ -175,7 +176,9 @@ def detect(
             if strength[a] <= 0:  # no echo at all: invalid
                 index[a] = np.nan
             elif detector == "phase":
-                index[a] = _zero_crossing(phase[a], env[a], peak[a], np.nan)
+                index[a] = _zero_crossing(
+                    phase[a], env[a], peak[a], np.nan, max_gap=max(2, 2 * phase_smoothing)
+                )
             else:
                 index[a] = _centroid(env[a], peak[a])
     valid = (strength > 0) & np.isfinite(index)
@@ -210,29 +213,38 @@ ECHO_FLOOR = 0.05
 """The phase detector's span ends where the envelope falls below this fraction of its peak."""
 
 
-def _zero_crossing(phase, row, peak, fallback):
+def _zero_crossing(phase, row, peak, fallback, max_gap=1):
     """Index where the split-aperture phase crosses zero, from a straight-line fit.
 
-    The span is the echo's main lobe: the contiguous samples around the envelope peak where
-    the envelope is at least ECHO_FLOOR of the peak and the phase is inside the beam's main
-    lobe (|phase| < PHASE_LIMIT); the first sample that fails either test ends it, so isolated
-    samples away from the echo never join the fit. Over the span the phase is fitted by a line,
-    weighted by envelope^2, and t* is its zero. Returns ``fallback`` (NaN: the triplet is
-    invalid) where the peak itself is outside the main lobe, the span has fewer than 3 samples
-    or the zero falls outside the span.
+    The span is the echo's main lobe: the samples around the envelope peak up to the first
+    sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
+    envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
+    ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
+    echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
+    Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
+    envelope^2, and t* is its zero. Returns ``fallback`` (NaN: the triplet is invalid) where
+    the peak itself is outside the main lobe, fewer than 3 samples are fitted or the zero falls
+    outside the span.
     """
-    inside = (np.abs(phase) < PHASE_LIMIT) & (row >= ECHO_FLOOR * row[peak])
-    if not inside[peak]:
+    faint = row < ECHO_FLOOR * row[peak]
+    wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
+    if wild[peak] or faint[peak]:
         return fallback
-    breaks = np.flatnonzero(~inside)
+    ends = wild.copy()
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], faint.astype(np.int8), [0]))))
+    for start, stop in zip(edges[0::2], edges[1::2], strict=True):  # runs of faint samples
+        if stop - start > max_gap:
+            ends[start:stop] = True
+    breaks = np.flatnonzero(ends)
     position = np.searchsorted(breaks, peak)
     low = breaks[position - 1] + 1 if position > 0 else 0
     high = breaks[position] if position < breaks.size else row.shape[0]
-    if high - low < 3:
+    use = ~faint[low:high]
+    if np.count_nonzero(use) < 3:
         return fallback
-    n = np.arange(low, high, dtype=np.float64)
-    weight = row[low:high]  # polyfit squares the weights: envelope^2
-    slope, intercept = np.polyfit(n, phase[low:high], 1, w=weight)
+    n = np.arange(low, high, dtype=np.float64)[use]
+    weight = row[low:high][use]  # polyfit squares the weights: envelope^2
+    slope, intercept = np.polyfit(n, phase[low:high][use], 1, w=weight)
     if slope == 0 or not (low <= -intercept / slope <= high - 1):
         return fallback
     return float(-intercept / slope)
