@@ -18,6 +18,7 @@ def test_run_writes_figures_and_run_file(tmp_path, small_scenario_file, capsys):
         "fig4_deployment.png",
         "fig5_control_effort.png",
         "fig6_error.png",
+        "fig6_error_comparison.png",
         "fig7_coverage.png",
         "mission.h5",
         "summary.png",
