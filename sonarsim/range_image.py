@@ -137,8 +137,11 @@ class Mosaic:
             borderMode=cv2.BORDER_CONSTANT,
             borderValue=0.0,
         )
+        # scan_convert's image is already weighted at the fan's border (the remap blends the
+        # envelope with the zero outside the fan, as it blends the ones into ``weight``):
+        # multiplying by the weight again would count the border twice
         placed = cv2.warpAffine(
-            image * weight,
+            image,
             transform,
             size,
             flags=cv2.INTER_LINEAR,

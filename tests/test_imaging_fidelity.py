@@ -191,3 +191,25 @@ def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
     )
     assert triplets.valid[0]
     assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
+
+
+def test_mosaic_of_a_constant_envelope_is_that_constant_up_to_the_fan_border(rng):
+    """The border band of a fan is weighted once: a constant envelope c gives a mosaic equal to
+    c wherever any ping reached, not c x weight (the border was weighted twice before)."""
+    from sonarsim.range_image import ImageGrid, Mosaic, scan_convert
+
+    level = rng.uniform(0.5, 2.0)
+    angles = np.radians(np.arange(-30.0, 30.5, 2.0))
+    ranges = np.linspace(2.0, 12.0, 2001)
+    local = ImageGrid.covering((-8.0, 8.0), (-13.0, 0.0), 0.05)
+    world = ImageGrid.covering((-12.0, 12.0), (5.0, 31.0), 0.05)
+    mosaic = Mosaic(world)
+    for q in rng.uniform(-3.0, 3.0, 3):
+        image, weight = scan_convert(
+            np.full((angles.size, ranges.size), level), angles=angles, ranges=ranges, grid=local
+        )
+        assert np.any((weight > 0.05) & (weight < 0.95))  # the border band exists
+        mosaic.add(image, weight, local_grid=local, vehicle_x=float(q), vehicle_z=30.0)
+    blended = mosaic.image()
+    reached = mosaic.weight_sum > 1e-3
+    np.testing.assert_allclose(blended[reached], level, rtol=1e-4)
