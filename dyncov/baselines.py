@@ -21,28 +21,14 @@ by P(q) / C* a few times and finally scaled so that min P = C* (by quadrature on
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .dose import one_pass_speed
+from .dose import one_pass_speed, rate_chunks
 from .errors import DyncovInputError
 from .fleet import _check_positions, run_fleet
 from .front import partition
 from .supervisor import NO_TARGET, Mode
 
-CHUNK = 256
-"""Vehicle positions evaluated per sensor call in the quadratures (bounds memory)."""
-
 DEFAULT_TRANSIT_SPEED = 2.0
 """m/s, used for transit when the configuration is unsaturated."""
-
-
-def _rates(sensor, domain, positions):
-    """Yield (slice, S) for chunks of positions; S has shape (chunk, n_points)."""
-    positions = np.ascontiguousarray(positions, dtype=np.float64)
-    for start in range(0, positions.shape[0], CHUNK):
-        chunk = positions[start : start + CHUNK]
-        rate = np.empty((chunk.shape[0], domain.size))
-        gradient = np.empty_like(rate)
-        sensor.evaluate(chunk, domain.x, domain.z, out_rate=rate, out_rate_gradient=gradient)
-        yield slice(start, start + chunk.shape[0]), rate
 
 
 def delivery_rate(sensor, domain, positions):
@@ -58,7 +44,7 @@ def delivery_rate(sensor, domain, positions):
     """
     positions = np.atleast_1d(np.asarray(positions, dtype=np.float64))
     out = np.empty(positions.shape[0])
-    for part, rate in _rates(sensor, domain, positions):
+    for part, rate in rate_chunks(sensor, domain.x, domain.z, positions):
         out[part] = rate @ domain.weights
     return out
 

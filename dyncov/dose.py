@@ -30,22 +30,24 @@ CHUNK = 256
 """Vehicle positions evaluated per sensor call (bounds memory)."""
 
 
-def rate_table(sensor, point_x, point_z, positions):
-    """S(q_j, x_k) for every position and point, shape (n_positions, n_points), float64."""
+def rate_chunks(sensor, point_x, point_z, positions):
+    """Yield (slice, S) for chunks of CHUNK positions; S = S(q_j, x_k), shape (chunk, M)."""
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     point_x = np.ascontiguousarray(point_x, dtype=np.float64)
     point_z = np.ascontiguousarray(point_z, dtype=np.float64)
-    table = np.empty((positions.shape[0], point_x.shape[0]))
     for start in range(0, positions.shape[0], CHUNK):
         chunk = positions[start : start + CHUNK]
-        gradient = np.empty((chunk.shape[0], point_x.shape[0]))
-        sensor.evaluate(
-            chunk,
-            point_x,
-            point_z,
-            out_rate=table[start : start + chunk.shape[0]],
-            out_rate_gradient=gradient,
-        )
+        rate = np.empty((chunk.shape[0], point_x.shape[0]))
+        gradient = np.empty_like(rate)
+        sensor.evaluate(chunk, point_x, point_z, out_rate=rate, out_rate_gradient=gradient)
+        yield slice(start, start + chunk.shape[0]), rate
+
+
+def rate_table(sensor, point_x, point_z, positions):
+    """S(q_j, x_k) for every position and point, shape (n_positions, n_points), float64."""
+    table = np.empty((np.shape(positions)[0], np.shape(point_x)[0]))
+    for part, rate in rate_chunks(sensor, point_x, point_z, positions):
+        table[part] = rate
     return table
 
 

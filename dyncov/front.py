@@ -50,14 +50,15 @@ pass instead of being finished by crawling."""
 
 
 def main_lobe(rate):
-    """(first, last) index of the contiguous run around argmax(rate) where the rate falls
-    away from the maximum on both sides (up to the first local minimum: the first nulls)."""
+    """(first, axis, last): axis = argmax(rate), the beam's axis on the domain, and the first
+    and last index of the contiguous run around it where the rate falls away from the maximum
+    on both sides (up to the first local minimum: the first nulls)."""
     peak = int(np.argmax(rate))
     left = np.flatnonzero(np.diff(rate[: peak + 1]) <= 0)
     first = int(left[-1]) + 1 if left.size else 0
     right = np.flatnonzero(np.diff(rate[peak:]) >= 0)
     last = peak + int(right[0]) if right.size else rate.shape[0] - 1
-    return first, last
+    return first, peak, last
 
 
 def sector_costs(start, position, x, cum_time, next_open, prev_open, speed):
@@ -223,7 +224,7 @@ class FrontController:
             self.direction[i] = 0
             self.transit[i] = False
             return 0.0
-        lobe_first, lobe_last = main_lobe(dose.rate_at(q))
+        lobe_first, axis, lobe_last = main_lobe(dose.rate_at(q))
         lo, hi = open_index[0], open_index[-1]
         in_lobe = (open_index >= lobe_first) & (open_index <= lobe_last)
         s = self.direction[i]
@@ -252,9 +253,9 @@ class FrontController:
             self.modes[i] = Mode.TRANSIT
             return s * self.speed
         self.modes[i] = Mode.SWEEP
-        return s * self._front_speed(q, s, dose, need, mine, lobe_first, lobe_last)
+        return s * self._front_speed(q, s, dose, need, mine, lobe_first, axis, lobe_last)
 
-    def _front_speed(self, q, s, dose, need, mine, lobe_first, lobe_last):
+    def _front_speed(self, q, s, dose, need, mine, lobe_first, axis, lobe_last):
         """Step 4 of the module docstring: the lead and trail limits of the front's speed."""
         x = self.domain.x
         speed = self.speed
@@ -264,7 +265,6 @@ class FrontController:
         lead = np.flatnonzero(mine & (beyond > 0) & (beyond <= LEAD_SPAN))
         if lead.size:  # the points about to enter: a pass at this speed gives them their need
             speed = min(speed, pace * self.config.c_star / float(np.max(need[lead])))
-        axis = lobe_first + int(np.argmax(dose.rate_at(q)[lobe_first : lobe_last + 1]))
         index = np.arange(lobe_first, lobe_last + 1)
         trail = index[mine[lobe_first : lobe_last + 1] & (s * (index - axis) <= 0)]
         if trail.size:  # the points leaving: what is still to come must cover their need

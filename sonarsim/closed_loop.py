@@ -20,6 +20,7 @@ from .imaging import ping
 from .profile import Profile, grid_profile
 from .range_image import ImageGrid, Mosaic, scan_convert
 from .seabed import seabed_scatterers
+from .sensor import check_rate_outputs
 
 
 class ImagingSensor:
@@ -147,13 +148,7 @@ class ImagingSensor:
                 f"point_x has shape {point_x.shape}; the estimate is on "
                 f"{None if self._estimated_z is None else self._estimated_z.shape} points"
             )
-        expected = (vehicle_x.shape[0], point_x.shape[0])
-        for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
-            if out.shape != expected or out.dtype != np.float64 or not out.flags.c_contiguous:
-                raise SonarsimInputError(
-                    f"{name} must be C-contiguous float64 of shape {expected}, "
-                    f"got {out.dtype} {out.shape}"
-                )
+        check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient)
         beam_coverage_rate(
             vehicle_x,
             np.full(vehicle_x.shape[0], self.line_height),

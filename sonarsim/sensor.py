@@ -9,6 +9,18 @@ from .array import LineArray
 from .errors import SonarsimInputError
 
 
+def check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient):
+    """The output arrays of a SensorModel.evaluate: C-contiguous float64 of shape
+    (n_vehicles, n_points), or a SonarsimInputError naming the one that is not."""
+    expected = (vehicle_x.shape[0], point_x.shape[0])
+    for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
+        if out.shape != expected or out.dtype != np.float64 or not out.flags.c_contiguous:
+            raise SonarsimInputError(
+                f"{name} must be C-contiguous float64 of shape {expected}, "
+                f"got {out.dtype} {out.shape}"
+            )
+
+
 class BeamPatternSensor:
     """Coverage rate S_i(q~) = BP^2(beta_i(q~)) of a vehicle on the line z = line_height.
 
@@ -41,13 +53,7 @@ class BeamPatternSensor:
             raise SonarsimInputError(
                 f"domain points must lie below the vehicles' line z = {self.line_height} m"
             )
-        expected = (vehicle_x.shape[0], point_x.shape[0])
-        for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
-            if out.shape != expected or out.dtype != np.float64 or not out.flags.c_contiguous:
-                raise SonarsimInputError(
-                    f"{name} must be C-contiguous float64 of shape {expected}, "
-                    f"got {out.dtype} {out.shape}"
-                )
+        check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient)
         vehicle_z = np.full(vehicle_x.shape[0], self.line_height)
         beam_coverage_rate(
             vehicle_x,

@@ -152,6 +152,18 @@ def test_ping_config_refuses_a_negative_or_nan_noise_level():
     assert PingConfig(noise_level=np.float32(0.25)).noise_level == pytest.approx(0.25)
 
 
+def _phase_detection(envelope, phase, rate, c):
+    """The phase detector on one beam whose halves have the given envelope and split-aperture
+    phase difference (right x conj(left) = (envelope / 2)^2 e^{i phase})."""
+    left = 0.5 * envelope * np.exp(-0.5j * phase)
+    right = 0.5 * envelope * np.exp(0.5j * phase)
+    return sonarsim.detect(
+        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
+        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
+        phase_smoothing=1,
+    )
+
+
 def test_phase_detector_ignores_zero_crossings_away_from_the_echo():
     """One echo at 0.30 m whose split-aperture phase never crosses zero, and two isolated
     samples at 6 % of its peak 1 and 2 m further whose phase would pull a line fit through
@@ -166,13 +178,7 @@ def test_phase_detector_ignores_zero_crossings_away_from_the_echo():
         k = echo + int(round(2 * distance / c * rate))
         envelope[k] = 0.06
         phase[k] = value
-    left = 0.5 * envelope * np.exp(-0.5j * phase)
-    right = 0.5 * envelope * np.exp(0.5j * phase)
-    triplets = sonarsim.detect(
-        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
-        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
-        phase_smoothing=1,
-    )
+    triplets = _phase_detection(envelope, phase, rate, c)
     assert not triplets.valid[0] or abs(triplets.range[0] - 0.30) < 7.5e-3
 
 
@@ -182,13 +188,7 @@ def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
     centre = rng.uniform(800, 1200)
     envelope = np.exp(-0.5 * ((samples - centre) / 4.0) ** 2)
     phase = 0.05 * (samples - centre)  # crosses zero at the echo's centre
-    left = 0.5 * envelope * np.exp(-0.5j * phase)
-    right = 0.5 * envelope * np.exp(0.5j * phase)
-    triplets = sonarsim.detect(
-        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
-        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
-        phase_smoothing=1,
-    )
+    triplets = _phase_detection(envelope, phase, rate, c)
     assert triplets.valid[0]
     assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
 
