@@ -101,6 +101,46 @@ class PassDose:
         ahead = (1.0 - frac) * self.ahead[low, columns] + frac * self.ahead[low + 1, columns]
         return ahead if direction > 0 else self.total[columns] - ahead
 
+    def pace(self, speed, c_star, needed):
+        """Adopt the pace v_p(q_j) = ``speed`` (m/s, on ``positions``), rescaled so that one whole
+        pass at it gives the median needed point C*, and tabulate B_+(q_j, x_k), the dose a
+        pass at that pace gives x_k from q_j to the line's end (P)."""
+        dwell = 1.0 / np.asarray(speed, dtype=np.float64)
+        rate = self.rate.astype(np.float64)
+        segment = 0.5 * self.step * (rate[:-1] * dwell[:-1, None] + rate[1:] * dwell[1:, None])
+        ahead = np.zeros_like(rate)
+        ahead[:-1] = np.cumsum(segment[::-1], axis=0)[::-1]
+        factor = c_star / float(np.median(ahead[0][needed]))
+        self.pace_speed = np.asarray(speed, dtype=np.float64) / factor
+        self.paced_ahead = (ahead * factor).astype(np.float32)
+        self.paced_total = self.paced_ahead[0].astype(np.float64)
+
+    def pace_at(self, q):
+        """v_p(q), m/s."""
+        return float(np.interp(q, self.positions, self.pace_speed))
+
+    def paced_density(self, x):
+        """1 / v_p at the points x, s/m (a pass's time per metre at the pace)."""
+        return 1.0 / np.interp(x, self.positions, self.pace_speed)
+
+    def paced_between(self, start, end, columns):
+        """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P."""
+        a, fa = self._row(start)
+        b, fb = self._row(end)
+        table = self.paced_ahead
+        at_start = (1.0 - fa) * table[a, columns] + fa * table[a + 1, columns]
+        at_end = (1.0 - fb) * table[b, columns] + fb * table[b + 1, columns]
+        return np.abs(at_start - at_end)
+
+    def between(self, start, end):
+        """Integral of S(q, x) over q from ``start`` to ``end`` for every domain point, P m/s
+        (the dose of a crossing at speed v is this / v)."""
+        a, fa = self._row(start)
+        b, fb = self._row(end)
+        at_start = (1.0 - fa) * self.ahead[a] + fa * self.ahead[a + 1]
+        at_end = (1.0 - fb) * self.ahead[b] + fb * self.ahead[b + 1]
+        return np.abs(at_start - at_end)
+
     def rate_at(self, q):
         """S(q, x) for every domain point at the grid position nearest q, float32."""
         low, frac = self._row(q)

@@ -39,14 +39,12 @@ from .supervisor import NO_TARGET, Mode
 BISECTION_STEPS = 40
 LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
-TURN_HYSTERESIS = 1.0
-"""m: a vehicle on its way to the nearer end of its open ground turns round only when the other
-end is nearer by this much (the sectors move a little at every re-partition)."""
-TRAIL_FLOOR = 0.7
-"""A point behind the beam's axis limits the speed only while finishing it allows at least this
-fraction of the one-pass pace; a point that would hold the vehicle slower (one it passed
-without sweeping it, such as those behind its starting position) is left as a gap for a later
-pass instead of being finished by crawling."""
+REACHED = 1e-6
+"""m: a leg has ended when its end is this close."""
+SCALE_CAP = 3.0
+"""A sweep is never slower than the pace / SCALE_CAP."""
+NEGLIGIBLE = 0.02
+VISITED = 0.5
 
 
 def main_lobe(rate):
@@ -162,6 +160,14 @@ class FrontController:
         self.targets = np.full(n_vehicles, NO_TARGET, dtype=np.int64)
         self.direction = np.zeros(n_vehicles, dtype=np.int64)
         self.transit = np.zeros(n_vehicles, dtype=bool)
+        self.leg_end = np.zeros(n_vehicles)
+        self.scale = np.zeros(n_vehicles)
+        self.plan_from = np.zeros(n_vehicles)
+        self.plan_to = np.zeros(n_vehicles)
+        self.plan_scale = np.zeros(n_vehicles)
+        self.pass_start = np.zeros(n_vehicles)
+        self.fresh = np.zeros(n_vehicles, dtype=bool)
+        self.visited = None
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self._version = object()
         self._dose = None
@@ -177,7 +183,8 @@ class FrontController:
                 else self.sensor
             )
             self._dose = PassDose(self.domain, model, self.config.line_start, self.config.line_end)
-            self._pace = one_pass_speed(self.domain, model, self.config, dose=self._dose)
+            _, pace = one_pass_speed(self.domain, model, self.config, dose=self._dose)
+            self._dose.pace(pace, self.config.c_star, self.needed)
             self._version = version
         return self._dose
 
@@ -185,6 +192,7 @@ class FrontController:
         """Vehicle ``vehicle`` has stopped for good: the others take over its sector."""
         self.active[vehicle] = False
         self.modes[vehicle] = Mode.FAILED
+        self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
         self._steps_to_partition = 0
 
     def command(self, positions, integrals, coverage):
@@ -194,26 +202,61 @@ class FrontController:
         need = config.c_star * (1.0 + config.coverage_margin) - coverage
         is_open = (coverage < config.c_star) & self.needed
         if self._steps_to_partition <= 0:
-            total = np.maximum(dose.total, 1e-300)
-            density = np.where(
-                is_open, np.maximum(need / total, 1.0 / self.speed), 1.0 / self.speed
-            )
-            alive = np.flatnonzero(self.active)
-            order, ends, _ = partition(positions[alive], x, density, is_open, self.speed)
-            starts = np.concatenate(([0], ends[:-1] + 1))
-            for k, vehicle in enumerate(alive[order]):
-                self.sector[vehicle] = (starts[k], ends[k])
+            self._partition(positions, dose, need, is_open)
             self._steps_to_partition = max(
                 1, int(round(config.partition_interval / config.time_step))
             )
         self._steps_to_partition -= 1
+        if self.visited is None or self.visited.shape != dose.positions.shape:
+            self.visited = np.zeros(dose.positions.shape[0])
+        # the fraction of a pass at the pace that each grid position has received
+        bins = np.clip(
+            np.rint((positions - dose.positions[0]) / dose.step).astype(np.int64),
+            0,
+            dose.positions.shape[0] - 1,
+        )
+        alive = np.flatnonzero(self.active)
+        np.add.at(
+            self.visited,
+            bins[alive],
+            config.time_step * np.interp(positions[alive], dose.positions, dose.pace_speed)
+            / dose.step,
+        )
         command = np.zeros(positions.shape[0])
         for i in np.flatnonzero(self.active):
-            command[i] = self._vehicle_command(i, positions[i], dose, need, is_open)
+            command[i] = self._vehicle_command(i, positions, dose, need, is_open)
         return self._keep_apart(positions, command)
 
-    def _vehicle_command(self, i, q, dose, need, is_open):
+    def _partition(self, positions, dose, need, is_open):
+        """Step 2 of the module docstring, twice: the second time with the dose that the
+        crossings of the first partition (each vehicle's way at full speed to where its sweep
+        starts) will deliver on the way taken off the need."""
         x = self.domain.x
+        alive = np.flatnonzero(self.active)
+        expected = need
+        for _ in range(2):
+            density = np.where(
+                is_open,
+                np.maximum(expected / self.config.c_star * dose.paced_density(x), 1.0 / self.speed),
+                1.0 / self.speed,
+            )
+            order, ends, self.makespan = partition(
+                positions[alive], x, density, is_open, self.speed
+            )
+            starts = np.concatenate(([0], ends[:-1] + 1))
+            crossing = np.zeros(x.shape[0])
+            for k, vehicle in enumerate(alive[order]):
+                self.sector[vehicle] = (starts[k], ends[k])
+                own = np.flatnonzero(is_open[starts[k] : ends[k] + 1]) + starts[k]
+                if own.size:
+                    q, lo, hi = positions[vehicle], x[own[0]], x[own[-1]]
+                    goal = lo if q < lo else hi if q > hi else (lo if q - lo < hi - q else hi)
+                    crossing += dose.between(q, goal) / self.speed
+            expected = need - crossing
+
+    def _vehicle_command(self, i, positions, dose, need, is_open):
+        x = self.domain.x
+        q = positions[i]
         first, last = self.sector[i]
         mine = np.zeros_like(is_open)
         if last >= first:
@@ -223,56 +266,101 @@ class FrontController:
             self.modes[i] = Mode.STOPPED
             self.direction[i] = 0
             self.transit[i] = False
+            self.scale[i] = self.plan_scale[i] = 0.0
             return 0.0
-        lobe_first, axis, lobe_last = main_lobe(dose.rate_at(q))
-        lo, hi = open_index[0], open_index[-1]
-        in_lobe = (open_index >= lobe_first) & (open_index <= lobe_last)
+        lo, hi = x[open_index[0]], x[open_index[-1]]
         s = self.direction[i]
-        sweeping = s != 0 and not self.transit[i]
-        ahead = (s > 0 and hi > lobe_last) or (s < 0 and lo < lobe_first)
-        pushing_end = (s > 0 and q >= self.config.line_end - 1e-9) or (
-            s < 0 and q <= self.config.line_start + 1e-9
-        )  # a sweep that has reached the line's end dwells no longer: plan the next leg
-        if not (sweeping and not pushing_end and (ahead or np.any(in_lobe))):
-            # plan a leg: from outside the open ground, sweep into it; from inside, first go
-            # to the nearer end (until the whole beam is past it, or the line ends) at full
-            # speed, then sweep the open ground once from there
-            at_line_end = q <= self.config.line_start + 1e-9 or q >= self.config.line_end - 1e-9
-            if lobe_last <= lo or (at_line_end and q < x[hi] and lobe_first <= lo):
+        if s != 0 and not self.transit[i]:
+            self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
+        if s == 0 or s * (self.leg_end[i] - q) <= REACHED:
+            # plan a leg: from outside the open ground, sweep across it; from inside, first
+            # go to the nearer end at full speed, then sweep back across it
+            if abs(q - lo) <= REACHED or (q <= lo and lo == hi):
                 s, transit = 1, False
-            elif lobe_first >= hi or (at_line_end and q > x[lo] and lobe_last >= hi):
+            elif abs(q - hi) <= REACHED:
                 s, transit = -1, False
+            elif q < lo:
+                s, transit = 1, True
+            elif q > hi:
+                s, transit = -1, True
             else:
-                to_lo, to_hi = q - x[lo], x[hi] - q
-                if not (self.transit[i] and s != 0 and abs(to_lo - to_hi) < TURN_HYSTERESIS):
-                    s = -1 if to_lo < to_hi else 1
+                s = -1 if q - lo < hi - q else 1
+                others = positions[self.active & (np.arange(positions.shape[0]) != i)]
+                if np.any((s * (others - q) > 0) & (s * (others - (lo if s < 0 else hi)) < 0)):
+                    s = -s  # another vehicle is in the way: go to the other end
                 transit = True
-            self.transit[i] = transit
-        self.direction[i] = s
+            self.direction[i], self.transit[i] = s, transit
+            if transit:
+                if q < lo or q > hi:  # outside: to the near end of the open ground
+                    self.leg_end[i] = lo if q < lo else hi
+                else:  # inside: to the end in direction s, then sweep back
+                    self.leg_end[i] = lo if s < 0 else hi
+            else:
+                self.pass_start[i] = q
+                ahead = self._visited_ahead(q, s, dose)
+                self.fresh[i] = ahead.size > 0 and ahead[0] < VISITED
+                self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
+        end = self.leg_end[i]
+        distance = s * (end - q)
         if self.transit[i]:
             self.modes[i] = Mode.TRANSIT
-            return s * self.speed
+            self.scale[i] = 0.0
+            # what it will give on the sweep back across its open ground
+            self.plan_from[i], self.plan_to[i], self.plan_scale[i] = lo, hi, 1.0
+            return s * min(self.speed, distance / self.config.time_step)
         self.modes[i] = Mode.SWEEP
-        return s * self._front_speed(q, s, dose, need, mine, lobe_first, axis, lobe_last)
+        speed = self._front_speed(i, positions, s, end, dose, need, mine)
+        self.plan_from[i], self.plan_to[i], self.plan_scale[i] = q, end, self.scale[i]
+        return s * min(speed, distance / self.config.time_step)
 
-    def _front_speed(self, q, s, dose, need, mine, lobe_first, axis, lobe_last):
-        """Step 4 of the module docstring: the lead and trail limits of the front's speed."""
+    def _visited_ahead(self, q, s, dose):
+        """The visited fractions of the grid positions strictly ahead of q in direction s."""
+        j = int(round((q - dose.positions[0]) / dose.step))
+        return self.visited[j + 1 :] if s > 0 else self.visited[:j][::-1]
+
+    def _sweep_end(self, i, q, s, lo, hi, dose):
+        """Where the sweep ends: the end of the open ground ahead, or, for a pass over fresh
+        ground, the first position ahead that another pass has already visited."""
+        end = hi if s > 0 else lo
+        if self.fresh[i]:
+            ahead = self._visited_ahead(q, s, dose)
+            hit = np.flatnonzero(ahead >= VISITED)
+            if hit.size:
+                visited_at = q + s * (hit[0] + 1) * dose.step
+                end = min(end, visited_at) if s > 0 else max(end, visited_at)
+        return end
+
+    def _front_speed(self, i, positions, s, end, dose, need, mine):
+        """Step 4 of the module docstring."""
+        q = positions[i]
+        lobe_first, _, lobe_last = main_lobe(dose.rate_at(q))
         x = self.domain.x
-        speed = self.speed
-        pace = float(np.interp(q, *self._pace))  # one whole pass at this pace gives C*
+        pace = dose.pace_at(q)
         edge = x[lobe_last] if s > 0 else x[lobe_first]
-        beyond = s * (x - edge)
-        lead = np.flatnonzero(mine & (beyond > 0) & (beyond <= LEAD_SPAN))
-        if lead.size:  # the points about to enter: a pass at this speed gives them their need
-            speed = min(speed, pace * self.config.c_star / float(np.max(need[lead])))
-        index = np.arange(lobe_first, lobe_last + 1)
-        trail = index[mine[lobe_first : lobe_last + 1] & (s * (index - axis) <= 0)]
-        if trail.size:  # the points leaving: what is still to come must cover their need
-            limits = dose.remaining(q, s, trail) / need[trail]
-            keep = limits >= TRAIL_FLOOR * pace
-            if np.any(keep):
-                speed = min(speed, float(np.min(limits[keep])))
-        return max(speed, 0.0)
+        window = np.arange(lobe_first, lobe_last + 1)
+        lead = np.flatnonzero((s * (x - edge) > 0) & (s * (x - edge) <= LEAD_SPAN))
+        window = np.concatenate((window, lead))
+        window = window[mine[window]]
+        scale = 0.0
+        if window.size:
+            total = dose.paced_total[window]
+            # the points this pass answers for: most of their dose comes from its span
+            span = dose.paced_between(self.pass_start[i], end, window)
+            coming = dose.paced_between(q, end, window)
+            answers = (span >= 0.5 * total) & (coming >= NEGLIGIBLE * total)
+            window, coming = window[answers], coming[answers]
+        if window.size:
+            others = np.zeros(window.shape[0])
+            for j in np.flatnonzero(self.plan_scale > 0):
+                if j != i:
+                    others += self.plan_scale[j] * dose.paced_between(
+                        self.plan_from[j], self.plan_to[j], window
+                    )
+            ratio = (need[window] - others) / coming
+            scale = min(max(float(np.max(ratio)), 0.0), SCALE_CAP)
+        speed = self.speed if scale <= 0 else min(self.speed, pace / scale)
+        self.scale[i] = pace / speed
+        return speed
 
     def _keep_apart(self, positions, command):
         """Clip commands so that no gap between neighbours closes below min_separation."""
