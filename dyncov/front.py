@@ -167,6 +167,7 @@ class FrontController:
         self.plan_scale = np.zeros(n_vehicles)
         self.pass_start = np.zeros(n_vehicles)
         self.fresh = np.zeros(n_vehicles, dtype=bool)
+        self.blocked = np.zeros(n_vehicles, dtype=bool)
         self.visited = None
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self._version = object()
@@ -272,34 +273,9 @@ class FrontController:
         s = self.direction[i]
         if s != 0 and not self.transit[i]:
             self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
-        if s == 0 or s * (self.leg_end[i] - q) <= REACHED:
-            # plan a leg: from outside the open ground, sweep across it; from inside, first
-            # go to the nearer end at full speed, then sweep back across it
-            if abs(q - lo) <= REACHED or (q <= lo and lo == hi):
-                s, transit = 1, False
-            elif abs(q - hi) <= REACHED:
-                s, transit = -1, False
-            elif q < lo:
-                s, transit = 1, True
-            elif q > hi:
-                s, transit = -1, True
-            else:
-                s = -1 if q - lo < hi - q else 1
-                others = positions[self.active & (np.arange(positions.shape[0]) != i)]
-                if np.any((s * (others - q) > 0) & (s * (others - (lo if s < 0 else hi)) < 0)):
-                    s = -s  # another vehicle is in the way: go to the other end
-                transit = True
-            self.direction[i], self.transit[i] = s, transit
-            if transit:
-                if q < lo or q > hi:  # outside: to the near end of the open ground
-                    self.leg_end[i] = lo if q < lo else hi
-                else:  # inside: to the end in direction s, then sweep back
-                    self.leg_end[i] = lo if s < 0 else hi
-            else:
-                self.pass_start[i] = q
-                ahead = self._visited_ahead(q, s, dose)
-                self.fresh[i] = ahead.size > 0 and ahead[0] < VISITED
-                self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
+        if s == 0 or self.blocked[i] or s * (self.leg_end[i] - q) <= REACHED:
+            self._plan_leg(i, positions, lo, hi, dose)
+            s = self.direction[i]
         end = self.leg_end[i]
         distance = s * (end - q)
         if self.transit[i]:
@@ -312,6 +288,34 @@ class FrontController:
         speed = self._front_speed(i, positions, s, end, dose, need, mine)
         self.plan_from[i], self.plan_to[i], self.plan_scale[i] = q, end, self.scale[i]
         return s * min(speed, distance / self.config.time_step)
+
+    def _plan_leg(self, i, positions, lo, hi, dose):
+        """Step 3 of the module docstring: the next leg of vehicle i, open ground [lo, hi]."""
+        q = positions[i]
+        s = self.direction[i]
+        outside = False
+        if abs(q - lo) <= REACHED or (q <= lo and lo == hi):
+            s, transit = 1, False
+        elif abs(q - hi) <= REACHED:
+            s, transit = -1, False
+        elif q < lo or q > hi:  # outside: at full speed to the near end
+            s, transit, outside = (1 if q < lo else -1), True, True
+        elif self.transit[i] and s != 0:  # a crossing stopped short by a neighbour: sweep back
+            s, transit = -s, False
+        else:  # inside: to the nearer end at full speed (unless a vehicle is in the way)
+            s = -1 if q - lo < hi - q else 1
+            others = positions[self.active & (np.arange(positions.shape[0]) != i)]
+            if np.any((s * (others - q) > 0) & (s * (others - (lo if s < 0 else hi)) < 0)):
+                s = -s
+            transit = True
+        self.direction[i], self.transit[i], self.blocked[i] = s, transit, False
+        if transit:  # outside: to the near end; inside: to the end ahead, then sweep back
+            self.leg_end[i] = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
+        else:
+            self.pass_start[i] = q
+            ahead = self._visited_ahead(q, s, dose)
+            self.fresh[i] = ahead.size > 0 and ahead[0] < VISITED
+            self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
 
     def _visited_ahead(self, q, s, dose):
         """The visited fractions of the grid positions strictly ahead of q in direction s."""
@@ -375,7 +379,10 @@ class FrontController:
         middle = 0.5 * (q[:-1] + q[1:])
         upper = np.append((middle - half - q[:-1]) / dt, np.inf)
         lower = np.insert((middle + half - q[1:]) / dt, 0, -np.inf)
-        command[order] = np.minimum(np.maximum(u, lower), upper)
+        clipped = np.minimum(np.maximum(u, lower), upper)
+        # a vehicle held back to a tenth of its command by a neighbour ends its leg
+        self.blocked[order] = np.abs(clipped) < 0.1 * np.abs(u)
+        command[order] = clipped
         return command
 
     def stop(self):
