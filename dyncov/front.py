@@ -45,6 +45,9 @@ SCALE_CAP = 3.0
 """A sweep is never slower than the pace / SCALE_CAP."""
 NEGLIGIBLE = 0.02
 VISITED = 0.5
+PACE_ITERATIONS = 8
+import os
+FAR_FOR_OUTSIDE = os.environ.get("FAR") == "1"
 
 
 def main_lobe(rate):
@@ -184,7 +187,9 @@ class FrontController:
                 else self.sensor
             )
             self._dose = PassDose(self.domain, model, self.config.line_start, self.config.line_end)
-            _, pace = one_pass_speed(self.domain, model, self.config, dose=self._dose)
+            _, pace = one_pass_speed(
+                self.domain, model, self.config, dose=self._dose, iterations=PACE_ITERATIONS
+            )
             self._dose.pace(pace, self.config.c_star, self.needed)
             self._version = version
         return self._dose
@@ -310,7 +315,12 @@ class FrontController:
             transit = True
         self.direction[i], self.transit[i], self.blocked[i] = s, transit, False
         if transit:  # outside: to the near end; inside: to the end ahead, then sweep back
-            self.leg_end[i] = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
+            near = FAR_FOR_OUTSIDE is False
+            self.leg_end[i] = (
+                ((lo if s > 0 else hi) if near else (hi if s > 0 else lo))
+                if outside
+                else (lo if s < 0 else hi)
+            )
         else:
             self.pass_start[i] = q
             ahead = self._visited_ahead(q, s, dose)
