@@ -41,13 +41,11 @@ LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
 REACHED = 1e-6
 """m: a leg has ended when its end is this close."""
-SCALE_CAP = 3.0
+SCALE_CAP = 1.5
 """A sweep is never slower than the pace / SCALE_CAP."""
 NEGLIGIBLE = 0.02
 VISITED = 0.5
 PACE_ITERATIONS = 8
-import os
-FAR_FOR_OUTSIDE = os.environ.get("FAR") == "1"
 
 
 def main_lobe(rate):
@@ -279,7 +277,7 @@ class FrontController:
         if s != 0 and not self.transit[i]:
             self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
         if s == 0 or self.blocked[i] or s * (self.leg_end[i] - q) <= REACHED:
-            self._plan_leg(i, positions, lo, hi, dose)
+            self._plan_leg(i, positions, lo, hi, dose, is_open)
             s = self.direction[i]
         end = self.leg_end[i]
         distance = s * (end - q)
@@ -294,7 +292,7 @@ class FrontController:
         self.plan_from[i], self.plan_to[i], self.plan_scale[i] = q, end, self.scale[i]
         return s * min(speed, distance / self.config.time_step)
 
-    def _plan_leg(self, i, positions, lo, hi, dose):
+    def _plan_leg(self, i, positions, lo, hi, dose, is_open):
         """Step 3 of the module docstring: the next leg of vehicle i, open ground [lo, hi]."""
         q = positions[i]
         s = self.direction[i]
@@ -310,22 +308,42 @@ class FrontController:
         else:  # inside: to the nearer end at full speed (unless a vehicle is in the way)
             s = -1 if q - lo < hi - q else 1
             others = positions[self.active & (np.arange(positions.shape[0]) != i)]
-            if np.any((s * (others - q) > 0) & (s * (others - (lo if s < 0 else hi)) < 0)):
+            end = lo if s < 0 else hi
+            if np.any((s * (others - q) > 0) & (s * (others - end) < 0)):
+                s = -s
+            elif self._neighbour_heads_for(i, s, end, positions, is_open):
                 s = -s
             transit = True
         self.direction[i], self.transit[i], self.blocked[i] = s, transit, False
         if transit:  # outside: to the near end; inside: to the end ahead, then sweep back
-            near = FAR_FOR_OUTSIDE is False
-            self.leg_end[i] = (
-                ((lo if s > 0 else hi) if near else (hi if s > 0 else lo))
-                if outside
-                else (lo if s < 0 else hi)
-            )
+            self.leg_end[i] = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
         else:
             self.pass_start[i] = q
             ahead = self._visited_ahead(q, s, dose)
             self.fresh[i] = ahead.size > 0 and ahead[0] < VISITED
             self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
+
+    def _neighbour_heads_for(self, i, s, end, positions, is_open):
+        """Whether the next vehicle beyond ``end`` (direction s) is inside its own open ground,
+        nearer to ``end`` than vehicle i and has ``end``'s side as its nearer end: it will start
+        its sweep there, and two sweeps starting back to back leave the ground between them
+        short."""
+        x = self.domain.x
+        q = positions[i]
+        beyond = np.flatnonzero(self.active & (s * (positions - end) > 0))
+        if beyond.size == 0:
+            return False
+        j = beyond[np.argmin(np.abs(positions[beyond] - end))]
+        first, last = self.sector[j]
+        own = np.flatnonzero(is_open[first : last + 1]) + first if last >= first else []
+        if len(own) == 0:
+            return False
+        lo_j, hi_j, q_j = x[own[0]], x[own[-1]], positions[j]
+        if not (lo_j < q_j < hi_j):
+            return False
+        near_side = q_j - lo_j if s > 0 else hi_j - q_j
+        far_side = hi_j - q_j if s > 0 else q_j - lo_j
+        return near_side < far_side and abs(q_j - end) < abs(q - end)
 
     def _visited_ahead(self, q, s, dose):
         """The visited fractions of the grid positions strictly ahead of q in direction s."""
@@ -371,7 +389,9 @@ class FrontController:
                         self.plan_from[j], self.plan_to[j], window
                     )
             ratio = (need[window] - others) / coming
-            scale = min(max(float(np.max(ratio)), 0.0), SCALE_CAP)
+            usable = ratio <= SCALE_CAP  # the others are left for a later pass
+            if np.any(usable):
+                scale = max(float(np.max(ratio[usable])), 0.0)
         speed = self.speed if scale <= 0 else min(self.speed, pace / scale)
         self.scale[i] = pace / speed
         return speed
