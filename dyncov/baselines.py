@@ -24,7 +24,7 @@ from scipy.optimize import minimize_scalar
 from .dose import one_pass_speed, rate_chunks
 from .errors import DyncovInputError
 from .fleet import _check_positions, run_fleet
-from .front import partition
+from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
 DEFAULT_TRANSIT_SPEED = 2.0

@@ -116,9 +116,10 @@ class PassDose:
         self.paced_total = self.paced_ahead[0].astype(np.float64)
 
     def pace_at(self, q):
-        """v_p(q), m/s, with 1 / v_p interpolated linearly between the grid positions (so that
-        crossing a cell at the pace takes the time the tables' trapezoid rule gives it)."""
-        return 1.0 / float(np.interp(q, self.positions, 1.0 / self.pace_speed))
+        """v_p(q), m/s (q a float or an array), with 1 / v_p interpolated linearly between the
+        grid positions, so that crossing a cell at the pace takes the time the tables'
+        trapezoid rule gives it."""
+        return 1.0 / np.interp(q, self.positions, 1.0 / self.pace_speed)
 
     def paced_density(self, x):
         """1 / v_p at the points x, s/m (a pass's time per metre at the pace)."""

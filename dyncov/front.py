@@ -1,32 +1,44 @@
 """The coverage-front law: an efficient feedback controller (this project's, not the paper's).
 
-Every step it reads only the coverage P and the positions q_i (no precomputed plan):
+Every step it reads only the coverage P and the positions q_i (no precomputed plan; the
+sectors and legs below are recomputed from them).
 
-1. Work. Point x still needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*). A pass at
-   speed v gives it D(x) / v (dyncov.dose), so sweeping over it costs tau(x) =
-   max(d / D, 1 / u_max) seconds per metre; ground that is done costs 1 / u_max (transit).
-2. Sectors. The line is cut into contiguous sectors, one per vehicle in the order of their
-   positions, so that the latest finishing time max_i [t_i] is least, with
-   t_i = (distance from q_i to the nearer end of the open points of its sector) / u_max
-   + integral of tau over them (greedy cut for a trial time, bisection on it; recomputed
-   every ``partition_interval``).
-3. Legs. A vehicle that is sweeping keeps its direction while open ground of its sector lies
-   beyond its main lobe ahead, or its main lobe still holds open points. Otherwise it plans a
-   leg: from outside its open ground it sweeps into it; from inside, it first moves at u_max to
-   the nearer end (until its whole main lobe is past that end, or the line ends there), then
-   sweeps the open ground once from there (transit first: sweeping out and coming back would
-   pass the main lobe twice over the ground round the starting point).
-4. Speed: the front. With s_i the direction, v_1(q) the one-pass pace (dyncov.dose: a whole
-   pass at v_1 gives every point C*) and R_s the dose still to come in this pass,
+1. Pace. From the sensor model (dyncov.dose): v_p(q), the one-pass pace, rescaled so that one
+   pass over the whole line at v_p gives the median point C*, and the pass-dose table
+   B_+(q, x) = integral from q to line_end of S(q', x) / v_p(q') dq'. A pass at the pace over
+   the positions a..b gives x the dose B(a..b; x) = |B_+(a, x) - B_+(b, x)|; a pass at
+   v_p / alpha gives alpha times that. B_full(x) = B(line_start..line_end; x).
+2. Sectors. Point x needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*); sweeping it
+   costs tau(x) = max(d / C* / v_p(x), 1 / u_max) s per metre. The line is cut into
+   contiguous sectors, one per vehicle in the order of their positions, so that the latest
+   finishing time max_i t_i is least, t_i = (distance from q_i to the nearer end of its
+   sector's open points) / u_max + integral of tau over them (greedy cut for a trial time,
+   bisection on it). The cut is made twice, the second time with d less the dose the first
+   cut's crossings at u_max will deliver on the way; it is recomputed every
+   ``partition_interval`` and when a vehicle fails.
+3. Legs, over the open points [lo, hi] of the sector. From outside, cross at u_max to the
+   near end; from an end, sweep across; from inside, cross at u_max to the nearer end, then
+   sweep back (the other end if a vehicle is in the way, or if the next vehicle beyond will
+   start its own sweep there: two sweeps starting back to back leave the ground between them
+   short). A crossing held back by a neighbour ends where it is. A sweep ends at the end of
+   the open ground or, over fresh ground, at the first position another pass has already
+   visited (the visited map: the fraction of a pass at the pace each 1 cm position has
+   received, visited from VISITED on), so that passes tile the line instead of overlapping.
+4. Speed of a sweep that began at a and ends at e, at q:
 
-       v_i = min(u_max,  v_1(q_i) C* / max d(lead points),
-                 min over trailing points x of R_s(q_i, x) / d(x)),
+       v_i = min(u_max, v_p(q) / alpha_i),
+       alpha_i = max over the points x it answers for of
+                 [d(x) - sum_{j != i} alpha_j B(plan_j; x)] / B(q..e; x),
 
-   lead points: the open points of its sector within LEAD_SPAN beyond the leading edge of its
-   main lobe (the main lobe is the contiguous run of falling rate around the rate's maximum:
-   sensor-agnostic); trailing points: the open points of its sector in the main lobe behind the
-   beam's axis, except those whose limit is below TRAIL_FLOOR v_1 (points it passed without
-   sweeping, left as gaps for a later leg). Ground that is done is crossed at u_max.
+   the least speed at which what is still to come in this pass (at the pace times alpha)
+   meets each point's need, with the partners' planned dose predicted: plan_j is the sweep
+   j is on (q_j..e_j at its alpha_j) or, while it crosses, the sweep that follows (its open
+   ground at alpha = 1). The points: the sector's open points in the main lobe (the
+   contiguous run of falling rate around the rate's maximum: sensor-agnostic) or within
+   LEAD_SPAN beyond its leading edge, whose dose comes mostly from this pass
+   (B(a..e; x) >= B_full(x) / 2) and not nearly all already (B(q..e; x) >= NEGLIGIBLE B_full);
+   a point that would need alpha > SCALE_CAP (one the pass has left behind) is left for a
+   later pass instead of being finished by crawling. Ground that is done is crossed at u_max.
 5. Separation: no vehicle is commanded past the midpoint of its gap to a neighbour less half
    of ``min_separation``, so gaps never close below it.
 """
@@ -34,18 +46,24 @@ Every step it reads only the coverage P and the positions q_i (no precomputed pl
 import numpy as np
 
 from .dose import PassDose, one_pass_speed
+from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
-BISECTION_STEPS = 40
 LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
 REACHED = 1e-6
 """m: a leg has ended when its end is this close."""
 SCALE_CAP = 1.5
-"""A sweep is never slower than the pace / SCALE_CAP."""
+"""A point that this pass could only finish at more than SCALE_CAP times the pace's dwell is
+left for a later pass."""
 NEGLIGIBLE = 0.02
+"""A point whose dose still to come in this pass is below this fraction of B_full does not set
+the speed (its ratio would be noise)."""
 VISITED = 0.5
+"""A position counts as visited from this fraction of a pass at the pace on."""
 PACE_ITERATIONS = 8
+"""Iterations of dyncov.dose.one_pass_speed for the pace (more iterations flatten B_full but
+give the pace ripples; 8 measured best: N = 2 median 1.025x the LP limit, 40 gave 1.03-1.07x)."""
 
 
 def main_lobe(rate):
@@ -58,82 +76,6 @@ def main_lobe(rate):
     right = np.flatnonzero(np.diff(rate[peak:]) >= 0)
     last = peak + int(right[0]) if right.size else rate.shape[0] - 1
     return first, peak, last
-
-
-def sector_costs(start, position, x, cum_time, next_open, prev_open, speed):
-    """Finishing time of a vehicle at ``position`` for every sector [x[start], x[b]],
-    b = start .. M-1 (non-decreasing in b), s."""
-    b = np.arange(start, x.shape[0])
-    lo = next_open[start]
-    if lo < 0:
-        return np.zeros(b.shape[0])
-    hi = prev_open[b]
-    has = hi >= lo
-    x_lo, x_hi = x[lo], x[np.maximum(hi, lo)]
-    transit = np.where(
-        position <= x_lo,
-        x_lo - position,
-        np.where(position >= x_hi, position - x_hi, np.minimum(position - x_lo, x_hi - position)),
-    )
-    work = cum_time[np.maximum(hi, lo)] - cum_time[lo]
-    return np.where(has, transit / speed + work, 0.0)
-
-
-def partition(positions, x, time_density, is_open, speed):
-    """Sector ends (index of each vehicle's last point, vehicles in the order of ``positions``
-    sorted) minimising the latest finishing time; see the module docstring, step 2.
-
-    Returns
-    -------
-    order : ndarray, shape (N,), vehicle indices from left to right
-    ends : ndarray, shape (N,), int: sector k is points ends[k-1]+1 .. ends[k]
-    makespan : float, s
-    """
-    order = np.argsort(positions, kind="stable")
-    m = x.shape[0]
-    gaps = np.diff(x)
-    cum_time = np.concatenate(
-        ([0.0], np.cumsum(0.5 * (time_density[:-1] + time_density[1:]) * gaps))
-    )
-    index = np.arange(m)
-    prev_open = np.maximum.accumulate(np.where(is_open, index, -1))
-    following = np.where(is_open, index, m)
-    next_open = np.minimum.accumulate(following[::-1])[::-1]
-    next_open = np.where(next_open == m, -1, next_open)
-
-    def cut(limit):
-        ends = np.empty(order.shape[0], dtype=np.int64)
-        start = 0
-        for k, vehicle in enumerate(order):
-            if start >= m:  # the vehicles to the left hold every point
-                ends[k:] = m - 1
-                return ends, True
-            cost = sector_costs(start, positions[vehicle], x, cum_time, next_open, prev_open, speed)
-            if k == order.shape[0] - 1:
-                ends[k] = m - 1
-                return ends, cost[-1] <= limit
-            # reach = start - 1: this vehicle takes no point
-            ends[k] = start + int(np.searchsorted(cost, limit, side="right")) - 1
-            start = ends[k] + 1
-        return ends, True
-
-    low, high = 0.0, 0.0
-    for vehicle in order:  # one vehicle doing everything is always feasible
-        high = max(
-            high, sector_costs(0, positions[vehicle], x, cum_time, next_open, prev_open, speed)[-1]
-        )
-    high = high + 1e-9
-    best, _ = cut(high)
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (low + high)
-        ends, feasible = cut(mid)
-        if feasible:
-            high, best = mid, ends
-        else:
-            low = mid
-        if high - low < 1e-3:
-            break
-    return order, best, high
 
 
 class FrontController:
@@ -202,7 +144,6 @@ class FrontController:
     def command(self, positions, integrals, coverage):
         config = self.config
         dose = self._pass_dose()
-        x = self.domain.x
         need = config.c_star * (1.0 + config.coverage_margin) - coverage
         is_open = (coverage < config.c_star) & self.needed
         if self._steps_to_partition <= 0:
@@ -221,10 +162,7 @@ class FrontController:
         )
         alive = np.flatnonzero(self.active)
         np.add.at(
-            self.visited,
-            bins[alive],
-            config.time_step * np.interp(positions[alive], dose.positions, dose.pace_speed)
-            / dose.step,
+            self.visited, bins[alive], config.time_step * dose.pace_at(positions[alive]) / dose.step
         )
         command = np.zeros(positions.shape[0])
         for i in np.flatnonzero(self.active):
