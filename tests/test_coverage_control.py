@@ -171,3 +171,77 @@ def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsy
     assert back.covered_on_true_seabed == (back.time_to_cover is not None and truth >= 1.0)
     assert f"true seabed min P = {truth:.3f} C*" in line
     assert ("NOT covered on the true seabed" in line) == (not back.covered_on_true_seabed)
+
+
+def test_nominal_law_magnitude_matches_an_independent_quadrature():
+    """Law (7) for one vehicle over a flat seabed with P = 0 (h' = n C*^(n-1) = 2 C*):
+    u = k * integral of h'(C* - P) BP dBP/dbeta dbeta/dq phi dx, with BP, its derivative and
+    dbeta/dq written here and the integral by a fine trapezoid rule; the vehicle sits off
+    centre so that the integral is not zero by symmetry. The 1/2 of (7) and k_i matter."""
+    from dyncov import ControllerConfig, Domain, simulate_coverage
+    from sonarsim import BeamPatternSensor, LineArray
+
+    rng = np.random.default_rng(7)
+    depth = rng.uniform(18.0, 28.0)  # m below the line z = 30
+    q0 = rng.uniform(4.0, 6.0)  # m, off the centre of [-6, 6]
+    gain = 0.05
+    x = np.linspace(-6.0, 6.0, 6001)
+    z = np.full_like(x, 30.0 - depth)
+    config = ControllerConfig(
+        c_star=6000.0, nominal_gain=gain, max_speed=None, time_step=0.01, duration=0.02,
+        line_start=-6.0, line_end=6.0,
+    )  # fmt: skip
+    sensor = BeamPatternSensor(LineArray(NS, SPACING, 500e3, 1500.0), line_height=30.0)
+    history = simulate_coverage(Domain(x, z), sensor, config, np.array([q0]))
+    assert history.modes[0, 0] == Mode.NOMINAL
+
+    beta = np.arctan2(x - q0, depth)
+    psi = np.pi * SPACING * np.sin(beta) / WAVELENGTH
+    bp = np.sin(NS * psi) / np.sin(psi)
+    dpsi_dbeta = np.pi * SPACING * np.cos(beta) / WAVELENGTH
+    dbp_dpsi = (NS * np.cos(NS * psi) * np.sin(psi) - np.sin(NS * psi) * np.cos(psi)) / np.sin(
+        psi
+    ) ** 2
+    dbeta_dq = -depth / ((x - q0) ** 2 + depth**2)
+    integrand = 2.0 * 6000.0 * bp * dbp_dpsi * dpsi_dbeta * dbeta_dq
+    expected = gain * np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(x))
+    assert abs(expected) > 1.0  # m/s: not zero by symmetry
+    assert history.controls[0, 0] == pytest.approx(expected, rel=2e-3)
+
+
+def test_pass_dose_table_matches_an_independent_quadrature():
+    """B(a..b; x) of dyncov.dose (the dose a pass at the pace gives x between positions a and b)
+    against BP^2 / v_p integrated here on a fine grid of its own."""
+    from dyncov.dose import PassDose, one_pass_speed
+
+    scenario = sonarsim.load_scenario()
+    domain, sensor = scenario.domain(), scenario.coverage_sensor()
+    config = scenario.controller_config()
+    dose = PassDose(domain, sensor, config.line_start, config.line_end)
+    _, speed = one_pass_speed(domain, sensor, config, dose=dose)
+    dose.pace(speed, config.c_star, domain.weights > 0)
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        a, b = np.sort(rng.uniform(-9.5, 9.5, 2))
+        columns = rng.integers(0, domain.size, 5)
+        q = np.linspace(a, b, 20001)
+        tau = 1.0 / dose.pace_at(q)  # s/m: the pace the table was built from
+        power = beam_power(q, domain.x[columns], domain.z[columns])
+        expected = np.sum(0.5 * (power[1:] * tau[1:, None] + power[:-1] * tau[:-1, None])
+                          * np.diff(q)[:, None], axis=0)  # fmt: skip
+        got = dose.paced_between(b, a, columns)
+        np.testing.assert_allclose(got, expected, rtol=0.02, atol=0.002 * config.c_star)
+    # one whole pass at the pace gives the median needed point C*
+    assert np.median(dose.paced_total[domain.weights > 0]) == pytest.approx(6000.0, rel=1e-3)
+
+
+@pytest.mark.parametrize(("n_vehicles", "seed"), [(4, 2), (8, 0)])
+def test_front_law_is_near_the_dwell_time_limit(n_vehicles, seed):
+    """N = 4 (seed 2) measured 1.06x and N = 8 (seed 0) 1.11x the LP limit; the law must stay
+    within 1.1x / 1.15x, cover the true seabed (recomputed) and keep the vehicles apart."""
+    result = sonarsim.run_mission(paper(n_vehicles, law="front"), seed=seed)
+    assert result.time_to_cover is not None
+    bound = 1.1 if n_vehicles == 4 else 1.15
+    assert result.time_to_cover <= bound * result.time_lower_bound
+    assert recomputed_coverage(result).min() >= 6000.0
+    assert result.min_separation >= 0.1
