@@ -29,6 +29,10 @@ from .supervisor import NO_TARGET, Mode
 
 DEFAULT_TRANSIT_SPEED = 2.0
 """m/s, used for transit when the configuration is unsaturated."""
+PROFILE_ITERATIONS = 50
+"""Iterations of dyncov.dose.one_pass_speed for the lawnmower's plan: 8 left the profile 8 %
+above C* everywhere (it is scaled to the worst point); 50 measured 1.04 / 1.05 / 1.04 / 1.09x
+the LP limit for N = 1 / 2 / 4 / 8 (seeds 0-4, median); 100-200 gave outliers (1.28-1.42x)."""
 
 
 def delivery_rate(sensor, domain, positions):
@@ -109,7 +113,8 @@ class LawnmowerController:
         self.sweeping |= np.abs(gap) < 1e-9
         transit = np.clip(gap / self.dt, -self.transit_speed, self.transit_speed)
         remaining = self.ends - positions
-        speed = np.interp(positions, self.profile_x, self.profile_speed)
+        # 1 / v interpolated linearly: a cell is crossed in the time the plan gives it
+        speed = 1.0 / np.interp(positions, self.profile_x, 1.0 / self.profile_speed)
         sweep = np.where(
             np.abs(remaining) <= speed * self.dt, remaining / self.dt, np.sign(remaining) * speed
         )
@@ -128,7 +133,7 @@ def plan_lawnmower(domain, sensor, config, initial_positions):
     profile_x, profile_speed : ndarray, shape (J,), m and m/s
     """
     positions = _check_positions(initial_positions, config)
-    profile_x, profile_speed = one_pass_speed(domain, sensor, config)
+    profile_x, profile_speed = one_pass_speed(domain, sensor, config, iterations=PROFILE_ITERATIONS)
     transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
     density = 1.0 / np.interp(domain.x, profile_x, profile_speed)  # s per m of sweep
     is_open = domain.weights > 0

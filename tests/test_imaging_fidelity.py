@@ -158,8 +158,14 @@ def _phase_detection(envelope, phase, rate, c):
     left = 0.5 * envelope * np.exp(-0.5j * phase)
     right = 0.5 * envelope * np.exp(0.5j * phase)
     return sonarsim.detect(
-        None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate, sound_speed=c,
-        start_time=0.0, detector="phase", halves=(left[None, :], right[None, :]),
+        None,
+        envelopes=envelope[None, :],
+        angles=np.zeros(1),
+        sample_rate=rate,
+        sound_speed=c,
+        start_time=0.0,
+        detector="phase",
+        halves=(left[None, :], right[None, :]),
         phase_smoothing=1,
     )
 
