@@ -446,6 +446,10 @@ class Scenario:
 
 
 def _toml_value(value):
+    if isinstance(value, np.generic):  # NumPy scalars are written as the Python number
+        value = value.item()
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):

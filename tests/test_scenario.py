@@ -106,6 +106,22 @@ def test_replace_revalidates(paper):
         paper.replace(control=dataclasses.replace(paper.control, c_star=-1.0))
 
 
+def test_replace_takes_numpy_values(paper):
+    """Positions computed with NumPy (np.float64 in a tuple, an array) are written as numbers:
+    repr() would write np.float64(...) into the TOML and the copy would not parse."""
+    import dataclasses
+
+    import numpy as np
+
+    rng = np.random.default_rng(5)
+    starts = np.sort(rng.uniform(-9.0, 9.0, 3))
+    for given in (tuple(starts), starts):
+        fleet = dataclasses.replace(paper.fleet, n_vehicles=np.int64(3), initial_positions=given)
+        copy = paper.replace(fleet=fleet)
+        assert copy.fleet.n_vehicles == 3
+        np.testing.assert_array_equal(copy.initial_positions(0), starts)
+
+
 # ---- fuzzing: any input gives a valid scenario or our one clear error, never a crash ----
 FIELDS = {table: [f for f in config.__dataclass_fields__] for table, config in TABLES.items()}
 values = st.one_of(
