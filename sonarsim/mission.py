@@ -152,7 +152,7 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         wall_time=wall_time,
         imaging=imaging_outcome(sensor, scenario, history.positions) if imaging else None,
         energy_bound=energy_bound,
-        min_separation=minimum_separation(history.positions, config.time_step),
+        min_separation=minimum_separation(history.positions, config.time_step, config.failures),
     )
 
 
@@ -160,11 +160,17 @@ SEPARATION_AFTER = 10.0
 """s: the least gap between vehicles is measured after this start-up time."""
 
 
-def minimum_separation(positions, time_step):
-    """Least distance between two vehicles after SEPARATION_AFTER s, m (NaN for one vehicle)."""
+def minimum_separation(positions, time_step, failures=()):
+    """Least distance between two vehicles after SEPARATION_AFTER s, m (NaN for one vehicle).
+    A vehicle lost at time t (``failures``: (vehicle, t) pairs) has left the line (surfaced):
+    from t on it is not counted."""
     if positions.shape[1] < 2:
         return float("nan")
+    positions = np.array(positions, dtype=np.float64)
+    for vehicle, when in failures:
+        positions[int(round(when / time_step)) :, vehicle] = np.nan
     later = positions[int(round(SEPARATION_AFTER / time_step)) :]
     if later.shape[0] == 0:
         later = positions[-1:]
-    return float(np.min(np.diff(np.sort(later, axis=1), axis=1)))
+    gaps = np.diff(np.sort(later, axis=1), axis=1)  # NaNs sort last: their gaps are NaN
+    return float(np.nanmin(gaps)) if np.any(np.isfinite(gaps)) else float("nan")

@@ -245,3 +245,18 @@ def test_front_law_is_near_the_dwell_time_limit(n_vehicles, seed):
     assert result.time_to_cover <= bound * result.time_lower_bound
     assert recomputed_coverage(result).min() >= 6000.0
     assert result.min_separation >= 0.1
+
+
+def test_separation_is_measured_among_the_vehicles_still_running():
+    from sonarsim.mission import minimum_separation
+
+    rng = np.random.default_rng(3)
+    steps = 2000
+    a = np.linspace(-5.0, 5.0, steps) + rng.normal(0, 1e-3, steps)
+    b = np.full(steps, 0.0)  # lost at 5 s and left where it was: a passes through it
+    c = np.full(steps, 8.0)
+    positions = np.stack([a, b, c], axis=1)
+    assert minimum_separation(positions, 0.01) < 0.01
+    # the gap is measured from 10 s on (row 1000), when vehicle 1 (lost at 5 s) is gone
+    kept = minimum_separation(positions, 0.01, [(1, 5.0)])
+    assert kept == pytest.approx(np.min(np.abs(positions[1000:, 0] - positions[1000:, 2])))
