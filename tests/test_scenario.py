@@ -115,8 +115,8 @@ def test_replace_takes_numpy_values(paper):
 
     rng = np.random.default_rng(5)
     starts = np.sort(rng.uniform(-9.0, 9.0, 3))
-    for given in (tuple(starts), starts):
-        fleet = dataclasses.replace(paper.fleet, n_vehicles=np.int64(3), initial_positions=given)
+    for supplied in (tuple(starts), starts):
+        fleet = dataclasses.replace(paper.fleet, n_vehicles=np.int64(3), initial_positions=supplied)
         copy = paper.replace(fleet=fleet)
         assert copy.fleet.n_vehicles == 3
         np.testing.assert_array_equal(copy.initial_positions(0), starts)
