@@ -112,6 +112,7 @@ class FrontController:
         self.fresh = np.zeros(n_vehicles, dtype=bool)
         self.blocked = np.zeros(n_vehicles, dtype=bool)
         self.visited = None
+        self.makespan = float("nan")  # s, the latest finishing time the last cut predicted
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self._version = object()
         self._dose = None
