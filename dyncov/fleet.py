@@ -8,6 +8,7 @@ from ._validate import finite_vector
 from .coverage import CoverageAccumulator
 from .errors import DyncovInputError
 from .laws import nominal_control, perturbation_control, saturate
+from .recredit import DwellRecord
 from .supervisor import NO_TARGET, Mode, Supervisor
 
 PROGRESS_EVERY = 200
@@ -148,7 +149,10 @@ def run_fleet(
     controller's command is saturated and applied, q_{k+1} = clip(q_k + dt u_k) on the line,
     and P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
     from its failure time on: its rate and command are zero (the controller is told through
-    ``fail(i)`` where it has one).
+    ``fail(i)`` where it has one). A sensor that learns the seabed (it has
+    ``estimate_version`` and ``coverage_model()``) has P re-credited on its latest estimate
+    whenever the estimate changes (dyncov.recredit), so that coverage credited early on a
+    wrong estimate does not stay credited.
 
     Parameters
     ----------
@@ -192,11 +196,21 @@ def run_fleet(
     snapshot_time, snapshots = [], []
     time_to_cover = None
 
+    # a sensor that learns the seabed: coverage is re-credited on each new estimate
+    learns = hasattr(sensor, "estimate_version") and hasattr(sensor, "coverage_model")
+    dwell = DwellRecord(config.line_start, config.line_end) if learns else None
+    credited_version = getattr(sensor, "estimate_version", None)
+
     k = 0
     while True:
         sensor.evaluate(
             positions, domain.x, domain.z, out_rate=rate, out_rate_gradient=rate_gradient
         )
+        version = getattr(sensor, "estimate_version", None)
+        if dwell is not None and version != credited_version:
+            # the estimate changed: credit the coverage so far on the latest estimate
+            accumulator.coverage[:] = dwell.coverage(sensor.coverage_model(), domain.x, domain.z)
+            credited_version = version
         newly_failed = ~failed & (k * dt >= fail_time - 1e-12)
         for vehicle in np.flatnonzero(newly_failed):
             failed[vehicle] = True
@@ -225,6 +239,8 @@ def run_fleet(
             progress(k * dt, error[k])
         if time_to_cover is not None or k == max_steps:
             break
+        if dwell is not None:
+            dwell.add(positions[~failed], dt)
         positions = np.clip(positions + dt * control_log[k], config.line_start, config.line_end)
         accumulator.commit()
         k += 1

@@ -36,11 +36,31 @@ class Profile:
         return float(np.sqrt(np.mean(error**2)))
 
     def elevation_at(self, x, fallback):
-        """z at ``x`` by linear interpolation between filled cells; ``fallback`` outside."""
+        """z at ``x``: linear interpolation between the filled cells' medians; beyond the first
+        or last median, as long as ``x`` still lies in a filled cell, the line through the two
+        end medians (one filled cell: its median); ``fallback`` in empty cells outside the
+        filled span and outside the cells.
+
+        (Not the fallback between an end cell's median and its outer edge: the fallback there
+        put the prior's depth under the last 5-15 cm of a sounded line end, and coverage
+        credited on it was short on the true seabed.)"""
+        x = np.asarray(x, dtype=np.float64)
         filled = self.count > 0
         if not np.any(filled):
-            return np.full_like(np.asarray(x, dtype=np.float64), fallback)
-        return np.interp(x, self.x[filled], self.z[filled], left=fallback, right=fallback)
+            return np.full_like(x, fallback)
+        xs, zs = self.x[filled], self.z[filled]
+        z = np.interp(x, xs, zs)
+        if xs.shape[0] >= 2:  # beyond the end medians: along the line through the last two
+            z = np.where(x < xs[0], zs[0] + (zs[1] - zs[0]) / (xs[1] - xs[0]) * (x - xs[0]), z)
+            z = np.where(
+                x > xs[-1], zs[-1] + (zs[-1] - zs[-2]) / (xs[-1] - xs[-2]) * (x - xs[-1]), z
+            )
+        cell = np.searchsorted(self.edges, x, side="right") - 1
+        cell_filled = np.zeros(x.shape, dtype=bool)
+        inside = (cell >= 0) & (cell < self.count.shape[0])
+        cell_filled[inside] = filled[cell[inside]]
+        beyond = (x < self.x[filled][0]) | (x > self.x[filled][-1])
+        return np.where(beyond & ~cell_filled, fallback, z)
 
 
 def grid_profile(x, z, *, edges):

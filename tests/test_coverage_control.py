@@ -260,3 +260,23 @@ def test_separation_is_measured_among_the_vehicles_still_running():
     # the gap is measured from 10 s on (row 1000), when vehicle 1 (lost at 5 s) is gone
     kept = minimum_separation(positions, 0.01, [(1, 5.0)])
     assert kept == pytest.approx(np.min(np.abs(positions[1000:, 0] - positions[1000:, 2])))
+
+
+def test_dwell_record_recredits_the_coverage_of_the_recorded_steps():
+    """P from the dwell record (dyncov.recredit) on the same rates equals the step-by-step
+    Euler sum of eq. 3 written here, for a fresh random trajectory of two vehicles."""
+    from dyncov.recredit import DwellRecord
+
+    rng = np.random.default_rng(23)
+    scenario = sonarsim.load_scenario()
+    domain, sensor = scenario.domain(), scenario.coverage_sensor()
+    dt, steps = 0.01, 1500
+    velocity = rng.uniform(-0.5, 0.5, (steps, 2))
+    path = np.clip(rng.uniform(-8, 8, 2) + np.cumsum(velocity * dt, axis=0), -10.0, 10.0)
+    record = DwellRecord(-10.0, 10.0)
+    for positions in path:
+        record.add(positions, dt)
+    expected = sum(dt * beam_power(q, domain.x, domain.z).sum(axis=0) for q in path)
+    got = record.coverage(sensor, domain.x, domain.z)
+    assert got.sum() == pytest.approx(expected.sum(), rel=1e-3)
+    np.testing.assert_allclose(got, expected, rtol=0.01, atol=1e-3 * expected.max())

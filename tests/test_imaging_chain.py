@@ -139,6 +139,24 @@ def test_grid_profile_medians_counts_and_spread(rng):
         grid_profile(x, z, edges=np.array([1.0, 0.0]))
 
 
+def test_profile_holds_a_sounded_end_cell_to_its_edge(rng):
+    """Between the first filled cell's median and its outer edge the estimate follows the
+    seabed, not the prior: soundings on the slope z = 10 - 2.5 (x + 4) fill [-4, -2], and at
+    x = -3.99 the estimate must be about 10 m, not the prior's 0 m."""
+    edges = np.linspace(-4.0, 0.0, 41)  # 10 cm cells
+    x = rng.uniform(-4.0, -2.0, 400)  # the cells right of -2 stay empty
+    z = 10.0 - 2.5 * (x + 4.0) + rng.normal(0, 0.01, x.size)
+    profile = grid_profile(x, z, edges=edges)
+    first, last = profile.x[profile.count > 0][[0, -1]]
+    assert first > -4.0 and last < -2.0
+    inner = np.array([-3.999, -3.99, first])
+    np.testing.assert_allclose(
+        profile.elevation_at(inner, 0.0), 10.0 - 2.5 * (inner + 4.0), atol=0.02
+    )
+    # empty cells beyond the sounded span, and points outside the cells, get the prior
+    assert profile.elevation_at(np.array([-1.0, -0.05, 0.5, -4.5]), 0.0).tolist() == [0.0] * 4
+
+
 def test_scan_conversion_puts_a_point_echo_at_its_position():
     angles = np.radians(np.arange(-45, 46, 1.0))
     ranges = np.linspace(5, 25, 4001)
