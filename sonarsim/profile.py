@@ -38,8 +38,9 @@ class Profile:
     def elevation_at(self, x, fallback):
         """z at ``x``: linear interpolation between the filled cells' medians; beyond the first
         or last median, as long as ``x`` still lies in a filled cell, the line through the two
-        end medians (one filled cell: its median); ``fallback`` in empty cells outside the
-        filled span and outside the cells.
+        end medians (the end median itself when there is one filled cell, or when the two are
+        less than half a cell apart); ``fallback`` in empty cells outside the filled span and
+        outside the cells.
 
         (Not the fallback between an end cell's median and its outer edge: the fallback there
         put the prior's depth under the last 5-15 cm of a sounded line end, and coverage
@@ -50,8 +51,12 @@ class Profile:
             return np.full_like(x, fallback)
         xs, zs = self.x[filled], self.z[filled]
         z = np.interp(x, xs, zs)
-        if xs.shape[0] >= 2:  # beyond the end medians: along the line through the last two
+        cell_width = float(np.min(np.diff(self.edges)))
+        if xs.shape[0] >= 2 and xs[1] - xs[0] >= 0.5 * cell_width:
+            # before the first median: along the line through the first two (not when they are
+            # so close that their slope is noise)
             z = np.where(x < xs[0], zs[0] + (zs[1] - zs[0]) / (xs[1] - xs[0]) * (x - xs[0]), z)
+        if xs.shape[0] >= 2 and xs[-1] - xs[-2] >= 0.5 * cell_width:
             z = np.where(
                 x > xs[-1], zs[-1] + (zs[-1] - zs[-2]) / (xs[-1] - xs[-2]) * (x - xs[-1]), z
             )
