@@ -81,13 +81,26 @@ class PassDose:
         self.positions = line_grid(line_start, line_end, spacing)
         self.step = float(self.positions[1] - self.positions[0])
         rate = rate_table(sensor, domain.x, domain.z, self.positions)
-        # trapezoid integral from q_j to the line's end, accumulated from the end
-        segment = 0.5 * self.step * (rate[:-1] + rate[1:])
-        ahead = np.zeros_like(rate)
-        ahead[:-1] = np.cumsum(segment[::-1], axis=0)[::-1]
-        self.ahead = ahead
-        self.total = ahead[0].copy()
+        self.ahead = self._to_line_end(rate)
+        self.total = self.ahead[0].copy()
         self.rate = rate.astype(np.float32)
+
+    def _to_line_end(self, integrand):
+        """Trapezoid integral over q from q_j to the line's end of ``integrand`` (J, M) on the
+        grid positions, accumulated from the end."""
+        segment = 0.5 * self.step * (integrand[:-1] + integrand[1:])
+        ahead = np.zeros_like(integrand)
+        ahead[:-1] = np.cumsum(segment[::-1], axis=0)[::-1]
+        return ahead
+
+    def _span(self, table, start, end, columns):
+        """|table(start) - table(end)| at ``columns``, the rows interpolated linearly in q: the
+        integral from ``start`` to ``end`` for a table of integrals to the line's end."""
+        a, fa = self._row(start)
+        b, fb = self._row(end)
+        at_start = (1.0 - fa) * table[a, columns] + fa * table[a + 1, columns]
+        at_end = (1.0 - fb) * table[b, columns] + fb * table[b + 1, columns]
+        return np.abs(at_start - at_end)
 
     def _row(self, q):
         j = (q - self.positions[0]) / self.step
@@ -95,21 +108,12 @@ class PassDose:
         low = min(int(j), self.positions.shape[0] - 2)
         return low, j - low
 
-    def remaining(self, q, direction, columns):
-        """R_s(q, x) for the domain points ``columns`` (index array), s = direction (+1 / -1)."""
-        low, frac = self._row(q)
-        ahead = (1.0 - frac) * self.ahead[low, columns] + frac * self.ahead[low + 1, columns]
-        return ahead if direction > 0 else self.total[columns] - ahead
-
     def pace(self, speed, c_star, needed):
         """Adopt the pace v_p(q_j) = ``speed`` (m/s, on ``positions``), rescaled so that one whole
         pass at it gives the median needed point C*, and tabulate B_+(q_j, x_k), the dose a
         pass at that pace gives x_k from q_j to the line's end (P)."""
         dwell = 1.0 / np.asarray(speed, dtype=np.float64)
-        rate = self.rate.astype(np.float64)
-        segment = 0.5 * self.step * (rate[:-1] * dwell[:-1, None] + rate[1:] * dwell[1:, None])
-        ahead = np.zeros_like(rate)
-        ahead[:-1] = np.cumsum(segment[::-1], axis=0)[::-1]
+        ahead = self._to_line_end(self.rate.astype(np.float64) * dwell[:, None])
         factor = c_star / float(np.median(ahead[0][needed]))
         self.pace_speed = np.asarray(speed, dtype=np.float64) / factor
         self.paced_ahead = (ahead * factor).astype(np.float32)
@@ -127,21 +131,12 @@ class PassDose:
 
     def paced_between(self, start, end, columns):
         """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P."""
-        a, fa = self._row(start)
-        b, fb = self._row(end)
-        table = self.paced_ahead
-        at_start = (1.0 - fa) * table[a, columns] + fa * table[a + 1, columns]
-        at_end = (1.0 - fb) * table[b, columns] + fb * table[b + 1, columns]
-        return np.abs(at_start - at_end)
+        return self._span(self.paced_ahead, start, end, columns)
 
     def between(self, start, end):
         """Integral of S(q, x) over q from ``start`` to ``end`` for every domain point, P m/s
         (the dose of a crossing at speed v is this / v)."""
-        a, fa = self._row(start)
-        b, fb = self._row(end)
-        at_start = (1.0 - fa) * self.ahead[a] + fa * self.ahead[a + 1]
-        at_end = (1.0 - fb) * self.ahead[b] + fb * self.ahead[b + 1]
-        return np.abs(at_start - at_end)
+        return self._span(self.ahead, start, end, slice(None))
 
     def rate_at(self, q):
         """S(q, x) for every domain point at the grid position nearest q, float32."""

@@ -78,6 +78,14 @@ def main_lobe(rate):
     return first, peak, last
 
 
+def open_ground(is_open, sector):
+    """Indices of the open points of ``sector`` = (first, last) (empty if it has none)."""
+    first, last = sector
+    if last < first:
+        return np.empty(0, dtype=np.int64)
+    return np.flatnonzero(is_open[first : last + 1]) + first
+
+
 class FrontController:
     """The coverage-front law of the module docstring.
 
@@ -190,7 +198,7 @@ class FrontController:
             crossing = np.zeros(x.shape[0])
             for k, vehicle in enumerate(alive[order]):
                 self.sector[vehicle] = (starts[k], ends[k])
-                own = np.flatnonzero(is_open[starts[k] : ends[k] + 1]) + starts[k]
+                own = open_ground(is_open, self.sector[vehicle])
                 if own.size:
                     q, lo, hi = positions[vehicle], x[own[0]], x[own[-1]]
                     goal = lo if q < lo else hi if q > hi else (lo if q - lo < hi - q else hi)
@@ -200,11 +208,9 @@ class FrontController:
     def _vehicle_command(self, i, positions, dose, need, is_open):
         x = self.domain.x
         q = positions[i]
-        first, last = self.sector[i]
+        open_index = open_ground(is_open, self.sector[i])
         mine = np.zeros_like(is_open)
-        if last >= first:
-            mine[first : last + 1] = is_open[first : last + 1]
-        open_index = np.flatnonzero(mine)
+        mine[open_index] = True
         if open_index.size == 0:
             self.modes[i] = Mode.STOPPED
             self.direction[i] = 0
@@ -273,9 +279,8 @@ class FrontController:
         if beyond.size == 0:
             return False
         j = beyond[np.argmin(np.abs(positions[beyond] - end))]
-        first, last = self.sector[j]
-        own = np.flatnonzero(is_open[first : last + 1]) + first if last >= first else []
-        if len(own) == 0:
+        own = open_ground(is_open, self.sector[j])
+        if own.size == 0:
             return False
         lo_j, hi_j, q_j = x[own[0]], x[own[-1]], positions[j]
         if not (lo_j < q_j < hi_j):

@@ -64,7 +64,7 @@ class Profile:
         cell_filled = np.zeros(x.shape, dtype=bool)
         inside = (cell >= 0) & (cell < self.count.shape[0])
         cell_filled[inside] = filled[cell[inside]]
-        beyond = (x < self.x[filled][0]) | (x > self.x[filled][-1])
+        beyond = (x < xs[0]) | (x > xs[-1])
         return np.where(beyond & ~cell_filled, fallback, z)
 
 
