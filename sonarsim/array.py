@@ -6,13 +6,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._kernels import beam_pattern as _bp
+from .checks import integer_at_least, positive_real
 from .errors import SonarsimInputError
-
-
-def _positive(name, value):
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise SonarsimInputError(f"{name} = {value!r}: must be a finite number > 0")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -33,14 +28,9 @@ class LineArray:
     sound_speed: float = 1500.0
 
     def __post_init__(self):
-        if (
-            isinstance(self.n_elements, bool)
-            or not isinstance(self.n_elements, (int, np.integer))
-            or self.n_elements < 2
-        ):
-            raise SonarsimInputError(f"n_elements = {self.n_elements!r}: must be an integer >= 2")
-        for name in ("spacing", "frequency", "sound_speed"):
-            _positive(name, getattr(self, name))
+        integer_at_least("n_elements", self.n_elements, 2)
+        for name, unit in (("spacing", "m"), ("frequency", "Hz"), ("sound_speed", "m/s")):
+            positive_real(name, getattr(self, name), unit)
 
     @property
     def wavelength(self):

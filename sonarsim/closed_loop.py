@@ -20,7 +20,7 @@ from .imaging import ping
 from .profile import Profile, grid_profile
 from .range_image import ImageGrid, Mosaic, scan_convert
 from .seabed import seabed_scatterers
-from .sensor import check_rate_outputs
+from .sensor import checked_sensor_arguments
 
 
 class ImagingSensor:
@@ -127,9 +127,11 @@ class ImagingSensor:
         self.estimate_version += 1
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
-        """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is not used)."""
-        vehicle_x = np.ascontiguousarray(vehicle_x, dtype=np.float64)
-        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is checked, then
+        not used)."""
+        vehicle_x, point_x, _ = checked_sensor_arguments(
+            vehicle_x, point_x, point_z, out_rate, out_rate_gradient
+        )
         if self.calls % self.ping_every == 0:
             self._ping_all(vehicle_x, point_x)
         self.calls += 1
@@ -141,14 +143,12 @@ class ImagingSensor:
         return _EstimateModel(self)
 
     def _rates_on_estimate(self, vehicle_x, point_x, out_rate, out_rate_gradient):
-        vehicle_x = np.ascontiguousarray(vehicle_x, dtype=np.float64)
-        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        """The rates on the estimate; the arguments were checked (checked_sensor_arguments)."""
         if self._estimated_z is None or point_x.shape != self._estimated_z.shape:
             raise SonarsimInputError(
                 f"point_x has shape {point_x.shape}; the estimate is on "
                 f"{None if self._estimated_z is None else self._estimated_z.shape} points"
             )
-        check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient)
         beam_coverage_rate(
             vehicle_x,
             np.full(vehicle_x.shape[0], self.line_height),
@@ -188,6 +188,9 @@ class _EstimateModel:
         self.peak_rate = sensor.peak_rate
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        vehicle_x, point_x, _ = checked_sensor_arguments(
+            vehicle_x, point_x, point_z, out_rate, out_rate_gradient
+        )
         self._sensor._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
 
 

@@ -24,6 +24,7 @@ from scipy.ndimage import uniform_filter1d
 from scipy.signal import firwin, hilbert
 
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
+from .checks import integer_at_least, is_real, positive_real
 from .errors import SonarsimInputError
 
 DETECTORS = ("peak", "centroid", "phase")
@@ -151,6 +152,11 @@ def detect(
     """
     if detector not in DETECTORS:
         raise SonarsimInputError(f"detector = {detector!r}: must be one of {', '.join(DETECTORS)}")
+    positive_real("sample_rate", sample_rate, "Hz")
+    positive_real("sound_speed", sound_speed, "m/s")
+    if not (is_real(start_time) and math.isfinite(start_time)):
+        raise SonarsimInputError(f"start_time = {start_time!r}: must be a finite number (s)")
+    integer_at_least("phase_smoothing", phase_smoothing, 1)
     env = envelope(beams) if envelopes is None else np.asarray(envelopes)
     angles = np.asarray(angles, dtype=np.float64)
     if env.ndim != 2 or env.shape[0] != angles.shape[0]:

@@ -29,6 +29,7 @@ from .absorption import francois_garrison
 from .array import LineArray
 from .baseband import delay_and_sum_iq, demodulate
 from .beamforming import delay_and_sum
+from .checks import integer_at_least, is_real, nonnegative_real, positive_real
 from .detection import DETECTORS, Triplets, detect, envelope_peaks
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
@@ -83,21 +84,39 @@ class PingConfig:
             raise SonarsimInputError(
                 f"detector = {self.detector!r}: must be one of {', '.join(DETECTORS)}"
             )
+        for name, unit in (
+            ("sample_rate", "Hz"),
+            ("bandwidth", "Hz"),
+            ("baseband_rate", "Hz"),
+            ("min_range", "m"),
+            ("max_range", "m"),
+        ):
+            positive_real(name, getattr(self, name), unit)
+        if not (
+            isinstance(self.angles_deg, (tuple, list))
+            and len(self.angles_deg) == 3
+            and all(is_real(v) and math.isfinite(v) for v in self.angles_deg)
+        ):
+            raise SonarsimInputError(
+                f"angles_deg = {self.angles_deg!r}: must be three finite numbers (start, stop, "
+                "step), deg"
+            )
         start, stop, step = self.angles_deg
         if not (step > 0 and -90 < start <= stop < 90):
             raise SonarsimInputError(
                 f"angles_deg = {self.angles_deg!r}: need -90 < start <= stop < 90 and step > 0"
             )
-        if not (
-            isinstance(self.noise_level, (int, float, np.floating, np.integer))
-            and math.isfinite(self.noise_level)
-            and self.noise_level >= 0
-        ):
-            raise SonarsimInputError(
-                f"noise_level = {self.noise_level!r}: must be a finite number >= 0 (a fraction "
-                "of the element echo RMS; 0 for no noise)"
-            )
-        if not (0 < self.min_range < self.max_range):
+        nonnegative_real(
+            "noise_level",
+            self.noise_level,
+            " (a fraction of the element echo RMS; 0 for no noise)",
+        )
+        if self.absorption_db_per_m is not None:
+            nonnegative_real("absorption_db_per_m", self.absorption_db_per_m, " (dB/m), or None")
+        integer_at_least("n_taps", self.n_taps, 2)
+        if not isinstance(self.range_gating, (bool, np.bool_)):
+            raise SonarsimInputError(f"range_gating = {self.range_gating!r}: must be true or false")
+        if not (self.min_range < self.max_range):
             raise SonarsimInputError(
                 f"min_range, max_range = {self.min_range!r}, {self.max_range!r}: need "
                 "0 < min_range < max_range (m)"

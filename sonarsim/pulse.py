@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import positive_real
 from .errors import SonarsimInputError
 
 SPAN_SIGMAS = 4.0
@@ -32,9 +33,7 @@ class ToneBurst:
 
     def __post_init__(self):
         for name in ("frequency", "bandwidth"):
-            value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise SonarsimInputError(f"{name} = {value!r}: must be a finite number > 0 (Hz)")
+            positive_real(name, getattr(self, name), "Hz")
         if self.bandwidth >= 2 * self.frequency:
             raise SonarsimInputError(
                 f"bandwidth = {self.bandwidth!r}: must be below 2 x frequency for a band-pass pulse"

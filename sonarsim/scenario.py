@@ -37,6 +37,7 @@ from dyncov import ControllerConfig, Domain
 from dyncov.config import LAWS, TARGET_SELECTIONS
 
 from .array import LineArray
+from .checks import is_integer, is_real
 from .errors import ScenarioError
 from .sensor import BeamPatternSensor
 
@@ -46,7 +47,7 @@ SEABED_SHAPES = ("v", "flat")
 
 # ---- one rule per kind of value -------------------------------------------------------------
 def _number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
+    return is_real(value)
 
 
 def _check(key, value, ok, rule):
@@ -74,7 +75,7 @@ def _real(key, value, *, low=None, high=None, low_open=False):
 
 
 def _integer(key, value, *, low, high):
-    ok = isinstance(value, int) and not isinstance(value, bool) and low <= value <= high
+    ok = is_integer(value) and low <= value <= high
     return int(_check(key, value, ok, f"must be an integer from {low} to {high}"))
 
 
@@ -83,7 +84,7 @@ def _choice(key, value, choices):
 
 
 def _boolean(key, value):
-    return _check(key, value, isinstance(value, bool), "must be true or false")
+    return bool(_check(key, value, isinstance(value, (bool, np.bool_)), "must be true or false"))
 
 
 # ---- the tables ---------------------------------------------------------------------------
@@ -289,7 +290,7 @@ def _failures(key, value, n_vehicles):
     pairs = []
     for pair in value:
         ok = isinstance(pair, (list, tuple)) and len(pair) == 2
-        ok = ok and isinstance(pair[0], int) and not isinstance(pair[0], bool)
+        ok = ok and is_integer(pair[0])
         ok = ok and 0 <= pair[0] < n_vehicles and _number(pair[1]) and math.isfinite(pair[1])
         _check(key, value, ok and pair[1] >= 0, rule)
         pairs.append((int(pair[0]), float(pair[1])))

@@ -9,16 +9,41 @@ from .array import LineArray
 from .errors import SonarsimInputError
 
 
-def check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient):
-    """The output arrays of a SensorModel.evaluate: C-contiguous float64 of shape
-    (n_vehicles, n_points), or a SonarsimInputError naming the one that is not."""
+def checked_sensor_arguments(vehicle_x, point_x, point_z, out_rate, out_rate_gradient):
+    """The arguments of every SensorModel.evaluate, checked before a kernel touches them.
+
+    ``vehicle_x``, ``point_x`` and ``point_z`` must be finite 1-D arrays, the last two of one
+    length; the outputs C-contiguous float64 of shape (n_vehicles, n_points). Returns the three
+    inputs as contiguous float64 arrays, or raises a SonarsimInputError naming what is wrong
+    (a kernel given 3 z values for 5 points would read past the array).
+    """
+    arrays = []
+    for name, values in (("vehicle_x", vehicle_x), ("point_x", point_x), ("point_z", point_z)):
+        array = np.ascontiguousarray(values, dtype=np.float64)
+        if array.ndim != 1:
+            raise SonarsimInputError(f"{name} must be 1-D, got shape {array.shape}")
+        if not np.all(np.isfinite(array)):
+            raise SonarsimInputError(f"{name} contains NaN or infinite values")
+        arrays.append(array)
+    vehicle_x, point_x, point_z = arrays
+    if point_z.shape != point_x.shape:
+        raise SonarsimInputError(
+            f"point_z has {point_z.shape[0]} values for {point_x.shape[0]} points (point_x)"
+        )
     expected = (vehicle_x.shape[0], point_x.shape[0])
     for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
-        if out.shape != expected or out.dtype != np.float64 or not out.flags.c_contiguous:
+        if (
+            not isinstance(out, np.ndarray)
+            or out.shape != expected
+            or out.dtype != np.float64
+            or not out.flags.c_contiguous
+            or not out.flags.writeable
+        ):
             raise SonarsimInputError(
-                f"{name} must be C-contiguous float64 of shape {expected}, "
-                f"got {out.dtype} {out.shape}"
+                f"{name} must be a writeable C-contiguous float64 array of shape {expected}, "
+                f"got {getattr(out, 'dtype', type(out).__name__)} {getattr(out, 'shape', '')}"
             )
+    return vehicle_x, point_x, point_z
 
 
 class BeamPatternSensor:
@@ -46,14 +71,13 @@ class BeamPatternSensor:
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
         """Write S_ij = BP^2 and dS_ij/dx_i; see dyncov.SensorModel.evaluate."""
-        vehicle_x = np.ascontiguousarray(vehicle_x, dtype=np.float64)
-        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
-        point_z = np.ascontiguousarray(point_z, dtype=np.float64)
+        vehicle_x, point_x, point_z = checked_sensor_arguments(
+            vehicle_x, point_x, point_z, out_rate, out_rate_gradient
+        )
         if np.any(point_z >= self.line_height):
             raise SonarsimInputError(
                 f"domain points must lie below the vehicles' line z = {self.line_height} m"
             )
-        check_rate_outputs(vehicle_x, point_x, out_rate, out_rate_gradient)
         vehicle_z = np.full(vehicle_x.shape[0], self.line_height)
         beam_coverage_rate(
             vehicle_x,

@@ -37,9 +37,17 @@ def test_first_null_at_2_866_degrees():
     assert beam_pattern(-math.radians(null)) == pytest.approx(0.0, abs=1e-9)
 
 
-def test_minus_3db_full_width_2_53_degrees():
-    edge = brentq(lambda b: level_db(b) + 10 * math.log10(2), 0.1, 2.8, xtol=1e-12)
-    assert 2 * edge == pytest.approx(2.53, abs=0.01)
+def test_minus_3db_full_width_is_the_closed_form_2_5388_degrees():
+    # closed form, written here: d = lambda / 2, so psi = (pi / 2) sin(beta) and
+    # |BP| / Ns = |sin(Ns psi) / (Ns sin psi)| = 1 / sqrt(2) at the -3 dB edge
+    def half_power(psi):
+        return math.sin(NS * psi) / (NS * math.sin(psi)) - 1 / math.sqrt(2)
+
+    psi_edge = brentq(half_power, 1e-6, math.pi / NS, xtol=1e-15)
+    width_closed_form = 2 * math.degrees(math.asin(2 * psi_edge / math.pi))
+    assert width_closed_form == pytest.approx(2.5388, abs=1e-4)
+    edge = brentq(lambda b: level_db(b) + 10 * math.log10(2), 0.1, 2.8, xtol=1e-13)
+    assert 2 * edge == pytest.approx(width_closed_form, abs=1e-9)
 
 
 def test_highest_sidelobe_minus_13_24_db():
@@ -130,3 +138,39 @@ def test_nan_angle_is_rejected():
 
 def test_public_names():
     assert sonarsim.beam_pattern is beam_pattern
+
+
+@pytest.mark.kernel
+def test_sensors_refuse_mismatched_arguments_before_the_kernel_reads_them(rng):
+    """3 z values for 5 points, or an output of the wrong shape, is a clear error for every
+    SensorModel (the kernel would otherwise read or write past the arrays: under
+    NUMBA_BOUNDSCHECK=1 this test also proves no kernel was reached)."""
+    from sonarsim.closed_loop import ImagingSensor
+
+    vehicle_x = rng.uniform(-5, 5, 2)
+    point_x = np.sort(rng.uniform(-10, 10, 5))
+    point_z = rng.uniform(0, 2, 5)
+    beam_sensor = sonarsim.BeamPatternSensor(LineArray(), line_height=30.0)
+    imaging = ImagingSensor(
+        (point_x, point_z, np.ones(5)),
+        array=LineArray(),
+        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        line_height=30.0,
+        ping_every=1,
+        cell_edges=np.linspace(-10, 10, 5),
+        prior_elevation=1.0,
+        rng=rng,
+    )
+    imaging._estimated_z = point_z.copy()  # an estimate without pinging
+    good = dict(out_rate=np.empty((2, 5)), out_rate_gradient=np.empty((2, 5)))
+    for model in (beam_sensor, imaging.coverage_model()):
+        model.evaluate(vehicle_x, point_x, point_z, **good)
+        assert np.all(np.isfinite(good["out_rate"])) and np.all(good["out_rate"] >= 0)
+    for model in (beam_sensor, imaging, imaging.coverage_model()):
+        with pytest.raises(SonarsimInputError, match="point_z has 3 values for 5 points"):
+            model.evaluate(vehicle_x, point_x, point_z[:3], **good)
+        with pytest.raises(SonarsimInputError, match="out_rate_gradient"):
+            bad_gradient = dict(out_rate=good["out_rate"], out_rate_gradient=np.empty(5))
+            model.evaluate(vehicle_x, point_x, point_z, **bad_gradient)
+        with pytest.raises(SonarsimInputError, match="point_x contains NaN"):
+            model.evaluate(vehicle_x, np.full(5, np.nan), point_z, **good)

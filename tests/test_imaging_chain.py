@@ -172,6 +172,27 @@ def test_scan_conversion_puts_a_point_echo_at_its_position():
     assert weight[np.searchsorted(grid.z, -10.0), np.searchsorted(grid.x, 0.0)] == 1.0
 
 
+def test_scan_conversion_maps_every_pixel_to_its_range_and_angle():
+    """Envelopes equal to the range (or to the angle) are linear in the sample index, which
+    pooling and bilinear resampling both keep exactly: every pixel inside the fan must then
+    hold its own hypot(x, z) (or atan2(x, -z)), from geometry written here. A row or column
+    off by one (0.05 m) moves the range by up to 0.05 m and the angle by > 0.1 deg."""
+    angles = np.radians(np.arange(-45, 46, 1.0))
+    ranges = np.linspace(5, 25, 4001)
+    grid = ImageGrid.covering((-15, 15), (-24, -6), 0.05)
+    gx, gz = np.meshgrid(grid.x, grid.z)
+    pixel_range, pixel_angle = np.hypot(gx, gz), np.arctan2(gx, -gz)
+    inside = (pixel_range > 5.2) & (pixel_range < 24.8) & (np.abs(pixel_angle) < np.radians(44))
+    assert inside.sum() > 50_000
+    by_range = np.broadcast_to(ranges, (angles.size, ranges.size))
+    image, weight = scan_convert(by_range, angles=angles, ranges=ranges, grid=grid)
+    assert np.all(weight[inside] == 1.0)
+    np.testing.assert_allclose(image[inside], pixel_range[inside], atol=2e-4)
+    by_angle = np.broadcast_to(np.degrees(angles)[:, None], (angles.size, ranges.size))
+    image, _ = scan_convert(by_angle, angles=angles, ranges=ranges, grid=grid)
+    np.testing.assert_allclose(image[inside], np.degrees(pixel_angle[inside]), atol=1e-3)
+
+
 def test_mosaic_blends_overlapping_images_by_weight(tmp_path):
     local = ImageGrid.covering((-1, 1), (-1, 1), 0.1)
     world = ImageGrid.covering((-5, 5), (-5, 5), 0.1)

@@ -152,6 +152,44 @@ def test_ping_config_refuses_a_negative_or_nan_noise_level():
     assert PingConfig(noise_level=np.float32(0.25)).noise_level == pytest.approx(0.25)
 
 
+def test_config_classes_take_numpy_scalars_and_name_a_bad_value():
+    array = sonarsim.LineArray(n_elements=np.int64(40), spacing=np.float32(1.5e-3))
+    assert array.n_elements == 40 and array.spacing == pytest.approx(1.5e-3)
+    pulse = sonarsim.ToneBurst(frequency=np.float64(500e3), bandwidth=np.int64(100_000))
+    assert pulse.bandwidth == 100_000
+    config = PingConfig(sample_rate=np.int64(4_000_000), angles_deg=(np.float32(-30), 30, 2))
+    assert config.angles.shape == (31,)
+    bad_values = [
+        (sonarsim.LineArray, "n_elements", True),
+        (sonarsim.LineArray, "spacing", np.float64("nan")),
+        (sonarsim.ToneBurst, "bandwidth", -1.0),
+        (PingConfig, "sample_rate", 0),
+        (PingConfig, "bandwidth", float("inf")),
+        (PingConfig, "baseband_rate", "5e5"),
+        (PingConfig, "n_taps", 1.5),
+        (PingConfig, "absorption_db_per_m", -0.1),
+        (PingConfig, "angles_deg", (-45, 45)),
+        (PingConfig, "range_gating", "yes"),
+    ]
+    for config_class, key, value in bad_values:
+        with pytest.raises(sonarsim.SonarsimInputError, match=key):
+            config_class(**{key: value})
+
+
+def test_detect_names_a_bad_sample_rate_sound_speed_or_start_time(rng):
+    envelopes = rng.random((3, 200))
+    good = dict(angles=np.zeros(3), sample_rate=1e6, sound_speed=1500.0, start_time=0.0)
+    assert sonarsim.detect(None, envelopes=envelopes, **good).valid.all()
+    for key, value in (
+        ("sample_rate", 0.0),
+        ("sample_rate", float("nan")),
+        ("sound_speed", -1500.0),
+        ("start_time", float("inf")),
+    ):
+        with pytest.raises(sonarsim.SonarsimInputError, match=key):
+            sonarsim.detect(None, envelopes=envelopes, **(good | {key: value}))
+
+
 def _phase_detection(envelope, phase, rate, c):
     """The phase detector on one beam whose halves have the given envelope and split-aperture
     phase difference (right x conj(left) = (envelope / 2)^2 e^{i phase})."""

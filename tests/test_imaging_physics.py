@@ -7,7 +7,7 @@ import pytest
 
 import sonarsim
 from sonarsim.absorption import francois_garrison
-from sonarsim.beamforming import delay_and_sum, plane_wave_delays
+from sonarsim.beamforming import delay_and_sum
 from sonarsim.detection import detect, envelope
 from sonarsim.echoes import echo_rms, synthesize_echoes, time_varying_gain
 from sonarsim.pulse import ToneBurst
@@ -18,9 +18,20 @@ FS = 5e6
 C = 1500.0
 
 
+FAR = 1.0e6
+"""m: the source of the test's plane waves, far enough that the wavefront's curvature over the
+6 cm array, x^2 / (2 FAR) = 4.5e-10 m, is 3e-13 s (1.5e-6 of a sample at 5 MHz)."""
+
+
 def plane_wave(angle, times, pulse=None):
-    """Element signals of a far-field plane wave from ``angle``: p_l(t) = s(t - tau_l)."""
-    tau = plane_wave_delays(ARRAY.element_x, [angle], C)[0]
+    """Element signals of a far-field wave from a source in direction ``angle`` (rad from the
+    downward vertical, positive towards +x), from geometry: a source at (FAR sin angle,
+    -FAR cos angle) from the array centre reaches element l, at (x_l, 0), after its distance
+    / c; tau_l is that minus the centre's. (Not the package's plane_wave_delays: a sign error
+    there would cancel on both sides.)"""
+    source_x, source_z = FAR * math.sin(angle), -FAR * math.cos(angle)
+    distance = np.hypot(source_x - ARRAY.element_x, source_z)
+    tau = (distance - FAR) / C
     u = times[None, :] - tau[:, None]
     if pulse is None:
         return np.cos(2 * np.pi * ARRAY.frequency * u)
@@ -68,7 +79,7 @@ def test_broadband_pulse_peaks_at_the_nearest_steering_angle(rng):
     pulse = ToneBurst()
     angles = np.radians(np.arange(-45, 46, 1.0))
     for _ in range(4):
-        phi_deg = rng.uniform(-44.5, 44.5)
+        phi_deg = off_grid_angle_deg(rng, -44, 44)
         times = (np.arange(600) - 300) / FS
         signals = plane_wave(math.radians(phi_deg), times, pulse)
         beams = delay_and_sum(
@@ -99,12 +110,17 @@ def single_scatterer(range_m, angle, *, tvg, absorption=None, vehicle=(2.0, 30.0
     return signals, start
 
 
+def off_grid_angle_deg(rng, low, high):
+    """A random angle at least 0.1 deg from a midpoint between 1-deg beams, so that the nearest
+    beam is never decided by luck."""
+    return rng.integers(low, high + 1) + rng.uniform(-0.4, 0.4)
+
+
 def test_point_scatterer_range_and_angle(rng):
-    resolution = ToneBurst().range_resolution(C)
     angles = np.radians(np.arange(-45, 46, 1.0))
     for _ in range(3):
         r = rng.uniform(5, 30)
-        angle_deg = rng.uniform(-40, 40)
+        angle_deg = off_grid_angle_deg(rng, -40, 40)
         signals, start = single_scatterer(r, math.radians(angle_deg), tvg=True)
         beams = delay_and_sum(
             signals, sample_rate=FS, element_x=ARRAY.element_x, angles=angles, sound_speed=C
@@ -120,8 +136,10 @@ def test_point_scatterer_range_and_angle(rng):
             )
             best = np.argmax(triplets.strength)
             assert np.degrees(triplets.angle[best]) == pytest.approx(round(angle_deg), abs=1e-9)
-            # beam best - scatterer misalignment of up to 0.5 deg changes the path by < 1e-4 r
-            assert abs(triplets.range[best] - r) < resolution
+            # noise-free, R* is the scatterer's range from the array centre, where the
+            # transmitter is (the elements' extra path x_l^2 / 2r < 0.1 mm is symmetric about
+            # the centre and cancels in the sum); one sample is c / 2 fs = 0.15 mm of range
+            assert abs(triplets.range[best] - r) < 0.5e-3, (detector, r, angle_deg)
 
 
 def test_echo_amplitude_follows_spreading_and_absorption(rng):
@@ -158,9 +176,13 @@ def test_noise_is_half_the_echo_rms(rng):
 
 
 def test_francois_garrison_values():
-    # about 1 dB/km at 10 kHz and 120-130 dB/km at 500 kHz (10 degC, 35 ppt, pH 8)
+    # hand-computed from Francois & Garrison (1982) at 500 kHz, 10 degC, 35 ppt, pH 8, surface:
+    # c = 1412 + 3.21 T + 1.19 S = 1485.75 m/s; boric acid f1 = 1.117 kHz, 0.116 dB/km;
+    # MgSO4 f2 = 75.93 kHz, A2 = 21.44 S / c (1 + 0.025 T) = 0.6313, 46.857 dB/km;
+    # pure water A3 = 3.108e-4 dB/(km kHz^2) x 500^2 = 77.700 dB/km; total 124.673 dB/km
+    assert francois_garrison(500e3) == pytest.approx(0.124673, abs=1e-6)
+    # about 1 dB/km at 10 kHz (the same water)
     assert 0.7e-3 < francois_garrison(10e3) < 1.3e-3
-    assert 0.110 < francois_garrison(500e3) < 0.135
     f = np.logspace(3, 6, 50)
     assert np.all(np.diff(francois_garrison(f)) > 0)
     # above both relaxations, alpha tends to the f^2 law of pure water plus a constant

@@ -1,0 +1,43 @@
+"""Checks of single configuration values shared by sonarsim's config classes.
+
+A "real number" is any ``numbers.Real`` that is not a bool: Python int and float and the
+NumPy scalars (np.float32, np.int64, ...) alike, so that values computed with NumPy are
+accepted as they are.
+"""
+
+import math
+import numbers
+
+from .errors import SonarsimInputError
+
+
+def is_real(value):
+    """True for a real number that is not a bool (NumPy scalars included)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def is_integer(value):
+    """True for an integer that is not a bool (NumPy integers included)."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def positive_real(name, value, unit=""):
+    """``value`` as a float, or SonarsimInputError unless it is a finite real number > 0."""
+    if not (is_real(value) and math.isfinite(value) and value > 0):
+        suffix = f" ({unit})" if unit else ""
+        raise SonarsimInputError(f"{name} = {value!r}: must be a finite number > 0{suffix}")
+    return float(value)
+
+
+def nonnegative_real(name, value, rule=""):
+    """``value`` as a float, or SonarsimInputError unless it is a finite real number >= 0."""
+    if not (is_real(value) and math.isfinite(value) and value >= 0):
+        raise SonarsimInputError(f"{name} = {value!r}: must be a finite number >= 0{rule}")
+    return float(value)
+
+
+def integer_at_least(name, value, low):
+    """``value`` as an int, or SonarsimInputError unless it is an integer >= ``low``."""
+    if not (is_integer(value) and value >= low):
+        raise SonarsimInputError(f"{name} = {value!r}: must be an integer >= {low}")
+    return int(value)
