@@ -20,8 +20,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import uniform_filter1d
-from scipy.signal import firwin, hilbert
+import scipy.fft
+from scipy.fft import next_fast_len
+from scipy.ndimage import maximum_filter1d, uniform_filter1d
+from scipy.signal import firwin
 
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
 from .checks import integer_at_least, is_real, positive_real
@@ -30,12 +32,48 @@ from .errors import SonarsimInputError
 DETECTORS = ("peak", "centroid", "phase")
 
 
-def envelope(beams):
-    """|analytic signal| of each beam along its last axis (FFT Hilbert transform)."""
+ANALYTIC_MARGIN = 256
+"""Samples of zeros kept on each side of the signal's span by ``analytic_signal``: the
+Hilbert transform of a band-pass echo decays like its envelope, within about 5 pulse sigmas
+(100 samples at 5 MHz for the 100 kHz tone burst)."""
+
+
+def analytic_signal(beams):
+    """b + i H b along the last axis, by FFT (scipy.fft, all cores), over the span that holds
+    the signal only.
+
+    Range-gated beams are zero outside the gate, so the transform is taken over the columns
+    from the first to the last non-zero one (ANALYTIC_MARGIN zeros either side), zero-padded to
+    a fast FFT length (scipy.fft.next_fast_len); the result is embedded in zeros. A whole
+    window of a length with a large prime factor (219,999 samples) made the FFT 3x slower;
+    zero padding also keeps the end of the echo from wrapping round onto its start.
+    """
     beams = np.asarray(beams)
     if beams.ndim < 1 or beams.shape[-1] < 2:
         raise SonarsimInputError(f"beams must have samples along the last axis, got {beams.shape}")
-    return np.abs(hilbert(beams, axis=-1))
+    n = beams.shape[-1]
+    occupied = np.flatnonzero(np.any(beams.reshape(-1, n) != 0, axis=0))
+    result = np.zeros(beams.shape, dtype=np.complex128)
+    if occupied.size == 0:
+        return result
+    low = max(0, int(occupied[0]) - ANALYTIC_MARGIN)
+    high = min(n, int(occupied[-1]) + 1 + ANALYTIC_MARGIN)
+    length = next_fast_len(high - low + ANALYTIC_MARGIN, real=True)
+    spectrum = scipy.fft.rfft(beams[..., low:high], n=length, axis=-1, workers=-1)
+    one_sided = np.zeros(spectrum.shape[:-1] + (length,), dtype=np.complex128)
+    nyquist = length // 2  # rfft's last bin is Nyquist when length is even
+    positive = nyquist if length % 2 == 0 else nyquist + 1
+    one_sided[..., 0] = spectrum[..., 0]
+    one_sided[..., 1:positive] = 2.0 * spectrum[..., 1:positive]
+    if length % 2 == 0:
+        one_sided[..., nyquist] = spectrum[..., nyquist]
+    result[..., low:high] = scipy.fft.ifft(one_sided, axis=-1, workers=-1)[..., : high - low]
+    return result
+
+
+def envelope(beams):
+    """|analytic signal| of each beam along its last axis (``analytic_signal``)."""
+    return np.abs(analytic_signal(beams))
 
 
 def envelope_filter(sample_rate, carrier):
@@ -105,17 +143,75 @@ class Triplets:
     valid : ndarray, shape (A,), bool: the detector succeeded (the phase detector marks the
         beams where it found no main-lobe zero crossing; the amplitude detectors, beams with
         no echo at all)
+    phase_residual : ndarray, shape (A,), rad, or None: the phase detector's RMS residual
+        about its line fit (NaN where no fit was made; None for the amplitude detectors)
     """
 
     angle: np.ndarray
     range: np.ndarray
     strength: np.ndarray
     valid: np.ndarray
+    phase_residual: np.ndarray | None = None
 
     def project(self, vehicle_x, vehicle_z):
         """Seabed points x* = q_x + R* sin theta, z* = q_z - R* cos theta, m (NaN if invalid)."""
         r = np.where(self.valid, self.range, np.nan)
         return vehicle_x + r * np.sin(self.angle), vehicle_z - r * np.cos(self.angle)
+
+
+ECHO_MARGIN = 2.0
+"""A beam's envelope peak must exceed the largest sample noise alone would give by this factor
+(6 dB), when a ping is noisy (``echo_above_noise``)."""
+
+
+def echo_above_noise(strength, envelopes, margin=ECHO_MARGIN, samples=None):
+    """bool, shape (A,): the beam's peak ``strength`` stands above its noise.
+
+    The noise floor is the median of the beam's non-zero envelope samples (range-gated beams
+    are zero outside the gate; the echo of one beam fills a small part of the window, so the
+    median is the noise's). For N samples of Gaussian noise the envelope is Rayleigh: its
+    median is s sqrt(2 ln 2) and its largest sample about s sqrt(2 ln N), so the peak must
+    exceed margin x sqrt(ln N / ln 2) medians. (A beam aimed where no echo reaches the gate,
+    e.g. at 44 deg past its far end, otherwise gave a "sounding" of noise: 15 m off on a
+    sine seabed.) ``samples``: N where the peak was searched over more samples than
+    ``envelopes`` holds (a decimated envelope).
+    """
+    envelopes = np.asarray(envelopes)
+    live = envelopes > 0
+    count = np.count_nonzero(live, axis=1)
+    floor = np.array(
+        [
+            np.median(row[mask]) if n else 0.0
+            for row, mask, n in zip(envelopes, live, count, strict=True)
+        ]
+    )
+    n = np.maximum(2, count if samples is None else samples)
+    return np.asarray(strength) > margin * np.sqrt(np.log(n) / math.log(2.0)) * floor
+
+
+SIDELOBE_REJECTION_DB = 10.0
+"""dB: a beam's detection more than this below the strongest beam at the same instant is a
+sidelobe image (the array's first sidelobe is at -13.2 dB), not an echo from its own axis."""
+
+
+def on_own_axis(envelopes, index, half_width=1, rejection_db=SIDELOBE_REJECTION_DB):
+    """bool, shape (A,): beam a's envelope at its detection sample ``index[a]`` is within
+    ``rejection_db`` of the strongest beam's within ``half_width`` samples of it.
+
+    At any instant the echo comes from the seabed points at one range; the beam aimed at
+    such a point receives it on its main lobe, every other beam through a sidelobe, at least
+    13 dB lower. A beam whose own axis meets the seabed beyond the range gate (down a slope,
+    far out in the fan) otherwise reports the sidelobe image of a nearer, stronger echo as its
+    own, 10-14 m short on a sloping seabed. The strongest beam is taken over about a pulse
+    (``half_width`` samples either side), so that its speckle fades do not let an image
+    through. (NaN index: False.)"""
+    envelopes = np.asarray(envelopes)
+    index = np.asarray(index, dtype=np.float64)
+    usable = np.isfinite(index)
+    sample = np.clip(np.rint(np.where(usable, index, 0)), 0, envelopes.shape[1] - 1).astype(int)
+    own = envelopes[np.arange(envelopes.shape[0]), sample]
+    strongest = maximum_filter1d(envelopes.max(axis=0), 2 * int(half_width) + 1)[sample]
+    return usable & (own >= 10 ** (-rejection_db / 20) * strongest)
 
 
 def detect(
@@ -129,6 +225,7 @@ def detect(
     envelopes=None,
     halves=None,
     phase_smoothing=1,
+    noisy=False,
 ):
     """Triplets (theta, R*, s*) from beam signals.
 
@@ -145,6 +242,12 @@ def detect(
         and right-half beams; required by detector="phase"
     phase_smoothing : int, samples: the cross product of the halves is averaged over this
         many samples before its phase is taken (about one pulse length: less phase noise)
+    noisy : bool, the beams hold noise (a ping with noise_level > 0): a beam whose peak does
+        not stand above its noise (``echo_above_noise``) has no triplet. Leave False for
+        noise-free beams, whose floor is the echo's own tail.
+
+    A beam's detection that is a sidelobe image of another beam's echo (``on_own_axis``) is
+    not valid, with every detector.
 
     Returns
     -------
@@ -178,18 +281,27 @@ def detect(
                 )
             phase = np.angle(cross)
         index = np.empty(env.shape[0])
+        residual = np.full(env.shape[0], np.nan) if detector == "phase" else None
         for a in range(env.shape[0]):
             if strength[a] <= 0:  # no echo at all: invalid
                 index[a] = np.nan
             elif detector == "phase":
-                index[a] = _zero_crossing(
-                    phase[a], env[a], peak[a], np.nan, max_gap=max(2, 2 * phase_smoothing)
+                index[a], residual[a] = _zero_crossing(
+                    phase[a], env[a], peak[a], max_gap=max(2, 2 * phase_smoothing)
                 )
             else:
                 index[a] = _centroid(env[a], peak[a])
-    valid = (strength > 0) & np.isfinite(index)
+    valid = (strength > 0) & np.isfinite(index) & on_own_axis(env, index, phase_smoothing)
+    if noisy:
+        valid &= echo_above_noise(strength, env)
     t_star = start_time + np.where(valid, index, peak) / sample_rate
-    return Triplets(angle=angles, range=0.5 * sound_speed * t_star, strength=strength, valid=valid)
+    return Triplets(
+        angle=angles,
+        range=0.5 * sound_speed * t_star,
+        strength=strength,
+        valid=valid,
+        phase_residual=residual if detector == "phase" else None,
+    )
 
 
 def _region(row, peak):
@@ -219,8 +331,8 @@ ECHO_FLOOR = 0.05
 """The phase detector's span ends where the envelope falls below this fraction of its peak."""
 
 
-def _zero_crossing(phase, row, peak, fallback, max_gap=1):
-    """Index where the split-aperture phase crosses zero, from a straight-line fit.
+def _zero_crossing(phase, row, peak, max_gap=1):
+    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad).
 
     The span is the echo's main lobe: the samples around the envelope peak up to the first
     sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
@@ -228,14 +340,17 @@ def _zero_crossing(phase, row, peak, fallback, max_gap=1):
     ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
     echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
     Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
-    envelope^2, and t* is its zero. Returns ``fallback`` (NaN: the triplet is invalid) where
-    the peak itself is outside the main lobe, fewer than 3 samples are fitted or the zero falls
-    outside the span.
+    envelope^2, and t* is its zero. The index is NaN (the triplet is invalid) where the peak
+    itself is outside the main lobe, fewer than 3 samples are fitted, the zero falls outside
+    the span; the residual is NaN where no line was fitted. (The residual is reported, not
+    used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
+    are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
+    the gridding (``Profile.nodes``) handles that.)
     """
     faint = row < ECHO_FLOOR * row[peak]
     wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
     if wild[peak] or faint[peak]:
-        return fallback
+        return np.nan, np.nan
     ends = wild.copy()
     edges = np.flatnonzero(np.diff(np.concatenate(([0], faint.astype(np.int8), [0]))))
     for start, stop in zip(edges[0::2], edges[1::2], strict=True):  # runs of faint samples
@@ -247,10 +362,22 @@ def _zero_crossing(phase, row, peak, fallback, max_gap=1):
     high = breaks[position] if position < breaks.size else row.shape[0]
     use = ~faint[low:high]
     if np.count_nonzero(use) < 3:
-        return fallback
+        return np.nan, np.nan
     n = np.arange(low, high, dtype=np.float64)[use]
-    weight = row[low:high][use]  # polyfit squares the weights: envelope^2
-    slope, intercept = np.polyfit(n, phase[low:high][use], 1, w=weight)
-    if slope == 0 or not (low <= -intercept / slope <= high - 1):
-        return fallback
-    return float(-intercept / slope)
+    fitted = phase[low:high][use]
+    weight = row[low:high][use] ** 2
+    total = np.sum(weight)
+    n_mean = np.sum(weight * n) / total
+    phase_mean = np.sum(weight * fitted) / total
+    spread = np.sum(weight * (n - n_mean) ** 2)
+    if spread <= 0:
+        return np.nan, np.nan
+    slope = np.sum(weight * (n - n_mean) * (fitted - phase_mean)) / spread
+    residual = fitted - phase_mean - slope * (n - n_mean)
+    residual_rms = float(np.sqrt(np.sum(weight * residual**2) / total))
+    if slope == 0:
+        return np.nan, residual_rms
+    zero = n_mean - phase_mean / slope
+    if not (low <= zero <= high - 1):
+        return np.nan, residual_rms
+    return float(zero), residual_rms

@@ -22,7 +22,6 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.signal import hilbert
 
 from ._kernels.echoes import synthesize_beams, synthesize_beams_baseband
 from .absorption import francois_garrison
@@ -30,7 +29,15 @@ from .array import LineArray
 from .baseband import delay_and_sum_iq, demodulate
 from .beamforming import delay_and_sum
 from .checks import integer_at_least, is_real, nonnegative_real, positive_real
-from .detection import DETECTORS, Triplets, detect, envelope_peaks
+from .detection import (
+    DETECTORS,
+    Triplets,
+    analytic_signal,
+    detect,
+    echo_above_noise,
+    envelope_peaks,
+    on_own_axis,
+)
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
 from .noise import add_gaussian_noise
@@ -367,7 +374,10 @@ def _peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     envelopes = np.zeros((beams.shape[0], -(-n // decimation)))
     offset = gate[0] // decimation
     envelopes[:, offset : offset + gated.shape[1]] = gated[:, : envelopes.shape[1] - offset]
-    valid = strength > 0
+    pulse_samples = max(1, round(config.phase_smoothing(array) / decimation))
+    valid = (strength > 0) & on_own_axis(gated, index / decimation, pulse_samples)
+    if config.noise_level > 0:
+        valid &= echo_above_noise(strength, gated, samples=gated.shape[1] * decimation)
     t_star = start + (gate[0] + index) / config.sample_rate
     triplets = Triplets(
         angle=config.angles, range=0.5 * array.sound_speed * t_star, strength=strength, valid=valid
@@ -507,7 +517,7 @@ def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
     )
     if config.mode not in ("baseband", "iq"):  # real RF beams: analytic signal by Hilbert
-        left, right = hilbert(left, axis=-1), hilbert(right, axis=-1)
+        left, right = analytic_signal(left), analytic_signal(right)
     return (left, right), start, config.rate
 
 
@@ -547,5 +557,6 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         detector=config.detector,
         halves=halves,
         phase_smoothing=config.phase_smoothing(array),
+        noisy=config.noise_level > 0,
     )
     return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate)

@@ -225,14 +225,19 @@ def plot_profile(path, result):
         ms=2.5,
         lw=0.8,
         color="tab:blue",
-        label="estimated profile (median per cell)",
+        label="median per cell (bar: spread)",
     )
+    line_x, line_z = profile.nodes
+    ax.plot(line_x, line_z, color="tab:blue", lw=1.0, label="profile line (kinks kept sharp)")
+    kink_x, kink_z = profile.kinks
+    if kink_x.size:
+        ax.plot(kink_x, kink_z, "v", ms=6, color="tab:red", label="kink vertex")
     ax.set(
         xlabel="x (m)", ylabel="z (m)", xlim=(result.domain_x[0] - 0.5, result.domain_x[-1] + 0.5)
     )
     scenario = result.scenario
     ax.set_title(
-        f"Actual vs estimated profile: RMSE {imaging.profile_rmse:.3f} m "
+        f"Actual vs estimated profile: line RMSE {imaging.profile_rmse:.3f} m "
         f"({scenario.imaging.detector}, {scenario.imaging.mode}, "
         f"noise {scenario.imaging.noise_level:g})",
         fontsize=9,

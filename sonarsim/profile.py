@@ -1,10 +1,31 @@
-"""The seabed profile from soundings: gridding (x*, z*) into cells along x."""
+"""The seabed profile from soundings: gridding (x*, z*) into cells along x, and the profile
+line through them that keeps a kink sharp."""
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .errors import SonarsimInputError
+
+TRUSTED_COUNT_FRACTION = 0.25
+"""A cell is trusted when it holds at least this fraction of the median filled cell's
+soundings (and at least MIN_TRUSTED_COUNT) ..."""
+MIN_TRUSTED_COUNT = 3
+TRUSTED_SPREAD_FACTOR = 5.0
+"""... and its spread is at most this many times the median filled cell's spread ..."""
+TRUSTED_SPREAD_FLOOR = 0.01
+"""... or at most this, m (noise-free soundings have no spread to scale by)."""
+KINK_LINE_CELLS = 4
+"""Trusted cells on each side of a gap whose medians give that side's line."""
+KINK_REACH_CELLS = 8
+"""Those cells lie within this many cells of the gap."""
+KINK_FIT_TOLERANCE = 0.05
+"""m: at a kink, a cell's median further than this (or 3 times the spread of the cells that
+gave the sides' lines) from the two lines is replaced by the kink's vertex."""
+KINK_MIN_SLOPE_CHANGE = 1.0
+"""The two sides' slopes (dz/dx) differ by at least this at a kink (the V's: 5); tangents of a
+smooth seabed across a short gap differ by less."""
 
 
 @dataclass(frozen=True)
@@ -21,6 +42,9 @@ class Profile:
     spread : ndarray, shape (K,), m, median absolute deviation of z* about the cell's line
         through the medians (its slope from the medians of the two halves of the cell, so
         that outliers do not tilt it; NaN where empty)
+
+    The profile line (``nodes``) runs through the filled cells' medians, except across a kink:
+    see ``nodes``.
     """
 
     edges: np.ndarray
@@ -29,18 +53,120 @@ class Profile:
     count: np.ndarray
     spread: np.ndarray
 
+    @cached_property
+    def trusted(self):
+        """bool, shape (K,): filled cells with enough soundings (TRUSTED_COUNT_FRACTION of the
+        median filled cell's count, at least MIN_TRUSTED_COUNT) and a spread of at most
+        TRUSTED_SPREAD_FACTOR times the median filled cell's (or TRUSTED_SPREAD_FLOOR)."""
+        filled = self.count > 0
+        if not np.any(filled):
+            return filled
+        least = max(MIN_TRUSTED_COUNT, TRUSTED_COUNT_FRACTION * np.median(self.count[filled]))
+        widest = max(TRUSTED_SPREAD_FLOOR, TRUSTED_SPREAD_FACTOR * np.median(self.spread[filled]))
+        return filled & (self.count >= least) & (self.spread <= widest)
+
+    @property
+    def nodes(self):
+        """(x, z) of the profile line's vertices, m, increasing x.
+
+        The filled cells' medians, except across a kink. Where untrusted or empty cells lie
+        between two trusted ones, each side's line through the medians of up to
+        KINK_LINE_CELLS trusted cells beyond the one next to the gap (within KINK_REACH_CELLS
+        cells; slope = median of the pairwise slopes) is extended towards the other; if their
+        slopes differ by at least KINK_MIN_SLOPE_CHANGE and they meet between the cells that
+        made them, their meeting point is a vertex, and the medians in between that are
+        further than KINK_FIT_TOLERANCE (or 3 of the sides' spreads) from the two lines are
+        dropped. This is the V's apex: beams
+        whose footprint (1.3 m wide at 30 m) holds both sides of the kink give few soundings
+        and biased ones (0.3-0.7 m above a valley's floor), while the sides either side are
+        sounded to a centimetre.
+        """
+        xs, zs, _ = self._line
+        return xs, zs
+
+    @property
+    def kinks(self):
+        """(x, z) of the vertices ``nodes`` put at kinks, m (empty where there are none)."""
+        xs, zs, at_kink = self._line
+        return xs[at_kink], zs[at_kink]
+
+    @cached_property
+    def _line(self):
+        """The vertices of ``nodes`` and whether each is a kink's."""
+        keep = self.count > 0
+        trusted = np.flatnonzero(self.trusted)
+        vertices = []
+        for i in range(1, trusted.shape[0] - 2):
+            a, b = trusted[i], trusted[i + 1]
+            if b - a < 2:  # no gap
+                continue
+            # each side's line from the trusted cells beyond the one next to the gap (that one
+            # may hold only one side's biased soundings: few at a V's apex, yet trusted)
+            left = trusted[max(0, i - KINK_LINE_CELLS) : i]
+            right = trusted[i + 2 : i + 2 + KINK_LINE_CELLS]
+            left = left[a - left <= KINK_REACH_CELLS]
+            right = right[right - b <= KINK_REACH_CELLS]
+            if left.shape[0] < 2 or right.shape[0] < 2:
+                continue
+            slope_l, at_l = _median_line(self.x[left], self.z[left])
+            slope_r, at_r = _median_line(self.x[right], self.z[right])
+            if abs(slope_l - slope_r) < KINK_MIN_SLOPE_CHANGE:
+                continue
+            x_meet = (at_r - at_l) / (slope_l - slope_r)  # z = slope x + at on both lines
+            outer_l, outer_r = left[-1], right[0]
+            if not (self.x[outer_l] < x_meet < self.x[outer_r]):
+                continue
+            if any(abs(x_meet - v[0]) < self._cell_width for v in vertices):
+                continue  # the same kink, seen from the next gap
+            z_meet = slope_l * x_meet + at_l
+            between = np.arange(outer_l + 1, outer_r)
+            line = np.where(
+                self.x[between] < x_meet,
+                slope_l * self.x[between] + at_l,
+                slope_r * self.x[between] + at_r,
+            )
+            sides_spread = np.median(self.spread[np.concatenate((left, right))])
+            tolerance = max(KINK_FIT_TOLERANCE, 3.0 * sides_spread)
+            off_line = ~(np.abs(self.z[between] - line) <= tolerance)  # NaN (empty) is off
+            keep[between[off_line]] = False
+            vertices.append((x_meet, z_meet))
+        xs = np.concatenate((self.x[keep], [v[0] for v in vertices]))
+        zs = np.concatenate((self.z[keep], [v[1] for v in vertices]))
+        at_kink = np.arange(xs.shape[0]) >= np.count_nonzero(keep)
+        order = np.argsort(xs, kind="stable")
+        return xs[order], zs[order], at_kink[order]
+
+    @property
+    def _cell_width(self):
+        return float(np.min(np.diff(self.edges)))
+
     def rmse(self, true_elevation):
-        """Vertical RMSE against the true seabed z_b(x) at the cells' x, m (filled cells)."""
+        """Vertical RMSE of the profile line against the true seabed z_b(x), m, at the centre
+        of every cell from the first to the last vertex (cells with no sounding included: a
+        gap bridged by the line is scored like any other cell)."""
+        xs, _ = self.nodes
+        if xs.shape[0] == 0:
+            return float("nan")
+        centres = 0.5 * (self.edges[1:] + self.edges[:-1])
+        scored = centres[(centres >= xs[0]) & (centres <= xs[-1])]
+        if scored.shape[0] == 0:  # one cell's worth of soundings: score at its median
+            scored = xs
+        error = self.elevation_at(scored, np.nan) - true_elevation(scored)
+        return float(np.sqrt(np.mean(error**2)))
+
+    def cell_medians_rmse(self, true_elevation):
+        """Vertical RMSE of the filled cells' medians against z_b at their median x, m (the
+        plain gridding, without the profile line's kinks)."""
         filled = self.count > 0
         error = self.z[filled] - true_elevation(self.x[filled])
         return float(np.sqrt(np.mean(error**2)))
 
     def elevation_at(self, x, fallback):
-        """z at ``x``: linear interpolation between the filled cells' medians; beyond the first
-        or last median, as long as ``x`` still lies in a filled cell, the line through the two
-        end medians (the end median itself when there is one filled cell, or when the two are
-        less than half a cell apart); ``fallback`` in empty cells outside the filled span and
-        outside the cells.
+        """z at ``x``: linear interpolation between the profile line's vertices (``nodes``);
+        beyond the first or last vertex, as long as ``x`` still lies in a filled cell, the
+        line through the two end vertices (the end vertex itself when there is one, or when
+        the two are less than half a cell apart); ``fallback`` in empty cells outside the
+        filled span and outside the cells.
 
         (Not the fallback between an end cell's median and its outer edge: the fallback there
         put the prior's depth under the last 5-15 cm of a sounded line end, and coverage
@@ -49,7 +175,7 @@ class Profile:
         filled = self.count > 0
         if not np.any(filled):
             return np.full_like(x, fallback)
-        xs, zs = self.x[filled], self.z[filled]
+        xs, zs = self.nodes
         z = np.interp(x, xs, zs)
         cell_width = float(np.min(np.diff(self.edges)))
         if xs.shape[0] >= 2 and xs[1] - xs[0] >= 0.5 * cell_width:
@@ -116,3 +242,13 @@ def _robust_slope(x, z, x_median):
         return 0.0
     run = np.median(x[right]) - np.median(x[left])
     return float((np.median(z[right]) - np.median(z[left])) / run) if run > 0 else 0.0
+
+
+def _median_line(x, z):
+    """(slope, intercept) of a line through points (x, z): the median of the pairwise slopes
+    (Theil-Sen, so that one biased point does not tilt it) and the median intercept."""
+    i, j = np.triu_indices(x.shape[0], k=1)
+    run = x[j] - x[i]
+    usable = run > 0
+    slope = float(np.median((z[j] - z[i])[usable] / run[usable])) if np.any(usable) else 0.0
+    return slope, float(np.median(z - slope * x))

@@ -4,7 +4,8 @@ Layout version 1 (netCDF-4 style: named dimensions are HDF5 dimension scales, ev
 has a ``units`` attribute):
 
 /                   attrs: format = "sonarsim-run", layout_version, sonarsim_version (and
-                    numpy, numba, scipy, h5py, python versions; machine), seed,
+                    numpy, numba, scipy, h5py, python versions; machine; kernel_layout,
+                    cpu, cpu_features: see sonarsim.provenance), seed,
                     strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s,
                     the dwell-time limit), energy_bound (s), min_separation (m),
                     true_min_coverage (min P / C* on the true seabed), covered_on_true_seabed,
@@ -28,7 +29,8 @@ has a ``units`` attribute):
     true_coverage (x); mosaic (mosaic_z, mosaic_x) with mosaic_x, mosaic_z in m;
     with [imaging] store_envelopes: envelopes (ping, beam, range), float32, chunked one ping
     per chunk and gzip-compressed, with range (range) in m. Raw element signals are not
-    stored: a run is reproducible from its stored scenario and seed.
+    stored: a run is reproducible from its stored scenario and seed, bit for bit on a machine
+    with the same kernel_layout and cpu_features, to rounding (1e-12) elsewhere.
 
 Files are written to a temporary name in the target folder and renamed, so an interrupted
 write never leaves a partial file under the final name.
@@ -47,6 +49,7 @@ import numpy as np
 
 from .errors import SonarsimInputError
 from .mission import MissionResult
+from .provenance import cpu_description, kernel_layout
 from .scenario import ScenarioError, parse_scenario
 
 FORMAT = "sonarsim-run"
@@ -107,6 +110,8 @@ def _write(handle, result):
         handle.attrs[f"{package}_version"] = _version(package)
     handle.attrs["python_version"] = platform.python_version()
     handle.attrs["machine"] = platform.platform()
+    handle.attrs["kernel_layout"] = kernel_layout()
+    handle.attrs["cpu"], handle.attrs["cpu_features"] = cpu_description()
     handle.attrs["seed"] = result.seed
     handle.attrs["strategy"] = result.strategy
     handle.attrs["c_star"] = result.c_star

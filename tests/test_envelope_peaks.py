@@ -83,3 +83,48 @@ def test_rejects_bad_input(kwargs, fragment):
     args = dict(beams=np.ones((2, 50)), sample_rate=FS, carrier=F0) | kwargs
     with pytest.raises(SonarsimInputError, match=fragment):
         envelope_peaks(**args)
+
+
+def test_analytic_signal_of_gated_bursts_in_a_prime_length_window(rng):
+    """Gaussian tone bursts g(t) cos(w t + p) in a window of prime length (20,011 samples),
+    zero outside a gate: b + i H b is g(t) e^{i (w t + p)} (the closed form, exact to
+    e^{-(w sigma)^2 / 2} ~ 1e-29 here), and zero outside the transformed span."""
+    from sonarsim.detection import ANALYTIC_MARGIN, analytic_signal
+
+    fs, f0, sigma, n = 5e6, 500e3, 3.7e-6, 20_011
+    t = np.arange(n) / fs
+    centres = rng.uniform(0.3, 0.5, size=3) * n / fs
+    phases = rng.uniform(0, 2 * np.pi, size=3)
+    expected = np.exp(-0.5 * ((t[None, :] - centres[:, None]) / sigma) ** 2) * np.exp(
+        1j * (2 * np.pi * f0 * t[None, :] + phases[:, None])
+    )
+    gate = np.abs(expected) > 1e-12
+    beams = np.where(gate, expected.real, 0.0)
+    result = analytic_signal(beams)
+    np.testing.assert_allclose(result, np.where(gate, expected, result), atol=1e-9)
+    first, last = np.flatnonzero(gate.any(axis=0))[[0, -1]]
+    assert np.all(result[:, : first - ANALYTIC_MARGIN] == 0)
+    assert np.all(result[:, last + ANALYTIC_MARGIN + 1 :] == 0)
+    np.testing.assert_allclose(envelope(beams)[gate], np.abs(expected)[gate], atol=1e-9)
+
+
+def test_a_beam_of_noise_alone_has_no_echo_and_an_echo_above_it_has(rng):
+    """Complex Gaussian noise: its envelope is Rayleigh, median s sqrt(2 ln 2), largest of N
+    samples near s sqrt(2 ln N) (closed forms written here). No beam of noise alone passes the
+    6 dB margin; an echo 3 times the largest noise sample does, gated or not."""
+    from sonarsim.detection import echo_above_noise
+
+    n, beams, s = 20_000, 40, rng.uniform(0.5, 2.0)
+    noise = np.abs(rng.normal(0, s, (beams, n)) + 1j * rng.normal(0, s, (beams, n)))
+    assert np.median(noise) == pytest.approx(s * np.sqrt(2 * np.log(2)), rel=0.02)
+    assert np.median(noise.max(axis=1)) == pytest.approx(s * np.sqrt(2 * np.log(n)), rel=0.1)
+    assert not np.any(echo_above_noise(noise.max(axis=1), noise))
+    echo = 3 * s * np.sqrt(2 * np.log(n))
+    with_echo = noise.copy()
+    with_echo[:, rng.integers(0, n, beams)] = echo
+    assert np.all(echo_above_noise(with_echo.max(axis=1), with_echo))
+    gated = np.zeros((beams, 3 * n))  # zeros outside the gate do not lower the floor
+    gated[:, n : 2 * n] = with_echo
+    assert np.all(echo_above_noise(gated.max(axis=1), gated))
+    gated[:, n : 2 * n] = noise
+    assert not np.any(echo_above_noise(gated.max(axis=1), gated))

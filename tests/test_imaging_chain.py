@@ -139,6 +139,60 @@ def test_grid_profile_medians_counts_and_spread(rng):
         grid_profile(x, z, edges=np.array([1.0, 0.0]))
 
 
+@pytest.mark.parametrize("apex_z, side_slope", [(0.0, 2.5), (8.0, -1.5)])
+def test_profile_line_keeps_a_kink_sharp_under_biased_soundings(apex_z, side_slope, rng):
+    """A V (valley, slope +-2.5) or a ridge (slope -+1.5) whose apex is sounded the way beams
+    whose footprint holds both sides sound it: a few soundings within 0.6 m of the apex,
+    biased 0.3-0.7 m into the inside of the kink; the sides are sounded to a centimetre. The
+    profile line must meet at the apex (z from geometry: apex_z + slope |x|); the plain cell
+    medians cannot."""
+
+    def seabed(x):
+        return apex_z + side_slope * np.abs(x)
+
+    apex_x = rng.uniform(-0.1, 0.1)  # the apex is not on a cell edge by luck
+    sides = rng.uniform(-10, 10, 3000)
+    sides = sides[np.abs(sides) > 0.7]
+    apex = rng.uniform(-0.6, 0.6, 25)
+    x = np.concatenate((sides, apex)) + apex_x
+    z = seabed(x - apex_x) + rng.normal(0, 0.01, x.size)
+    z[sides.size :] += np.sign(side_slope) * rng.uniform(0.3, 0.7, apex.size)  # inside the kink
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+
+    def truth(t):
+        return seabed(t - apex_x)
+
+    kink_x, kink_z = profile.kinks
+    assert kink_x.size == 1
+    assert abs(kink_x[0] - apex_x) < 0.03 and abs(kink_z[0] - apex_z) < 0.05
+    assert profile.rmse(truth) < 0.02
+    assert profile.cell_medians_rmse(truth) > 0.05
+    at = np.array([apex_x, apex_x - 0.3, apex_x + 0.45])
+    np.testing.assert_allclose(profile.elevation_at(at, np.nan), truth(at), atol=0.06)
+
+
+def test_profile_line_of_a_smooth_seabed_has_no_kinks(rng):
+    """A sine (amplitude 1 m, 10 m long) sounded everywhere but a 1 m gap: no kink vertex, and
+    a chord across the gap."""
+
+    def seabed(x):
+        return 5.0 + np.sin(2 * np.pi * x / 10.0)
+
+    x = rng.uniform(-10, 10, 4000)
+    gap_start = rng.uniform(-5, 4)
+    x = x[(x < gap_start) | (x > gap_start + 1.0)]
+    z = seabed(x) + rng.normal(0, 0.01, x.size)
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert profile.kinks[0].size == 0
+    assert profile.rmse(seabed) < 0.02
+    # across the gap the line is a chord: off by at most max|z''| g^2 / 8, g <= 1.5 m between
+    # the medians either side
+    inside_gap = np.linspace(gap_start, gap_start + 1.0, 50)
+    chord_bound = (2 * np.pi / 10.0) ** 2 * 1.5**2 / 8 + 0.01
+    error = profile.elevation_at(inside_gap, np.nan) - seabed(inside_gap)
+    assert np.max(np.abs(error)) < chord_bound
+
+
 def test_profile_holds_a_sounded_end_cell_to_its_edge(rng):
     """Between the first filled cell's median and its outer edge the estimate follows the
     seabed, not the prior: soundings on the slope z = 10 - 2.5 (x + 4) fill [-4, -2], and at

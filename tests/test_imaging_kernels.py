@@ -302,3 +302,31 @@ def test_focused_kernel_matches_reference(rng):
         signals, element_x, angles, np.ones(6), 6, 5e6, 1500.0, start
     )
     np.testing.assert_allclose(beams, expected, rtol=1e-10, atol=1e-10 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("mode", ["signal", "iq"])
+def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypatch):
+    """The host picks the element groups of the polyphase kernels (8/4 RF, 4/2 baseband, by
+    its vector registers); a run on another CPU uses the other layout. A noisy ping's
+    envelopes and triplets must agree within 1e-12 relative either way."""
+    import sonarsim.baseband as baseband_module
+    import sonarsim.beamforming as beamforming_module
+    from sonarsim.seabed import seabed_scatterers
+
+    scatterers = seabed_scatterers((-2.0, 2.0), lambda x: 0.4 * x + 1.0, spacing=1.5e-3, rng=rng)
+    config = sonarsim.PingConfig(
+        mode=mode, detector="centroid", angles_deg=(-10, 10, 2), min_range=10, max_range=25
+    )
+    pings = []
+    for rf_group, baseband_group in ((8, 4), (4, 2)):
+        monkeypatch.setattr(beamforming_module, "POLYPHASE_GROUP", rf_group)
+        monkeypatch.setattr(baseband_module, "BASEBAND_GROUP", baseband_group)
+        pings.append(
+            sonarsim.ping(scatterers, 0.3, 20.0, config=config, rng=np.random.default_rng(7))
+        )
+    first, second = pings
+    scale = np.abs(first.envelopes).max()
+    assert scale > 0
+    np.testing.assert_allclose(second.envelopes, first.envelopes, rtol=0, atol=1e-12 * scale)
+    assert np.array_equal(first.triplets.valid, second.triplets.valid)
+    np.testing.assert_allclose(second.triplets.range, first.triplets.range, rtol=1e-12)

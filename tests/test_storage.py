@@ -39,6 +39,12 @@ def test_file_has_units_and_dimension_scales(tmp_path, small_result):
         assert handle["coverage_snapshots"].dims[1][0].name == "/x"
         assert handle["scenario"].attrs["control.c_star"] == 6000.0
         assert "c_star = 6000.0" in handle["scenario"].attrs["toml"]
+        # what the numbers depend on beyond scenario and seed (sonarsim.provenance)
+        from sonarsim._kernels.das_polyphase import GROUP
+
+        assert f"das_polyphase_group={GROUP};" in handle.attrs["kernel_layout"]
+        assert "fma_contraction=on" in handle.attrs["kernel_layout"]
+        assert handle.attrs["cpu"] and "avx2" in handle.attrs["cpu_features"]
 
 
 def test_existing_file_is_not_overwritten_silently(tmp_path, small_result):
