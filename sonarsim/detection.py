@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft
 from scipy.fft import next_fast_len
-from scipy.ndimage import maximum_filter1d, uniform_filter1d
+from scipy.ndimage import uniform_filter1d
 from scipy.signal import firwin
 
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
@@ -189,31 +189,6 @@ def echo_above_noise(strength, envelopes, margin=ECHO_MARGIN, samples=None):
     return np.asarray(strength) > margin * np.sqrt(np.log(n) / math.log(2.0)) * floor
 
 
-SIDELOBE_REJECTION_DB = 10.0
-"""dB: a beam's detection more than this below the strongest beam at the same instant is a
-sidelobe image (the array's first sidelobe is at -13.2 dB), not an echo from its own axis."""
-
-
-def on_own_axis(envelopes, index, half_width=1, rejection_db=SIDELOBE_REJECTION_DB):
-    """bool, shape (A,): beam a's envelope at its detection sample ``index[a]`` is within
-    ``rejection_db`` of the strongest beam's within ``half_width`` samples of it.
-
-    At any instant the echo comes from the seabed points at one range; the beam aimed at
-    such a point receives it on its main lobe, every other beam through a sidelobe, at least
-    13 dB lower. A beam whose own axis meets the seabed beyond the range gate (down a slope,
-    far out in the fan) otherwise reports the sidelobe image of a nearer, stronger echo as its
-    own, 10-14 m short on a sloping seabed. The strongest beam is taken over about a pulse
-    (``half_width`` samples either side), so that its speckle fades do not let an image
-    through. (NaN index: False.)"""
-    envelopes = np.asarray(envelopes)
-    index = np.asarray(index, dtype=np.float64)
-    usable = np.isfinite(index)
-    sample = np.clip(np.rint(np.where(usable, index, 0)), 0, envelopes.shape[1] - 1).astype(int)
-    own = envelopes[np.arange(envelopes.shape[0]), sample]
-    strongest = maximum_filter1d(envelopes.max(axis=0), 2 * int(half_width) + 1)[sample]
-    return usable & (own >= 10 ** (-rejection_db / 20) * strongest)
-
-
 def detect(
     beams,
     *,
@@ -245,9 +220,6 @@ def detect(
     noisy : bool, the beams hold noise (a ping with noise_level > 0): a beam whose peak does
         not stand above its noise (``echo_above_noise``) has no triplet. Leave False for
         noise-free beams, whose floor is the echo's own tail.
-
-    A beam's detection that is a sidelobe image of another beam's echo (``on_own_axis``) is
-    not valid, with every detector.
 
     Returns
     -------
@@ -291,7 +263,7 @@ def detect(
                 )
             else:
                 index[a] = _centroid(env[a], peak[a])
-    valid = (strength > 0) & np.isfinite(index) & on_own_axis(env, index, phase_smoothing)
+    valid = (strength > 0) & np.isfinite(index)
     if noisy:
         valid &= echo_above_noise(strength, env)
     t_star = start_time + np.where(valid, index, peak) / sample_rate

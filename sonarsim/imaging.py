@@ -36,7 +36,6 @@ from .detection import (
     detect,
     echo_above_noise,
     envelope_peaks,
-    on_own_axis,
 )
 from .echoes import echo_rms, sample_times, synthesize_echoes, time_varying_gain
 from .errors import SonarsimInputError
@@ -374,8 +373,7 @@ def _peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     envelopes = np.zeros((beams.shape[0], -(-n // decimation)))
     offset = gate[0] // decimation
     envelopes[:, offset : offset + gated.shape[1]] = gated[:, : envelopes.shape[1] - offset]
-    pulse_samples = max(1, round(config.phase_smoothing(array) / decimation))
-    valid = (strength > 0) & on_own_axis(gated, index / decimation, pulse_samples)
+    valid = strength > 0
     if config.noise_level > 0:
         valid &= echo_above_noise(strength, gated, samples=gated.shape[1] * decimation)
     t_star = start + (gate[0] + index) / config.sample_rate
