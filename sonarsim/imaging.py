@@ -3,7 +3,8 @@
 - "signal": echo synthesis on every element -> time-varying gain and noise -> delay-and-sum
   -> envelope -> triplets (the reference). With the paper's peak detector the full array is
   beamformed once and the fused envelope/peak kernel finds the maxima; the other detectors
-  form the half-array beams and their analytic signals (FFT Hilbert).
+  form the half-array beams and their analytic signals (FFT Hilbert over the gated span only,
+  at a fast FFT length: ``detection.analytic_signal``).
 - "iq": the same element signals demodulated to complex baseband (mixing, low-pass FIR and
   decimation to ``baseband_rate``), then delay-and-sum with phase-corrected delays; the
   envelope is |b|, no Hilbert transform.

@@ -235,6 +235,14 @@ def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
     triplets = _phase_detection(envelope, phase, rate, c)
     assert triplets.valid[0]
     assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
+    assert triplets.phase_residual[0] < 1e-9  # an exact line
+    # a phase bent off the line by a known amount: its weighted RMS residual, in closed form
+    # for a quadratic bend b u^2 under Gaussian weights envelope^2 (sd s / sqrt 2): b sqrt(2) v
+    s, bend = 4.0, rng.uniform(0.002, 0.01)
+    bent = phase + bend * (samples - centre) ** 2
+    residual = _phase_detection(envelope, bent, rate, c).phase_residual[0]
+    variance = (s / math.sqrt(2)) ** 2
+    assert residual == pytest.approx(bend * math.sqrt(2) * variance, rel=0.05)
 
 
 def test_mosaic_of_a_constant_envelope_is_that_constant_up_to_the_fan_border(rng):
@@ -257,3 +265,27 @@ def test_mosaic_of_a_constant_envelope_is_that_constant_up_to_the_fan_border(rng
     blended = mosaic.image()
     reached = mosaic.weight_sum > 1e-3
     np.testing.assert_allclose(blended[reached], level, rtol=1e-4)
+
+
+@pytest.mark.slow
+def test_one_pass_over_the_v_profiles_its_apex_within_5_cm(rng):
+    """The paper's V (z = 2.5 |x|, scatterers below the array out to x = +-11 m), one
+    vehicle at z = 30 m pinging every 0.5 m from -10 to 10 m in the closed loop's mode
+    (complex-baseband eq. 2, phase detector, +-45 deg in 1 deg) at the documented noise 0.5:
+    the profile line's vertical RMSE over every cell of [-10, 10] m is at most 5 cm, and its
+    kink lies within 5 cm of the apex (0, 0), both from geometry written here."""
+    scatterers = seabed_scatterers(
+        (-11.0, 11.0), lambda x: 2.5 * np.abs(x), spacing=ARRAY.wavelength / 2, rng=rng
+    )
+    config = PingConfig(mode="baseband", detector="phase", noise_level=0.5)
+    xs, zs = [], []
+    for q in np.arange(-10.0, 10.0 + 1e-9, 0.5):
+        x, z = sonarsim.ping(scatterers, q, 30.0, config=config, array=ARRAY, rng=rng).soundings()
+        xs.append(x)
+        zs.append(z)
+    from sonarsim.profile import grid_profile
+
+    profile = grid_profile(np.concatenate(xs), np.concatenate(zs), edges=np.linspace(-10, 10, 81))
+    assert profile.rmse(lambda x: 2.5 * np.abs(x)) <= 0.05
+    kink_x, kink_z = profile.kinks
+    assert kink_x.size == 1 and abs(kink_x[0]) < 0.05 and abs(kink_z[0]) < 0.05

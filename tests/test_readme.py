@@ -1,0 +1,55 @@
+"""Every ```python block of README.md runs as written, in order, after the main command."""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
+
+pytestmark = pytest.mark.slow
+
+
+def python_blocks():
+    return re.findall(r"^```python\n(.*?)^```", README.read_text(), flags=re.S | re.M)
+
+
+def main_command_run():
+    """The README's main command after its install step, as a user runs it."""
+    text = README.read_text()
+    command = re.search(r"<!-- main-command -->\n```bash\n(.*?)\n```", text, flags=re.S).group(1)
+    return command.split("&&")[-1].split()
+
+
+def test_readme_has_python_blocks_and_one_main_command():
+    assert len(python_blocks()) >= 3
+    assert main_command_run()[:2] == ["sonarsim", "run"]
+
+
+def test_every_python_block_runs_in_order_after_the_main_command(tmp_path):
+    (tmp_path / "data").symlink_to(ROOT / "data")
+    arguments = main_command_run()[2:]
+    done = subprocess.run(
+        [sys.executable, "-m", "sonarsim.cli", "run", *arguments, "--no-progress"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    script = "\n\n".join(python_blocks())
+    (tmp_path / "readme_blocks.py").write_text(script)
+    done = subprocess.run(
+        [sys.executable, "readme_blocks.py"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
