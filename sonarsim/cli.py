@@ -17,9 +17,12 @@ RUN_FILE = "mission.h5"
 
 
 def _parser():
+    from . import __version__
+
     parser = argparse.ArgumentParser(
         prog="sonarsim", description="Sonar imaging and coverage missions of AUV fleets."
     )
+    parser.add_argument("--version", action="version", version=f"sonarsim {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser(
         "run", help="run a coverage mission; write its figures and its HDF5 run file"
@@ -31,8 +34,19 @@ def _parser():
         help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name})",
     )
     run.add_argument("--out", default="out", help="output folder (default: ./out)")
-    run.add_argument("--seed", type=int, default=0, help="seed of the initial deployment")
-    run.add_argument("--strategy", choices=STRATEGIES, default="controller")
+    run.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of the random initial deployment, the speckle and the noise (default: 0)",
+    )
+    run.add_argument(
+        "--strategy",
+        choices=STRATEGIES,
+        default="controller",
+        help="controller: the scenario's feedback law ([control] law, the paper's by default); "
+        "lawnmower: the planned, depth-matched sweep baseline (default: controller)",
+    )
     run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
     sweep = commands.add_parser(

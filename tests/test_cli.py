@@ -78,3 +78,15 @@ def test_console_script_prints_no_traceback(tmp_path):
     assert done.returncode == 2
     assert "Traceback" not in done.stderr
     assert "control.c_star = nan" in done.stderr
+
+
+def test_version_and_run_help_describe_every_option(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["--version"])
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"sonarsim {sonarsim.__version__}"
+    with pytest.raises(SystemExit):
+        main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for fragment in ("--strategy", "lawnmower: the planned", "--seed", "(default: 0)", "--out"):
+        assert fragment in text
