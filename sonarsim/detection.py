@@ -142,7 +142,8 @@ class Triplets:
     strength : ndarray, shape (A,), s*, the envelope maximum (units of the beams)
     valid : ndarray, shape (A,), bool: the detector succeeded (the phase detector marks the
         beams where it found no main-lobe zero crossing; the amplitude detectors, beams with
-        no echo at all)
+        no echo at all; in a noisy ping, every detector the beams whose peak does not stand
+        above their noise, ``echo_above_noise``)
     phase_residual : ndarray, shape (A,), rad, or None: the phase detector's RMS residual
         about its line fit (NaN where no fit was made; None for the amplitude detectors)
     """

@@ -76,10 +76,9 @@ class Profile:
         slopes differ by at least KINK_MIN_SLOPE_CHANGE and they meet between the cells that
         made them, their meeting point is a vertex, and the medians in between that are
         further than KINK_FIT_TOLERANCE (or 3 of the sides' spreads) from the two lines are
-        dropped. This is the V's apex: beams
-        whose footprint (1.3 m wide at 30 m) holds both sides of the kink give few soundings
-        and biased ones (0.3-0.7 m above a valley's floor), while the sides either side are
-        sounded to a centimetre.
+        dropped. This is the V's apex: beams whose footprint (1.3 m wide at 30 m) holds both
+        sides of the kink give few soundings and biased ones (0.3-0.7 m above a valley's
+        floor), while the sides either side are sounded to a centimetre.
         """
         xs, zs, _ = self._line
         return xs, zs
@@ -96,7 +95,7 @@ class Profile:
         keep = self.count > 0
         trusted = np.flatnonzero(self.trusted)
         vertices = []
-        for i in range(1, trusted.shape[0] - 2):
+        for i in range(trusted.shape[0] - 1):
             a, b = trusted[i], trusted[i + 1]
             if b - a < 2:  # no gap
                 continue
@@ -177,7 +176,7 @@ class Profile:
             return np.full_like(x, fallback)
         xs, zs = self.nodes
         z = np.interp(x, xs, zs)
-        cell_width = float(np.min(np.diff(self.edges)))
+        cell_width = self._cell_width
         if xs.shape[0] >= 2 and xs[1] - xs[0] >= 0.5 * cell_width:
             # before the first median: along the line through the first two (not when they are
             # so close that their slope is noise)
