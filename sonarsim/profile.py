@@ -186,6 +186,7 @@ class Profile:
                 x > xs[-1], zs[-1] + (zs[-1] - zs[-2]) / (xs[-1] - xs[-2]) * (x - xs[-1]), z
             )
         cell = np.searchsorted(self.edges, x, side="right") - 1
+        cell[x == self.edges[-1]] = self.count.shape[0] - 1  # the last edge closes the last cell
         cell_filled = np.zeros(x.shape, dtype=bool)
         inside = (cell >= 0) & (cell < self.count.shape[0])
         cell_filled[inside] = filled[cell[inside]]
@@ -215,6 +216,7 @@ def grid_profile(x, z, *, edges):
     keep = np.isfinite(x) & np.isfinite(z)
     x, z = x[keep], z[keep]
     cell = np.searchsorted(edges, x, side="right") - 1
+    cell[x == edges[-1]] = edges.shape[0] - 2  # the last edge closes the last cell
     inside = (cell >= 0) & (cell < edges.shape[0] - 1)
     x, z, cell = x[inside], z[inside], cell[inside]
     n_cells = edges.shape[0] - 1

@@ -209,6 +209,11 @@ def test_profile_holds_a_sounded_end_cell_to_its_edge(rng):
     )
     # empty cells beyond the sounded span, and points outside the cells, get the prior
     assert profile.elevation_at(np.array([-1.0, -0.05, 0.5, -4.5]), 0.0).tolist() == [0.0] * 4
+    # the far end too, up to and including the last edge (the domain's last point lies on it:
+    # it got the prior's 0 m, and on the V its true coverage was 0.889 C*)
+    mirrored = grid_profile(-x, z, edges=-edges[::-1])
+    far = np.array([4.0, 3.99, 3.999])
+    np.testing.assert_allclose(mirrored.elevation_at(far, 0.0), 10.0 - 2.5 * (4.0 - far), atol=0.02)
 
 
 def test_scan_conversion_puts_a_point_echo_at_its_position():
