@@ -165,25 +165,31 @@ ECHO_MARGIN = 2.0
 (6 dB), when a ping is noisy (``echo_above_noise``)."""
 
 
+FLOOR_SAMPLES = 4096
+"""The noise floor's median is taken over at most about this many evenly spaced samples."""
+
+
 def echo_above_noise(strength, envelopes, margin=ECHO_MARGIN, samples=None):
     """bool, shape (A,): the beam's peak ``strength`` stands above its noise.
 
-    The noise floor is the median of the beam's non-zero envelope samples (range-gated beams
-    are zero outside the gate; the echo of one beam fills a small part of the window, so the
-    median is the noise's). For N samples of Gaussian noise the envelope is Rayleigh: its
-    median is s sqrt(2 ln 2) and its largest sample about s sqrt(2 ln N), so the peak must
-    exceed margin x sqrt(ln N / ln 2) medians. (A beam aimed where no echo reaches the gate,
-    e.g. at 44 deg past its far end, otherwise gave a "sounding" of noise: 15 m off on a
-    sine seabed.) ``samples``: N where the peak was searched over more samples than
-    ``envelopes`` holds (a decimated envelope).
+    The noise floor is the median of the beam's non-zero envelope samples (every k-th, about
+    FLOOR_SAMPLES of them at most; range-gated beams are zero outside the gate; the echo of
+    one beam fills a small part of the window, so the median is the noise's). For N samples
+    of Gaussian noise the envelope is Rayleigh: its median is s sqrt(2 ln 2) and its largest
+    sample about s sqrt(2 ln N), so the peak must exceed margin x sqrt(ln N / ln 2) medians.
+    (A beam aimed where no echo reaches the gate, e.g. at 44 deg past its far end, otherwise
+    gave a "sounding" of noise: 15 m off on a sine seabed.) ``samples``: N where the peak was
+    searched over more samples than ``envelopes`` holds (a decimated envelope).
     """
     envelopes = np.asarray(envelopes)
-    live = envelopes > 0
-    count = np.count_nonzero(live, axis=1)
+    stride = max(1, envelopes.shape[1] // FLOOR_SAMPLES)
+    sparse = envelopes[:, ::stride]
+    live = sparse > 0
+    count = np.count_nonzero(live, axis=1) * stride  # N, to within one stride
     floor = np.array(
         [
-            np.median(row[mask]) if n else 0.0
-            for row, mask, n in zip(envelopes, live, count, strict=True)
+            np.median(row[keep]) if np.any(keep) else 0.0
+            for row, keep in zip(sparse, live, strict=True)
         ]
     )
     n = np.maximum(2, count if samples is None else samples)
