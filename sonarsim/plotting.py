@@ -242,8 +242,38 @@ def plot_profile(path, result):
         f"noise {scenario.imaging.noise_level:g})",
         fontsize=9,
     )
-    ax.legend(loc="upper center", fontsize=7)
+    if kink_x.size:  # the kink up close: where the soundings are biased and the line is not
+        ax.legend(loc="lower right", fontsize=7)
+        _draw_kink_inset(ax, result, profile, kink_x[0], kink_z[0])
+    else:
+        ax.legend(loc="upper center", fontsize=7)
     return _save(figure, path)
+
+
+def _draw_kink_inset(ax, result, profile, kink_x, kink_z, half_width=1.5):
+    imaging = result.imaging
+    inset = ax.inset_axes([0.35, 0.52, 0.3, 0.38])  # between the sides of a V, above its apex
+    near = np.isfinite(imaging.sounding_x) & (np.abs(imaging.sounding_x - kink_x) < half_width)
+    inset.plot(
+        imaging.sounding_x[near],
+        imaging.sounding_z[near],
+        ".",
+        ms=1.5,
+        color="0.6",
+        rasterized=True,
+    )
+    close = np.abs(result.domain_x - kink_x) < half_width
+    inset.plot(result.domain_x[close], result.domain_z[close], color="saddlebrown", lw=2.0)
+    filled = (profile.count > 0) & (np.abs(profile.x - kink_x) < half_width)
+    inset.plot(profile.x[filled], profile.z[filled], "o", ms=3, color="tab:blue", mfc="none")
+    line_x, line_z = profile.nodes
+    inset.plot(line_x, line_z, color="tab:blue", lw=1.0)
+    inset.plot([kink_x], [kink_z], "v", ms=6, color="tab:red")
+    z_low = min(kink_z, float(np.min(result.domain_z[close]))) - 0.3
+    z_high = float(np.max(result.domain_z[close])) + 0.3
+    inset.set(xlim=(kink_x - half_width, kink_x + half_width), ylim=(z_low, z_high))
+    inset.set_title(f"kink at x = {kink_x:.2f} m, z = {kink_z:.2f} m", fontsize=7)
+    inset.tick_params(labelsize=6)
 
 
 def plot_mosaic(path, result, *, dynamic_range_db=40.0):
