@@ -30,26 +30,20 @@ def test_readme_has_python_blocks_and_one_main_command():
     assert main_command_run()[:2] == ["sonarsim", "run"]
 
 
+def run_in(folder, *command):
+    done = subprocess.run(
+        [sys.executable, *command],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        check=False,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+
+
 def test_every_python_block_runs_in_order_after_the_main_command(tmp_path):
     (tmp_path / "data").symlink_to(ROOT / "data")
-    arguments = main_command_run()[2:]
-    done = subprocess.run(
-        [sys.executable, "-m", "sonarsim.cli", "run", *arguments, "--no-progress"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        check=False,
-        env=dict(os.environ, MPLBACKEND="Agg"),
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    script = "\n\n".join(python_blocks())
-    (tmp_path / "readme_blocks.py").write_text(script)
-    done = subprocess.run(
-        [sys.executable, "readme_blocks.py"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        check=False,
-        env=dict(os.environ, MPLBACKEND="Agg"),
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
+    run_in(tmp_path, "-m", "sonarsim.cli", "run", *main_command_run()[2:], "--no-progress")
+    (tmp_path / "readme_blocks.py").write_text("\n\n".join(python_blocks()))
+    run_in(tmp_path, "readme_blocks.py")
