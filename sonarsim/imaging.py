@@ -267,20 +267,23 @@ def element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config
     return echo_rms(np.abs(element[0]) / math.sqrt(2))
 
 
-def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array):
+def beam_level_noise_sigma(
+    scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array, n_summed=None
+):
     """Noise sigma of one half-array beam in modes "beam" and "baseband", calibrated at the
     element level as mode "signal" is (MODEL.md section 3).
 
     Each element gets white noise of sigma_e = noise_level x (element echo RMS) per RF sample
-    at ``sample_rate`` f_s; a beam of Ns/2 elements sums Ns/2 independent noises, so a real
-    RF half-beam carries sigma_e sqrt(Ns/2). (Not Ns x the beam's echo RMS: seabed speckle
-    arrives from many directions, so the beam echo grows like sqrt(Ns), not Ns.) In complex
-    baseband at f_b the same in-band noise density (one-sided 2 sigma^2 / f_s at RF, i.e. a
-    complex envelope of two-sided density 4 sigma^2 / f_s) needs E|n|^2 = 4 sigma^2 f_b / f_s:
-    sigma sqrt(2 f_b / f_s) on each part, the noise that mode "iq" measures after its
-    demodulation filter."""
+    at ``sample_rate`` f_s; a beam of ``n_summed`` elements (default Ns // 2) sums that many
+    independent noises, so a real RF half-beam carries sigma_e sqrt(n_summed). (Not Ns x the
+    beam's echo RMS: seabed speckle arrives from many directions, so the beam echo grows like
+    sqrt(Ns), not Ns.) In complex baseband at f_b the same in-band noise density (one-sided
+    2 sigma^2 / f_s at RF, i.e. a complex envelope of two-sided density 4 sigma^2 / f_s) needs
+    E|n|^2 = 4 sigma^2 f_b / f_s: sigma sqrt(2 f_b / f_s) on each part, the noise that mode
+    "iq" measures after its demodulation filter."""
     rms = element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array)
-    sigma = config.noise_level * rms * math.sqrt(array.n_elements // 2)
+    n_summed = array.n_elements // 2 if n_summed is None else n_summed
+    sigma = config.noise_level * rms * math.sqrt(n_summed)
     if config.mode == "baseband":
         sigma *= math.sqrt(2.0 * config.baseband_rate / config.sample_rate)
     return sigma
@@ -424,14 +427,15 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
     Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The full
-    array's beams are their sum (delay-and-sum is linear).
+    array's beams are their sum (delay-and-sum is linear). An odd array (amplitude detectors
+    only) splits into Ns // 2 elements on the left and the rest on the right.
     """
     check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     x, z, reflectivity = scatterers
-    if array.n_elements % 2:
+    if array.n_elements % 2 and config.detector == "phase":
         raise SonarsimInputError(
-            f"n_elements = {array.n_elements}: split-aperture detectors and the half-array "
-            "beams need an even number of elements (the peak detector in mode 'signal' does not)"
+            f"n_elements = {array.n_elements}: the split-aperture (phase) detector needs an even "
+            "number of elements (the amplitude detectors take any)"
         )
     pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
     absorption = config.absorption_db_per_m
@@ -485,28 +489,22 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
             )
             for part in parts
         ) + (start,)
-    # beam level: each half is a sub-array of Ns/2 elements centred Ns/4 pitches off centre
-    offset = 0.5 * half
-    left, right = _beam_level(
-        scatterers,
-        vehicle_x,
-        vehicle_z,
-        angles,
-        pulse,
-        absorption,
-        start,
-        n,
-        config,
-        array,
-        n_elements=half,
-        centre_offsets=(-offset, offset),
-    )
+    # beam level: each half is a sub-array, h_left = Ns // 2 elements centred h_right / 2
+    # pitches left of the array centre and h_right = Ns - h_left centred h_left / 2 right of it
+    # (Ns / 4 either side for an even array)
+    sizes = (half, array.n_elements - half)
+    level = (scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, start, n, config, array)
+    if sizes[0] == sizes[1]:
+        left, right = _beam_level(*level, n_elements=half, centre_offsets=(-0.5 * half, 0.5 * half))
+    else:
+        (left,) = _beam_level(*level, n_elements=sizes[0], centre_offsets=(-0.5 * sizes[1],))
+        (right,) = _beam_level(*level, n_elements=sizes[1], centre_offsets=(0.5 * sizes[0],))
     if config.noise_level > 0:
         sigma = beam_level_noise_sigma(
-            scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array
+            scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array, sizes[0]
         )
-        for part in (left, right):
-            add_gaussian_noise(part, sigma, rng)  # complex in baseband: sigma on each part
+        for part, size in zip((left, right), sizes, strict=True):  # sigma grows as sqrt(size)
+            add_gaussian_noise(part, sigma * math.sqrt(size / sizes[0]), rng)
     return left, right, start
 
 

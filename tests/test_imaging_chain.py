@@ -101,15 +101,15 @@ def test_phase_detector_finds_the_axis_range_on_a_slope(right_slope, mode):
     )
 
 
-def test_noisy_ping_needs_rng_and_odd_arrays_are_refused(right_slope):
+def test_noisy_ping_needs_rng_and_odd_arrays_only_refuse_the_phase_detector(right_slope):
     with pytest.raises(sonarsim.SonarsimInputError, match="rng"):
         ping(right_slope, 5.0, 30.0, config=PingConfig(mode="baseband"))
-    with pytest.raises(sonarsim.SonarsimInputError, match="even"):
+    with pytest.raises(sonarsim.SonarsimInputError, match="phase.*even"):
         ping(
             right_slope,
             5.0,
             30.0,
-            config=PingConfig(mode="baseband", noise_level=0.0),
+            config=PingConfig(mode="baseband", detector="phase", noise_level=0.0),
             array=sonarsim.LineArray(n_elements=41),
         )
     with pytest.raises(sonarsim.SonarsimInputError, match="detector='phase' needs"):
@@ -122,6 +122,36 @@ def test_noisy_ping_needs_rng_and_odd_arrays_are_refused(right_slope):
         )
     with pytest.raises(sonarsim.SonarsimInputError, match="mode"):
         PingConfig(mode="optical")
+
+
+@pytest.mark.parametrize("mode", ["signal", "iq", "beam", "baseband"])
+def test_an_odd_array_images_a_point_with_the_amplitude_detectors(mode, rng):
+    """41 elements (no split aperture: 20 on the left, 21 on the right), one scatterer at
+    range r and angle phi from geometry: the strongest beam is the nearest 1-deg beam, its
+    range within the 7.5 mm resolution, for the peak and centroid detectors in every mode;
+    with noise the half-beams carry sigma_e sqrt(20) and sigma_e sqrt(21)."""
+    array = sonarsim.LineArray(n_elements=41)
+    r, phi = rng.uniform(8.0, 14.0), math.radians(rng.integers(-20, 21) + rng.uniform(-0.3, 0.3))
+    point = (
+        np.array([r * math.sin(phi)]),
+        np.array([20.0 - r * math.cos(phi)]),
+        np.ones(1, complex),
+    )
+    for detector in ("peak", "centroid"):
+        config = PingConfig(
+            mode=mode,
+            detector=detector,
+            noise_level=0.0,
+            min_range=5.0,
+            max_range=16.0,
+            angles_deg=(-30.0, 30.0, 1.0),
+        )
+        triplets = ping(point, 0.0, 20.0, config=config, array=array).triplets
+        best = np.argmax(triplets.strength)
+        assert np.degrees(triplets.angle[best]) == pytest.approx(round(math.degrees(phi)))
+        assert triplets.valid[best] and abs(triplets.range[best] - r) < 7.5e-3
+    noisy = PingConfig(mode=mode, noise_level=0.5, min_range=5.0, max_range=16.0)
+    assert ping(point, 0.0, 20.0, config=noisy, array=array, rng=rng).triplets.valid.any()
 
 
 def test_grid_profile_medians_counts_and_spread(rng):
