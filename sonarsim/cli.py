@@ -16,6 +16,17 @@ from .scenario import PAPER_SCENARIO, load_scenario
 RUN_FILE = "mission.h5"
 
 
+def _seed(text):
+    """--seed: an integer >= 0, refused before anything is created."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} < 0: a seed is an integer >= 0")
+    return value
+
+
 def _parser():
     from . import __version__
 
@@ -36,7 +47,7 @@ def _parser():
     run.add_argument("--out", default="out", help="output folder (default: ./out)")
     run.add_argument(
         "--seed",
-        type=int,
+        type=_seed,
         default=0,
         help="seed of the random initial deployment, the speckle and the noise (default: 0)",
     )
@@ -109,7 +120,9 @@ def _sweep(args):
 
 
 def _prepare_output(folder, overwrite):
+    """The output folder, created if need be; returns (folder, the folders this call made)."""
     folder = Path(folder)
+    made = [parent for parent in (folder, *folder.parents) if not parent.exists()]
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -122,12 +135,29 @@ def _prepare_output(folder, overwrite):
         raise SonarsimInputError(
             f"--out {folder}: {RUN_FILE} exists; pass --overwrite to replace it"
         )
-    return folder
+    return folder, made
+
+
+def _remove_if_empty(made):
+    """Remove the folders a failed or interrupted run created, where they are still empty."""
+    for folder in made:  # innermost first
+        try:
+            folder.rmdir()
+        except OSError:
+            return
 
 
 def _run(args):
     scenario = load_scenario(args.scenario)
-    folder = _prepare_output(args.out, args.overwrite)
+    folder, made = _prepare_output(args.out, args.overwrite)
+    try:
+        return _run_into(args, scenario, folder)
+    except BaseException:
+        _remove_if_empty(made)
+        raise
+
+
+def _run_into(args, scenario, folder):
     from tqdm import tqdm
 
     duration = scenario.simulation.duration
@@ -221,7 +251,11 @@ def main(argv=None):
         print(f"sonarsim: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("sonarsim: interrupted; no partial run file was left", file=sys.stderr)
+        left = {
+            "run": "; no partial run file was left",
+            "sweep": "; finished runs are kept, the same command resumes",
+        }.get(args.command, "")
+        print(f"sonarsim: interrupted{left}", file=sys.stderr)
         return 130
 
 

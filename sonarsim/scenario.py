@@ -527,7 +527,8 @@ def load_scenario(path=None):
     Raises
     ------
     ScenarioError
-        The file is missing or unreadable, is not TOML, or holds a bad or unknown value.
+        The file is missing or unreadable, is not TOML, holds no keys at all, or holds a bad
+        or unknown value.
     """
     path = PAPER_SCENARIO if path is None else Path(path)
     try:
@@ -535,6 +536,13 @@ def load_scenario(path=None):
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"cannot read scenario {str(path)!r}: {exc}") from None
     try:
+        if not tomllib.loads(text):
+            raise ScenarioError(
+                "the file holds no keys, so it would run the paper's mission under the name "
+                f'{path.stem!r}; to use every default on purpose write name = "..." in it'
+            )
         return parse_scenario(text, name=path.stem)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path.name}: not valid TOML: {exc}") from None
     except ScenarioError as exc:
         raise ScenarioError(f"{path.name}: {exc}") from None

@@ -47,6 +47,7 @@ def test_second_run_needs_overwrite(tmp_path, small_scenario_file, capsys):
         ("[sensor]\nsound_speed = -1.0\n", "sensor.sound_speed"),
         ("[fleet]\nwhatever = 1\n", "fleet.whatever"),
         ("[control\n", "not valid TOML"),
+        ("# nothing but a comment\n", "holds no keys"),
     ],
 )
 def test_bad_scenario_is_one_line_and_exit_2(tmp_path, content, fragment, capsys):
@@ -90,3 +91,26 @@ def test_version_and_run_help_describe_every_option(capsys):
     text = " ".join(capsys.readouterr().out.split())
     for fragment in ("--strategy", "lawnmower: the planned", "--seed", "(default: 0)", "--out"):
         assert fragment in text
+
+
+def test_a_refused_or_interrupted_run_leaves_no_folder_behind(
+    tmp_path, small_scenario_file, capsys, monkeypatch
+):
+    out = tmp_path / "new" / "deeper"
+    with pytest.raises(SystemExit) as exit_info:  # argparse refuses it: nothing is created
+        main(["run", str(small_scenario_file), "--out", str(out), "--seed", "-1"])
+    assert exit_info.value.code == 2 and "a seed is an integer >= 0" in capsys.readouterr().err
+    assert not (tmp_path / "new").exists()
+
+    # Ctrl-C during the mission, after the folder was made: the folders it made are removed
+    def interrupted_mission(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sonarsim.cli, "run_mission", interrupted_mission)
+    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 130
+    assert "no partial run file" in capsys.readouterr().err
+    assert not (tmp_path / "new").exists()
+    existing = tmp_path / "kept"
+    existing.mkdir()
+    assert main(["run", str(small_scenario_file), "--out", str(existing), "--no-progress"]) == 130
+    assert existing.is_dir()  # a folder that was there before is left alone
