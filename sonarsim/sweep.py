@@ -23,6 +23,7 @@ to every run file.
 """
 
 import dataclasses
+import difflib
 import hashlib
 import itertools
 import os
@@ -79,10 +80,18 @@ def _base_scenario(base, spec_dir):
     return load_scenario(spec_dir / base)
 
 
+def _scenario_keys():
+    return [
+        f"{table}.{f.name}" for table, config in TABLES.items() for f in dataclasses.fields(config)
+    ]
+
+
 def _override(scenario, dotted, value):
     table, _, key = dotted.partition(".")
     if table not in TABLES or key not in {f.name for f in dataclasses.fields(TABLES[table])}:
-        raise SweepSpecError(f"{dotted!r}: not a scenario key (table.key, e.g. fleet.n_vehicles)")
+        likely = difflib.get_close_matches(dotted, _scenario_keys(), n=1, cutoff=0.6)
+        hint = f"; did you mean {likely[0]!r}?" if likely else " (table.key, e.g. fleet.n_vehicles)"
+        raise SweepSpecError(f"{dotted!r}: not a scenario key{hint}")
     if isinstance(value, list):
         value = tuple(value)
     section = dataclasses.replace(getattr(scenario, table), **{key: value})
@@ -139,7 +148,7 @@ def load_sweep_spec(path):
         scenario = _base_scenario(str(base), path.parent)
         for key, value in fixed.items():
             scenario = _override(scenario, key, value)
-    except ScenarioError as exc:
+    except (ScenarioError, SweepSpecError) as exc:
         raise SweepSpecError(f"{path.name}: base or [set]: {exc}") from None
     keys = tuple(grid)
     runs = []
@@ -149,7 +158,7 @@ def load_sweep_spec(path):
         try:
             for key, value in parameters.items():
                 variant = _override(variant, key, value)
-        except (ScenarioError, TypeError) as exc:
+        except (ScenarioError, SweepSpecError, TypeError) as exc:
             raise SweepSpecError(f"{path.name}: grid {parameters}: {exc}") from None
         text = variant.to_toml()
         for seed in seeds:

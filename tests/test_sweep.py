@@ -173,3 +173,11 @@ def test_sweep_on_an_existing_scheduler(tmp_path):
             spec, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False
         )
     assert len(read_index(index)["file"]) == 2
+
+
+def test_a_misspelt_key_names_the_spec_file_and_the_likely_key(tmp_path):
+    for table in ("set", "grid"):
+        value = "1500" if table == "set" else "[1500, 3000]"
+        text = f'name = "typo"\n[{table}]\n"control.cstar" = {value}\n'
+        with pytest.raises(SweepSpecError, match=r"spec\.toml: .*did you mean 'control\.c_star'"):
+            load_sweep_spec(write_spec(tmp_path, text=text))
