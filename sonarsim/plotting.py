@@ -211,7 +211,7 @@ def plot_profile(path, result):
         ".",
         ms=1.0,
         color="0.7",
-        label=f"soundings ({valid.sum()} of {valid.size} valid)",
+        label=_soundings_label(valid, result.scenario.imaging.detector),
         rasterized=True,
     )
     ax.plot(result.domain_x, result.domain_z, color="saddlebrown", lw=1.5, label="actual seabed")
@@ -242,17 +242,23 @@ def plot_profile(path, result):
         f"noise {scenario.imaging.noise_level:g})",
         fontsize=9,
     )
+    ax.legend(loc="upper center", fontsize=7)
     if kink_x.size:  # the kink up close: where the soundings are biased and the line is not
-        ax.legend(loc="lower right", fontsize=7)
         _draw_kink_inset(ax, result, profile, kink_x[0], kink_z[0])
-    else:
-        ax.legend(loc="upper center", fontsize=7)
     return _save(figure, path)
+
+
+def _soundings_label(valid, detector):
+    """Legend text of the soundings: how many beams gave one, and why the others did not."""
+    why = "no echo above noise"
+    if detector == "phase":
+        why += ",\nor no phase zero in the main lobe"
+    return f"soundings: {valid.sum()} of {valid.size} beams\n(others: {why})"
 
 
 def _draw_kink_inset(ax, result, profile, kink_x, kink_z, half_width=1.5):
     imaging = result.imaging
-    inset = ax.inset_axes([0.35, 0.52, 0.3, 0.38])  # between the sides of a V, above its apex
+    inset = ax.inset_axes([0.7, 0.05, 0.28, 0.27])  # lower right: under a V's side
     near = np.isfinite(imaging.sounding_x) & (np.abs(imaging.sounding_x - kink_x) < half_width)
     inset.plot(
         imaging.sounding_x[near],
