@@ -4,6 +4,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -168,21 +169,39 @@ def snapshot_indices(snapshot_time, count=5):
     return np.unique(np.searchsorted(snapshot_time, wanted).clip(0, len(snapshot_time) - 1))
 
 
+COVERAGE_FLOOR = 1e-3
+"""P / C* below this is drawn at it on Fig. 7's log axis (P = 0 before the first pass)."""
+
+
 def draw_coverage(ax, result):
-    colors = ("0.8", "0.6", "0.4", "0.2", "k")
+    """P / C* on a log axis (so that P >= C* everywhere is visible at a glance), the snapshots
+    in a sequential map from early (light) to late (dark), the final least P / C* marked."""
     picks = snapshot_indices(result.snapshot_time)
-    for color, k in zip(colors[-len(picks) :], picks, strict=True):
+    colours = colormaps["viridis_r"](np.linspace(0.15, 1.0, len(picks)))
+    for colour, k in zip(colours, picks, strict=True):
         ax.plot(
             result.domain_x,
-            result.snapshots[k],
-            color=color,
+            np.maximum(result.snapshots[k] / result.c_star, COVERAGE_FLOOR),
+            color=colour,
             lw=1.0,
             label=f"t = {result.snapshot_time[k]:.0f} s",
         )
-    ax.axhline(result.c_star, color="tab:red", ls="--", lw=0.8, label="C*")
-    ax.set(xlabel="x (m)", ylabel="effective coverage P")
+    ax.axhline(1.0, color="tab:red", ls="--", lw=0.8, label="C*")
+    final = result.coverage / result.c_star
+    least = int(np.argmin(final))
+    ax.plot(
+        result.domain_x[least],
+        max(final[least], COVERAGE_FLOOR),
+        "o",
+        ms=5,
+        mfc="none",
+        color="tab:red",
+        label=f"least at the end: {final[least]:.3f} C* (x = {result.domain_x[least]:.2f} m)",
+    )
+    ax.set_yscale("log")
+    ax.set(xlabel="x (m)", ylabel=f"P / C* (log; below {COVERAGE_FLOOR:g} drawn at it)")
     ax.set_title("Effective coverage at several times", fontsize=9)
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.06), fontsize=7)
 
 
 def plot_coverage(path, result):
