@@ -185,8 +185,7 @@ class Profile:
             z = np.where(
                 x > xs[-1], zs[-1] + (zs[-1] - zs[-2]) / (xs[-1] - xs[-2]) * (x - xs[-1]), z
             )
-        cell = np.searchsorted(self.edges, x, side="right") - 1
-        cell[x == self.edges[-1]] = self.count.shape[0] - 1  # the last edge closes the last cell
+        cell = _cell_index(self.edges, x)
         cell_filled = np.zeros(x.shape, dtype=bool)
         inside = (cell >= 0) & (cell < self.count.shape[0])
         cell_filled[inside] = filled[cell[inside]]
@@ -215,8 +214,7 @@ def grid_profile(x, z, *, edges):
         raise SonarsimInputError("edges must be a strictly increasing 1-D array of >= 2 values")
     keep = np.isfinite(x) & np.isfinite(z)
     x, z = x[keep], z[keep]
-    cell = np.searchsorted(edges, x, side="right") - 1
-    cell[x == edges[-1]] = edges.shape[0] - 2  # the last edge closes the last cell
+    cell = _cell_index(edges, x)
     inside = (cell >= 0) & (cell < edges.shape[0] - 1)
     x, z, cell = x[inside], z[inside], cell[inside]
     n_cells = edges.shape[0] - 1
@@ -253,3 +251,11 @@ def _median_line(x, z):
     usable = run > 0
     slope = float(np.median((z[j] - z[i])[usable] / run[usable])) if np.any(usable) else 0.0
     return slope, float(np.median(z - slope * x))
+
+
+def _cell_index(edges, x):
+    """Index of the cell holding each ``x`` (the last edge closes the last cell: the domain's
+    last point lies on it); -1 before the first edge, K after the last."""
+    cell = np.searchsorted(edges, x, side="right") - 1
+    cell[x == edges[-1]] = edges.shape[0] - 2
+    return cell

@@ -46,10 +46,6 @@ SEABED_SHAPES = ("v", "flat")
 
 
 # ---- one rule per kind of value -------------------------------------------------------------
-def _number(value):
-    return is_real(value)
-
-
 def _check(key, value, ok, rule):
     if not ok:
         raise ScenarioError(f"{key} = {value!r}: {rule}")
@@ -58,7 +54,7 @@ def _check(key, value, ok, rule):
 
 def _real(key, value, *, low=None, high=None, low_open=False):
     try:
-        ok = _number(value) and math.isfinite(value)
+        ok = is_real(value) and math.isfinite(value)
     except OverflowError:  # an integer too large for a float
         ok = False
     if ok and low is not None:
@@ -291,7 +287,7 @@ def _failures(key, value, n_vehicles):
     for pair in value:
         ok = isinstance(pair, (list, tuple)) and len(pair) == 2
         ok = ok and is_integer(pair[0])
-        ok = ok and 0 <= pair[0] < n_vehicles and _number(pair[1]) and math.isfinite(pair[1])
+        ok = ok and 0 <= pair[0] < n_vehicles and is_real(pair[1]) and math.isfinite(pair[1])
         _check(key, value, ok and pair[1] >= 0, rule)
         pairs.append((int(pair[0]), float(pair[1])))
     _check(key, value, len({p[0] for p in pairs}) == len(pairs), "lists a vehicle twice")

@@ -87,11 +87,12 @@ def _scenario_keys():
 
 
 def _override(scenario, dotted, value):
-    table, _, key = dotted.partition(".")
-    if table not in TABLES or key not in {f.name for f in dataclasses.fields(TABLES[table])}:
-        likely = difflib.get_close_matches(dotted, _scenario_keys(), n=1, cutoff=0.6)
+    keys = _scenario_keys()
+    if dotted not in keys:
+        likely = difflib.get_close_matches(dotted, keys, n=1, cutoff=0.6)
         hint = f"; did you mean {likely[0]!r}?" if likely else " (table.key, e.g. fleet.n_vehicles)"
         raise SweepSpecError(f"{dotted!r}: not a scenario key{hint}")
+    table, _, key = dotted.partition(".")
     if isinstance(value, list):
         value = tuple(value)
     section = dataclasses.replace(getattr(scenario, table), **{key: value})
