@@ -14,6 +14,7 @@ from .mission import STRATEGIES, run_mission
 from .scenario import PAPER_SCENARIO, load_scenario
 
 RUN_FILE = "mission.h5"
+KEYS_REFERENCE = "docs/scenario_keys.md (or: sonarsim keys)"
 
 
 def _seed(text):
@@ -42,7 +43,8 @@ def _parser():
         "scenario",
         nargs="?",
         default=None,
-        help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name})",
+        help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name}); every key, "
+        f"its unit, default and rule: {KEYS_REFERENCE}",
     )
     run.add_argument("--out", default="out", help="output folder (default: ./out)")
     run.add_argument(
@@ -59,7 +61,12 @@ def _parser():
         "lawnmower: the planned, depth-matched sweep baseline (default: controller)",
     )
     run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
-    run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    run.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar (the bar fills as the coverage error e falls from 1 to 0; "
+        "its time left is a rough extrapolation)",
+    )
     sweep = commands.add_parser(
         "sweep", help="run a grid of scenarios x seeds on Dask; resumable; writes index.h5"
     )
@@ -77,6 +84,14 @@ def _parser():
         help="LocalCluster worker processes (default: the number of cores)",
     )
     sweep.add_argument("--no-progress", action="store_true", help="no progress bar")
+    keys = commands.add_parser(
+        "keys",
+        help="print every scenario key: type, unit, default, rule and meaning",
+        description="The reference of scenario keys, generated from the code that checks them.",
+    )
+    keys.add_argument(
+        "--markdown", action="store_true", help="as the Markdown of docs/scenario_keys.md"
+    )
     commands.add_parser(
         "bench",
         help="the benchmark suite (source checkout only): kernels, twins, peers, floors",
@@ -99,6 +114,14 @@ def _bench(args):
     from benchmarks.suite import main as suite_main
 
     return suite_main(args.options, prog="sonarsim bench")
+
+
+def _keys(args):
+    from .scenario_schema import reference_markdown, reference_text
+    from .scenario_tables import TABLE_DOCS, TABLES
+
+    print(reference_markdown(TABLES, TABLE_DOCS) if args.markdown else reference_text(TABLES))
+    return 0
 
 
 def _sweep(args):
@@ -161,18 +184,20 @@ def _run_into(args, scenario, folder):
     from tqdm import tqdm
 
     duration = scenario.simulation.duration
+    name = f"{scenario.name} seed {args.seed}"
     with tqdm(
-        total=duration,
-        unit="s",
-        desc=f"{scenario.name} seed {args.seed}",
+        total=1.0,
+        desc=f"{name} (compiling kernels unless cached)",
         disable=True if args.no_progress else None,
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} s simulated "
-        "[{elapsed}<{remaining}{postfix}]",
+        bar_format="{desc}: {percentage:3.0f}% of the way to e = 0 |{bar}| "
+        "[{elapsed}<~{remaining}{postfix}]",
     ) as bar:
 
         def progress(time_s, error):
-            bar.update(time_s - bar.n)
-            bar.set_postfix_str(f"e={error:.4f}", refresh=False)
+            if bar.n == 0:
+                bar.set_description_str(name, refresh=False)
+            bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
+            bar.set_postfix_str(f"t = {time_s:.0f}/{duration:g} s, e = {error:.4f}", refresh=False)
 
         result = run_mission(scenario, seed=args.seed, strategy=args.strategy, progress=progress)
     from .plotting import write_mission_figures
@@ -245,7 +270,7 @@ def main(argv=None):
         parser.error(f"unrecognized arguments: {' '.join(options)}")
     args.options = options  # the suite's own options (sonarsim bench ...)
     try:
-        commands = {"run": _run, "sweep": _sweep, "bench": _bench}
+        commands = {"run": _run, "sweep": _sweep, "bench": _bench, "keys": _keys}
         return commands[args.command](args)
     except DyncovInputError as exc:  # every input error of sonarsim and dyncov
         print(f"sonarsim: error: {exc}", file=sys.stderr)

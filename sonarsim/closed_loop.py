@@ -255,16 +255,16 @@ def build_imaging_sensor(scenario, *, seed):
     imaging = scenario.imaging
     array = scenario.line_array()
     rng = np.random.default_rng([seed, 1])
-    half = 0.5 * scenario.seabed.length
+    seabed = scenario.seabed
     scatterers = seabed_scatterers(
-        (-half - 0.5, half + 0.5),
+        (seabed.x_start - 0.5, seabed.x_end + 0.5),
         scenario.seabed.elevation_at,
         spacing=imaging.scatterer_spacing,
         rng=rng,
     )
     config = imaging.ping_config()
-    n_cells = max(1, int(round(scenario.seabed.length / imaging.cell_size)))
-    z_low = float(np.min(scenario.seabed.elevation_at(np.linspace(-half, half, 101))))
+    n_cells = max(1, int(round(seabed.length / imaging.cell_size)))
+    z_low = float(np.min(seabed.elevation_at(np.linspace(seabed.x_start, seabed.x_end, 1001))))
     mosaic_grid = ImageGrid.covering(
         (scenario.fleet.line_start - 2.0, scenario.fleet.line_end + 2.0),
         (
@@ -279,7 +279,7 @@ def build_imaging_sensor(scenario, *, seed):
         ping_config=config,
         line_height=scenario.fleet.line_height,
         ping_every=max(1, int(round(imaging.ping_interval / scenario.simulation.time_step))),
-        cell_edges=np.linspace(-half, half, n_cells + 1),
+        cell_edges=np.linspace(seabed.x_start, seabed.x_end, n_cells + 1),
         prior_elevation=imaging.prior_elevation,
         rng=rng,
         mosaic_grid=mosaic_grid,

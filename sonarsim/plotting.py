@@ -6,14 +6,19 @@ from pathlib import Path
 import numpy as np
 from matplotlib import colormaps
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 
 from dyncov import Mode
 
 from .array import LineArray
 
-VEHICLE_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
 DPI = 120
+FAMILY_ABOVE = 10
+"""Fleets larger than this are drawn as one family (a colour map by vehicle index, one
+collection per panel, no per-vehicle legend): one artist per vehicle does not scale."""
+OVERLAP_BELOW = 1e-3
+"""m: vehicles closer than this after the start-up overlap on a figure's scale."""
 
 
 def _figure(*, width=6.4, height=4.0, **subplots):
@@ -35,7 +40,54 @@ def _single_panel(path, draw, *args):
 
 
 def _color(i):
-    return VEHICLE_COLORS[i % len(VEHICLE_COLORS)]
+    """A distinct colour for each of the first ten series (tab10)."""
+    return colormaps["tab10"](i % 10)
+
+
+def vehicle_colours(n_vehicles):
+    """One colour per vehicle: tab10 up to FAMILY_ABOVE vehicles, else a map by index."""
+    if n_vehicles <= FAMILY_ABOVE:
+        return [_color(i) for i in range(n_vehicles)]
+    return list(colormaps["turbo"](np.linspace(0.05, 0.95, n_vehicles)))
+
+
+def _traces(ax, time, values, *, widths=0.8, label):
+    """One line per vehicle (column of ``values``); one LineCollection for a large fleet."""
+    n_vehicles = values.shape[1]
+    colours = vehicle_colours(n_vehicles)
+    if n_vehicles > FAMILY_ABOVE:
+        stride = max(1, time.shape[0] // 4000)  # a few thousand vertices per trace are enough
+        segments = [
+            np.column_stack([time[::stride], values[::stride, i]]) for i in range(n_vehicles)
+        ]
+        family = f"{label} of {n_vehicles} vehicles (colour: index)"
+        ax.add_collection(LineCollection(segments, colors=colours, linewidths=0.6, label=family))
+        ax.autoscale_view()
+        return
+    widths = np.broadcast_to(widths, (n_vehicles,))
+    for i in range(n_vehicles):
+        ax.plot(time, values[:, i], color=colours[i], lw=widths[i], label=f"{label}{i + 1}")
+
+
+def _overlap_note(ax, result):
+    """Say so on the figure when the fleet has collapsed (traces drawn over one another)."""
+    gap = result.min_separation
+    if np.isfinite(gap) and gap < OVERLAP_BELOW:
+        ax.text(
+            0.5, 0.97,
+            f"the vehicles are {gap * 1e3:.3g} mm apart after 10 s: their traces lie on one "
+            "another\n(the fleet has collapsed into one vehicle; drawn widest first)",
+            transform=ax.transAxes, ha="center", va="top", fontsize=7,
+            bbox=dict(facecolor="lightyellow", edgecolor="tab:red", lw=0.6),
+        )  # fmt: skip
+
+
+def _collapse_widths(result):
+    """Widest first, so that vehicles on one another stay visible as nested lines."""
+    n_vehicles = result.positions.shape[1]
+    if n_vehicles > FAMILY_ABOVE or not (result.min_separation < OVERLAP_BELOW):
+        return 0.8
+    return np.linspace(3.5, 0.8, n_vehicles)
 
 
 def draw_beam_pattern(ax, array):
@@ -81,17 +133,21 @@ def draw_deployment(ax, result):
     )
     array = scenario.line_array()
     half_width = math.asin(0.443 * array.wavelength / (array.n_elements * array.spacing))
-    for i, q in enumerate(result.positions[0]):
-        depth = line - np.interp(q, x, z)
-        reach = depth * math.tan(5 * half_width)
-        ax.fill(
-            [q, q - reach, q + reach],
-            [line, line - depth, line - depth],
-            color=_color(i),
-            alpha=0.25,
-            lw=0,
-        )
-        ax.plot(q, line, marker="v", ms=10, color=_color(i), ls="", label=f"vehicle {i + 1}")
+    start = result.positions[0]
+    depth = line - np.interp(start, x, z)
+    reach = depth * math.tan(5 * half_width)
+    colours = vehicle_colours(start.shape[0])
+    wedges = [
+        [(q, line), (q - r, line - d), (q + r, line - d)]
+        for q, r, d in zip(start, reach, depth, strict=True)
+    ]
+    ax.add_collection(PolyCollection(wedges, facecolors=colours, alpha=0.25, linewidths=0))
+    if start.shape[0] > FAMILY_ABOVE:
+        ax.scatter(start, np.full_like(start, line), c=colours, marker="v", s=30, zorder=3,
+                   label=f"{start.shape[0]} vehicles (colour: index)")  # fmt: skip
+    else:
+        for i, q in enumerate(start):
+            ax.plot(q, line, marker="v", ms=10, color=colours[i], ls="", label=f"vehicle {i + 1}")
     ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
     ax.set_title("Initial deployment (beam wedge drawn 5× the -3 dB half-width)", fontsize=9)
     ax.legend(loc="lower left", fontsize=7)
@@ -103,21 +159,26 @@ def plot_deployment(path, result):
 
 
 def draw_controls(ax, result):
-    for i in range(result.controls.shape[1]):
-        ax.plot(result.time, result.controls[:, i], color=_color(i), lw=0.8, label=f"u{i + 1}")
+    _traces(ax, result.time, result.controls, widths=_collapse_widths(result), label="u")
     ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
     ax.set_title("Control effort", fontsize=9)
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7)
 
 
 def draw_positions(ax, result):
-    for i in range(result.positions.shape[1]):
-        q = result.positions[:, i]
-        perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
-        ax.plot(result.time, q, color=_color(i), lw=0.8, label=f"q{i + 1}")
-        ax.plot(result.time, perturbed, color=_color(i), lw=2.5, alpha=0.35)
+    _traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
+    if result.positions.shape[1] <= FAMILY_ABOVE:
+        colours = vehicle_colours(result.positions.shape[1])
+        for i in range(result.positions.shape[1]):
+            q = result.positions[:, i]
+            perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
+            ax.plot(result.time, perturbed, color=colours[i], lw=2.5, alpha=0.35)
+        title = "Positions (thick: perturbation law (8))"
+    else:
+        title = "Positions"
     ax.set(xlabel="time (s)", ylabel="position q_i (m)")
-    ax.set_title("Positions (thick: perturbation law (8))", fontsize=9)
+    ax.set_title(title, fontsize=9)
+    _overlap_note(ax, result)
 
 
 def plot_controls(path, result):
@@ -187,7 +248,10 @@ def draw_coverage(ax, result):
             label=f"t = {result.snapshot_time[k]:.0f} s",
         )
     ax.axhline(1.0, color="tab:red", ls="--", lw=0.8, label="C*")
-    final = result.coverage / result.c_star
+    final = result.true_coverage / result.c_star
+    if result.imaging is not None:  # the snapshots are what the controller credited
+        ax.plot(result.domain_x, np.maximum(final, COVERAGE_FLOOR), color="k", ls=":", lw=1.0,
+                label="on the true seabed, at the end")  # fmt: skip
     least = int(np.argmin(final))
     ax.plot(
         result.domain_x[least],
@@ -196,7 +260,8 @@ def draw_coverage(ax, result):
         ms=5,
         mfc="none",
         color="tab:red",
-        label=f"least at the end: {final[least]:.3f} C* (x = {result.domain_x[least]:.2f} m)",
+        label=f"least at the end{' (true seabed)' if result.imaging is not None else ''}: "
+        f"{final[least]:.3f} C* (x = {result.domain_x[least]:.2f} m)",
     )
     ax.set_yscale("log")
     ax.set(xlabel="x (m)", ylabel=f"P / C* (log; below {COVERAGE_FLOOR:g} drawn at it)")

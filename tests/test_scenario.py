@@ -131,7 +131,8 @@ values = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=8),
     st.lists(st.floats(min_value=-50, max_value=50), max_size=4),
-    st.sampled_from(["v", "flat", "nearest", "fleet_aware"]),
+    st.sampled_from(["v", "flat", "slope", "step", "sine", "profile", "nearest", "fleet_aware"]),
+    st.lists(st.lists(st.floats(min_value=-50, max_value=50), min_size=2, max_size=2), max_size=5),
 )
 
 
@@ -188,3 +189,71 @@ def test_fuzzed_text_loads_or_raises_scenario_error(text):
         parse_scenario(text)
     except ScenarioError:
         pass
+
+
+# ---- the reference of scenario keys is generated from the tables and enforced by them ----
+def test_the_shipped_reference_is_in_sync_with_the_code():
+    from pathlib import Path
+
+    from sonarsim.scenario_schema import reference_markdown
+    from sonarsim.scenario_tables import TABLE_DOCS
+
+    shipped = Path(__file__).parent.parent / "docs" / "scenario_keys.md"
+    expected = reference_markdown(TABLES, TABLE_DOCS) + "\n"
+    assert shipped.read_text(encoding="utf-8") == expected, "run: sonarsim keys --markdown"
+    for table, config in TABLES.items():
+        for field in config.__dataclass_fields__.values():
+            assert field.metadata["doc"], f"{table}.{field.name} has no meaning written"
+            assert f"| `{field.name}` |" in expected
+
+
+def bounded_keys():
+    """(dotted key, a value just past each plain numeric bound) for every such key."""
+    for table, config in TABLES.items():
+        for field in config.__dataclass_fields__.values():
+            meta = field.metadata
+            if meta["kind"] not in ("real", "integer") or meta["rule"] is not None:
+                continue
+            for side in ("low", "high"):
+                bound = meta[side]
+                if not isinstance(bound, (int, float)):
+                    continue
+                inclusive = not (side == "low" and meta["low_open"])
+                if meta["kind"] == "integer":
+                    value = bound - 1 if side == "low" else bound + 1
+                else:
+                    step = max(1e-9, abs(bound) * 1e-9)
+                    value = bound - step if side == "low" else bound + step
+                    if not inclusive:
+                        value = bound
+                yield f"{table}.{field.name}", value, bound
+
+
+@pytest.mark.parametrize(("dotted", "value", "bound"), list(bounded_keys()))
+def test_every_documented_bound_is_enforced(dotted, value, bound):
+    table, _, name = dotted.partition(".")
+    text = f"[{table}]\n{name} = {value!r}\n"
+    with pytest.raises(ScenarioError, match=dotted.replace(".", r"\.")):
+        parse_scenario(text)
+    # and the bound itself is accepted unless it is an open one
+    field = TABLES[table].__dataclass_fields__[name]
+    if not (field.metadata["low_open"] and bound == field.metadata["low"]):
+        try:
+            parse_scenario(f"[{table}]\n{name} = {bound!r}\n")
+        except ScenarioError as exc:  # only another key's rule may refuse it
+            assert not str(exc).startswith(dotted + " "), exc
+
+
+def test_keys_command_prints_every_key():
+    import contextlib
+    import io
+
+    from sonarsim.cli import main
+
+    buffer = io.StringIO()
+    with contextlib.redirect_stdout(buffer):
+        assert main(["keys"]) == 0
+    text = buffer.getvalue()
+    for table, config in TABLES.items():
+        for name in config.__dataclass_fields__:
+            assert f"{table}.{name} (" in text

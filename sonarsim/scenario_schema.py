@@ -1,0 +1,234 @@
+"""The scenario schema: every key declared once, with its default, unit, rule and meaning.
+
+A scenario table is a frozen dataclass whose fields are made with :func:`key`. The field's
+metadata is the key's whole definition: the loader validates a value with it
+(:func:`validate_table`) and the reference of scenario keys is written from it
+(:func:`reference_markdown`, shipped as docs/scenario_keys.md and printed by
+``sonarsim keys``), so the documentation and the checks cannot disagree.
+
+Kinds of value: ``real`` (a finite number, bounds optional), ``integer`` (bounds required),
+``choice`` (one of a list of strings), ``boolean``, ``text``, and ``custom`` (a list whose
+check lives in code; its rule is stated in words). A bound may be a number or a
+:class:`Bound`: a rule that depends on keys validated earlier (``> imaging.min_range``).
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .checks import is_integer, is_real
+from .errors import ScenarioError
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A bound computed from keys validated before this one.
+
+    Parameters
+    ----------
+    text : str, the bound as the reference and the error message say it
+    value : callable, dict of validated values (by dotted key) -> float
+    """
+
+    text: str
+    value: object
+
+
+def key(default, *, kind, doc, unit="", low=None, high=None, low_open=False, choices=None,
+        type_text=None, rule=None, default_text=None, compare=True):  # fmt: skip
+    """A dataclass field that is a scenario key.
+
+    Parameters
+    ----------
+    default : the value when the key is absent
+    kind : "real", "integer", "choice", "boolean", "text" or "custom"
+    doc : str, what the key means
+    unit : str, the SI unit ("" for a pure number)
+    low, high : float or Bound or None, inclusive bounds (``low_open``: low is exclusive)
+    choices : tuple of str, or a callable returning it (imported late)
+    type_text, rule, default_text : str, override the words the reference prints
+    compare : bool, False for a key that only records where a value came from
+    """
+    metadata = dict(
+        kind=kind, doc=doc, unit=unit, low=low, high=high, low_open=low_open, choices=choices,
+        type_text=type_text, rule=rule, default_text=default_text,
+    )  # fmt: skip
+    return dataclasses.field(default=default, metadata=metadata, compare=compare)
+
+
+def real_rule(*, low=None, high=None, low_open=False):
+    """The metadata of an unnamed real value (a list item) for :func:`check_value`."""
+    return dict(kind="real", low=low, high=high, low_open=low_open, rule=None)
+
+
+def _choices(meta):
+    choices = meta["choices"]
+    return tuple(choices() if callable(choices) else choices)
+
+
+def _bound_text(bound):
+    if isinstance(bound, Bound):
+        return bound.text
+    if float(bound).is_integer() and abs(bound) < 1e15:
+        return f"{int(bound):,}"
+    return f"{bound:g}"
+
+
+def rule_text(meta):
+    """The rule of a key in words (what its error message says)."""
+    if meta["rule"] is not None:
+        return meta["rule"]
+    kind = meta["kind"]
+    if kind == "choice":
+        return f"one of {', '.join(_choices(meta))}"
+    if kind == "boolean":
+        return "true or false"
+    bounds = []
+    if meta["low"] is not None:
+        bounds.append(f"{'>' if meta['low_open'] else '>='} {_bound_text(meta['low'])}")
+    if meta["high"] is not None:
+        bounds.append(f"<= {_bound_text(meta['high'])}")
+    if kind == "integer":
+        return f"an integer {' and '.join(bounds)}"
+    return "a finite number" + (f" {' and '.join(bounds)}" if bounds else "")
+
+
+def _resolve(bound, known):
+    return bound.value(known) if isinstance(bound, Bound) else bound
+
+
+def check_value(dotted, value, meta, known):
+    """``value`` of key ``dotted`` converted to its type, or ScenarioError naming the key."""
+    kind = meta["kind"]
+    if kind == "choice":
+        ok = isinstance(value, str) and value in _choices(meta)
+    elif kind == "boolean":
+        ok = isinstance(value, (bool, np.bool_))
+    elif kind == "text":
+        ok = isinstance(value, str) and bool(value.strip())
+    elif kind in ("real", "integer"):
+        try:
+            ok = is_real(value) and math.isfinite(value)
+        except OverflowError:  # an integer too large for a float
+            ok = False
+        if kind == "integer":
+            ok = ok and is_integer(value)
+        low, high = _resolve(meta["low"], known), _resolve(meta["high"], known)
+        if ok and low is not None:
+            ok = value > low if meta["low_open"] else value >= low
+        if ok and high is not None:
+            ok = value <= high
+    else:
+        raise TypeError(f"{dotted}: a custom key is checked by its table's own code")
+    if not ok:
+        raise ScenarioError(f"{dotted} = {value!r}: must be {rule_text(meta)}")
+    if kind == "real":
+        return float(value)
+    if kind == "integer":
+        return int(value)
+    if kind == "boolean":
+        return bool(value)
+    return value
+
+
+def validate_table(table, config_class, raw, known, custom=None):
+    """Validate one scenario table into ``config_class``.
+
+    Parameters
+    ----------
+    table : str, the table's name ("seabed", ...)
+    config_class : the table's dataclass (fields made with :func:`key`)
+    raw : dict, the table as read from TOML
+    known : dict, dotted key -> validated value of every key checked so far; updated
+    custom : dict, field name -> callable(dotted, value, known) for the ``custom`` keys, and
+        for keys whose value is decided by other keys (called with the raw value or None)
+    """
+    custom = custom or {}
+    defaults = config_class()
+    for field in dataclasses.fields(config_class):
+        dotted = f"{table}.{field.name}"
+        value = raw.get(field.name, getattr(defaults, field.name))
+        if field.name in custom:
+            value = custom[field.name](dotted, raw.get(field.name), known)
+        elif value is not None:
+            value = check_value(dotted, value, field.metadata, known)
+        known[dotted] = value
+    # a check may settle an earlier key too (a profile file gives seabed.points)
+    return config_class(
+        **{f.name: known[f"{table}.{f.name}"] for f in dataclasses.fields(config_class)}
+    )
+
+
+def _type_text(meta):
+    if meta["type_text"] is not None:
+        return meta["type_text"]
+    return {"real": "number", "integer": "integer", "choice": "string", "boolean": "boolean",
+            "text": "string"}[meta["kind"]]  # fmt: skip
+
+
+def _default_text(field):
+    meta = field.metadata
+    if meta["default_text"] is not None:
+        return meta["default_text"]
+    value = field.default
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, tuple):
+        return "[" + ", ".join(f"{v:g}" for v in value) + "]" if value else "[]"
+    if value is None:
+        return "none"
+    return f"{value:g}"
+
+
+def reference_rows(tables):
+    """One row per scenario key: (table.key, type, unit, default, rule, meaning)."""
+    rows = []
+    for table, config_class in tables.items():
+        for field in dataclasses.fields(config_class):
+            meta = field.metadata
+            rows.append((
+                f"{table}.{field.name}", _type_text(meta), meta["unit"] or "–",
+                _default_text(field), rule_text(meta), meta["doc"],
+            ))  # fmt: skip
+    return rows
+
+
+def reference_markdown(tables, table_docs):
+    """The reference of every scenario key, as Markdown (docs/scenario_keys.md)."""
+    lines = [
+        "# Scenario keys",
+        "",
+        "Generated from the scenario tables in `sonarsim/scenario_tables.py` by",
+        "`sonarsim keys --markdown`; a test checks that this file is in sync with the code.",
+        "Every key is optional: an absent key takes its default (the paper's value, or this",
+        "project's choice where the paper is silent: see MODEL.md). A bad value stops the run",
+        "with one line naming the key, the value and this rule.",
+        "",
+    ]
+    rows = reference_rows(tables)
+    for table in tables:
+        lines += [f"## [{table}]", "", table_docs[table], ""]
+        lines += [
+            "| key | type | unit | default | rule | meaning |",
+            "| --- | --- | --- | --- | --- | --- |",
+        ]
+        for row in rows:
+            if row[0].startswith(table + "."):
+                name = row[0].partition(".")[2]
+                cells = [f"`{name}`", *row[1:]]
+                lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def reference_text(tables):
+    """The reference as plain text for a terminal (``sonarsim keys``)."""
+    out = []
+    for name, type_text, unit, default, rule, doc in reference_rows(tables):
+        unit_text = "" if unit == "–" else f" [{unit}]"
+        out.append(f"{name} ({type_text}{unit_text}) default {default}; {rule}\n    {doc}")
+    return "\n".join(out)

@@ -1,0 +1,543 @@
+"""The six tables of a scenario file, each key declared once (see scenario_schema).
+
+The defaults are the paper's mission, or this project's choice where the paper is silent
+(MODEL.md). ``validate_tables`` checks a raw TOML dict table by table, in the order that the
+cross-key rules need (the seabed before the fleet's line, the sensor before the imaging band).
+"""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from dyncov.config import LAWS, TARGET_SELECTIONS
+
+from .checks import is_integer, is_real
+from .errors import ScenarioError
+from .scenario_schema import Bound, check_value, key, real_rule, validate_table
+from .seabed_shapes import SEABED_SHAPES, checked_points, elevation, read_profile_file
+
+MAX_VEHICLES = 100
+"""Largest fleet: the figures draw every vehicle's trace, and T x N of four arrays is kept."""
+
+MAX_RECORDED_VALUES = 1.6e8
+"""Largest steps x vehicles of a mission (4 GB of recorded positions, controls, modes and
+targets at 25 B each)."""
+
+
+def _key_value(dotted):
+    """A bound that is the value of another key, validated before."""
+    return Bound(dotted, lambda known: known[dotted])
+
+
+def _modes():
+    from .imaging import MODES
+
+    return MODES
+
+
+def _detectors():
+    from .detection import DETECTORS
+
+    return DETECTORS
+
+
+@dataclass(frozen=True)
+class SeabedConfig:
+    """The domain D, the seabed curve under the line (paper §5: the V, slope 2.5, 20 m).
+    Shapes (x0 = origin, z0 = elevation): v z0 + slope |x - x0|; flat z0; slope
+    z0 + slope (x - x0); step z0, and z0 + step_height from x0 on; sine
+    z0 + amplitude sin(2 pi (x - x0) / wavelength); profile straight lines through points (x, z)
+    given in the table or in a CSV, NPY or netCDF file."""
+
+    shape: str = key("v", kind="choice", choices=SEABED_SHAPES, doc="the seabed's shape")
+    slope: float = key(2.5, kind="real", doc="v, slope: dz/dx (v: negative for a ridge)")
+    elevation: float = key(
+        0.0,
+        kind="real",
+        unit="m",
+        doc="z0: v apex, flat depth, slope at x0, step's low side, sine mean",
+    )
+    origin: float = key(
+        0.0, kind="real", unit="m", doc="x0: v apex, slope reference, step edge, sine zero"
+    )
+    step_height: float = key(1.0, kind="real", unit="m", doc="step: rise at x0 (negative: a drop)")
+    amplitude: float = key(1.0, kind="real", unit="m", doc="sine: amplitude")
+    wavelength: float = key(
+        10.0, kind="real", unit="m", low=0.0, low_open=True, doc="sine: wavelength"
+    )
+    points: tuple | None = key(
+        None, kind="custom", unit="m", type_text="list of [x, z]", default_text="none",
+        rule="profile only; >= 2 finite pairs, x strictly increasing",
+        doc="profile: the seabed's vertices (joined by straight lines)",
+    )  # fmt: skip
+    file: str | None = key(
+        None, kind="custom", type_text="path", default_text="none",
+        rule="profile only, instead of points; .csv/.txt (x, z columns), .npy (n, 2) or .nc",
+        doc="profile: a file of vertices, relative to the scenario file "
+        "(the run file keeps the points)",
+        compare=False,
+    )  # fmt: skip
+    center: float = key(
+        0.0, kind="real", unit="m", default_text="0 (profile: the middle of its points)",
+        doc="the domain's middle",
+    )  # fmt: skip
+    length: float = key(
+        20.0, kind="real", unit="m", low=0.0, low_open=True,
+        default_text="20 (profile: the span of its points)",
+        rule="> 0; profile: the domain lies within the points' x span",
+        doc="the domain's length l: D spans center +- l/2",
+    )  # fmt: skip
+    n_points: int = key(
+        2001, kind="integer", low=3, high=10_000_000, doc="domain points (trapezoid weights)"
+    )
+
+    @property
+    def x_start(self):
+        """The domain's left end, m."""
+        return self.center - 0.5 * self.length
+
+    @property
+    def x_end(self):
+        """The domain's right end, m."""
+        return self.center + 0.5 * self.length
+
+    def elevation_at(self, x):
+        """Seabed elevation z_b(x), m."""
+        return elevation(self, x)
+
+
+@dataclass(frozen=True)
+class FleetConfig:
+    """The vehicles and their line z = line_height (default 30 m: not in the paper)."""
+
+    n_vehicles: int = key(2, kind="integer", low=1, high=MAX_VEHICLES, doc="vehicles N")
+    line_height: float = key(
+        30.0, kind="real", unit="m", rule="a finite number above every seabed point",
+        doc="the line's height z_line",
+    )  # fmt: skip
+    line_start: float | None = key(
+        None, kind="custom", unit="m", type_text="number", default_text="the seabed's left end",
+        rule="a finite number", doc="the line's left end",
+    )  # fmt: skip
+    line_end: float | None = key(
+        None, kind="custom", unit="m", type_text="number", default_text="the seabed's right end",
+        rule="> fleet.line_start, at most 10,000 km longer", doc="the line's right end",
+    )  # fmt: skip
+    initial_positions: tuple | None = key(
+        None, kind="custom", unit="m", type_text="list of numbers",
+        default_text="uniform random on the line, from the seed",
+        rule="one per vehicle, on the line", doc="the vehicles' starting positions",
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SensorConfig:
+    """The 40-element line array of paper §5."""
+
+    n_elements: int = key(40, kind="integer", low=2, high=10_000, doc="array elements N_s")
+    spacing: float = key(
+        1.5e-3, kind="real", unit="m", low=0.0, low_open=True, doc="element spacing d"
+    )
+    frequency: float = key(500e3, kind="real", unit="Hz", low=0.0, low_open=True, doc="carrier f")
+    sound_speed: float = key(
+        1500.0, kind="real", unit="m/s", low=0.0, low_open=True, doc="sound speed c"
+    )
+    steering_angle: float = key(
+        0.0,
+        kind="real",
+        unit="deg",
+        low=-89.0,
+        high=89.0,
+        doc="the coverage beam's steering from nadir",
+    )
+
+
+@dataclass(frozen=True)
+class ControlConfig:
+    """Controller gains and switching rules (paper §4; MODEL.md §3)."""
+
+    c_star: float = key(
+        6000.0, kind="real", low=0.0, low_open=True, doc="required coverage C* (units of P)"
+    )
+    exponent: float = key(2.0, kind="real", low=1.0, low_open=True, doc="penalty exponent n")
+    nominal_gain: float = key(
+        0.05, kind="real", unit="m/s", low=0.0, low_open=True, doc="k of law (7)"
+    )
+    perturbation_gain: float = key(
+        0.05, kind="real", unit="1/s", low=0.0, low_open=True, doc="k-bar of law (8)"
+    )
+    saturate: bool = key(
+        True, kind="boolean", doc="clip |u| to max_speed (false: the literal laws)"
+    )
+    max_speed: float = key(2.0, kind="real", unit="m/s", low=0.0, low_open=True, doc="speed limit")
+    stall_speed: float = key(
+        1e-3, kind="real", unit="m/s", low=0.0, doc="a slower nominal command has stalled"
+    )
+    footprint_fraction: float = key(
+        0.5,
+        kind="real",
+        low=0.0,
+        low_open=True,
+        high=0.999,
+        doc="footprint W: rate >= this x peak rate",
+    )
+    target_selection: str = key(
+        "nearest",
+        kind="choice",
+        choices=TARGET_SELECTIONS,
+        doc="paper: nearest; fleet_aware skips claimed points",
+    )
+    claim_radius: float = key(
+        1.0, kind="real", unit="m", low=0.0, doc="fleet_aware: radius of a claim"
+    )
+    law: str = key(
+        "paper", kind="choice", choices=LAWS, doc="paper: laws (7)+(8); front: dyncov.front"
+    )
+    coverage_margin: float = key(
+        0.01, kind="real", low=0.0, high=1.0, doc="front: aim at C* (1 + margin)"
+    )
+    min_separation: float = key(
+        0.2, kind="real", unit="m", low=0.0, doc="front: least gap between vehicles"
+    )
+    failures: tuple = key(
+        (), kind="custom", type_text="list of [vehicle, time]", unit="–, s",
+        rule="vehicle index 0..N-1 listed once, time >= 0", doc="vehicles lost at those times",
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """Time stepping (defaults: dt = 0.01 s, not in the paper)."""
+
+    time_step: float = key(
+        0.01, kind="real", unit="s", low=0.0, low_open=True, high=10.0, doc="Euler step dt"
+    )
+    duration: float = key(
+        1200.0, kind="real", unit="s", low=_key_value("simulation.time_step"),
+        low_open=True,
+        rule="> simulation.time_step; at most 5e7 steps, and steps x vehicles <= 1.6e8",
+        doc="time limit (the run stops at e = 0)",
+    )  # fmt: skip
+    snapshot_interval: float = key(
+        5.0, kind="real", unit="s", low=0.0, low_open=True, doc="P kept every ..."
+    )
+
+
+@dataclass(frozen=True)
+class ImagingConfig:
+    """Imaging in the loop (none of it is in the paper). Defaults favour speed for closed-loop
+    missions: complex-baseband eq. 2 beams, 2 deg steps, scatterers every 5 mm (still >= 1.5
+    per range-resolution cell); the split-aperture detector; the paper's sensor noise."""
+
+    enabled: bool = key(
+        False,
+        kind="boolean",
+        doc="false: the controller knows the seabed (paper); true: only its soundings",
+    )
+    mode: str = key(
+        "baseband",
+        kind="choice",
+        choices=_modes,
+        doc="signal, iq: element signals; beam, baseband: eq. 2",
+    )
+    detector: str = key(
+        "phase",
+        kind="choice",
+        choices=_detectors,
+        doc="range per beam: peak (paper), centroid, phase",
+    )
+    noise_level: float = key(
+        0.5, kind="real", low=0.0, high=100.0, doc="noise sigma / RMS seabed echo"
+    )
+    angles: tuple = key(
+        (-45.0, 45.0, 2.0), kind="custom", unit="deg", type_text="[start, stop, step]",
+        rule="-89 <= start <= stop <= 89, 0 < step <= 90, at most 2000 beams",
+        doc="steering angles",
+    )  # fmt: skip
+    min_range: float = key(
+        2.0, kind="real", unit="m", low=0.0, low_open=True, doc="echo gate start"
+    )
+    max_range: float = key(
+        35.0, kind="real", unit="m", low=_key_value("imaging.min_range"),
+        low_open=True, high=1000.0, doc="echo gate end",
+    )  # fmt: skip
+    bandwidth: float = key(
+        100e3, kind="real", unit="Hz", low=0.0, low_open=True,
+        high=Bound("1.9 sensor.frequency", lambda known: 1.9 * known["sensor.frequency"]),
+        doc="pulse bandwidth B",
+    )  # fmt: skip
+    sample_rate: float = key(
+        5e6, kind="real", unit="Hz", low_open=True, high=1e9,
+        low=Bound("2 (sensor.frequency + imaging.bandwidth)",
+                  lambda k: 2 * (k["sensor.frequency"] + k["imaging.bandwidth"])),
+        doc="RF sampling rate (signal, iq)",
+    )  # fmt: skip
+    baseband_rate: float = key(
+        500e3, kind="real", unit="Hz", low_open=True, high=1e9,
+        low=_key_value("imaging.bandwidth"), doc="complex baseband rate",
+    )  # fmt: skip
+    ping_interval: float = key(
+        1.0, kind="real", unit="s", high=1e6,
+        low=_key_value("simulation.time_step"), doc="time between pings",
+    )  # fmt: skip
+    scatterer_spacing: float = key(
+        0.005, kind="real", unit="m", low=1e-4, high=1.0, doc="seabed scatterer spacing"
+    )
+    cell_size: float = key(
+        0.25, kind="real", unit="m", low=1e-3, high=100.0, doc="profile cell width"
+    )
+    prior_elevation: float = key(
+        0.0, kind="real", unit="m", doc="seabed assumed where no sounding yet"
+    )
+    mosaic_resolution: float = key(
+        0.05, kind="real", unit="m", low=1e-3, high=10.0, doc="mosaic pixel size"
+    )
+    store_envelopes: bool = key(
+        False, kind="boolean", doc="keep every ping's beam envelopes in the run file"
+    )
+    range_gating: bool = key(
+        True, kind="boolean", doc="signal, iq: process only samples where echoes arrive"
+    )
+
+    def ping_config(self):
+        """The PingConfig of each ping."""
+        from .imaging import PingConfig
+
+        return PingConfig(
+            mode=self.mode,
+            sample_rate=self.sample_rate,
+            bandwidth=self.bandwidth,
+            angles_deg=self.angles,
+            min_range=self.min_range,
+            max_range=self.max_range,
+            noise_level=self.noise_level,
+            detector=self.detector,
+            baseband_rate=self.baseband_rate,
+            range_gating=self.range_gating,
+        )
+
+
+TABLES = {
+    "seabed": SeabedConfig,
+    "fleet": FleetConfig,
+    "sensor": SensorConfig,
+    "control": ControlConfig,
+    "simulation": SimulationConfig,
+    "imaging": ImagingConfig,
+}
+TABLE_DOCS = {name: " ".join(cls.__doc__.split()) for name, cls in TABLES.items()}
+
+
+# ---- the keys whose check needs more than one rule ------------------------------------------
+def _real(dotted, value):
+    return check_value(dotted, value, real_rule(), {})
+
+
+def _seabed_checks(raw, base_dir):
+    shape = raw.get("shape", "v")
+    profile = shape == "profile"
+
+    def points(dotted, value, known):
+        if value is None:
+            return None
+        if not profile:
+            raise ScenarioError(f'{dotted}: only for seabed.shape = "profile" (shape is {shape!r})')
+        if raw.get("file") is not None:
+            raise ScenarioError(f"{dotted}: give seabed.points or seabed.file, not both")
+        return checked_points(dotted, value)
+
+    def file(dotted, value, known):
+        if value is None:
+            if profile and known["seabed.points"] is None:
+                raise ScenarioError(
+                    'seabed.shape = "profile": give its vertices as seabed.points = [[x, z], ...] '
+                    'or seabed.file = "profile.csv"'
+                )
+            return None
+        if not isinstance(value, str) or not value.strip():
+            raise ScenarioError(f"{dotted} = {value!r}: must be a file path (a string)")
+        if not profile:
+            raise ScenarioError(f'{dotted}: only for seabed.shape = "profile" (shape is {shape!r})')
+        path = Path(value)
+        path = path if path.is_absolute() or base_dir is None else Path(base_dir) / path
+        known["seabed.points"] = checked_points(dotted, read_profile_file(dotted, path))
+        return value
+
+    def center(dotted, value, known):
+        if value is None and profile:
+            first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
+            return 0.5 * (first + last)
+        return _real(dotted, 0.0 if value is None else value)
+
+    def length(dotted, value, known):
+        meta = SeabedConfig.__dataclass_fields__["length"].metadata
+        if not profile:
+            return check_value(dotted, 20.0 if value is None else value, meta, known)
+        first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
+        if value is None:
+            value = (last - first) - 2.0 * abs(known["seabed.center"] - 0.5 * (first + last))
+        value = check_value(dotted, value, meta, known)
+        low, high = known["seabed.center"] - 0.5 * value, known["seabed.center"] + 0.5 * value
+        tolerance = 1e-9 * max(1.0, abs(first), abs(last))
+        if low < first - tolerance or high > last + tolerance:
+            raise ScenarioError(
+                f"{dotted} = {value!r}: the domain [{low:g}, {high:g}] m reaches beyond the "
+                f"profile's points [{first:g}, {last:g}] m"
+            )
+        return value
+
+    return {"points": points, "file": file, "center": center, "length": length}
+
+
+def _fleet_checks(raw, seabed):
+    def line_start(dotted, value, known):
+        return _real(dotted, seabed.x_start if value is None else value)
+
+    def line_end(dotted, value, known):
+        end = _real(dotted, seabed.x_end if value is None else value)
+        start = known["fleet.line_start"]
+        if end <= start:
+            raise ScenarioError(
+                f"{dotted} = {end!r}: must be greater than fleet.line_start = {start!r}"
+            )
+        if end - start > 1e7:
+            raise ScenarioError(f"{dotted} = {end!r}: the line is longer than 10,000 km")
+        return end
+
+    def line_height(dotted, value, known):
+        height = _real(dotted, 30.0 if value is None else value)
+        x = np.linspace(seabed.x_start, seabed.x_end, seabed.n_points)
+        highest = float(np.max(seabed.elevation_at(x)))
+        if seabed.points is not None:
+            vertices = np.asarray(seabed.points)
+            inside = (vertices[:, 0] >= seabed.x_start) & (vertices[:, 0] <= seabed.x_end)
+            highest = max(highest, float(np.max(vertices[inside, 1], initial=-np.inf)))
+        if highest >= height:
+            raise ScenarioError(
+                f"{dotted} = {height!r}: the seabed rises to z = {highest:g} m; "
+                "the line must lie above every seabed point"
+            )
+        return height
+
+    def initial_positions(dotted, positions, known):
+        if positions is None:
+            return None
+        n_vehicles = known["fleet.n_vehicles"]
+        if not isinstance(positions, (list, tuple)) or len(positions) != n_vehicles:
+            raise ScenarioError(
+                f"{dotted} = {positions!r}: must be a list of {n_vehicles} positions (m), "
+                "one per vehicle"
+            )
+        positions = tuple(_real(f"{dotted}[{i}]", p) for i, p in enumerate(positions))
+        start, end = known["fleet.line_start"], known["fleet.line_end"]
+        for i, p in enumerate(positions):
+            if not start <= p <= end:
+                raise ScenarioError(
+                    f"{dotted}[{i}] = {p!r}: vehicle outside the line [{start:g}, {end:g}] m"
+                )
+        return positions
+
+    return {
+        "line_height": line_height,
+        "line_start": line_start,
+        "line_end": line_end,
+        "initial_positions": initial_positions,
+    }
+
+
+def _failures(dotted, value, known):
+    value = () if value is None else value
+    n_vehicles = known["fleet.n_vehicles"]
+    rule = (
+        f"must be a list of [vehicle, time] pairs: an integer index from 0 to {n_vehicles - 1} "
+        "and a failure time >= 0 s"
+    )
+    if not isinstance(value, (list, tuple)):
+        raise ScenarioError(f"{dotted} = {value!r}: {rule}")
+    pairs = []
+    for pair in value:
+        ok = isinstance(pair, (list, tuple)) and len(pair) == 2
+        ok = ok and is_integer(pair[0])
+        ok = ok and 0 <= pair[0] < n_vehicles and is_real(pair[1]) and math.isfinite(pair[1])
+        if not (ok and pair[1] >= 0):
+            raise ScenarioError(f"{dotted} = {value!r}: {rule}")
+        pairs.append((int(pair[0]), float(pair[1])))
+    if len({p[0] for p in pairs}) != len(pairs):
+        raise ScenarioError(f"{dotted} = {value!r}: lists a vehicle twice")
+    return tuple(pairs)
+
+
+def _angles(dotted, value, known):
+    angles = (-45.0, 45.0, 2.0) if value is None else value
+    if not (isinstance(angles, (list, tuple)) and len(angles) == 3):
+        raise ScenarioError(f"{dotted} = {angles!r}: must be [start, stop, step] in degrees")
+
+    def real(i, low, high, low_open=False):
+        rule = real_rule(low=low, high=high, low_open=low_open)
+        return check_value(f"{dotted}[{i}]", angles[i], rule, known)
+
+    start = real(0, -89.0, 89.0)
+    stop = real(1, start, 89.0)
+    step = real(2, 0.0, 90.0, low_open=True)
+    if (stop - start) / step > 2000:
+        raise ScenarioError(f"{dotted} = {angles!r}: more than 2000 beams")
+    return (start, stop, step)
+
+
+def _check_recording(known):
+    steps = known["simulation.duration"] / known["simulation.time_step"]
+    if steps > 5e7:
+        raise ScenarioError(
+            f"simulation.duration = {known['simulation.duration']!r}: {steps:.3g} steps of "
+            f"{known['simulation.time_step']} s is more than 5e7; shorten it or use a longer "
+            "time_step"
+        )
+    n_vehicles = known["fleet.n_vehicles"]
+    if steps * n_vehicles > MAX_RECORDED_VALUES:
+        raise ScenarioError(
+            f"simulation.duration = {known['simulation.duration']!r}: {steps:.3g} steps x "
+            f"{n_vehicles} vehicles would record {steps * n_vehicles:.3g} values per trace, more "
+            f"than {MAX_RECORDED_VALUES:.3g} (about 4 GB); shorten it, use a longer time_step or "
+            "fewer vehicles"
+        )
+
+
+def validate_tables(tables, *, base_dir=None):
+    """The six validated config objects of raw TOML ``tables`` (a dict per table name).
+
+    Parameters
+    ----------
+    tables : dict, table name -> dict of raw values (absent keys take their defaults)
+    base_dir : path or None, where a relative seabed.file is looked for (None: the working
+        folder)
+
+    Returns
+    -------
+    dict, table name -> config object
+    """
+    known = {}
+    seabed = validate_table(
+        "seabed", SeabedConfig, tables["seabed"], known, _seabed_checks(tables["seabed"], base_dir)
+    )
+    sensor = validate_table("sensor", SensorConfig, tables["sensor"], known)
+    simulation = validate_table("simulation", SimulationConfig, tables["simulation"], known)
+    fleet = validate_table(
+        "fleet", FleetConfig, tables["fleet"], known, _fleet_checks(tables["fleet"], seabed)
+    )
+    _check_recording(known)
+    control = validate_table(
+        "control", ControlConfig, tables["control"], known, {"failures": _failures}
+    )
+    imaging = validate_table(
+        "imaging", ImagingConfig, tables["imaging"], known, {"angles": _angles}
+    )
+    return {
+        "seabed": seabed,
+        "fleet": fleet,
+        "sensor": sensor,
+        "control": control,
+        "simulation": simulation,
+        "imaging": imaging,
+    }
