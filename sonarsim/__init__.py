@@ -25,6 +25,7 @@ _LAZY = {
     "read_run": "storage",
     "write_run": "storage",
     "read_index": "sweep",
+    "open_sweep": "sweep",
     "run_sweep": "sweep",
 }
 
@@ -69,6 +70,7 @@ __all__ = [
     "beam_pattern_derivative",
     "load_scenario",
     "open_run",
+    "open_sweep",
     "read_index",
     "run_sweep",
     "parse_scenario",

@@ -316,9 +316,20 @@ def plot_profile(path, result):
     kink_x, kink_z = profile.kinks
     if kink_x.size:
         ax.plot(kink_x, kink_z, "v", ms=6, color="tab:red", label="kink vertex")
+    low, high = float(result.domain_z.min()), float(result.domain_z.max())
+    span = max(high - low, 1.0)  # the seabed's own range, with room for the legend above
+    ylim = (low - 0.1 * span - 0.3, high + 0.8 * span + 0.5)
     ax.set(
-        xlabel="x (m)", ylabel="z (m)", xlim=(result.domain_x[0] - 0.5, result.domain_x[-1] + 0.5)
+        xlabel="x (m)",
+        ylabel="z (m)",
+        xlim=(result.domain_x[0] - 0.5, result.domain_x[-1] + 0.5),
+        ylim=ylim,
     )
+    z = imaging.sounding_z[valid]
+    outside = int(np.count_nonzero((z < ylim[0]) | (z > ylim[1])))
+    if outside:
+        ax.text(0.01, 0.01, f"{outside} sounding{'s' if outside > 1 else ''} beyond the z range shown", fontsize=7,
+                transform=ax.transAxes, color="0.4")  # fmt: skip
     scenario = result.scenario
     ax.set_title(
         f"Actual vs estimated profile: line RMSE {imaging.profile_rmse:.3f} m "
@@ -366,31 +377,47 @@ def _draw_kink_inset(ax, result, profile, kink_x, kink_z, half_width=1.5):
     inset.tick_params(labelsize=6)
 
 
+MASK_BELOW = 0.5
+"""m: the mosaic is masked deeper than this under the detected seabed (echoes there are the
+seabed's sidelobes and noise, blended into a pattern that looks like structure)."""
+
+
 def plot_mosaic(path, result, *, dynamic_range_db=40.0):
-    """The blended range images of all pings, in dB, with the actual seabed drawn over."""
+    """The blended range images of all pings, in dB, cropped to the insonified area around the
+    seabed and masked below the detected seabed, with the actual seabed drawn over."""
+    from matplotlib.patches import Patch
+
     imaging = result.imaging
     image = np.asarray(imaging.mosaic, dtype=np.float64)
     finite = np.isfinite(image) & (image > 0)
     reference = np.percentile(image[finite], 99.5) if np.any(finite) else 1.0
     with np.errstate(divide="ignore", invalid="ignore"):
         level = 20 * np.log10(np.where(finite, image, np.nan) / reference)
-    figure, ax = _figure(width=7.0, height=5.5)
     x, z = imaging.mosaic_x, imaging.mosaic_z
-    shown = ax.imshow(
-        level,
-        origin="lower",
-        extent=(x[0], x[-1], z[0], z[-1]),
-        cmap="inferno",
-        vmin=-dynamic_range_db,
-        vmax=0.0,
-        aspect="equal",
-        interpolation="nearest",
-    )
+    detected = imaging.profile.elevation_at(x, np.nan)  # the estimate, not the truth
+    below = z[:, None] < (detected - MASK_BELOW)[None, :]
+    level[below & finite] = np.nan
+    masked = np.zeros(level.shape + (4,))
+    masked[below & finite] = (0.8, 0.8, 0.8, 1.0)
+    figure, ax = _figure(width=7.0, height=5.0)
+    extent = (x[0], x[-1], z[0], z[-1])
+    cmap = colormaps["inferno"].with_extremes(bad=(0, 0, 0, 0))
+    shown = ax.imshow(level, origin="lower", extent=extent, cmap=cmap, vmin=-dynamic_range_db,
+                      vmax=0.0, aspect="equal", interpolation="nearest")  # fmt: skip
+    ax.imshow(masked, origin="lower", extent=extent, aspect="equal", interpolation="nearest")
     ax.plot(result.domain_x, result.domain_z, color="cyan", lw=0.6, ls="--", label="actual seabed")
+    columns = np.flatnonzero(finite.any(axis=0))
+    seabed_low, seabed_high = float(result.domain_z.min()), float(result.domain_z.max())
+    if columns.size:
+        ax.set_xlim(x[columns[0]], x[columns[-1]])
+    ax.set_ylim(max(z[0], seabed_low - 2.0), min(z[-1], seabed_high + 0.5 * (z[-1] - seabed_high)))
     figure.colorbar(shown, ax=ax, label="echo level (dB re 99.5th percentile)", shrink=0.8)
     ax.set(xlabel="x (m)", ylabel="z (m)")
     ax.set_title(f"Mosaic of {imaging.ping_time.size} pings (weighted blend)", fontsize=9)
-    ax.legend(loc="upper center", fontsize=7)
+    handles, _ = ax.get_legend_handles_labels()
+    handles.append(Patch(color=(0.8, 0.8, 0.8), label=f"> {MASK_BELOW:g} m below the detected "
+                         "seabed: masked (sidelobes and noise)"))  # fmt: skip
+    ax.legend(handles=handles, loc="upper center", fontsize=7)
     return _save(figure, path)
 
 

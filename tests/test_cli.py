@@ -114,3 +114,30 @@ def test_a_refused_or_interrupted_run_leaves_no_folder_behind(
     existing.mkdir()
     assert main(["run", str(small_scenario_file), "--out", str(existing), "--no-progress"]) == 130
     assert existing.is_dir()  # a folder that was there before is left alone
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.6])
+def test_ctrl_c_while_the_command_starts_prints_one_line(tmp_path, delay):
+    """SIGINT while `import sonarsim` (NumPy, Numba, SciPy) is still loading: one line, no
+    traceback, exit status 130 (or, if it lands before Python's own handler, killed by it)."""
+    import shutil
+    import signal
+    import subprocess
+    import time
+
+    command = shutil.which("sonarsim")
+    assert command, "the sonarsim command is installed with the package"
+    process = subprocess.Popen(
+        [command, "run", "--out", str(tmp_path / "out"), "--no-progress"],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(delay)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert "Traceback" not in stderr, stderr
+    assert process.returncode in (130, -signal.SIGINT), (process.returncode, stderr)
+    if process.returncode == 130:
+        assert len(stderr.strip().splitlines()) == 1 and "interrupted" in stderr
+    assert not (tmp_path / "out").exists()

@@ -54,6 +54,36 @@ def test_sweep_of_12_runs_on_the_local_cluster(tmp_path):
         table["file"], table["fleet.n_vehicles"], table["seed"], strict=True
     ):
         assert runs[name].positions.shape[1] == n_vehicles and runs[name].seed == seed
+    check_xarray_views(tmp_path / "out", table, runs)
+
+
+def check_xarray_views(folder, table, runs):
+    """index.h5 opens in xarray over a named run dimension; open_sweep holds every run."""
+    import warnings
+
+    import numpy as np
+    import xarray as xr
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no phony_dim warning
+        with xr.open_dataset(folder / "index.h5", engine="h5netcdf") as index:
+            assert index["seed"].dims == ("run",) and index.sizes["run"] == 12
+            assert list(index["file"].values) == list(table["file"])
+    swept = sonarsim.open_sweep(folder)
+    assert swept.sizes["run"] == 12 and set(swept["vehicle"].values) == {0, 1}
+    for run_id, name in zip(table["run"], table["file"], strict=True):
+        one = swept.sel(run=run_id)
+        result = runs[name]
+        assert str(one["file"].values) == name
+        steps = result.error.shape[0]
+        np.testing.assert_array_equal(one["error"].values[:steps], result.error)
+        assert np.all(np.isnan(one["error"].values[steps:]))  # padded after its end
+        n_vehicles = result.positions.shape[1]
+        np.testing.assert_array_equal(
+            one["positions"].values[:steps, :n_vehicles], result.positions
+        )
+        cover = np.nan if result.time_to_cover is None else result.time_to_cover
+        np.testing.assert_equal(float(one["time_to_cover"]), cover)
 
 
 def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
