@@ -328,8 +328,8 @@ def plot_profile(path, result):
     z = imaging.sounding_z[valid]
     outside = int(np.count_nonzero((z < ylim[0]) | (z > ylim[1])))
     if outside:
-        ax.text(0.01, 0.01, f"{outside} sounding{'s' if outside > 1 else ''} beyond the z range shown", fontsize=7,
-                transform=ax.transAxes, color="0.4")  # fmt: skip
+        note = f"{outside} sounding{'s' if outside > 1 else ''} beyond the z range shown"
+        ax.text(0.01, 0.01, note, fontsize=7, transform=ax.transAxes, color="0.4")
     scenario = result.scenario
     ax.set_title(
         f"Actual vs estimated profile: line RMSE {imaging.profile_rmse:.3f} m "
