@@ -20,7 +20,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from benchmarks._timing import median_time  # noqa: E402
-from tests import reference  # noqa: E402
+from dyncov import testing as coverage_reference  # noqa: E402
+from sonarsim import testing as reference  # noqa: E402
 
 
 def measure_case(sensor, array, rng, n_vehicles, n_points, repeats):
@@ -45,7 +46,7 @@ def measure_case(sensor, array, rng, n_vehicles, n_points, repeats):
             q, vz, x, z, 0.0, array.half_phase, array.n_elements
         ),
         "step_numba": lambda: accumulator.step(rate, gradient, 0.01),
-        "step_numpy": lambda: reference.coverage_step(
+        "step_numpy": lambda: coverage_reference.coverage_step(
             rate, gradient, weights, coverage0, 6000.0, 2.0, 800.0, 0.01
         ),
     }

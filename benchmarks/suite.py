@@ -76,8 +76,8 @@ class Table:
 
 
 def das_section(table, floor, array, rng, repeats, quick, results):
+    from sonarsim import testing as reference
     from sonarsim.beamforming import delay_and_sum, plane_wave_delays
-    from tests import reference
 
     angles = problems.das_angles()
     # the four-scatterer record (noise-free: the peers' outputs are compared on it)
@@ -162,8 +162,8 @@ def synthesis_section(table, floor, array, rng, repeats, quick, results):
 
 
 def synthesis_case(table, floor, array, pulse, scatterers, repeats, twin, results):
+    from sonarsim import testing as reference
     from sonarsim.echoes import synthesize_echoes
-    from tests import reference
 
     x, z, c = scatterers
     count = x.size

@@ -8,12 +8,12 @@ from .baselines import coverage_time_lower_bound, delivery_rate, simulate_lawnmo
 from .config import ControllerConfig
 from .coverage import CoverageAccumulator, StepIntegrals
 from .domain import Domain, trapezoid_weights
-from .errors import DyncovInputError
+from .errors import DyncovInputError, InputError
 from .fleet import CoverageHistory, SwitchingController, run_fleet, simulate_coverage
 from .laws import nominal_control, perturbation_control, saturate
-from .penalty import normalised_error, penalty, penalty_derivative
 from .sensor import SensorModel
 from .supervisor import Mode, Supervisor
+from .testing import normalised_error, penalty, penalty_derivative
 
 __all__ = [
     "ControllerConfig",
@@ -21,6 +21,7 @@ __all__ = [
     "CoverageHistory",
     "Domain",
     "DyncovInputError",
+    "InputError",
     "Mode",
     "SensorModel",
     "StepIntegrals",

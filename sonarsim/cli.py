@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dyncov import DyncovInputError
+from dyncov.errors import InputError
 
 from .errors import SonarsimInputError
 from .mission import STRATEGIES, run_mission
@@ -272,7 +272,7 @@ def main(argv=None):
     try:
         commands = {"run": _run, "sweep": _sweep, "bench": _bench, "keys": _keys}
         return commands[args.command](args)
-    except DyncovInputError as exc:  # every input error of sonarsim and dyncov
+    except InputError as exc:  # every input error of sonarsim and dyncov
         print(f"sonarsim: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

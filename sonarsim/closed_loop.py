@@ -285,7 +285,7 @@ def build_imaging_sensor(scenario, *, seed):
         mosaic_grid=mosaic_grid,
         local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
         store_envelopes=imaging.store_envelopes,
-        steering_angle=math.radians(scenario.sensor.steering_angle),
+        steering_angle=math.radians(scenario.sensor.steering_angle_deg),
     )
 
 

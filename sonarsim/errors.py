@@ -1,9 +1,10 @@
-"""Errors sonarsim raises for bad input. All are ValueError subclasses."""
+"""Errors sonarsim raises for bad input: all derive from dyncov.errors.InputError (the neutral
+base the command line catches), and so from ValueError."""
 
-from dyncov.errors import DyncovInputError
+from dyncov.errors import InputError
 
 
-class SonarsimInputError(DyncovInputError):
+class SonarsimInputError(InputError):
     """An argument to a sonarsim function is out of range, of the wrong shape or not finite."""
 
 

@@ -5,7 +5,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dyncov import coverage_time_lower_bound, simulate_coverage, simulate_lawnmower
+from dyncov import (
+    CoverageHistory,
+    coverage_time_lower_bound,
+    simulate_coverage,
+    simulate_lawnmower,
+)
 from dyncov.dose import dwell_time_limit
 
 from .errors import SonarsimInputError
@@ -14,57 +19,65 @@ from .scenario import Scenario
 STRATEGIES = ("controller", "lawnmower")
 
 
+HISTORY_FIELDS = (
+    "time",
+    "error",
+    "positions",
+    "controls",
+    "modes",
+    "targets",
+    "coverage",
+    "snapshot_time",
+    "snapshots",
+    "time_to_cover",
+)
+
+
 @dataclass(frozen=True)
 class MissionResult:
     """The outcome of :func:`run_mission`.
 
     Attributes
     ----------
-    scenario : Scenario
+    scenario : Scenario (C* is ``scenario.control.c_star``, also read as ``c_star``)
     seed : int
     strategy : str, "controller" (paper §4) or "lawnmower" (baseline)
-    time : ndarray, shape (T,), s
-    error : ndarray, shape (T,), normalised e(t), e(0) = 1
-    positions : ndarray, shape (T, N), m
-    controls : ndarray, shape (T, N), m/s
-    modes : ndarray, shape (T, N), int8: dyncov.Mode (0 nominal, 1 perturbation, 2 stopped,
-        3 lawnmower)
-    targets : ndarray, shape (T, N), int: domain index of the perturbation target, or -1
+    history : dyncov.CoverageHistory, the simulated mission; its fields are read through this
+        object too: time (T,) s; error (T,) normalised e(t), e(0) = 1; positions, controls
+        (T, N) m, m/s; modes (T, N) int8 dyncov.Mode (0 nominal, 1 perturbation, 2 stopped,
+        3 lawnmower); targets (T, N) int domain index or -1; coverage (M,) P at time[-1];
+        snapshot_time (S,) s and snapshots (S, M); time_to_cover s or None (first e = 0)
     domain_x, domain_z : ndarray, shape (M,), m: the seabed points
-    coverage : ndarray, shape (M,): P at time[-1]
-    snapshot_time : ndarray, shape (S,), s; snapshots : ndarray, shape (S, M): P then
-    c_star : float
-    time_to_cover : float or None, s: first time with e = 0
     time_lower_bound : float, s: the dwell-time limit T_LP (dyncov.dose): no controller of the
         surviving vehicles covers D sooner, travel ignored
+    wall_time : float, s: how long the simulation took
+    imaging : ImagingOutcome or None: soundings, profile and mosaic when [imaging] is enabled
     energy_bound : float, s: the looser bound C* l / (N max R) (dyncov.baselines)
     min_separation : float, m: least gap between two vehicles after the first 10 s (NaN for
         one vehicle)
-    wall_time : float, s: how long the simulation took
-    imaging : ImagingOutcome or None: soundings, profile and mosaic when [imaging] is enabled
     """
 
     scenario: Scenario
     seed: int
     strategy: str
-    time: np.ndarray
-    error: np.ndarray
-    positions: np.ndarray
-    controls: np.ndarray
-    modes: np.ndarray
-    targets: np.ndarray
+    history: CoverageHistory
     domain_x: np.ndarray
     domain_z: np.ndarray
-    coverage: np.ndarray
-    snapshot_time: np.ndarray
-    snapshots: np.ndarray
-    c_star: float
-    time_to_cover: float | None
     time_lower_bound: float
     wall_time: float
     imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.closed_loop, imported lazily)
     energy_bound: float = float("nan")
     min_separation: float = float("nan")
+
+    def __getattr__(self, name):
+        if name in HISTORY_FIELDS:  # one copy of the series: the CoverageHistory's
+            return getattr(self.history, name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    @property
+    def c_star(self):
+        """C*, the required coverage (the scenario's control.c_star: stored once)."""
+        return self.scenario.control.c_star
 
     @property
     def true_coverage(self):
@@ -135,19 +148,9 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
         scenario=scenario,
         seed=int(seed),
         strategy=strategy,
-        time=history.time,
-        error=history.error,
-        positions=history.positions,
-        controls=history.controls,
-        modes=history.modes,
-        targets=history.targets,
+        history=history,
         domain_x=np.array(domain.x),
         domain_z=np.array(domain.z),
-        coverage=history.coverage,
-        snapshot_time=history.snapshot_time,
-        snapshots=history.snapshots,
-        c_star=scenario.control.c_star,
-        time_to_cover=history.time_to_cover,
         time_lower_bound=limit.time,
         wall_time=wall_time,
         imaging=imaging_outcome(sensor, scenario, history.positions) if imaging else None,

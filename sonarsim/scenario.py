@@ -20,6 +20,7 @@ from dyncov import ControllerConfig, Domain
 from .array import LineArray
 from .errors import ScenarioError
 from .scenario_tables import (
+    RENAMED_KEYS,
     TABLES,
     ControlConfig,
     FleetConfig,
@@ -77,7 +78,7 @@ class Scenario:
         return BeamPatternSensor(
             self.line_array(),
             line_height=self.fleet.line_height,
-            steering_angle=math.radians(self.sensor.steering_angle),
+            steering_angle=math.radians(self.sensor.steering_angle_deg),
         )
 
     def controller_config(self):
@@ -171,6 +172,10 @@ def parse_scenario(text, *, name="scenario", base_dir=None):
             raise ScenarioError(f"{table} = {section!r}: must be a table [{table}]")
         allowed = [f.name for f in dataclasses.fields(config)]
         extra = sorted(set(section) - set(allowed))
+        renamed = [k for k in extra if f"{table}.{k}" in RENAMED_KEYS]
+        if renamed:
+            old = f"{table}.{renamed[0]}"
+            raise ScenarioError(f"{old} is now called {RENAMED_KEYS[old]} (in degrees)")
         if extra:
             raise ScenarioError(
                 f"unknown key {table}.{extra[0]}: [{table}] accepts {', '.join(allowed)}"

@@ -144,7 +144,7 @@ class SensorConfig:
     sound_speed: float = key(
         1500.0, kind="real", unit="m/s", low=0.0, low_open=True, doc="sound speed c"
     )
-    steering_angle: float = key(
+    steering_angle_deg: float = key(
         0.0,
         kind="real",
         unit="deg",
@@ -251,7 +251,7 @@ class ImagingConfig:
     noise_level: float = key(
         0.5, kind="real", low=0.0, high=100.0, doc="noise sigma / RMS seabed echo"
     )
-    angles: tuple = key(
+    angles_deg: tuple = key(
         (-45.0, 45.0, 2.0), kind="custom", unit="deg", type_text="[start, stop, step]",
         rule="-89 <= start <= stop <= 89, 0 < step <= 90, at most 2000 beams",
         doc="steering angles",
@@ -309,7 +309,7 @@ class ImagingConfig:
             mode=self.mode,
             sample_rate=self.sample_rate,
             bandwidth=self.bandwidth,
-            angles_deg=self.angles,
+            angles_deg=self.angles_deg,
             min_range=self.min_range,
             max_range=self.max_range,
             noise_level=self.noise_level,
@@ -327,6 +327,11 @@ TABLES = {
     "simulation": SimulationConfig,
     "imaging": ImagingConfig,
 }
+RENAMED_KEYS = {
+    "sensor.steering_angle": "sensor.steering_angle_deg",
+    "imaging.angles": "imaging.angles_deg",
+}
+"""Keys of earlier versions -> their names now (angles typed by a user carry _deg)."""
 TABLE_DOCS = {name: " ".join(cls.__doc__.split()) for name, cls in TABLES.items()}
 
 
@@ -531,7 +536,7 @@ def validate_tables(tables, *, base_dir=None):
         "control", ControlConfig, tables["control"], known, {"failures": _failures}
     )
     imaging = validate_table(
-        "imaging", ImagingConfig, tables["imaging"], known, {"angles": _angles}
+        "imaging", ImagingConfig, tables["imaging"], known, {"angles_deg": _angles}
     )
     return {
         "seabed": seabed,

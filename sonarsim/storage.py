@@ -6,12 +6,12 @@ has a ``units`` attribute):
 /                   attrs: format = "sonarsim-run", layout_version, sonarsim_version (and
                     numpy, numba, scipy, h5py, python versions; machine; kernel_layout,
                     cpu, cpu_features: see sonarsim.provenance), seed,
-                    strategy, c_star, time_to_cover (s, NaN if never), time_lower_bound (s,
+                    strategy, time_to_cover (s, NaN if never), time_lower_bound (s,
                     the dwell-time limit), energy_bound (s), min_separation (m),
                     true_min_coverage (min P / C* on the true seabed), covered_on_true_seabed,
                     wall_time (s), created (UTC, ISO 8601)
-/scenario           attrs: toml (the scenario as TOML text) and one attribute per key
-                    ("seabed.slope", ...)
+/scenario           attrs: toml (the scenario as TOML text: what read_run trusts, C* included)
+                    and one attribute per key ("seabed.slope", ...), a mirror for browsing
 /time (time)                           s
 /vehicle (vehicle)                     index
 /x (x)                                 m, seabed points' horizontal position
@@ -47,8 +47,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from dyncov import CoverageHistory
+
 from .errors import SonarsimInputError
-from .mission import MissionResult
+from .mission import HISTORY_FIELDS, MissionResult
 from .provenance import cpu_description, kernel_layout
 from .scenario import ScenarioError, parse_scenario
 
@@ -114,7 +116,6 @@ def _write(handle, result):
     handle.attrs["cpu"], handle.attrs["cpu_features"] = cpu_description()
     handle.attrs["seed"] = result.seed
     handle.attrs["strategy"] = result.strategy
-    handle.attrs["c_star"] = result.c_star
     handle.attrs["time_to_cover"] = (
         math.nan if result.time_to_cover is None else result.time_to_cover
     )
@@ -342,12 +343,15 @@ def _read(handle, path):
         raise RunFileError(f"{path}: the stored scenario is invalid: {exc}") from None
     fields = {field: handle[name][()] for name, (field, *_) in VARIABLES.items() if field}
     time_to_cover = float(handle.attrs["time_to_cover"])
+    series = {name: fields.pop(name) for name in HISTORY_FIELDS if name in fields}
+    history = CoverageHistory(
+        **series, time_to_cover=None if math.isnan(time_to_cover) else time_to_cover
+    )
     return MissionResult(
         scenario=scenario,
         seed=int(handle.attrs["seed"]),
         strategy=str(handle.attrs["strategy"]),
-        c_star=float(handle.attrs["c_star"]),
-        time_to_cover=None if math.isnan(time_to_cover) else time_to_cover,
+        history=history,
         time_lower_bound=float(handle.attrs["time_lower_bound"]),
         energy_bound=float(handle.attrs.get("energy_bound", math.nan)),
         min_separation=float(handle.attrs.get("min_separation", math.nan)),

@@ -7,11 +7,10 @@ import numpy as np
 import pytest
 
 import sonarsim
+from sonarsim import testing as reference
 from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
 from sonarsim.beamforming import plane_wave_delays
 from sonarsim.echoes import synthesize_echoes
-
-from . import reference
 
 
 @pytest.mark.kernel

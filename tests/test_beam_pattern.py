@@ -8,8 +8,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 import sonarsim
 from sonarsim import LineArray, SonarsimInputError, beam_pattern, beam_pattern_derivative
-
-from . import reference
+from sonarsim import testing as reference
 
 NS = 40
 

@@ -124,8 +124,10 @@ def test_ctrl_c_while_the_command_starts_prints_one_line(tmp_path, delay):
     import signal
     import subprocess
     import time
+    from pathlib import Path
 
-    command = shutil.which("sonarsim")
+    beside = Path(sys.executable).parent / "sonarsim"  # the environment's scripts folder
+    command = str(beside) if beside.is_file() else shutil.which("sonarsim")
     assert command, "the sonarsim command is installed with the package"
     process = subprocess.Popen(
         [command, "run", "--out", str(tmp_path / "out"), "--no-progress"],
@@ -141,3 +143,13 @@ def test_ctrl_c_while_the_command_starts_prints_one_line(tmp_path, delay):
     if process.returncode == 130:
         assert len(stderr.strip().splitlines()) == 1 and "interrupted" in stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_both_packages_errors_share_one_neutral_base():
+    from dyncov import DyncovInputError, InputError
+    from sonarsim import ScenarioError, SonarsimInputError
+
+    for error in (DyncovInputError, SonarsimInputError, ScenarioError):
+        assert issubclass(error, InputError) and issubclass(error, ValueError)
+    assert not issubclass(SonarsimInputError, DyncovInputError)
+    assert not issubclass(DyncovInputError, SonarsimInputError)

@@ -159,7 +159,7 @@ def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsy
                 "[seabed]\nlength = 4.0\nn_points = 401",
                 '[control]\nlaw = "front"',
                 "[simulation]\nduration = 60.0",
-                "[imaging]\nenabled = true\nping_interval = 2.0\nangles = [-30.0, 30.0, 3.0]",
+                "[imaging]\nenabled = true\nping_interval = 2.0\nangles_deg = [-30.0, 30.0, 3.0]",
             ]
         )
     )

@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 
+from sonarsim import testing as reference
 from sonarsim.detection import envelope, envelope_filter, envelope_peaks
 from sonarsim.errors import SonarsimInputError
-
-from . import reference
 
 pytestmark = pytest.mark.kernel
 

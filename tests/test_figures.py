@@ -59,9 +59,10 @@ def test_a_collapsed_fleet_is_said_so_on_the_figure():
     """Two vehicles a micrometre apart (as the paper's laws leave them): the traces are nested
     (different widths) and the figure says they lie on one another."""
     result = sonarsim.run_mission(short_paper(2), seed=0)
+    on_one_another = np.column_stack([result.positions[:, 0], result.positions[:, 0] + 1e-6])
     collapsed = dataclasses.replace(
         result,
-        positions=np.column_stack([result.positions[:, 0], result.positions[:, 0] + 1e-6]),
+        history=dataclasses.replace(result.history, positions=on_one_another),
         min_separation=1e-6,
     )
     figure, ax = _figure()

@@ -313,7 +313,7 @@ line_height = 16.0
 duration = 300.0
 [imaging]
 enabled = true
-angles = [-40.0, 40.0, 4.0]
+angles_deg = [-40.0, 40.0, 4.0]
 ping_interval = 2.0
 scatterer_spacing = 0.01
 max_range = 18.0
@@ -354,7 +354,7 @@ duration = 4.0
 time_step = 0.05
 [imaging]
 enabled = true
-angles = [-30.0, 30.0, 5.0]
+angles_deg = [-30.0, 30.0, 5.0]
 ping_interval = 1.0
 scatterer_spacing = 0.01
 max_range = 14.0

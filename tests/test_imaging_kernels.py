@@ -6,12 +6,11 @@ import numpy as np
 import pytest
 
 import sonarsim
+from sonarsim import testing as reference
 from sonarsim.beamforming import delay_and_sum, plane_wave_delays
 from sonarsim.detection import envelope
 from sonarsim.echoes import synthesize_echoes
 from sonarsim.pulse import ToneBurst
-
-from . import reference
 
 pytestmark = pytest.mark.kernel
 

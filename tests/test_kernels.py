@@ -1,4 +1,4 @@
-"""Every kernel against its naive NumPy twin in reference.py, on fresh random inputs.
+"""Every kernel against its naive NumPy twin in sonarsim.testing and dyncov.testing, on fresh random inputs.
 
 Marked ``kernel``: CI runs these once more with NUMBA_DISABLE_JIT=1 (kernel bodies covered as
 Python) and with NUMBA_BOUNDSCHECK=1 (an out-of-bounds access fails loudly).
@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from dyncov import CoverageAccumulator, DyncovInputError
+from dyncov import testing as coverage_reference
 from dyncov.coverage import BLOCK_SIZE
 from sonarsim import BeamPatternSensor, LineArray, SonarsimInputError
-
-from . import reference
+from sonarsim import testing as reference
 
 pytestmark = pytest.mark.kernel
 
@@ -96,7 +96,7 @@ def test_coverage_step_matches_reference(rng, n_points, exponent):
     accumulator.coverage[:] = coverage
     integrals = accumulator.step(rate, rate_gradient, 0.01)
     accumulator.commit()
-    ref_next, ref_error, ref_gradient, ref_open = reference.coverage_step(
+    ref_next, ref_error, ref_gradient, ref_open = coverage_reference.coverage_step(
         rate, rate_gradient, weights, coverage, c_star, exponent, 800.0, 0.01
     )
     np.testing.assert_allclose(accumulator.coverage, ref_next, rtol=1e-14)

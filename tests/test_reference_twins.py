@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from . import reference
+from sonarsim import testing as reference
 
 
 def test_closed_form_twin_equals_element_sum_twin(rng):

@@ -257,3 +257,15 @@ def test_keys_command_prints_every_key():
     for table, config in TABLES.items():
         for name in config.__dataclass_fields__:
             assert f"{table}.{name} (" in text
+
+
+@pytest.mark.parametrize(
+    ("text", "new"),
+    [
+        ("[sensor]\nsteering_angle = 3.0", "sensor.steering_angle_deg"),
+        ("[imaging]\nangles = [-10.0, 10.0, 1.0]", "imaging.angles_deg"),
+    ],
+)
+def test_renamed_angle_keys_say_their_new_name(text, new):
+    with pytest.raises(ScenarioError, match=f"is now called {new}"):
+        parse_scenario(text)

@@ -20,13 +20,18 @@ def small_result():
 def test_round_trip_every_field(tmp_path, small_result):
     path = write_run(tmp_path / "run.h5", small_result)
     back = read_run(path)
-    for field in dataclasses.fields(small_result):
-        a, b = getattr(small_result, field.name), getattr(back, field.name)
+    pairs = [(small_result, back, f.name) for f in dataclasses.fields(small_result)]
+    history = (small_result.history, back.history)
+    pairs += [(*history, f.name) for f in dataclasses.fields(small_result.history)]
+    for original, copy, name in pairs:
+        a, b = getattr(original, name), getattr(copy, name)
+        if dataclasses.is_dataclass(a) and name == "history":
+            continue  # compared field by field
         if isinstance(a, np.ndarray):
             np.testing.assert_array_equal(a, b)
             assert a.dtype == b.dtype
         else:
-            assert a == b, field.name
+            assert a == b, name
 
 
 def test_file_has_units_and_dimension_scales(tmp_path, small_result):

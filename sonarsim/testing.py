@@ -1,4 +1,9 @@
-"""Naive NumPy twins of every kernel, written from the equations, not from the kernels."""
+"""Naive NumPy twins of sonarsim's kernels, written from the equations, not from the kernels.
+
+Importable as ``sonarsim.testing`` (as ``numpy.testing``): the tests compare every kernel with
+its twin on fresh random inputs, and the benchmarks time the twins beside the kernels. They are
+slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in dyncov.testing.
+"""
 
 import numpy as np
 
@@ -31,18 +36,6 @@ def beam_coverage_rate(vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_p
     value, dvalue_dpsi = array_factor(psi, n_elements)
     dbeta_dx = -dz / (dx**2 + dz**2)
     return value**2, 2 * value * dvalue_dpsi * half_phase * np.cos(beta) * dbeta_dx
-
-
-def coverage_step(rate, rate_gradient, weights, coverage, c_star, exponent, footprint_rate, dt):
-    """(P_next, error integral, gradient integrals, open points in footprints), by NumPy."""
-    deficit = c_star - coverage
-    is_open = deficit > 0
-    positive = np.where(is_open, deficit, 0.0)
-    error = np.sum(weights * positive**exponent)
-    h_prime = np.where(is_open, exponent * positive ** (exponent - 1), 0.0)
-    gradient = (rate_gradient * (weights * h_prime)[None, :]).sum(axis=1)
-    open_count = ((rate >= footprint_rate) & is_open[None, :]).sum(axis=1)
-    return coverage + dt * rate.sum(axis=0), error, gradient, open_count
 
 
 def beam_coverage_rate_closed_form(
