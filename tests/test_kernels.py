@@ -1,4 +1,5 @@
-"""Every kernel against its naive NumPy twin in sonarsim.testing and dyncov.testing, on fresh random inputs.
+"""Every kernel against its naive NumPy twin (sonarsim.testing, dyncov.testing), on fresh
+random inputs.
 
 Marked ``kernel``: CI runs these once more with NUMBA_DISABLE_JIT=1 (kernel bodies covered as
 Python) and with NUMBA_BOUNDSCHECK=1 (an out-of-bounds access fails loudly).
