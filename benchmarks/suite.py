@@ -254,7 +254,8 @@ def processing_section(table, floor, array, rng, repeats, results):
     from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
     from sonarsim.beamforming import delay_and_sum
     from sonarsim.detection import envelope_peaks
-    from sonarsim.imaging import PingConfig, echo_gate, element_signals
+    from sonarsim.imaging import PingConfig
+    from sonarsim.ping_elements import echo_gate, element_signals
     from sonarsim.seabed import seabed_scatterers
 
     scatterers = seabed_scatterers(

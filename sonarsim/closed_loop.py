@@ -98,7 +98,7 @@ class ImagingSensor:
             self.ping_strength.append(result.triplets.strength)
             if self.envelopes is not None:
                 self.envelopes.append(result.envelopes.astype(np.float32))
-                self.envelope_ranges = result.ranges(self.array.sound_speed)
+                self.envelope_ranges = result.ranges()
             self.sounding_x.append(x)
             self.sounding_z.append(z)
             self.ping_step.append(self.calls)
@@ -108,7 +108,7 @@ class ImagingSensor:
                 image, weight = scan_convert(
                     result.envelopes,
                     angles=self.ping_config.angles,
-                    ranges=result.ranges(self.array.sound_speed),
+                    ranges=result.ranges(),
                     grid=self.local_grid,
                 )
                 self.mosaic.add(

@@ -32,7 +32,7 @@ def _key_value(dotted):
 
 
 def _modes():
-    from .imaging import MODES
+    from .ping_modes import MODES
 
     return MODES
 

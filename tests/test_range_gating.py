@@ -8,7 +8,8 @@ import pytest
 
 import sonarsim
 from sonarsim.errors import ScenarioError
-from sonarsim.imaging import GATE_MARGIN, PingConfig, echo_gate, element_signals, ping
+from sonarsim.imaging import PingConfig, ping
+from sonarsim.ping_elements import GATE_MARGIN, echo_gate, element_signals
 
 ARRAY = sonarsim.LineArray()
 

@@ -1,0 +1,169 @@
+"""The element-level ping pipelines, modes "signal" and "iq" (see ping_modes).
+
+Echo synthesis on every element at RF -> time-varying gain and noise -> (mode "iq": mixing,
+low-pass FIR and decimation to complex baseband) -> delay-and-sum of each half array. Both
+are range-gated by default: only the samples where echoes can arrive are synthesised and
+processed (``echo_gate``); the beams are zero elsewhere.
+"""
+
+import math
+
+import numpy as np
+
+from .absorption import francois_garrison
+from .baseband import delay_and_sum_iq, demodulate
+from .beamforming import delay_and_sum
+from .detection import Triplets, echo_above_noise, envelope_peaks
+from .echoes import synthesize_echoes
+from .pulse import ToneBurst
+
+GATE_MARGIN = 256
+"""RF samples kept beyond the span where echoes can arrive: more than the largest steering
+delay across the array (69 samples at +-45 deg), the interpolation taps and the envelope
+filter's half length, so the gated beams equal the ungated ones inside the gate."""
+
+
+def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
+    """(first, count): the RF samples of the range gate where echoes can arrive.
+
+    Conservative bounds from the geometry: an echo of scatterer m reaches element l at
+    (r_tx + r_rx) / c with |r_rx - r_tx| <= max |x_l|, and lasts +- the pulse's half span;
+    GATE_MARGIN samples are added on both sides and ``first`` is rounded down to a multiple
+    of ``align`` (so decimated samples stay on the ungated grid). Without range gating, or
+    when no echo can reach the gate, the whole gate."""
+    start, n = config.window(array.sound_speed)
+    n_rf = n * config.rf_per_sample
+    x, z, _ = scatterers
+    if not config.range_gating or x.size == 0:
+        return 0, n_rf
+    r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
+    aperture = float(np.max(np.abs(array.element_x)))
+    half_span = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth).half_span
+    earliest = (2.0 * r_tx.min() - aperture) / array.sound_speed - half_span
+    latest = (2.0 * r_tx.max() + aperture) / array.sound_speed + half_span
+    first = math.floor((earliest - start) * config.sample_rate) - GATE_MARGIN
+    last = math.ceil((latest - start) * config.sample_rate) + GATE_MARGIN
+    first = max(0, first // align * align)
+    last = min(n_rf, last)
+    if last <= first:
+        return 0, n_rf
+    return first, last - first
+
+
+def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng, gate=None):
+    """Element signals (Ns, count) of one ping over ``gate`` = (first, count) RF samples of
+    the range gate (None: all of it), after TVG and noise."""
+    x, z, reflectivity = scatterers
+    start, n = config.window(array.sound_speed)
+    if gate is None:
+        gate = (0, n * config.rf_per_sample)
+    absorption = config.absorption_db_per_m
+    if absorption is None:
+        absorption = float(francois_garrison(array.frequency))
+    return synthesize_echoes(
+        x,
+        z,
+        reflectivity,
+        vehicle_x=vehicle_x,
+        vehicle_z=vehicle_z,
+        array=array,
+        pulse=ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth),
+        sample_rate=config.sample_rate,
+        start_time=start + gate[0] / config.sample_rate,
+        n_samples=gate[1],
+        absorption_db_per_m=absorption,
+        tvg=True,
+        noise_level=config.noise_level,
+        rng=rng,
+    )
+
+
+def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+    """The paper's chain with the peak detector: one full-array delay-and-sum, then the fused
+    envelope/peak kernel (no Hilbert transform, no half-array beams); range-gated.
+
+    Returns (triplets, envelopes (A, n / D), start time s, envelope rate Hz)."""
+    decimation = max(1, round(config.sample_rate / array.frequency))
+    gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=decimation)
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
+    )
+    start, n = config.window(array.sound_speed)
+    beams = delay_and_sum(
+        signals,
+        sample_rate=config.sample_rate,
+        element_x=array.element_x,
+        angles=config.angles,
+        sound_speed=array.sound_speed,
+        n_taps=config.n_taps,
+    )
+    gated, index, strength = envelope_peaks(
+        beams,
+        sample_rate=config.sample_rate,
+        carrier=array.frequency,
+        start_time=start + gate[0] / config.sample_rate,
+        decimation=decimation,
+    )
+    envelopes = np.zeros((beams.shape[0], -(-n // decimation)))
+    offset = gate[0] // decimation
+    envelopes[:, offset : offset + gated.shape[1]] = gated[:, : envelopes.shape[1] - offset]
+    valid = strength > 0
+    if config.noise_level > 0:
+        valid &= echo_above_noise(strength, gated, samples=gated.shape[1] * decimation)
+    t_star = start + (gate[0] + index) / config.sample_rate
+    triplets = Triplets(
+        angle=config.angles, range=0.5 * array.sound_speed * t_star, strength=strength, valid=valid
+    )
+    return triplets, envelopes, start, config.sample_rate / decimation
+
+
+def _embed(gated, offset, length):
+    """``gated`` (A, m) placed at ``offset`` in zeros of shape (A, length)."""
+    full = np.zeros((gated.shape[0], length), dtype=gated.dtype)
+    full[:, offset : offset + gated.shape[1]] = gated[:, : length - offset]
+    return full
+
+
+def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, demodulated):
+    """Left and right half-array beams (A, n) over the whole range gate: real RF beams, or
+    (``demodulated``, mode "iq") complex baseband beams at ``config.rate``."""
+    start, n = config.window(array.sound_speed)
+    align = config.rf_per_sample
+    gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=align)
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
+    )
+    half = array.n_elements // 2
+    parts = (slice(0, half), slice(half, array.n_elements))
+    if demodulated:
+        iq = demodulate(
+            signals,
+            sample_rate=config.sample_rate,
+            carrier=array.frequency,
+            decimation=config.decimation,
+            start_time=start + gate[0] / config.sample_rate,
+        )
+        beams = (
+            delay_and_sum_iq(
+                iq[part],
+                sample_rate=config.rate,
+                element_x=array.element_x[part],
+                angles=config.angles,
+                sound_speed=array.sound_speed,
+                carrier=array.frequency,
+            )
+            for part in parts
+        )
+        return tuple(_embed(b, gate[0] // config.decimation, n) for b in beams)
+    beams = (
+        delay_and_sum(
+            signals[part],
+            sample_rate=config.sample_rate,
+            element_x=array.element_x[part],
+            angles=config.angles,
+            sound_speed=array.sound_speed,
+            n_taps=config.n_taps,
+        )
+        for part in parts
+    )
+    return tuple(_embed(b, gate[0], n) for b in beams)

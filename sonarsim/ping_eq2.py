@@ -1,0 +1,130 @@
+"""The beam-level ping pipelines, modes "beam" and "baseband" (see ping_modes).
+
+The paper's eq. 2: beams synthesised directly as sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m,
+theta), with no element signals and no beamforming; mode "baseband" evaluates it in complex
+baseband at ``baseband_rate`` (the carrier phase e^{-i omega tau} carried by each scatterer's
+weight), so the pulse spans ~10x fewer samples and no Hilbert transform is needed. The noise
+is calibrated at the element level as mode "signal" adds it (MODEL.md section 3).
+"""
+
+import math
+
+import numpy as np
+
+from ._kernels.echoes import synthesize_beams, synthesize_beams_baseband
+from .absorption import francois_garrison
+from .echoes import echo_rms, sample_times, time_varying_gain
+from .noise import add_gaussian_noise
+from .pulse import ToneBurst
+
+
+def gate_window(config, sound_speed, rate):
+    """(start time s, n samples) of the range gate at ``rate`` Hz."""
+    start = 2.0 * config.min_range / sound_speed
+    n = int(math.ceil(2.0 * (config.max_range - config.min_range) / sound_speed * rate))
+    return start, n
+
+
+def _beam_level(scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, start, n, rate,
+                array, *, baseband, n_elements, centre_offsets):  # fmt: skip
+    """Eq. 2 beams (K, A, n) at ``rate`` of the sub-arrays centred ``centre_offsets`` (K)
+    pitches from the array centre, after TVG: in baseband all K from one kernel pass, at RF
+    one pass each."""
+    x, z, reflectivity = scatterers
+    offsets = np.asarray(centre_offsets, dtype=np.float64)
+    out = np.zeros(
+        (offsets.shape[0], angles.shape[0], n), dtype=np.complex128 if baseband else np.float64
+    )
+    common = (
+        float(vehicle_x),
+        float(vehicle_z),
+        np.ascontiguousarray(x),
+        np.ascontiguousarray(z),
+        np.ascontiguousarray(reflectivity.real),
+        np.ascontiguousarray(reflectivity.imag),
+        np.sin(angles),
+        array.half_phase,
+        n_elements,
+    )
+    physics = (
+        array.sound_speed,
+        absorption,
+        2 * math.pi * array.frequency,
+        pulse.sigma,
+        pulse.half_span,
+        start,
+        rate,
+    )
+    if baseband:
+        synthesize_beams_baseband(*common, offsets, *physics, out)
+    else:
+        for k, offset in enumerate(offsets):
+            synthesize_beams(*common, float(offset), *physics, out[k])
+    out *= time_varying_gain(sample_times(start, n, rate), array.sound_speed, absorption)[
+        None, None, :
+    ]
+    return out
+
+
+def element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array):
+    """RMS echo amplitude (after TVG) on one element at the array centre, as ``echo_rms``
+    measures it on the element signals of mode "signal": eq. 2 for a one-element "array"
+    (BP = 1) in complex baseband, whose RF signal has RMS |b~| / sqrt 2 over the echo."""
+    start, n = gate_window(config, array.sound_speed, config.baseband_rate)
+    element = _beam_level(scatterers, vehicle_x, vehicle_z, np.zeros(1), pulse, absorption,
+                          start, n, config.baseband_rate, array, baseband=True, n_elements=1,
+                          centre_offsets=(0.0,))  # fmt: skip
+    return echo_rms(np.abs(element[0]) / math.sqrt(2))
+
+
+def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array,
+                           n_summed=None, *, baseband):  # fmt: skip
+    """Noise sigma of one half-array beam in modes "beam" and "baseband", calibrated at the
+    element level as mode "signal" is (MODEL.md section 3).
+
+    Each element gets white noise of sigma_e = noise_level x (element echo RMS) per RF sample
+    at ``sample_rate`` f_s; a beam of ``n_summed`` elements (default Ns // 2) sums that many
+    independent noises, so a real RF half-beam carries sigma_e sqrt(n_summed). (Not Ns x the
+    beam's echo RMS: seabed speckle arrives from many directions, so the beam echo grows like
+    sqrt(Ns), not Ns.) In complex baseband (``baseband``) at f_b the same in-band noise density
+    (one-sided 2 sigma^2 / f_s at RF, i.e. a complex envelope of two-sided density
+    4 sigma^2 / f_s) needs E|n|^2 = 4 sigma^2 f_b / f_s: sigma sqrt(2 f_b / f_s) on each part,
+    the noise that mode "iq" measures after its demodulation filter."""
+    rms = element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array)
+    n_summed = array.n_elements // 2 if n_summed is None else n_summed
+    sigma = config.noise_level * rms * math.sqrt(n_summed)
+    if baseband:
+        sigma *= math.sqrt(2.0 * config.baseband_rate / config.sample_rate)
+    return sigma
+
+
+def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, baseband):
+    """Left and right half-array beams (A, n) by eq. 2: real at ``sample_rate``, or
+    (``baseband``) complex at ``baseband_rate``; with element-calibrated noise.
+
+    Each half is a sub-array: h_left = Ns // 2 elements centred h_right / 2 pitches left of
+    the array centre and h_right = Ns - h_left centred h_left / 2 right of it (Ns / 4 either
+    side for an even array)."""
+    pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
+    absorption = config.absorption_db_per_m
+    if absorption is None:
+        absorption = float(francois_garrison(array.frequency))
+    start, n = config.window(array.sound_speed)
+    half = array.n_elements // 2
+    sizes = (half, array.n_elements - half)
+    level = (scatterers, vehicle_x, vehicle_z, config.angles, pulse, absorption, start, n,
+             config.rate, array)  # fmt: skip
+    if sizes[0] == sizes[1]:
+        left, right = _beam_level(*level, baseband=baseband, n_elements=half,
+                                  centre_offsets=(-0.5 * half, 0.5 * half))  # fmt: skip
+    else:
+        (left,) = _beam_level(*level, baseband=baseband, n_elements=sizes[0],
+                              centre_offsets=(-0.5 * sizes[1],))  # fmt: skip
+        (right,) = _beam_level(*level, baseband=baseband, n_elements=sizes[1],
+                               centre_offsets=(0.5 * sizes[0],))  # fmt: skip
+    if config.noise_level > 0:
+        sigma = beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption,
+                                       config, array, sizes[0], baseband=baseband)  # fmt: skip
+        for part, size in zip((left, right), sizes, strict=True):  # sigma grows as sqrt(size)
+            add_gaussian_noise(part, sigma * math.sqrt(size / sizes[0]), rng)
+    return left, right
