@@ -19,6 +19,7 @@ from dyncov import ControllerConfig, Domain
 
 from .array import LineArray
 from .errors import ScenarioError
+from .scenario_rules import validate_tables
 from .scenario_tables import (
     RENAMED_KEYS,
     TABLES,
@@ -28,7 +29,6 @@ from .scenario_tables import (
     SeabedConfig,
     SensorConfig,
     SimulationConfig,
-    validate_tables,
 )
 from .seabed_shapes import SEABED_SHAPES
 from .sensor import BeamPatternSensor
