@@ -24,8 +24,8 @@ _LAZY = {
     "open_run": "storage",
     "read_run": "storage",
     "write_run": "storage",
-    "read_index": "sweep",
-    "open_sweep": "sweep",
+    "read_index": "sweep_index",
+    "open_sweep": "sweep_index",
     "run_sweep": "sweep",
 }
 

@@ -148,10 +148,23 @@ def _dump_tables(scenario):
     return "\n".join(lines) + "\n"
 
 
-def parse_scenario(text, *, name="scenario", base_dir=None):
+def _renamed(table, section):
+    """``section`` with the keys of earlier versions under their new names."""
+    out = dict(section)
+    for old, new in RENAMED_KEYS.items():
+        old_table, _, old_key = old.partition(".")
+        if old_table == table and old_key in out:
+            out.setdefault(new.partition(".")[2], out.pop(old_key))
+    return out
+
+
+def parse_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False):
     """Validate TOML ``text`` into a :class:`Scenario`; raise ScenarioError naming what is wrong.
 
-    ``base_dir``: where a relative ``seabed.file`` is looked for (None: the working folder)."""
+    ``base_dir``: where a relative ``seabed.file`` is looked for (None: the working folder).
+    ``accept_renamed``: read keys of earlier versions under their new names (RENAMED_KEYS), as
+    for the scenario stored in an older run file; otherwise such a key is an error that names
+    its new name."""
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -170,6 +183,8 @@ def parse_scenario(text, *, name="scenario", base_dir=None):
         section = raw.get(table, {})
         if not isinstance(section, dict):
             raise ScenarioError(f"{table} = {section!r}: must be a table [{table}]")
+        if accept_renamed:
+            section = _renamed(table, section)
         allowed = [f.name for f in dataclasses.fields(config)]
         extra = sorted(set(section) - set(allowed))
         renamed = [k for k in extra if f"{table}.{k}" in RENAMED_KEYS]

@@ -338,7 +338,7 @@ def _read(handle, path):
             f"{path}: damaged run file, missing {', '.join(missing or ['scenario'])}"
         )
     try:
-        scenario = parse_scenario(str(handle["scenario"].attrs["toml"]))
+        scenario = parse_scenario(str(handle["scenario"].attrs["toml"]), accept_renamed=True)
     except ScenarioError as exc:
         raise RunFileError(f"{path}: the stored scenario is invalid: {exc}") from None
     fields = {field: handle[name][()] for name, (field, *_) in VARIABLES.items() if field}

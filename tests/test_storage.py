@@ -122,3 +122,15 @@ def test_xarray_opens_a_run_with_named_dimensions_and_units(tmp_path, small_resu
 
 def test_open_run_is_read_run():
     assert sonarsim.open_run is sonarsim.read_run
+
+
+def test_a_run_file_of_an_earlier_version_reads_with_renamed_keys(tmp_path, small_result):
+    """Run files written before the angle keys took _deg still read back (their scenario
+    migrated); a scenario file a user types with the old name gets an error instead."""
+    path = write_run(tmp_path / "run.h5", small_result)
+    with h5py.File(path, "r+") as handle:
+        text = str(handle["scenario"].attrs["toml"])
+        assert "steering_angle_deg = 0.0" in text
+        handle["scenario"].attrs["toml"] = text.replace("steering_angle_deg", "steering_angle")
+    back = read_run(path)
+    assert back.scenario == small_result.scenario

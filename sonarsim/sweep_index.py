@@ -1,0 +1,122 @@
+"""A sweep's index.h5 (the table of runs over a named ``run`` dimension, with external links
+to the run files) and ``open_sweep``, every run of a sweep as one xarray data set."""
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+INDEX_FILE = "index.h5"
+
+
+INDEX_LAYOUT_VERSION = 2
+"""1: the table in the group /table; 2: the table at the root over a named ``run``
+dimension (a dimension scale of run ids), so xarray opens it as a data set."""
+
+
+def write_index(folder, spec, summaries):
+    """index.h5: the table of parameters and outcomes over a ``run`` dimension, and external
+    links to the runs (/runs/<id>)."""
+    import h5py
+
+    index = folder / INDEX_FILE
+    temporary = folder / f".{INDEX_FILE}.{os.getpid()}.part"
+    runs = spec.runs
+    text = h5py.string_dtype()
+    with h5py.File(temporary, "w") as handle:
+        handle.attrs["format"] = "sonarsim-sweep"
+        handle.attrs["layout_version"] = INDEX_LAYOUT_VERSION
+        handle.attrs["name"] = spec.name
+        handle["run"] = np.array([r.run_id for r in runs], dtype=text)
+        handle["run"].make_scale("run")
+        handle["run"].attrs["long_name"] = "run id (hash of scenario, seed and strategy)"
+        columns = {
+            "file": np.array([r.file_name for r in runs], dtype=text),
+            "seed": np.array([r.seed for r in runs]),
+            "strategy": np.array([r.strategy for r in runs], dtype=text),
+        }
+        for key in spec.grid_keys:
+            values = [r.parameters[key] for r in runs]
+            if all(isinstance(v, str) for v in values):
+                columns[key] = np.array(values, dtype=text)
+            else:
+                columns[key] = np.array(values, dtype=np.float64)
+        units = {"time_to_cover": "s", "profile_rmse": "m", "wall_time": "s"}
+        for column in units:
+            columns[column] = np.array([summaries[r.run_id][column] for r in runs], dtype=float)
+        for name, values in columns.items():
+            handle[name] = values
+            handle[name].dims[0].attach_scale(handle["run"])
+            if name in units:
+                handle[name].attrs["units"] = units[name]
+        links = handle.create_group("runs")
+        for run in runs:
+            links[run.run_id] = h5py.ExternalLink(run.file_name, "/")
+    os.replace(temporary, index)
+    return index
+
+
+def read_index(path):
+    """The table of a sweep's index file, as a dict of column name -> ndarray (``run``: the
+    run ids)."""
+    import h5py
+
+    from .storage import RunFileError
+
+    path = Path(path)
+    try:
+        with h5py.File(path, "r") as handle:
+            if handle.attrs.get("format") != "sonarsim-sweep":
+                raise RunFileError(f"{path}: not a sonarsim sweep index")
+            version = int(handle.attrs.get("layout_version", 1))
+            if version not in (1, INDEX_LAYOUT_VERSION):
+                raise RunFileError(f"{path}: sweep index layout {version} is not known here")
+            group = handle["table"] if version == 1 else handle
+            return {
+                name: (column.asstr()[()] if column.dtype.kind == "O" else column[()])
+                for name, column in group.items()
+                if isinstance(column, h5py.Dataset)
+            }
+    except OSError as exc:
+        raise RunFileError(f"{path}: cannot read the sweep index ({exc})") from None
+
+
+def open_sweep(folder):
+    """Every run of a sweep as one xarray.Dataset with a ``run`` dimension.
+
+    Parameters
+    ----------
+    folder : str or Path, the sweep's output folder (holding index.h5 and the run files)
+
+    Returns
+    -------
+    xarray.Dataset
+        Along ``run``: the index's columns (file, seed, strategy, every swept key, and the
+        outcomes time_to_cover, profile_rmse, wall_time) and each run file's variables (error,
+        positions, coverage, ...). Runs that differ in length (a run stops when e = 0) or in
+        fleet size are aligned on their coordinates and padded with NaN (an outer join), so
+        ``ds.error.sel(run=...)`` is one run and ``ds.time_to_cover`` compares them all.
+    """
+    import xarray as xr
+
+    from .storage import RunFileError
+
+    folder = Path(folder)
+    index_path = folder / INDEX_FILE
+    if not index_path.is_file():
+        raise RunFileError(f"{folder}: no {INDEX_FILE}; is this a sweep's output folder?")
+    table = read_index(index_path)
+    runs = []
+    for run_id, file_name in zip(table["run"], table["file"], strict=True):
+        path = folder / file_name
+        try:
+            with xr.open_dataset(path, engine="h5netcdf") as data:
+                runs.append(data.load())
+        except (OSError, ValueError) as exc:
+            raise RunFileError(f"{path}: cannot open run {run_id} ({exc})") from None
+    combined = xr.concat(
+        runs, dim="run", join="outer", combine_attrs="drop_conflicts", data_vars="all"
+    )
+    combined = combined.assign_coords(run=table["run"])
+    columns = {name: ("run", values) for name, values in table.items() if name != "run"}
+    return combined.assign(columns)
