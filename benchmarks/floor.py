@@ -37,7 +37,7 @@ imported = time.perf_counter() - t0
 rng = np.random.default_rng(0)
 array = sonarsim.LineArray()
 signals = rng.normal(size=(40, 2000))
-das = dict(sample_rate=5e6, element_x=array.element_x, angles=[0.0, 0.1], sound_speed=1500.0)
+das = dict(sample_rate=5e6, array=array, angles=[0.0, 0.1])
 calls = {
     "beam pattern": lambda: sonarsim.beam_pattern(np.linspace(-1, 1, 11)),
     "DAS polyphase": lambda: sonarsim.delay_and_sum(signals, **das),
@@ -48,7 +48,7 @@ calls = {
     "envelope/peak": lambda: sonarsim.envelope_peaks(signals, sample_rate=5e6, carrier=5e5),
     "baseband": lambda: delay_and_sum_iq(
         demodulate(signals, sample_rate=5e6, carrier=5e5), sample_rate=5e5,
-        element_x=array.element_x, angles=[0.0], sound_speed=1500.0, carrier=5e5),
+        array=array, angles=[0.0]),
     "mission step loop": lambda: sonarsim.run_mission(sonarsim.parse_scenario(
         "[seabed]\\nn_points = 101\\n[simulation]\\nduration = 0.1\\n")),
 }
@@ -142,7 +142,10 @@ def main(argv=None):
         data = signals.astype(dtype)
         seconds = median_time(
             lambda data=data: sonarsim.delay_and_sum(
-                data, sample_rate=5e6, element_x=array.element_x, angles=angles, sound_speed=1500.0
+                data,
+                sample_rate=5e6,
+                array=array,
+                angles=angles,
             ),
             repeats=5,
         )

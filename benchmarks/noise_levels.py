@@ -69,7 +69,7 @@ def main(argv=None):
         )
 
     clean_rf = config("signal", 0.0)
-    start, n = clean_rf.window(array.sound_speed)
+    start, n = clean_rf.window(array)
     elements = sonarsim.synthesize_echoes(
         x,
         z,

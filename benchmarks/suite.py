@@ -84,9 +84,8 @@ def das_section(table, floor, array, rng, repeats, quick, results):
     signals = problems.agreement_signals(array)
     common = dict(
         sample_rate=problems.SAMPLE_RATE,
-        element_x=array.element_x,
+        array=array,
         angles=angles,
-        sound_speed=problems.SOUND_SPEED,
     )
     name = "DAS 181 x 40 x 20,000"
     times = {}
@@ -135,9 +134,8 @@ def envelope_section(table, floor, array, signals, repeats, results):
     beams = delay_and_sum(
         signals,
         sample_rate=problems.SAMPLE_RATE,
-        element_x=array.element_x,
+        array=array,
         angles=problems.das_angles(),
-        sound_speed=problems.SOUND_SPEED,
     )
     name = "envelope + peaks 181 x 20,000"
     fused = median_time(
@@ -264,16 +262,15 @@ def processing_section(table, floor, array, rng, repeats, results):
     config = PingConfig(mode="iq", detector="peak")
     gate = echo_gate(scatterers, 0.0, 30.0, config=config, array=array, align=config.decimation)
     signals = element_signals(scatterers, 0.0, 30.0, config=config, array=array, rng=rng, gate=gate)
-    start = config.window(array.sound_speed)[0] + gate[0] / config.sample_rate
+    start = config.window(array)[0] + gate[0] / config.sample_rate
     angles = config.angles
 
     def rf():
         beams = delay_and_sum(
             signals,
             sample_rate=config.sample_rate,
-            element_x=array.element_x,
+            array=array,
             angles=angles,
-            sound_speed=array.sound_speed,
         )
         return envelope_peaks(
             beams, sample_rate=config.sample_rate, carrier=array.frequency, start_time=start
@@ -292,10 +289,8 @@ def processing_section(table, floor, array, rng, repeats, results):
         return delay_and_sum_iq(
             baseband,
             sample_rate=config.rate,
-            element_x=array.element_x,
+            array=array,
             angles=angles,
-            sound_speed=array.sound_speed,
-            carrier=array.frequency,
             interpolation=interpolation,
         )
 
@@ -423,9 +418,8 @@ def peer_section(table, array, signals, beams, peer_root, repeats, results):
         return delay_and_sum(
             rf,
             sample_rate=problems.SAMPLE_RATE,
-            element_x=array.element_x,
+            array=array,
             angles=problems.das_angles(),
-            sound_speed=problems.SOUND_SPEED,
         )
 
     def ours_synthesis(x, z, n_samples):

@@ -47,6 +47,10 @@ class LineArray:
         """Element positions x_l = (l - (Ns - 1)/2) d, m, shape (n_elements,)."""
         return (np.arange(self.n_elements) - 0.5 * (self.n_elements - 1)) * self.spacing
 
+    def subarray(self, part):
+        """The elements ``part`` (a slice or index array) of this array, in its medium."""
+        return Elements(self.element_x[part], self.sound_speed, self.frequency)
+
     def pattern(self, beta, theta=0.0):
         """BP and dBP/dbeta at arrival angles ``beta`` (rad) for steering ``theta`` (rad)."""
         beta = np.asarray(beta, dtype=np.float64)
@@ -59,6 +63,41 @@ class LineArray:
         derivative = np.empty_like(flat)
         _bp.beam_pattern(flat, math.sin(theta), self.half_phase, self.n_elements, value, derivative)
         return value.reshape(beta.shape), derivative.reshape(beta.shape)
+
+
+@dataclass(frozen=True, eq=False)
+class Elements:
+    """Any set of elements in a medium: what a beamformer needs of an array.
+
+    Parameters
+    ----------
+    element_x : ndarray, shape (n_elements,), m, positions along the array axis
+    sound_speed : float, m/s, of the medium the array is in
+    frequency : float, Hz, the carrier
+    """
+
+    element_x: np.ndarray
+    sound_speed: float
+    frequency: float
+
+
+def element_layout(array, element_x, sound_speed):
+    """(element_x, sound_speed, frequency or None) from ``array`` (a LineArray or Elements), or
+    from the loose ``element_x`` and ``sound_speed`` when there is no array: never both, so a
+    sound speed cannot disagree with the array's own."""
+    if array is not None:
+        if element_x is not None or sound_speed is not None:
+            raise SonarsimInputError(
+                "pass array=... or element_x and sound_speed, not both: the array carries its "
+                f"elements and its medium (sound_speed = {array.sound_speed:g} m/s)"
+            )
+        return np.asarray(array.element_x), array.sound_speed, array.frequency
+    if element_x is None or sound_speed is None:
+        raise SonarsimInputError(
+            "the elements are missing: pass array=LineArray(...) (or array.subarray(part)), or "
+            "both element_x (m) and sound_speed (m/s)"
+        )
+    return element_x, sound_speed, None
 
 
 def beam_pattern(

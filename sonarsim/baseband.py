@@ -18,6 +18,7 @@ from ._kernels.das_baseband_polyphase import GROUP as BASEBAND_GROUP
 from ._kernels.das_baseband_polyphase import (
     delay_and_sum_baseband_polyphase as _polyphase_kernel,
 )
+from .array import element_layout
 from .beamforming import (
     DEFAULT_TAPS,
     DEFAULT_UPSAMPLING,
@@ -82,10 +83,11 @@ def delay_and_sum_iq(
     iq,
     *,
     sample_rate,
-    element_x,
     angles,
-    sound_speed,
-    carrier,
+    array=None,
+    element_x=None,
+    sound_speed=None,
+    carrier=None,
     weights=None,
     n_taps=None,
     interpolation="polyphase",
@@ -97,9 +99,12 @@ def delay_and_sum_iq(
     Parameters
     ----------
     iq : ndarray, shape (n_elements, n_samples), complex, at ``sample_rate`` (Hz)
-    element_x : ndarray, shape (n_elements,), m; angles : ndarray, rad, in [-pi/2, pi/2]
-    sound_speed : float, m/s
-    carrier : float, Hz, the frequency the signals were demodulated with
+    angles : ndarray, rad, in [-pi/2, pi/2]
+    array : LineArray or Elements: the elements, their medium and the carrier; or, for any
+        other layout, element_x (ndarray, shape (n_elements,), m), sound_speed (m/s) and
+        carrier (Hz)
+    carrier : float, Hz, the frequency the signals were demodulated with (default: the
+        array's; it may not differ from it)
     weights : ndarray, shape (n_elements,), or None (unitary)
     n_taps : even int, 2..16, Lagrange points (default 6 for "polyphase", 4 for "lagrange")
     interpolation : "polyphase" (each element's real and imaginary parts interpolated once
@@ -113,6 +118,17 @@ def delay_and_sum_iq(
     ndarray, shape (n_angles, n_samples), complex128; the envelope is its modulus
     """
     iq = np.ascontiguousarray(iq, dtype=np.complex128)
+    element_x, sound_speed, frequency = element_layout(array, element_x, sound_speed)
+    if frequency is not None:
+        if carrier is not None and carrier != frequency:
+            raise SonarsimInputError(
+                f"carrier = {carrier!r} Hz differs from the array's frequency {frequency:g} Hz"
+            )
+        carrier = frequency
+    if carrier is None:
+        raise SonarsimInputError(
+            "carrier is missing: the frequency the signals were demodulated with (Hz)"
+        )
     element_x = np.ascontiguousarray(element_x, dtype=np.float64)
     if iq.ndim != 2 or element_x.shape != (iq.shape[0],):
         raise SonarsimInputError(

@@ -7,6 +7,7 @@ import numpy as np
 from ._kernels.das import delay_and_sum_focused, delay_and_sum_plane
 from ._kernels.das_polyphase import GROUP as POLYPHASE_GROUP
 from ._kernels.das_polyphase import delay_and_sum_polyphase
+from .array import element_layout
 from .errors import SonarsimInputError
 from .gpu import delay_and_sum_gpu
 
@@ -54,9 +55,10 @@ def delay_and_sum(
     signals,
     *,
     sample_rate,
-    element_x,
     angles,
-    sound_speed,
+    array=None,
+    element_x=None,
+    sound_speed=None,
     weights=None,
     focus="plane",
     start_time=0.0,
@@ -71,8 +73,10 @@ def delay_and_sum(
     ----------
     signals : ndarray, shape (n_elements, n_samples), float32 or float64
     sample_rate : float, Hz
-    element_x : ndarray, shape (n_elements,), m, positions relative to the array centre
     angles : ndarray, shape (n_angles,), rad, steering angles from the downward vertical
+    array : LineArray or Elements (``array.subarray(part)``): the elements and their medium;
+        or, for any other layout, both of
+    element_x : ndarray, shape (n_elements,), m, positions relative to the array centre
     sound_speed : float, m/s
     weights : ndarray, shape (n_elements,), or None (unitary, as in the paper)
     focus : "plane" (far field) or "near" (dynamic focus at range c t / 2 on each beam)
@@ -101,6 +105,7 @@ def delay_and_sum(
     if not np.all(np.isfinite(signals)):
         raise SonarsimInputError("signals contain NaN or infinite values")
     n_elements = signals.shape[0]
+    element_x, sound_speed, _ = element_layout(array, element_x, sound_speed)
     element_x = np.ascontiguousarray(element_x, dtype=np.float64)
     if element_x.shape != (n_elements,):
         raise SonarsimInputError(

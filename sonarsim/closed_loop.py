@@ -7,6 +7,13 @@ the controller works with is that profile, interpolated onto the domain's x (the
 elevation where no sounding has arrived yet). Coverage is then credited as BP^2 on the
 *estimated* seabed: where the triplets say the seabed is, weighted by the beam pattern. The
 true seabed (the domain's z passed in by dyncov) is never used for coverage.
+
+Crediting is conservative (``depth_margin``): each point is credited the least rate over its
+plausible depths z_est +- delta (the least of the two ends), with delta from the profile's
+soundings (``profile.depth_uncertainty``: the cell's spread, its median's distance from the
+line at a kink, at least ``depth_margin``). A pass delivers a dose about proportional to the
+range, so an estimate delta too deep or too shallow over-credits by ~delta / range; the least of
+the three cannot, where the truth lies within delta.
 """
 
 import math
@@ -17,7 +24,7 @@ import numpy as np
 from ._kernels.beam_pattern import beam_coverage_rate
 from .errors import SonarsimInputError
 from .imaging import ping
-from .profile import Profile, grid_profile
+from .profile import Profile, depth_uncertainty, grid_profile
 from .range_image import ImageGrid, Mosaic, scan_convert
 from .seabed import seabed_scatterers
 from .sensor import checked_sensor_arguments
@@ -39,6 +46,8 @@ class ImagingSensor:
     mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
     store_envelopes : bool, keep every ping's beam envelopes (float32; large)
     steering_angle : float, rad, theta of the coverage beam (as BeamPatternSensor)
+    depth_margin : float or None, m: the least depth uncertainty credited against (None:
+        credit on the estimate alone, not conservatively)
 
     Attributes
     ----------
@@ -60,6 +69,7 @@ class ImagingSensor:
         local_grid=None,
         store_envelopes=False,
         steering_angle=0.0,
+        depth_margin=0.02,
     ):
         self.scatterers = scatterers
         self.steering_angle = float(steering_angle)
@@ -82,6 +92,8 @@ class ImagingSensor:
         self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
         self.estimate = None
         self._estimated_z = None
+        self.depth_margin = None if depth_margin is None else float(depth_margin)
+        self._depth_bound = None
 
     def _ping_all(self, vehicle_x, point_x):
         for i, q in enumerate(vehicle_x):
@@ -124,6 +136,8 @@ class ImagingSensor:
         z = self.estimate.elevation_at(point_x, self.prior_elevation)
         # never let the estimate reach the vehicles' line (a wild sounding must not break BP^2)
         self._estimated_z = np.minimum(z, self.line_height - 0.5)
+        if self.depth_margin is not None:
+            self._depth_bound = depth_uncertainty(self.estimate, point_x, floor=self.depth_margin)
         self.estimate_version += 1
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
@@ -149,17 +163,25 @@ class ImagingSensor:
                 f"point_x has shape {point_x.shape}; the estimate is on "
                 f"{None if self._estimated_z is None else self._estimated_z.shape} points"
             )
-        beam_coverage_rate(
-            vehicle_x,
-            np.full(vehicle_x.shape[0], self.line_height),
-            point_x,
-            self._estimated_z,
-            math.sin(self.steering_angle),
-            self.array.half_phase,
-            self.array.n_elements,
-            out_rate,
-            out_rate_gradient,
-        )
+        heights = np.full(vehicle_x.shape[0], self.line_height)
+        args = (math.sin(self.steering_angle), self.array.half_phase, self.array.n_elements)
+        if self._depth_bound is None:
+            beam_coverage_rate(
+                vehicle_x, heights, point_x, self._estimated_z, *args, out_rate, out_rate_gradient
+            )
+            return
+        # the least rate over the plausible depths [z - delta, z + delta]: for a vehicle at a
+        # given offset the arrival angle is monotonic in z, and BP^2 is unimodal over the main
+        # lobe, so the least lies at one of the two ends
+        deeper = np.minimum(self._estimated_z - self._depth_bound, self.line_height - 0.5)
+        shallower = np.minimum(self._estimated_z + self._depth_bound, self.line_height - 0.5)
+        beam_coverage_rate(vehicle_x, heights, point_x, deeper, *args, out_rate, out_rate_gradient)
+        rate = np.empty_like(out_rate)
+        gradient = np.empty_like(out_rate_gradient)
+        beam_coverage_rate(vehicle_x, heights, point_x, shallower, *args, rate, gradient)
+        lower = rate < out_rate
+        np.copyto(out_rate, rate, where=lower)
+        np.copyto(out_rate_gradient, gradient, where=lower)
 
     def soundings(self):
         """All soundings so far, (x*, z*) in m, NaN for invalid detections."""
@@ -286,6 +308,7 @@ def build_imaging_sensor(scenario, *, seed):
         local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
         store_envelopes=imaging.store_envelopes,
         steering_angle=math.radians(scenario.sensor.steering_angle_deg),
+        depth_margin=imaging.depth_margin if imaging.conservative_credit else None,
     )
 
 

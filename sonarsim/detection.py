@@ -201,7 +201,8 @@ def detect(
     *,
     angles,
     sample_rate,
-    sound_speed,
+    sound_speed=None,
+    medium=None,
     start_time=0.0,
     detector="peak",
     envelopes=None,
@@ -216,7 +217,8 @@ def detect(
     beams : ndarray, shape (A, N), beam signals (ignored when ``envelopes`` is given)
     angles : ndarray, shape (A,), rad
     sample_rate : float, Hz
-    sound_speed : float, m/s
+    sound_speed : float, m/s; or
+    medium : an object with ``sound_speed`` (a LineArray: the medium its echoes crossed)
     start_time : float, s, time of sample 0 after emission
     detector : "peak" (the paper's) or "centroid"
     envelopes : ndarray, shape (A, N), or None to compute them from ``beams``
@@ -235,6 +237,10 @@ def detect(
     if detector not in DETECTORS:
         raise SonarsimInputError(f"detector = {detector!r}: must be one of {', '.join(DETECTORS)}")
     positive_real("sample_rate", sample_rate, "Hz")
+    if (sound_speed is None) == (medium is None):
+        raise SonarsimInputError("pass sound_speed (m/s) or medium=array, one of the two")
+    if medium is not None:
+        sound_speed = medium.sound_speed
     positive_real("sound_speed", sound_speed, "m/s")
     if not (is_real(start_time) and math.isfinite(start_time)):
         raise SonarsimInputError(f"start_time = {start_time!r}: must be a finite number (s)")

@@ -139,8 +139,10 @@ class PingConfig:
         """RF samples per beam sample: the decimation in mode "iq", else 1."""
         return MODE_TABLE[self.mode].rf_per_sample(self)
 
-    def window(self, sound_speed):
-        """(start_time s, n_samples) of the range gate at this mode's rate."""
+    def window(self, array):
+        """(start_time s, n_samples) of the range gate at this mode's rate, in the medium of
+        ``array`` (a LineArray: its sound speed)."""
+        sound_speed = array.sound_speed
         start = 2.0 * self.min_range / sound_speed
         n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.rate))
         return start, n
@@ -220,7 +222,7 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         )
     pipeline = MODE_TABLE[config.mode].half_beams
     left, right = pipeline(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
-    return left, right, config.window(array.sound_speed)[0]
+    return left, right, config.window(array)[0]
 
 
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
@@ -269,7 +271,7 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         envelopes=envelopes,
         angles=config.angles,
         sample_rate=rate,
-        sound_speed=array.sound_speed,
+        medium=array,
         start_time=start,
         detector=config.detector,
         halves=halves,

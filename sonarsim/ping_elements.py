@@ -31,7 +31,7 @@ def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
     GATE_MARGIN samples are added on both sides and ``first`` is rounded down to a multiple
     of ``align`` (so decimated samples stay on the ungated grid). Without range gating, or
     when no echo can reach the gate, the whole gate."""
-    start, n = config.window(array.sound_speed)
+    start, n = config.window(array)
     n_rf = n * config.rf_per_sample
     x, z, _ = scatterers
     if not config.range_gating or x.size == 0:
@@ -54,7 +54,7 @@ def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng, gat
     """Element signals (Ns, count) of one ping over ``gate`` = (first, count) RF samples of
     the range gate (None: all of it), after TVG and noise."""
     x, z, reflectivity = scatterers
-    start, n = config.window(array.sound_speed)
+    start, n = config.window(array)
     if gate is None:
         gate = (0, n * config.rf_per_sample)
     absorption = config.absorption_db_per_m
@@ -88,15 +88,11 @@ def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     signals = element_signals(
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
     )
-    start, n = config.window(array.sound_speed)
+    start, n = config.window(array)
     beams = delay_and_sum(
-        signals,
-        sample_rate=config.sample_rate,
-        element_x=array.element_x,
-        angles=config.angles,
-        sound_speed=array.sound_speed,
+        signals, sample_rate=config.sample_rate, array=array, angles=config.angles,
         n_taps=config.n_taps,
-    )
+    )  # fmt: skip
     gated, index, strength = envelope_peaks(
         beams,
         sample_rate=config.sample_rate,
@@ -127,7 +123,7 @@ def _embed(gated, offset, length):
 def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, demodulated):
     """Left and right half-array beams (A, n) over the whole range gate: real RF beams, or
     (``demodulated``, mode "iq") complex baseband beams at ``config.rate``."""
-    start, n = config.window(array.sound_speed)
+    start, n = config.window(array)
     align = config.rf_per_sample
     gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=align)
     signals = element_signals(
@@ -145,12 +141,7 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, 
         )
         beams = (
             delay_and_sum_iq(
-                iq[part],
-                sample_rate=config.rate,
-                element_x=array.element_x[part],
-                angles=config.angles,
-                sound_speed=array.sound_speed,
-                carrier=array.frequency,
+                iq[part], sample_rate=config.rate, array=array.subarray(part), angles=config.angles
             )
             for part in parts
         )
@@ -159,11 +150,10 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, 
         delay_and_sum(
             signals[part],
             sample_rate=config.sample_rate,
-            element_x=array.element_x[part],
+            array=array.subarray(part),
             angles=config.angles,
-            sound_speed=array.sound_speed,
             n_taps=config.n_taps,
-        )
+        )  # fmt: skip
         for part in parts
     )
     return tuple(_embed(b, gate[0], n) for b in beams)

@@ -109,7 +109,7 @@ def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, base
     absorption = config.absorption_db_per_m
     if absorption is None:
         absorption = float(francois_garrison(array.frequency))
-    start, n = config.window(array.sound_speed)
+    start, n = config.window(array)
     half = array.n_elements // 2
     sizes = (half, array.n_elements - half)
     level = (scatterers, vehicle_x, vehicle_z, config.angles, pulse, absorption, start, n,

@@ -193,6 +193,33 @@ class Profile:
         return np.where(beyond & ~cell_filled, fallback, z)
 
 
+def depth_uncertainty(profile, x, *, floor):
+    """A plausible bound on |estimated - true| seabed elevation at ``x``, m (shape of ``x``).
+
+    Per filled cell: the largest of ``floor``, the cell's spread and the distance of its median
+    from the profile line (non-zero where a kink's vertex replaced biased medians). An empty
+    cell takes the larger of its nearest filled neighbours' bounds plus half a cell (the line
+    is interpolated across it); a point outside the cells, the bound of the nearest end cell.
+    With no sounding at all, ``floor``.
+    """
+    x = np.asarray(x, dtype=np.float64)
+    filled = profile.count > 0
+    if not np.any(filled):
+        return np.full(x.shape, float(floor))
+    xs, zs = profile.nodes
+    bound = np.full(profile.count.shape, np.nan)
+    off_line = np.abs(profile.z[filled] - np.interp(profile.x[filled], xs, zs))
+    bound[filled] = np.maximum(np.maximum(floor, profile.spread[filled]), off_line)
+    index = np.arange(bound.shape[0])
+    known = np.flatnonzero(filled)
+    left = known[np.clip(np.searchsorted(known, index, side="right") - 1, 0, known.size - 1)]
+    right = known[np.clip(np.searchsorted(known, index, side="left"), 0, known.size - 1)]
+    neighbours = np.maximum(bound[left], bound[right]) + 0.5 * profile._cell_width
+    bound = np.where(filled, bound, neighbours)
+    cell = np.clip(_cell_index(profile.edges, x), 0, bound.shape[0] - 1)
+    return bound[cell]
+
+
 def grid_profile(x, z, *, edges):
     """Median-per-cell profile of soundings (x, z) on cells with the given edges.
 

@@ -281,6 +281,19 @@ class ImagingConfig:
     cell_size: float = key(
         0.25, kind="real", unit="m", low=1e-3, high=100.0, doc="profile cell width"
     )
+    conservative_credit: bool = key(
+        True,
+        kind="boolean",
+        doc="credit each point the least rate over its plausible depths (false: the estimate's)",
+    )
+    depth_margin: float = key(
+        0.02,
+        kind="real",
+        unit="m",
+        low=0.0,
+        high=10.0,
+        doc="least depth uncertainty credited against (with the profile's spread and kinks)",
+    )
     prior_elevation: float = key(
         0.0, kind="real", unit="m", doc="seabed assumed where no sounding yet"
     )

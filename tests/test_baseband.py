@@ -185,13 +185,14 @@ def test_iq_path_gives_the_rf_triplets(rng):
         iq_beams = delay_and_sum_iq(
             iq,
             sample_rate=5e5,
-            element_x=array.element_x,
+            array=array,
             angles=angles,
-            sound_speed=1500.0,
-            carrier=array.frequency,
         )
         rf_beams = sonarsim.delay_and_sum(
-            signals, sample_rate=5e6, element_x=array.element_x, angles=angles, sound_speed=1500.0
+            signals,
+            sample_rate=5e6,
+            array=array,
+            angles=angles,
         )
         iq_t = sonarsim.detect(
             None,

@@ -54,7 +54,7 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
     # sigma_e from the signal-level element signals (noise-free, after TVG), per element over
     # its echo (first to last non-zero sample), as MODEL.md defines it
     clean_signal = _config("signal", 0.0)
-    start, n = clean_signal.window(ARRAY.sound_speed)
+    start, n = clean_signal.window(ARRAY)
     elements = sonarsim.synthesize_echoes(
         x,
         z,

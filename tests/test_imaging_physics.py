@@ -44,7 +44,10 @@ def test_narrowband_plane_wave_reproduces_eq3_within_0_1_db(rng):
     signals = plane_wave(phi, times)
     angles = np.radians(np.linspace(-90, 90, 721))
     beams = delay_and_sum(
-        signals, sample_rate=FS, element_x=ARRAY.element_x, angles=angles, sound_speed=C
+        signals,
+        sample_rate=FS,
+        array=ARRAY,
+        angles=angles,
     )
     amplitude = np.sqrt(2 * np.mean(beams[:, 400:2600] ** 2, axis=1))  # steady state
     expected = np.abs(sonarsim.beam_pattern(angles, phi))  # BP is even in sin b - sin t
@@ -63,9 +66,8 @@ def test_linear_interpolation_is_not_enough():
     beams = delay_and_sum(
         signals,
         sample_rate=FS,
-        element_x=ARRAY.element_x,
+        array=ARRAY,
         angles=angles,
-        sound_speed=C,
         n_taps=2,
         interpolation="lagrange",
     )
@@ -83,7 +85,10 @@ def test_broadband_pulse_peaks_at_the_nearest_steering_angle(rng):
         times = (np.arange(600) - 300) / FS
         signals = plane_wave(math.radians(phi_deg), times, pulse)
         beams = delay_and_sum(
-            signals, sample_rate=FS, element_x=ARRAY.element_x, angles=angles, sound_speed=C
+            signals,
+            sample_rate=FS,
+            array=ARRAY,
+            angles=angles,
         )
         best = np.degrees(angles[np.argmax(envelope(beams).max(axis=1))])
         assert best == pytest.approx(round(phi_deg), abs=1e-9)
@@ -123,7 +128,10 @@ def test_point_scatterer_range_and_angle(rng):
         angle_deg = off_grid_angle_deg(rng, -40, 40)
         signals, start = single_scatterer(r, math.radians(angle_deg), tvg=True)
         beams = delay_and_sum(
-            signals, sample_rate=FS, element_x=ARRAY.element_x, angles=angles, sound_speed=C
+            signals,
+            sample_rate=FS,
+            array=ARRAY,
+            angles=angles,
         )
         for detector in ("peak", "centroid"):
             triplets = detect(

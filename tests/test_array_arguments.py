@@ -1,0 +1,75 @@
+"""The array carries its elements and its medium: beamformers and detectors take it whole, and
+a sound speed passed beside it (which could disagree) is refused."""
+
+import numpy as np
+import pytest
+
+import sonarsim
+from sonarsim import LineArray, SonarsimInputError
+from sonarsim.baseband import delay_and_sum_iq, demodulate
+
+
+@pytest.fixture
+def signals():
+    return np.random.default_rng(17).standard_normal((40, 3000))
+
+
+def test_array_form_is_the_loose_form(signals):
+    array = LineArray(sound_speed=1480.0)
+    angles = np.radians([-20.0, 0.0, 7.5])
+    whole = sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=angles)
+    loose = sonarsim.delay_and_sum(
+        signals, sample_rate=5e6, element_x=array.element_x, sound_speed=1480.0, angles=angles
+    )
+    np.testing.assert_array_equal(whole, loose)
+    half = array.subarray(slice(20, 40))
+    assert half.sound_speed == 1480.0 and half.frequency == array.frequency
+    np.testing.assert_array_equal(half.element_x, array.element_x[20:])
+    right = sonarsim.delay_and_sum(signals[20:], sample_rate=5e6, array=half, angles=angles)
+    np.testing.assert_array_equal(
+        right,
+        sonarsim.delay_and_sum(
+            signals[20:], sample_rate=5e6, element_x=array.element_x[20:], sound_speed=1480.0,
+            angles=angles,
+        ),
+    )  # fmt: skip
+
+
+def test_a_sound_speed_beside_the_array_is_refused(signals):
+    array = LineArray()
+    with pytest.raises(SonarsimInputError, match="not both"):
+        sonarsim.delay_and_sum(
+            signals, sample_rate=5e6, array=array, sound_speed=1500.0, angles=[0.0]
+        )
+    with pytest.raises(SonarsimInputError, match="elements are missing"):
+        sonarsim.delay_and_sum(signals, sample_rate=5e6, angles=[0.0])
+    iq = demodulate(signals, sample_rate=5e6, carrier=5e5)
+    with pytest.raises(SonarsimInputError, match="differs from the array's frequency"):
+        delay_and_sum_iq(iq, sample_rate=5e5, array=array, angles=[0.0], carrier=4e5)
+    np.testing.assert_array_equal(
+        delay_and_sum_iq(iq, sample_rate=5e5, array=array, angles=[0.0]),
+        delay_and_sum_iq(
+            iq, sample_rate=5e5, element_x=array.element_x, sound_speed=1500.0, carrier=5e5,
+            angles=[0.0],
+        ),
+    )  # fmt: skip
+    beams = np.abs(sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=[0.0]))
+    with pytest.raises(SonarsimInputError, match="one of the two"):
+        sonarsim.detect(beams, angles=[0.0], sample_rate=5e6, sound_speed=1500.0, medium=array)
+    by_medium = sonarsim.detect(beams, angles=[0.0], sample_rate=5e6, medium=array)
+    by_speed = sonarsim.detect(beams, angles=[0.0], sample_rate=5e6, sound_speed=1500.0)
+    np.testing.assert_array_equal(by_medium.range, by_speed.range)
+
+
+def test_a_ping_knows_its_medium():
+    rng = np.random.default_rng(3)
+    array = LineArray(sound_speed=1520.0)
+    scatterers = sonarsim.seabed_scatterers((-2, 2), lambda x: 0 * x, spacing=0.005, rng=rng)
+    config = sonarsim.PingConfig(mode="baseband", detector="phase", angles_deg=(-10, 10, 5))
+    result = sonarsim.ping(scatterers, 0.0, 20.0, config=config, array=array, rng=rng)
+    ranges = result.ranges()
+    assert result.sound_speed == 1520.0
+    # sample k of the window lies at c (t0 + k / fs) / 2, with t0 = 2 min_range / c
+    k = np.array([0, 1, ranges.size - 1])
+    expected = 0.5 * 1520.0 * (2 * config.min_range / 1520.0 + k / result.sample_rate)
+    np.testing.assert_allclose(ranges[k], expected, rtol=1e-12)

@@ -1,0 +1,78 @@
+"""Imaging in the loop credits coverage conservatively: the least rate over the plausible
+depths of each point, with the plausible depth error taken from the soundings."""
+
+import math
+
+import numpy as np
+
+import sonarsim
+from sonarsim import LineArray
+from sonarsim.closed_loop import ImagingSensor
+from sonarsim.profile import depth_uncertainty, grid_profile
+
+
+def test_depth_uncertainty_from_spread_gaps_and_floor():
+    rng = np.random.default_rng(8)
+    edges = np.linspace(0.0, 4.0, 9)  # cells of 0.5 m
+    x, z = [], []
+    for cell, sigma in enumerate([0.001, 0.05, 0.001, None, 0.001, 0.001, 0.001, 0.001]):
+        if sigma is None:
+            continue  # cell 3 (x in [1.5, 2)) has no sounding
+        centre = 0.25 + 0.5 * cell
+        x.append(rng.uniform(centre - 0.2, centre + 0.2, 400))
+        z.append(2.0 + rng.normal(0.0, sigma, 400))
+    profile = grid_profile(np.concatenate(x), np.concatenate(z), edges=edges)
+    points = np.array([0.25, 0.75, 1.75, 3.25, -1.0, 9.0])
+    bound = depth_uncertainty(profile, points, floor=0.02)
+    spread_1 = profile.spread[1]
+    assert 0.6745 * 0.05 * 0.8 < spread_1 < 0.6745 * 0.05 * 1.2  # the MAD of N(0, 0.05)
+    assert bound[0] == 0.02  # a tight cell: the floor
+    assert bound[1] == spread_1  # a noisy cell: its spread
+    assert math.isclose(bound[2], 0.02 + 0.25)  # the empty cell: its neighbours' + half a cell
+    assert bound[3] == 0.02
+    assert bound[4] == bound[0] and bound[5] == 0.02  # beyond the cells: the end cells'
+    empty = grid_profile(np.empty(0), np.empty(0), edges=edges)
+    assert np.all(depth_uncertainty(empty, points, floor=0.03) == 0.03)
+
+
+def test_credited_rate_is_the_least_over_the_plausible_depths():
+    """Against the paper's BP^2 sensor on the seabeds delta above and below the estimate
+    (an independent evaluation): never above either, equal to the lesser."""
+    rng = np.random.default_rng(21)
+    array = LineArray()
+    point_x = np.linspace(-6.0, 6.0, 241)
+    estimate_z = 3.0 + 0.5 * np.sin(point_x)
+    delta = rng.uniform(0.02, 0.3, point_x.size)
+    sensor = ImagingSensor(
+        (point_x, estimate_z, np.ones(point_x.size)),
+        array=array,
+        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        line_height=30.0,
+        ping_every=1,
+        cell_edges=np.linspace(-6, 6, 49),
+        prior_elevation=0.0,
+        rng=rng,
+    )
+    sensor._estimated_z = estimate_z.copy()  # an estimate without pinging
+    sensor._depth_bound = delta
+    vehicle_x = rng.uniform(-6.0, 6.0, 3)
+    rate, gradient = np.empty((3, point_x.size)), np.empty((3, point_x.size))
+    sensor.coverage_model().evaluate(
+        vehicle_x, point_x, estimate_z, out_rate=rate, out_rate_gradient=gradient
+    )
+    beam = sonarsim.BeamPatternSensor(array, line_height=30.0)
+    ends = []
+    for z in (estimate_z - delta, estimate_z + delta, estimate_z):
+        r, g = np.empty_like(rate), np.empty_like(rate)
+        beam.evaluate(vehicle_x, point_x, z, out_rate=r, out_rate_gradient=g)
+        ends.append((r, g))
+    (deeper, _), (shallower, _), (at_estimate, _) = ends
+    np.testing.assert_allclose(rate, np.minimum(deeper, shallower), rtol=1e-12, atol=0)
+    main_lobe = at_estimate > 0.5 * array.n_elements**2
+    assert np.all(rate[main_lobe] <= at_estimate[main_lobe] * (1 + 1e-12))
+    assert np.any(rate < 0.99 * at_estimate)  # it is not the estimate's own rate
+    sensor._depth_bound = None  # conservative crediting off: the estimate's rate
+    sensor.coverage_model().evaluate(
+        vehicle_x, point_x, estimate_z, out_rate=rate, out_rate_gradient=gradient
+    )
+    np.testing.assert_allclose(rate, at_estimate, rtol=1e-12)
