@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import synthesize
+from ._kernels.echoes import Receivers, Recording, Scatterers, synthesize
 from .absorption import francois_garrison
 from .array import LineArray
 from .errors import SonarsimInputError
@@ -104,21 +104,19 @@ def synthesize_echoes(
         absorption_db_per_m = float(francois_garrison(pulse.frequency))
     out = np.zeros((array.n_elements, int(n_samples)))
     synthesize(
-        vehicle_x + array.element_x,
-        float(vehicle_z),
-        float(vehicle_x),
-        float(vehicle_z),
-        x,
-        z,
-        np.ascontiguousarray(c_m.real),
-        np.ascontiguousarray(c_m.imag),
-        array.sound_speed,
-        float(absorption_db_per_m),
-        2 * math.pi * pulse.frequency,
-        pulse.sigma,
-        pulse.half_span,
-        float(start_time),
-        float(sample_rate),
+        Receivers(
+            vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
+        ),
+        Scatterers(x, z, np.ascontiguousarray(c_m.real), np.ascontiguousarray(c_m.imag)),
+        Recording(
+            sound_speed=float(array.sound_speed),
+            absorption_db_per_m=float(absorption_db_per_m),
+            omega=2 * math.pi * pulse.frequency,
+            sigma=float(pulse.sigma),
+            half_span=float(pulse.half_span),
+            start_time=float(start_time),
+            sample_rate=float(sample_rate),
+        ),
         out,
     )
     if tvg:

@@ -11,7 +11,13 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import synthesize_beams, synthesize_beams_baseband
+from ._kernels.echoes import (
+    Beams,
+    Recording,
+    Scatterers,
+    synthesize_beams,
+    synthesize_beams_baseband,
+)
 from .absorption import francois_garrison
 from .echoes import echo_rms, sample_times, time_varying_gain
 from .noise import add_gaussian_noise
@@ -35,31 +41,33 @@ def _beam_level(scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, sta
     out = np.zeros(
         (offsets.shape[0], angles.shape[0], n), dtype=np.complex128 if baseband else np.float64
     )
-    common = (
-        float(vehicle_x),
-        float(vehicle_z),
-        np.ascontiguousarray(x),
-        np.ascontiguousarray(z),
-        np.ascontiguousarray(reflectivity.real),
-        np.ascontiguousarray(reflectivity.imag),
-        np.sin(angles),
-        array.half_phase,
-        n_elements,
+    beams = Beams(
+        source_x=float(vehicle_x),
+        source_z=float(vehicle_z),
+        sin_angles=np.sin(angles),
+        half_phase=float(array.half_phase),
+        n_elements=int(n_elements),
     )
-    physics = (
-        array.sound_speed,
-        absorption,
-        2 * math.pi * array.frequency,
-        pulse.sigma,
-        pulse.half_span,
-        start,
-        rate,
+    points = Scatterers(
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.ascontiguousarray(z, dtype=np.float64),
+        np.ascontiguousarray(reflectivity.real, dtype=np.float64),
+        np.ascontiguousarray(reflectivity.imag, dtype=np.float64),
+    )
+    recording = Recording(
+        sound_speed=float(array.sound_speed),
+        absorption_db_per_m=float(absorption),
+        omega=2 * math.pi * array.frequency,
+        sigma=float(pulse.sigma),
+        half_span=float(pulse.half_span),
+        start_time=float(start),
+        sample_rate=float(rate),
     )
     if baseband:
-        synthesize_beams_baseband(*common, offsets, *physics, out)
+        synthesize_beams_baseband(beams, offsets, points, recording, out)
     else:
         for k, offset in enumerate(offsets):
-            synthesize_beams(*common, float(offset), *physics, out[k])
+            synthesize_beams(beams, float(offset), points, recording, out[k])
     out *= time_varying_gain(sample_times(start, n, rate), array.sound_speed, absorption)[
         None, None, :
     ]

@@ -12,12 +12,54 @@ rho_n = g(u_n + dt)/g(u_n) and kappa = exp(-dt^2 / sigma^2).
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
 from .beam_pattern import array_factor
+
+
+class Scatterers(NamedTuple):
+    """Point scatterers: positions (m) and complex reflectivities, each shape (M,) float64."""
+
+    x: np.ndarray
+    z: np.ndarray
+    reflectivity_re: np.ndarray
+    reflectivity_im: np.ndarray
+
+
+class Recording(NamedTuple):
+    """The medium, the pulse and the record's time base of one synthesis."""
+
+    sound_speed: float  # m/s
+    absorption_db_per_m: float
+    omega: float  # rad/s, the carrier
+    sigma: float  # s, the Gaussian envelope's
+    half_span: float  # s, the pulse is evaluated within +-half_span of its delay
+    start_time: float  # s, sample 0 after emission
+    sample_rate: float  # Hz
+
+
+class Receivers(NamedTuple):
+    """Element positions x (m, shape (Ns,)) at height z (m), and the point source (m)."""
+
+    element_x: np.ndarray
+    element_z: float
+    source_x: float
+    source_z: float
+
+
+class Beams(NamedTuple):
+    """Eq. 2 beams of an array centred at the source: the source (m), sin of the steering
+    angles (shape (A,)), the phase psi per unit sine (rad) and the sub-array's element count."""
+
+    source_x: float
+    source_z: float
+    sin_angles: np.ndarray
+    half_phase: float
+    n_elements: int
 
 
 @njit(**JIT_OPTIONS)
@@ -139,25 +181,11 @@ def add_pulse(
 
 
 @njit(parallel=True, **JIT_OPTIONS)
-def synthesize(
-    element_x,
-    element_z,
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity_re,
-    reflectivity_im,
-    sound_speed,
-    absorption_db_per_m,
-    omega,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    out,
-):
+def synthesize(receivers, scatterers, recording, out):
     """Element signals (n_elements, n_samples) written into ``out`` (added to it)."""
+    element_x, element_z, source_x, source_z = receivers
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
     n_elements = out.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     constants = pulse_constants(omega, sigma, sample_rate)
@@ -186,32 +214,16 @@ def synthesize(
 
 
 @njit(parallel=True, **JIT_OPTIONS)
-def synthesize_beams(
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity_re,
-    reflectivity_im,
-    sin_angles,
-    half_phase,
-    n_elements,
-    centre_offset,
-    sound_speed,
-    absorption_db_per_m,
-    omega,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    out,
-):
+def synthesize_beams(beams, centre_offset, scatterers, recording, out):
     """Beam signals of paper eq. 2, b(t, theta) = sum_m q(t - 2 r_m / c) C_m BP(beta_m, theta),
     with q the pulse after two-way spreading and absorption; rows of ``out`` are beams.
 
     For a sub-array of ``n_elements`` whose centre sits ``centre_offset`` element pitches
     from the array centre (steering delays still referred to the array centre), the pattern
     gains the phase e^{i 2 psi centre_offset}: used for split-aperture detection."""
+    source_x, source_z, sin_angles, half_phase, n_elements = beams
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
     n_beams = out.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     constants = pulse_constants(omega, sigma, sample_rate)
@@ -243,26 +255,7 @@ def synthesize_beams(
 
 
 @njit(parallel=True, **JIT_OPTIONS)
-def synthesize_beams_baseband(
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity_re,
-    reflectivity_im,
-    sin_angles,
-    half_phase,
-    n_elements,
-    centre_offsets,
-    sound_speed,
-    absorption_db_per_m,
-    omega,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    out,
-):
+def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out):
     """Complex-baseband beams of eq. 2: b~(t, theta) = sum_m A_m C_m BP e^{-i omega tau_m}
     g(t - tau_m), tau_m = 2 r_m / c, for K sub-arrays of ``n_elements`` centred
     centre_offsets[k] pitches from the array centre (BP gains e^{i 2 psi centre_offset}, as in
@@ -273,6 +266,9 @@ def synthesize_beams_baseband(
     500 kHz) are computed once per scatterer, then each (beam, scatterer) pair costs one
     array factor (shared by the K sub-arrays) and K short multiply-adds over the window.
     Memory: 8 bytes x window per scatterer."""
+    source_x, source_z, sin_angles, half_phase, n_elements = beams
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
     n_beams, n_samples = out.shape[1], out.shape[2]
     n_scatterers = scatterer_x.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
