@@ -107,16 +107,8 @@ def synthesize_echoes(
         Receivers(
             vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
         ),
-        Scatterers(x, z, np.ascontiguousarray(c_m.real), np.ascontiguousarray(c_m.imag)),
-        Recording(
-            sound_speed=float(array.sound_speed),
-            absorption_db_per_m=float(absorption_db_per_m),
-            omega=2 * math.pi * pulse.frequency,
-            sigma=float(pulse.sigma),
-            half_span=float(pulse.half_span),
-            start_time=float(start_time),
-            sample_rate=float(sample_rate),
-        ),
+        scatterer_set(x, z, c_m),
+        recording(array, pulse, absorption_db_per_m, start_time, sample_rate),
         out,
     )
     if tvg:
@@ -136,3 +128,28 @@ def echo_rms(signals):
         if present.size:
             levels.append(np.mean(row[present[0] : present[-1] + 1] ** 2))
     return math.sqrt(np.mean(levels)) if levels else 0.0
+
+
+def scatterer_set(x, z, reflectivity):
+    """The kernels' Scatterers: contiguous float64 positions (m) and reflectivity parts."""
+    reflectivity = np.asarray(reflectivity)
+    return Scatterers(
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.ascontiguousarray(z, dtype=np.float64),
+        np.ascontiguousarray(reflectivity.real, dtype=np.float64),
+        np.ascontiguousarray(reflectivity.imag, dtype=np.float64),
+    )
+
+
+def recording(array, pulse, absorption_db_per_m, start_time, sample_rate):
+    """The kernels' Recording: the array's medium (sound speed, absorption in dB/m), the
+    pulse's carrier and envelope, and the record's start (s) and rate (Hz)."""
+    return Recording(
+        sound_speed=float(array.sound_speed),
+        absorption_db_per_m=float(absorption_db_per_m),
+        omega=2 * math.pi * pulse.frequency,
+        sigma=float(pulse.sigma),
+        half_span=float(pulse.half_span),
+        start_time=float(start_time),
+        sample_rate=float(sample_rate),
+    )

@@ -13,13 +13,11 @@ import numpy as np
 
 from ._kernels.echoes import (
     Beams,
-    Recording,
-    Scatterers,
     synthesize_beams,
     synthesize_beams_baseband,
 )
 from .absorption import francois_garrison
-from .echoes import echo_rms, sample_times, time_varying_gain
+from .echoes import echo_rms, recording, sample_times, scatterer_set, time_varying_gain
 from .noise import add_gaussian_noise
 from .pulse import ToneBurst
 
@@ -48,26 +46,13 @@ def _beam_level(scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, sta
         half_phase=float(array.half_phase),
         n_elements=int(n_elements),
     )
-    points = Scatterers(
-        np.ascontiguousarray(x, dtype=np.float64),
-        np.ascontiguousarray(z, dtype=np.float64),
-        np.ascontiguousarray(reflectivity.real, dtype=np.float64),
-        np.ascontiguousarray(reflectivity.imag, dtype=np.float64),
-    )
-    recording = Recording(
-        sound_speed=float(array.sound_speed),
-        absorption_db_per_m=float(absorption),
-        omega=2 * math.pi * array.frequency,
-        sigma=float(pulse.sigma),
-        half_span=float(pulse.half_span),
-        start_time=float(start),
-        sample_rate=float(rate),
-    )
+    points = scatterer_set(x, z, reflectivity)
+    record = recording(array, pulse, absorption, start, rate)
     if baseband:
-        synthesize_beams_baseband(beams, offsets, points, recording, out)
+        synthesize_beams_baseband(beams, offsets, points, record, out)
     else:
         for k, offset in enumerate(offsets):
-            synthesize_beams(beams, float(offset), points, recording, out[k])
+            synthesize_beams(beams, float(offset), points, record, out[k])
     out *= time_varying_gain(sample_times(start, n, rate), array.sound_speed, absorption)[
         None, None, :
     ]
