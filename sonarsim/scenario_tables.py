@@ -6,8 +6,10 @@ The defaults are the paper's mission, or this project's choice where the paper i
 
 from dataclasses import dataclass
 
-from dyncov.config import LAWS, TARGET_SELECTIONS
+from dyncov.config import LAWS, TARGET_SELECTIONS, ControllerConfig
 
+from .array import LineArray
+from .imaging import PingConfig
 from .scenario_schema import Bound, key
 from .seabed_shapes import SEABED_SHAPES, elevation
 
@@ -17,6 +19,23 @@ MAX_VEHICLES = 100
 MAX_RECORDED_VALUES = 1.6e8
 """Largest steps x vehicles of a mission (4 GB of recorded positions, controls, modes and
 targets at 25 B each)."""
+
+
+def _library_default(config_class, name):
+    """The default of ``name`` in the library's own class: one definition of each default."""
+    return config_class.__dataclass_fields__[name].default
+
+
+def _array(name):
+    return _library_default(LineArray, name)
+
+
+def _control(name):
+    return _library_default(ControllerConfig, name)
+
+
+def _ping(name):
+    return _library_default(PingConfig, name)
 
 
 def _key_value(dotted):
@@ -129,13 +148,36 @@ class FleetConfig:
 class SensorConfig:
     """The 40-element line array of paper §5."""
 
-    n_elements: int = key(40, kind="integer", low=2, high=10_000, doc="array elements N_s")
-    spacing: float = key(
-        1.5e-3, kind="real", unit="m", low=0.0, low_open=True, doc="element spacing d"
+    n_elements: int = key(
+        _array("n_elements"),
+        kind="integer",
+        low=2,
+        high=10_000,
+        doc="array elements N_s",
     )
-    frequency: float = key(500e3, kind="real", unit="Hz", low=0.0, low_open=True, doc="carrier f")
+    spacing: float = key(
+        _array("spacing"),
+        kind="real",
+        unit="m",
+        low=0.0,
+        low_open=True,
+        doc="element spacing d",
+    )
+    frequency: float = key(
+        _array("frequency"),
+        kind="real",
+        unit="Hz",
+        low=0.0,
+        low_open=True,
+        doc="carrier f",
+    )
     sound_speed: float = key(
-        1500.0, kind="real", unit="m/s", low=0.0, low_open=True, doc="sound speed c"
+        _array("sound_speed"),
+        kind="real",
+        unit="m/s",
+        low=0.0,
+        low_open=True,
+        doc="sound speed c",
     )
     steering_angle_deg: float = key(
         0.0,
@@ -152,24 +194,55 @@ class ControlConfig:
     """Controller gains and switching rules (paper §4; MODEL.md §3)."""
 
     c_star: float = key(
-        6000.0, kind="real", low=0.0, low_open=True, doc="required coverage C* (units of P)"
+        _control("c_star"),
+        kind="real",
+        low=0.0,
+        low_open=True,
+        doc="required coverage C* (units of P)",
     )
-    exponent: float = key(2.0, kind="real", low=1.0, low_open=True, doc="penalty exponent n")
+    exponent: float = key(
+        _control("exponent"),
+        kind="real",
+        low=1.0,
+        low_open=True,
+        doc="penalty exponent n",
+    )
     nominal_gain: float = key(
-        0.05, kind="real", unit="m/s", low=0.0, low_open=True, doc="k of law (7)"
+        _control("nominal_gain"),
+        kind="real",
+        unit="m/s",
+        low=0.0,
+        low_open=True,
+        doc="k of law (7)",
     )
     perturbation_gain: float = key(
-        0.05, kind="real", unit="1/s", low=0.0, low_open=True, doc="k-bar of law (8)"
+        _control("perturbation_gain"),
+        kind="real",
+        unit="1/s",
+        low=0.0,
+        low_open=True,
+        doc="k-bar of law (8)",
     )
     saturate: bool = key(
         True, kind="boolean", doc="clip |u| to max_speed (false: the literal laws)"
     )
-    max_speed: float = key(2.0, kind="real", unit="m/s", low=0.0, low_open=True, doc="speed limit")
+    max_speed: float = key(
+        _control("max_speed"),
+        kind="real",
+        unit="m/s",
+        low=0.0,
+        low_open=True,
+        doc="speed limit",
+    )
     stall_speed: float = key(
-        1e-3, kind="real", unit="m/s", low=0.0, doc="a slower nominal command has stalled"
+        _control("stall_speed"),
+        kind="real",
+        unit="m/s",
+        low=0.0,
+        doc="a slower nominal command has stalled",
     )
     footprint_fraction: float = key(
-        0.5,
+        _control("footprint_fraction"),
         kind="real",
         low=0.0,
         low_open=True,
@@ -177,25 +250,40 @@ class ControlConfig:
         doc="footprint W: rate >= this x peak rate",
     )
     target_selection: str = key(
-        "nearest",
+        _control("target_selection"),
         kind="choice",
         choices=TARGET_SELECTIONS,
         doc="paper: nearest; fleet_aware skips claimed points",
     )
     claim_radius: float = key(
-        1.0, kind="real", unit="m", low=0.0, doc="fleet_aware: radius of a claim"
+        _control("claim_radius"),
+        kind="real",
+        unit="m",
+        low=0.0,
+        doc="fleet_aware: radius of a claim",
     )
     law: str = key(
-        "paper", kind="choice", choices=LAWS, doc="paper: laws (7)+(8); front: dyncov.front"
+        _control("law"),
+        kind="choice",
+        choices=LAWS,
+        doc="paper: laws (7)+(8); front: dyncov.front",
     )
     coverage_margin: float = key(
-        0.01, kind="real", low=0.0, high=1.0, doc="front: aim at C* (1 + margin)"
+        _control("coverage_margin"),
+        kind="real",
+        low=0.0,
+        high=1.0,
+        doc="front: aim at C* (1 + margin)",
     )
     min_separation: float = key(
-        0.2, kind="real", unit="m", low=0.0, doc="front: least gap between vehicles"
+        _control("min_separation"),
+        kind="real",
+        unit="m",
+        low=0.0,
+        doc="front: least gap between vehicles",
     )
     failures: tuple = key(
-        (), kind="custom", type_text="list of [vehicle, time]", unit="–, s",
+        _control("failures"), kind="custom", type_text="list of [vehicle, time]", unit="–, s",
         rule="vehicle index 0..N-1 listed once, time >= 0", doc="vehicles lost at those times",
     )  # fmt: skip
 
@@ -205,10 +293,16 @@ class SimulationConfig:
     """Time stepping (defaults: dt = 0.01 s, not in the paper)."""
 
     time_step: float = key(
-        0.01, kind="real", unit="s", low=0.0, low_open=True, high=10.0, doc="Euler step dt"
+        _control("time_step"),
+        kind="real",
+        unit="s",
+        low=0.0,
+        low_open=True,
+        high=10.0,
+        doc="Euler step dt",
     )
     duration: float = key(
-        1200.0, kind="real", unit="s", low=_key_value("simulation.time_step"),
+        _control("duration"), kind="real", unit="s", low=_key_value("simulation.time_step"),
         low_open=True,
         rule="> simulation.time_step; at most 5e7 steps, and steps x vehicles <= 1.6e8",
         doc="time limit (the run stops at e = 0)",
@@ -233,42 +327,53 @@ class ImagingConfig:
         "baseband",
         kind="choice",
         choices=_modes,
-        doc="signal, iq: element signals; beam, baseband: eq. 2",
+        doc="signal, iq: element signals; beam, baseband: eq. 2 (a lone ping defaults to signal; "
+        "missions to baseband, fast in the loop)",
     )
     detector: str = key(
         "phase",
         kind="choice",
         choices=_detectors,
-        doc="range per beam: peak (paper), centroid, phase",
+        doc="range per beam: peak (paper), centroid, phase (a lone ping defaults to peak; missions "
+        "to phase, cm-level profiles)",
     )
     noise_level: float = key(
-        0.5, kind="real", low=0.0, high=100.0, doc="noise sigma / RMS seabed echo"
+        _ping("noise_level"),
+        kind="real",
+        low=0.0,
+        high=100.0,
+        doc="noise sigma / RMS seabed echo",
     )
     angles_deg: tuple = key(
         (-45.0, 45.0, 2.0), kind="custom", unit="deg", type_text="[start, stop, step]",
         rule="-89 <= start <= stop <= 89, 0 < step <= 90, at most 2000 beams",
-        doc="steering angles",
+        doc="steering angles (a lone ping steps 1 deg; missions 2 deg, enough for 0.25 m cells)",
     )  # fmt: skip
     min_range: float = key(
-        2.0, kind="real", unit="m", low=0.0, low_open=True, doc="echo gate start"
+        _ping("min_range"),
+        kind="real",
+        unit="m",
+        low=0.0,
+        low_open=True,
+        doc="echo gate start",
     )
     max_range: float = key(
-        35.0, kind="real", unit="m", low=_key_value("imaging.min_range"),
+        _ping("max_range"), kind="real", unit="m", low=_key_value("imaging.min_range"),
         low_open=True, high=1000.0, doc="echo gate end",
     )  # fmt: skip
     bandwidth: float = key(
-        100e3, kind="real", unit="Hz", low=0.0, low_open=True,
+        _ping("bandwidth"), kind="real", unit="Hz", low=0.0, low_open=True,
         high=Bound("1.9 sensor.frequency", lambda known: 1.9 * known["sensor.frequency"]),
         doc="pulse bandwidth B",
     )  # fmt: skip
     sample_rate: float = key(
-        5e6, kind="real", unit="Hz", low_open=True, high=1e9,
+        _ping("sample_rate"), kind="real", unit="Hz", low_open=True, high=1e9,
         low=Bound("2 (sensor.frequency + imaging.bandwidth)",
                   lambda k: 2 * (k["sensor.frequency"] + k["imaging.bandwidth"])),
         doc="RF sampling rate (signal, iq)",
     )  # fmt: skip
     baseband_rate: float = key(
-        500e3, kind="real", unit="Hz", low_open=True, high=1e9,
+        _ping("baseband_rate"), kind="real", unit="Hz", low_open=True, high=1e9,
         low=_key_value("imaging.bandwidth"), doc="complex baseband rate",
     )  # fmt: skip
     ping_interval: float = key(
@@ -304,7 +409,9 @@ class ImagingConfig:
         False, kind="boolean", doc="keep every ping's beam envelopes in the run file"
     )
     range_gating: bool = key(
-        True, kind="boolean", doc="signal, iq: process only samples where echoes arrive"
+        _ping("range_gating"),
+        kind="boolean",
+        doc="signal, iq: process only samples where echoes arrive",
     )
 
     def ping_config(self):

@@ -269,3 +269,41 @@ def test_keys_command_prints_every_key():
 def test_renamed_angle_keys_say_their_new_name(text, new):
     with pytest.raises(ScenarioError, match=f"is now called {new}"):
         parse_scenario(text)
+
+
+# where a scenario key and a library class share a name, the default is the library's, except
+# these, chosen for missions on purpose (and said so in docs/scenario_keys.md)
+MISSION_DEFAULTS = {
+    "imaging.mode": "baseband: eq. 2 in complex baseband, fast in the loop (a ping: signal)",
+    "imaging.detector": "phase: the split aperture, cm-level profiles (a ping: peak, the paper's)",
+    "imaging.angles_deg": "2 deg steps, enough for 0.25 m cells (a ping: 1 deg)",
+}
+
+
+def test_scenario_defaults_are_the_library_classes():
+    import dataclasses
+
+    from dyncov import ControllerConfig
+    from sonarsim import LineArray, PingConfig
+
+    library = {
+        "sensor": LineArray,
+        "control": ControllerConfig,
+        "simulation": ControllerConfig,
+        "imaging": PingConfig,
+    }
+    compared = 0
+    for table, config_class in library.items():
+        ours = {f.name: f.default for f in dataclasses.fields(TABLES[table])}
+        theirs = {f.name: f.default for f in dataclasses.fields(config_class)}
+        for name in sorted(set(ours) & set(theirs)):
+            if f"{table}.{name}" in MISSION_DEFAULTS:
+                assert ours[name] != theirs[name]
+                continue
+            assert ours[name] == theirs[name], f"{table}.{name}"
+            compared += 1
+    assert compared >= 25
+    for dotted in MISSION_DEFAULTS:
+        table, _, name = dotted.partition(".")
+        doc = TABLES[table].__dataclass_fields__[name].metadata["doc"]
+        assert "ping" in doc.lower(), f"{dotted}: say in its meaning why it differs"
