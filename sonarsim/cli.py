@@ -196,8 +196,8 @@ def _run_into(args, scenario, folder):
         def progress(time_s, error):
             if bar.n == 0:
                 bar.set_description_str(name, refresh=False)
-            bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
             bar.set_postfix_str(f"t = {time_s:.0f}/{duration:g} s, e = {error:.4f}", refresh=False)
+            bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
 
         result = run_mission(scenario, seed=args.seed, strategy=args.strategy, progress=progress)
     from .plotting import write_mission_figures

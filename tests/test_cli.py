@@ -153,3 +153,42 @@ def test_both_packages_errors_share_one_neutral_base():
         assert issubclass(error, InputError) and issubclass(error, ValueError)
     assert not issubclass(SonarsimInputError, DyncovInputError)
     assert not issubclass(DyncovInputError, SonarsimInputError)
+
+
+def test_the_progress_bar_fills_toward_e_zero_in_a_terminal(tmp_path, small_scenario_file):
+    """In a terminal (a pseudo-terminal here) the bar says what its 100 % means, shows the
+    simulated time and e, and says kernels may be compiling before the first step."""
+    import os
+    import pty
+    import re
+
+    import fcntl
+    import struct
+    import termios
+
+    leader, follower = pty.openpty()
+    # a terminal 120 columns wide (a new pseudo-terminal has none: tqdm would draw nothing)
+    fcntl.ioctl(follower, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
+    process = subprocess.Popen(
+        [sys.executable, "-m", "sonarsim.cli", "run", str(small_scenario_file), "--out",
+         str(tmp_path / "out")],
+        stdin=follower, stdout=follower, stderr=follower, close_fds=True,
+    )  # fmt: skip
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(leader, 4096)
+        except OSError:  # the child closed the terminal
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(leader)
+    assert process.wait(timeout=300) == 0
+    text = b"".join(chunks).decode("utf-8", "replace")
+    assert "compiling kernels unless cached" in text
+    assert "of the way to e = 0" in text
+    shown = [float(v) for v in re.findall(r"e = (\d\.\d{4})", text)]
+    assert shown and shown[-1] < shown[0]  # e falls as the bar fills
+    assert re.search(r"t = \d+/\d+ s", text)
