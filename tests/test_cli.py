@@ -158,11 +158,10 @@ def test_both_packages_errors_share_one_neutral_base():
 def test_the_progress_bar_fills_toward_e_zero_in_a_terminal(tmp_path, small_scenario_file):
     """In a terminal (a pseudo-terminal here) the bar says what its 100 % means, shows the
     simulated time and e, and says kernels may be compiling before the first step."""
+    import fcntl
     import os
     import pty
     import re
-
-    import fcntl
     import struct
     import termios
 
