@@ -227,7 +227,7 @@ def _write_imaging(handle, outcome):
 
 
 def _read_imaging(group):
-    from .closed_loop import ImagingOutcome
+    from .imaging_sensor import ImagingOutcome
     from .profile import Profile
 
     data = {name: group[name][()] for name in IMAGING_VARIABLES}

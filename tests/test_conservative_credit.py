@@ -7,7 +7,7 @@ import numpy as np
 
 import sonarsim
 from sonarsim import LineArray
-from sonarsim.closed_loop import ImagingSensor
+from sonarsim.imaging_sensor import ImagingSensor
 from sonarsim.profile import depth_uncertainty, grid_profile
 
 
