@@ -150,7 +150,7 @@ def draw_deployment(ax, result):
             ax.plot(q, line, marker="v", ms=10, color=colours[i], ls="", label=f"vehicle {i + 1}")
     ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
     ax.set_title("Initial deployment (beam wedge drawn 5× the -3 dB half-width)", fontsize=9)
-    ax.legend(loc="lower left", fontsize=7)
+    ax.legend(loc="best", fontsize=7)
 
 
 def plot_deployment(path, result):
@@ -167,15 +167,15 @@ def draw_controls(ax, result):
 
 def draw_positions(ax, result):
     _traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
-    if result.positions.shape[1] <= FAMILY_ABOVE:
+    title = "Positions"
+    perturbing = np.any(result.modes == Mode.PERTURBATION)
+    if result.positions.shape[1] <= FAMILY_ABOVE and perturbing:
         colours = vehicle_colours(result.positions.shape[1])
         for i in range(result.positions.shape[1]):
             q = result.positions[:, i]
             perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
             ax.plot(result.time, perturbed, color=colours[i], lw=2.5, alpha=0.35)
         title = "Positions (thick: perturbation law (8))"
-    else:
-        title = "Positions"
     ax.set(xlabel="time (s)", ylabel="position q_i (m)")
     ax.set_title(title, fontsize=9)
     _overlap_note(ax, result)
@@ -245,7 +245,7 @@ def draw_coverage(ax, result):
             np.maximum(result.snapshots[k] / result.c_star, COVERAGE_FLOOR),
             color=colour,
             lw=1.0,
-            label=f"t = {result.snapshot_time[k]:.0f} s",
+            label=f"t = {result.snapshot_time[k]:.4g} s",
         )
     ax.axhline(1.0, color="tab:red", ls="--", lw=0.8, label="C*")
     final = result.true_coverage / result.c_star

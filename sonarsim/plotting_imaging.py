@@ -74,9 +74,37 @@ def _soundings_label(valid, detector):
     return f"soundings: {valid.sum()} of {valid.size} beams\n(others: {why})"
 
 
+INSET_CORNERS = (
+    (0.70, 0.05, 0.28, 0.27),  # lower right (under a V's side)
+    (0.02, 0.05, 0.28, 0.27),  # lower left
+    (0.70, 0.55, 0.28, 0.27),  # upper right
+    (0.02, 0.55, 0.28, 0.27),  # upper left
+)
+"""Places for the kink inset, in axes fractions (the legend keeps the upper centre)."""
+
+
+def _emptiest_corner(ax, result):
+    """The INSET_CORNERS box over the fewest data: the true seabed's points and the soundings
+    (a V leaves the lower corners empty; another seabed may leave an upper one)."""
+    imaging = result.imaging
+    valid = np.isfinite(imaging.sounding_x)
+    x = np.concatenate((result.domain_x, imaging.sounding_x[valid]))
+    z = np.concatenate((result.domain_z, imaging.sounding_z[valid]))
+    (x0, x1), (z0, z1) = ax.get_xlim(), ax.get_ylim()
+    u, v = (x - x0) / (x1 - x0), (z - z0) / (z1 - z0)
+    weight = np.concatenate((np.full(result.domain_x.size, 50.0), np.ones(valid.sum())))
+
+    def covered(box):
+        left, bottom, width, height = box
+        inside = (u >= left) & (u <= left + width) & (v >= bottom) & (v <= bottom + height + 0.05)
+        return float(np.sum(weight[inside]))  # + the inset's title above it
+
+    return min(INSET_CORNERS, key=covered)
+
+
 def _draw_kink_inset(ax, result, profile, kink_x, kink_z, half_width=1.5):
     imaging = result.imaging
-    inset = ax.inset_axes([0.7, 0.05, 0.28, 0.27])  # lower right: under a V's side
+    inset = ax.inset_axes(_emptiest_corner(ax, result))
     near = np.isfinite(imaging.sounding_x) & (np.abs(imaging.sounding_x - kink_x) < half_width)
     inset.plot(
         imaging.sounding_x[near],
@@ -129,8 +157,11 @@ def plot_mosaic(path, result, *, dynamic_range_db=40.0):
     ax.plot(result.domain_x, result.domain_z, color="cyan", lw=0.6, ls="--", label="actual seabed")
     columns = np.flatnonzero(finite.any(axis=0))
     seabed_low, seabed_high = float(result.domain_z.min()), float(result.domain_z.max())
-    if columns.size:
-        ax.set_xlim(x[columns[0]], x[columns[-1]])
+    if columns.size:  # the insonified part of the seabed (beyond it: the scatterers' margin)
+        ax.set_xlim(
+            max(x[columns[0]], result.domain_x[0] - 0.5),
+            min(x[columns[-1]], result.domain_x[-1] + 0.5),
+        )
     ax.set_ylim(max(z[0], seabed_low - 2.0), min(z[-1], seabed_high + 0.5 * (z[-1] - seabed_high)))
     figure.colorbar(shown, ax=ax, label="echo level (dB re 99.5th percentile)", shrink=0.8)
     ax.set(xlabel="x (m)", ylabel="z (m)")

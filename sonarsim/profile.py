@@ -73,12 +73,14 @@ class Profile:
         between two trusted ones, each side's line through the medians of up to
         KINK_LINE_CELLS trusted cells beyond the one next to the gap (within KINK_REACH_CELLS
         cells; slope = median of the pairwise slopes) is extended towards the other; if their
-        slopes differ by at least KINK_MIN_SLOPE_CHANGE and they meet between the cells that
-        made them, their meeting point is a vertex, and the medians in between that are
-        further than KINK_FIT_TOLERANCE (or 3 of the sides' spreads) from the two lines are
-        dropped. This is the V's apex: beams whose footprint (1.3 m wide at 30 m) holds both
-        sides of the kink give few soundings and biased ones (0.3-0.7 m above a valley's
-        floor), while the sides either side are sounded to a centimetre.
+        slopes differ by at least KINK_MIN_SLOPE_CHANGE, each side's medians lie on its line
+        (within the tolerance below: a side that holds another corner is no straight wall), and
+        they meet between the cells that made them, their meeting point is a vertex, and the
+        medians in between that are further than KINK_FIT_TOLERANCE (or 3 of the sides'
+        spreads) from the two lines are dropped. This is the V's apex: beams whose footprint
+        (1.3 m wide at 30 m) holds both sides of the kink give few soundings and biased ones
+        (0.3-0.7 m above a valley's floor), while the sides either side are sounded to a
+        centimetre.
         """
         xs, zs, _ = self._line
         return xs, zs
@@ -111,6 +113,14 @@ class Profile:
             slope_r, at_r = _median_line(self.x[right], self.z[right])
             if abs(slope_l - slope_r) < KINK_MIN_SLOPE_CHANGE:
                 continue
+            sides_spread = np.median(self.spread[np.concatenate((left, right))])
+            tolerance = max(KINK_FIT_TOLERANCE, 3.0 * sides_spread)
+            bent = [
+                np.max(np.abs(self.z[side] - (slope * self.x[side] + at))) > tolerance
+                for side, slope, at in ((left, slope_l, at_l), (right, slope_r, at_r))
+            ]
+            if any(bent):  # a side is not one straight wall (another corner lies in it)
+                continue
             x_meet = (at_r - at_l) / (slope_l - slope_r)  # z = slope x + at on both lines
             outer_l, outer_r = left[-1], right[0]
             if not (self.x[outer_l] < x_meet < self.x[outer_r]):
@@ -124,8 +134,6 @@ class Profile:
                 slope_l * self.x[between] + at_l,
                 slope_r * self.x[between] + at_r,
             )
-            sides_spread = np.median(self.spread[np.concatenate((left, right))])
-            tolerance = max(KINK_FIT_TOLERANCE, 3.0 * sides_spread)
             off_line = ~(np.abs(self.z[between] - line) <= tolerance)  # NaN (empty) is off
             keep[between[off_line]] = False
             vertices.append((x_meet, z_meet))

@@ -210,6 +210,15 @@ def reference_markdown(tables, table_docs):
         "",
     ]
     rows = reference_rows(tables)
+    lines += [
+        "## Top level",
+        "",
+        "| key | type | unit | default | rule | meaning |",
+        "| --- | --- | --- | --- | --- | --- |",
+        "| `name` | string | – | the file's name without .toml | a non-empty string | the "
+        "scenario's name (figures, run files); a file that holds no other key must give it |",
+        "",
+    ]
     for table in tables:
         lines += [f"## [{table}]", "", table_docs[table], ""]
         lines += [
@@ -227,7 +236,10 @@ def reference_markdown(tables, table_docs):
 
 def reference_text(tables):
     """The reference as plain text for a terminal (``sonarsim keys``)."""
-    out = []
+    out = [
+        "name (string) default the file's name without .toml; a non-empty string\n"
+        "    the scenario's name (figures, run files)"
+    ]
     for name, type_text, unit, default, rule, doc in reference_rows(tables):
         unit_text = "" if unit == "–" else f" [{unit}]"
         out.append(f"{name} ({type_text}{unit_text}) default {default}; {rule}\n    {doc}")

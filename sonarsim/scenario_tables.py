@@ -97,7 +97,7 @@ class SeabedConfig:
     )  # fmt: skip
     length: float = key(
         20.0, kind="real", unit="m", low=0.0, low_open=True,
-        default_text="20 (profile: the span of its points)",
+        default_text="20 (profile: the longest span around center within its points)",
         rule="> 0; profile: the domain lies within the points' x span",
         doc="the domain's length l: D spans center +- l/2",
     )  # fmt: skip

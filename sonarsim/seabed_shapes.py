@@ -67,7 +67,10 @@ def checked_points(dotted, value):
 
 
 def _short(value):
-    text = repr(value)
+    """A one-line description of ``value`` for an error message (an array by its shape)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
+    text = " ".join(repr(value).split())
     return text if len(text) < 80 else text[:77] + "..."
 
 

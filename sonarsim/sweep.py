@@ -185,9 +185,17 @@ def run_one(scenario_toml, seed, strategy, path):
 
 
 def _summary(result):
+    """A run's outcomes as the index keeps them (SUMMARY_UNITS names them)."""
     imaging = result.imaging
+    cover = np.nan if result.time_to_cover is None else result.time_to_cover
     return {
-        "time_to_cover": np.nan if result.time_to_cover is None else result.time_to_cover,
+        "time_to_cover": cover,
+        "time_lower_bound": result.time_lower_bound,
+        "cover_over_limit": cover / result.time_lower_bound,
+        "energy_bound": result.energy_bound,
+        "min_separation": result.min_separation,
+        "true_min_coverage": result.true_min_coverage,
+        "covered_on_true_seabed": float(result.covered_on_true_seabed),
         "profile_rmse": np.nan if imaging is None else imaging.profile_rmse,
         "wall_time": result.wall_time,
     }

@@ -7,6 +7,19 @@ from pathlib import Path
 import numpy as np
 
 INDEX_FILE = "index.h5"
+SUMMARY_UNITS = {
+    "time_to_cover": "s",
+    "time_lower_bound": "s",
+    "cover_over_limit": "1",
+    "energy_bound": "s",
+    "min_separation": "m",
+    "true_min_coverage": "1",
+    "covered_on_true_seabed": "1",
+    "profile_rmse": "m",
+    "wall_time": "s",
+}
+"""The outcomes of every run the index keeps, with their units (cover_over_limit: time to
+cover / the dwell-time limit; true_min_coverage: least P / C* on the true seabed)."""
 
 
 INDEX_LAYOUT_VERSION = 2
@@ -39,11 +52,15 @@ def write_index(folder, spec, summaries):
             values = [r.parameters[key] for r in runs]
             if all(isinstance(v, str) for v in values):
                 columns[key] = np.array(values, dtype=text)
+            elif all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in values):
+                columns[key] = np.array(values, dtype=np.int64)
             else:
                 columns[key] = np.array(values, dtype=np.float64)
-        units = {"time_to_cover": "s", "profile_rmse": "m", "wall_time": "s"}
-        for column in units:
-            columns[column] = np.array([summaries[r.run_id][column] for r in runs], dtype=float)
+        for column in SUMMARY_UNITS:
+            values = [summaries[r.run_id].get(column, np.nan) for r in runs]
+            columns[column] = np.array(values, dtype=float)
+        columns["covered_on_true_seabed"] = columns["covered_on_true_seabed"] == 1.0
+        units = SUMMARY_UNITS
         for name, values in columns.items():
             handle[name] = values
             handle[name].dims[0].attach_scale(handle["run"])
@@ -64,6 +81,10 @@ def read_index(path):
     from .storage import RunFileError
 
     path = Path(path)
+    if path.is_dir():  # a sweep's folder, as open_sweep takes
+        path = path / INDEX_FILE
+    if not path.is_file():
+        raise RunFileError(f"{path}: no such file (a sweep's folder or its {INDEX_FILE})")
     try:
         with h5py.File(path, "r") as handle:
             if handle.attrs.get("format") != "sonarsim-sweep":
@@ -92,7 +113,8 @@ def open_sweep(folder):
     -------
     xarray.Dataset
         Along ``run``: the index's columns (file, seed, strategy, every swept key, and the
-        outcomes time_to_cover, profile_rmse, wall_time) and each run file's variables (error,
+        outcomes of SUMMARY_UNITS: time_to_cover, time_lower_bound, cover_over_limit,
+        min_separation, true_min_coverage, ...) and each run file's variables (error,
         positions, coverage, ...). Runs that differ in length (a run stops when e = 0) or in
         fleet size are aligned on their coordinates and padded with NaN (an outer join), so
         ``ds.error.sel(run=...)`` is one run and ``ds.time_to_cover`` compares them all.
@@ -114,9 +136,16 @@ def open_sweep(folder):
                 runs.append(data.load())
         except (OSError, ValueError) as exc:
             raise RunFileError(f"{path}: cannot open run {run_id} ({exc})") from None
-    combined = xr.concat(
-        runs, dim="run", join="outer", combine_attrs="drop_conflicts", data_vars="all"
-    )
+    # the runs' own attributes (seed, time_to_cover, ...) are columns along run, not attributes
+    combined = xr.concat(runs, dim="run", join="outer", combine_attrs="drop", data_vars="all")
+    combined.attrs = {"format": "sonarsim-sweep", "name": _sweep_name(index_path)}
     combined = combined.assign_coords(run=table["run"])
     columns = {name: ("run", values) for name, values in table.items() if name != "run"}
     return combined.assign(columns)
+
+
+def _sweep_name(index_path):
+    import h5py
+
+    with h5py.File(index_path, "r") as handle:
+        return str(handle.attrs.get("name", ""))

@@ -381,3 +381,27 @@ store_envelopes = true
         "envelope_range",
     ):
         np.testing.assert_array_equal(getattr(back, name), getattr(result.imaging, name))
+
+
+def test_no_kink_vertex_from_a_side_that_holds_another_corner():
+    """A terrace: flat, a 2:1 rise of 2 m, flat again. The rise's cells are noisy (untrusted),
+    so both corners lie in one gap and the right side's cells straddle the second corner: no
+    straight wall there, so no vertex may be put (it had been, 0.4 m off the corner, and the
+    line was then 0.56 m above the seabed). Truth written here from the vertices."""
+    vertices = np.array([[100.0, 4.0], [103.0, 4.0], [105.0, 8.0], [112.0, 8.0]])
+
+    def truth(x):
+        return np.interp(x, vertices[:, 0], vertices[:, 1])
+
+    rng = np.random.default_rng(12)
+    x = rng.uniform(100.0, 112.0, 2400)
+    sigma = np.where((x > 102.7) & (x < 104.1), 0.04, 0.002)
+    z = truth(x) + rng.normal(0.0, 1.0, x.size) * sigma
+    profile = grid_profile(x, z, edges=np.linspace(100.0, 112.0, 49))
+    kink_x, _ = profile.kinks
+    corners = vertices[1:3, 0]
+    for k in kink_x:  # any vertex it puts is at a true corner
+        assert np.min(np.abs(corners - k)) < 0.1, kink_x
+    assert profile.rmse(truth) <= profile.cell_medians_rmse(truth) + 0.01
+    at = np.linspace(100.2, 111.8, 500)
+    assert np.max(np.abs(profile.elevation_at(at, np.nan) - truth(at))) < 0.2

@@ -201,3 +201,11 @@ def test_profile_from_csv_runs_end_to_end(tmp_path):
     assert inside.sum() > 200
     error = sounding_z[inside] - interpolate_by_hand(rows, sounding_x[inside])
     assert np.median(np.abs(error)) < 0.05
+
+
+def test_a_profile_file_of_the_wrong_shape_says_its_shape_in_one_line(tmp_path):
+    wide = tmp_path / "wide.npy"
+    np.save(wide, np.random.default_rng(1).uniform(0, 1, (500, 3)))
+    with pytest.raises(ScenarioError, match=r"shape \(500, 3\)") as info:
+        parse_scenario(f"[seabed]\nshape = 'profile'\nfile = '{wide}'\n")
+    assert "\n" not in str(info.value) and "seabed.file" in str(info.value)

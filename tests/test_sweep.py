@@ -44,7 +44,7 @@ def test_sweep_of_12_runs_on_the_local_cluster(tmp_path):
     index = run_sweep(spec, tmp_path / "out", n_workers=2, progress=False)
     table = read_index(index)
     assert len(table["file"]) == 12 == len(finished_runs(tmp_path / "out"))
-    assert sorted(set(table["fleet.n_vehicles"])) == [1.0, 2.0]
+    assert sorted(set(table["fleet.n_vehicles"])) == [1, 2]
     assert set(table["control.target_selection"]) == {"nearest", "fleet_aware"}
     with h5py.File(index, "r") as handle:
         first = next(iter(handle["runs"]))
@@ -84,6 +84,15 @@ def check_xarray_views(folder, table, runs):
         )
         cover = np.nan if result.time_to_cover is None else result.time_to_cover
         np.testing.assert_equal(float(one["time_to_cover"]), cover)
+        assert float(one["time_lower_bound"]) == result.time_lower_bound
+        np.testing.assert_equal(float(one["min_separation"]), result.min_separation)
+        assert float(one["true_min_coverage"]) == result.true_min_coverage
+        assert bool(one["covered_on_true_seabed"]) == result.covered_on_true_seabed
+        np.testing.assert_equal(float(one["cover_over_limit"]), cover / result.time_lower_bound)
+    assert swept["fleet.n_vehicles"].dtype == np.int64
+    assert "time_to_cover" not in swept.attrs and swept.attrs["format"] == "sonarsim-sweep"
+    by_folder = sonarsim.read_index(folder)  # the folder, as open_sweep takes it
+    assert list(by_folder["file"]) == list(table["file"])
 
 
 def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
