@@ -64,7 +64,7 @@ def soundings_of_one_pass(seabed, *, mode, noise, step, angles_deg, rng, extent)
                 envelopes=envelopes,
                 angles=config.angles,
                 sample_rate=rate,
-                sound_speed=array.sound_speed,
+                medium=array,
                 start_time=start,
                 detector=detector,
                 halves=halves,

@@ -92,7 +92,7 @@ def test_phase_detector_finds_the_axis_range_on_a_slope(right_slope, mode):
         envelopes=result.envelopes,
         angles=config.angles,
         sample_rate=result.sample_rate,
-        sound_speed=1500.0,
+        medium=result,  # the ping knows the medium it travelled in
         start_time=result.start_time,
         detector="peak",
     )
