@@ -10,7 +10,7 @@ from .plotting import _figure, _save
 def plot_profile(path, result):
     """Fig. 8: the actual seabed against the profile estimated from the soundings."""
     imaging = result.imaging
-    figure, ax = _figure()
+    figure, ax = _figure(width=8.6, height=4.4)
     valid = np.isfinite(imaging.sounding_x)
     ax.plot(
         imaging.sounding_x[valid],
@@ -41,7 +41,7 @@ def plot_profile(path, result):
         ax.plot(kink_x, kink_z, "v", ms=6, color="tab:red", label="kink vertex")
     low, high = float(result.domain_z.min()), float(result.domain_z.max())
     span = max(high - low, 1.0)  # the seabed's own range, with room for the legend above
-    ylim = (low - 0.1 * span - 0.3, high + 0.8 * span + 0.5)
+    ylim = (low - 0.1 * span - 0.3, high + 0.25 * span + 0.5)
     ax.set(
         xlabel="x (m)",
         ylabel="z (m)",
@@ -60,7 +60,7 @@ def plot_profile(path, result):
         f"noise {scenario.imaging.noise_level:g})",
         fontsize=9,
     )
-    ax.legend(loc="upper center", fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # off the data
     if kink_x.size:  # the kink up close: where the soundings are biased and the line is not
         _draw_kink_inset(ax, result, profile, kink_x[0], kink_z[0])
     return _save(figure, path)
@@ -74,13 +74,11 @@ def _soundings_label(valid, detector):
     return f"soundings: {valid.sum()} of {valid.size} beams\n(others: {why})"
 
 
-INSET_CORNERS = (
-    (0.70, 0.05, 0.28, 0.27),  # lower right (under a V's side)
-    (0.02, 0.05, 0.28, 0.27),  # lower left
-    (0.70, 0.55, 0.28, 0.27),  # upper right
-    (0.02, 0.55, 0.28, 0.27),  # upper left
+INSET_CORNERS = tuple(
+    (left, bottom, 0.28, 0.27) for bottom in (0.05, 0.55) for left in (0.70, 0.02, 0.36)
 )
-"""Places for the kink inset, in axes fractions (the legend keeps the upper centre)."""
+"""Places for the kink inset, in axes fractions: the lower and upper thirds (the legend sits
+outside the axes). A V leaves its upper centre, between the arms, empty."""
 
 
 def _emptiest_corner(ax, result):
