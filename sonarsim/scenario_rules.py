@@ -27,6 +27,10 @@ from .scenario_tables import (
 from .seabed_shapes import checked_points, read_profile_file
 
 
+def _default(config_class, name):
+    return config_class.__dataclass_fields__[name].default
+
+
 def _real(dotted, value):
     return check_value(dotted, value, real_rule(), {})
 
@@ -62,15 +66,24 @@ def _seabed_checks(raw, base_dir):
         return value
 
     def center(dotted, value, known):
-        if value is None and profile:
-            first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
+        if not profile:
+            return _real(dotted, _default(SeabedConfig, "center") if value is None else value)
+        first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
+        if value is None:
             return 0.5 * (first + last)
-        return _real(dotted, 0.0 if value is None else value)
+        value = _real(dotted, value)
+        if not first < value < last:
+            raise ScenarioError(
+                f"{dotted} = {value!r}: must lie within the profile's points [{first:g}, "
+                f"{last:g}] m"
+            )
+        return value
 
     def length(dotted, value, known):
         meta = SeabedConfig.__dataclass_fields__["length"].metadata
         if not profile:
-            return check_value(dotted, 20.0 if value is None else value, meta, known)
+            default = _default(SeabedConfig, "length")
+            return check_value(dotted, default if value is None else value, meta, known)
         first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
         if value is None:
             value = (last - first) - 2.0 * abs(known["seabed.center"] - 0.5 * (first + last))
@@ -103,7 +116,7 @@ def _fleet_checks(raw, seabed):
         return end
 
     def line_height(dotted, value, known):
-        height = _real(dotted, 30.0 if value is None else value)
+        height = _real(dotted, _default(FleetConfig, "line_height") if value is None else value)
         x = np.linspace(seabed.x_start, seabed.x_end, seabed.n_points)
         highest = float(np.max(seabed.elevation_at(x)))
         if seabed.points is not None:
@@ -166,7 +179,7 @@ def _failures(dotted, value, known):
 
 
 def _angles(dotted, value, known):
-    angles = (-45.0, 45.0, 2.0) if value is None else value
+    angles = _default(ImagingConfig, "angles_deg") if value is None else value
     if not (isinstance(angles, (list, tuple)) and len(angles) == 3):
         raise ScenarioError(f"{dotted} = {angles!r}: must be [start, stop, step] in degrees")
 

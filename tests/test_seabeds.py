@@ -209,3 +209,10 @@ def test_a_profile_file_of_the_wrong_shape_says_its_shape_in_one_line(tmp_path):
     with pytest.raises(ScenarioError, match=r"shape \(500, 3\)") as info:
         parse_scenario(f"[seabed]\nshape = 'profile'\nfile = '{wide}'\n")
     assert "\n" not in str(info.value) and "seabed.file" in str(info.value)
+
+
+def test_a_profile_centre_outside_its_points_names_the_centre():
+    with pytest.raises(ScenarioError, match=r"seabed.center = 12.0: must lie within"):
+        parse_scenario(
+            "[seabed]\nshape = 'profile'\npoints = [[0.0, 1.0], [4.0, 2.0]]\ncenter = 12.0\n"
+        )
