@@ -12,8 +12,8 @@ Crediting is conservative (``depth_margin``): each point is credited the least r
 plausible depths z_est +- delta (the least of the two ends), with delta from the profile's
 soundings (``profile.depth_uncertainty``: the cell's spread, its median's distance from the
 line at a kink, at least ``depth_margin``). A pass delivers a dose about proportional to the
-range, so an estimate delta too deep or too shallow over-credits by ~delta / range; the least of
-the three cannot, where the truth lies within delta.
+range, so an estimate delta too deep or too shallow over-credits by ~delta / range; the lesser
+of the two ends cannot, where the truth lies within delta.
 """
 
 import math
@@ -24,7 +24,7 @@ import numpy as np
 from ._kernels.beam_pattern import beam_coverage_rate
 from .errors import SonarsimInputError
 from .imaging import ping
-from .profile import Profile, depth_uncertainty, grid_profile
+from .profile import DEPTH_MARGIN, Profile, depth_uncertainty, grid_profile
 from .range_image import ImageGrid, Mosaic, scan_convert
 from .seabed import seabed_scatterers
 from .sensor import checked_sensor_arguments
@@ -69,7 +69,7 @@ class ImagingSensor:
         local_grid=None,
         store_envelopes=False,
         steering_angle=0.0,
-        depth_margin=0.02,
+        depth_margin=DEPTH_MARGIN,
     ):
         self.scatterers = scatterers
         self.steering_angle = float(steering_angle)

@@ -23,6 +23,9 @@ KINK_REACH_CELLS = 8
 KINK_FIT_TOLERANCE = 0.05
 """m: at a kink, a cell's median further than this (or 3 times the spread of the cells that
 gave the sides' lines) from the two lines is replaced by the kink's vertex."""
+DEPTH_MARGIN = 0.02
+"""m: the least depth uncertainty of a sounded point (``depth_uncertainty``'s default floor):
+the scale of a cell median's error at the paper's noise, a few soundings per cell."""
 KINK_MIN_SLOPE_CHANGE = 1.0
 """The two sides' slopes (dz/dx) differ by at least this at a kink (the V's: 5); tangents of a
 smooth seabed across a short gap differ by less."""
@@ -201,7 +204,7 @@ class Profile:
         return np.where(beyond & ~cell_filled, fallback, z)
 
 
-def depth_uncertainty(profile, x, *, floor):
+def depth_uncertainty(profile, x, *, floor=DEPTH_MARGIN):
     """A plausible bound on |estimated - true| seabed elevation at ``x``, m (shape of ``x``).
 
     Per filled cell: the largest of ``floor``, the cell's spread and the distance of its median

@@ -10,6 +10,7 @@ from dyncov.config import LAWS, TARGET_SELECTIONS, ControllerConfig
 
 from .array import LineArray
 from .imaging import PingConfig
+from .profile import DEPTH_MARGIN
 from .scenario_schema import Bound, key
 from .seabed_shapes import SEABED_SHAPES, elevation
 
@@ -392,7 +393,7 @@ class ImagingConfig:
         doc="credit each point the least rate over its plausible depths (false: the estimate's)",
     )
     depth_margin: float = key(
-        0.02,
+        DEPTH_MARGIN,
         kind="real",
         unit="m",
         low=0.0,
@@ -416,8 +417,6 @@ class ImagingConfig:
 
     def ping_config(self):
         """The PingConfig of each ping."""
-        from .imaging import PingConfig
-
         return PingConfig(
             mode=self.mode,
             sample_rate=self.sample_rate,
