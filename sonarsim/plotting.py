@@ -73,10 +73,17 @@ def _overlap_note(ax, result):
     """Say so on the figure when the fleet has collapsed (traces drawn over one another)."""
     gap = result.min_separation
     if np.isfinite(gap) and gap < OVERLAP_BELOW:
+        n_vehicles = result.positions.shape[1]
+        if n_vehicles == 2:
+            what = "the vehicles are"
+            why = "the fleet has collapsed into one vehicle; drawn widest first"
+        else:
+            what = "two of the vehicles are"
+            why = "drawn widest first" if n_vehicles <= FAMILY_ABOVE else "one line seen"
         ax.text(
             0.5, 0.97,
-            f"the vehicles are {gap * 1e3:.3g} mm apart after 10 s: their traces lie on one "
-            "another\n(the fleet has collapsed into one vehicle; drawn widest first)",
+            f"{what} {gap * 1e3:.3g} mm apart after 10 s: their traces lie on one "
+            f"another\n({why})",
             transform=ax.transAxes, ha="center", va="top", fontsize=7,
             bbox=dict(facecolor="lightyellow", edgecolor="tab:red", lw=0.6),
         )  # fmt: skip
