@@ -51,6 +51,7 @@ def main(argv=None):
     import sonarsim
     from sonarsim.echoes import echo_rms
     from sonarsim.imaging import PingConfig, half_beams
+    from sonarsim.ping_elements import element_signals
     from sonarsim.seabed import seabed_scatterers
 
     array = sonarsim.LineArray()
@@ -69,19 +70,8 @@ def main(argv=None):
         )
 
     clean_rf = config("signal", 0.0)
-    start, n = clean_rf.window(array)
-    elements = sonarsim.synthesize_echoes(
-        x,
-        z,
-        reflectivity,
-        vehicle_x=0.0,
-        vehicle_z=VEHICLE_Z,
-        array=array,
-        sample_rate=clean_rf.sample_rate,
-        start_time=start,
-        n_samples=n,
-        tvg=True,
-        noise_level=0.0,
+    elements = element_signals(  # the whole window, noise-free, after TVG
+        (x, z, reflectivity), 0.0, VEHICLE_Z, config=clean_rf, array=array, rng=None
     )
     documented = (args.noise * echo_rms(elements)) ** 2 * array.n_elements
     r = np.hypot(x, z - VEHICLE_Z)

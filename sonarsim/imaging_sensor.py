@@ -93,7 +93,7 @@ class ImagingSensor:
         self.estimate = None
         self._estimated_z = None
         self.depth_margin = None if depth_margin is None else float(depth_margin)
-        self._depth_bound = None
+        self._depth_band = None
 
     def _ping_all(self, vehicle_x, point_x):
         for i, q in enumerate(vehicle_x):
@@ -133,12 +133,24 @@ class ImagingSensor:
         self.estimate = grid_profile(
             np.concatenate(self.sounding_x), np.concatenate(self.sounding_z), edges=self.cell_edges
         )
-        z = self.estimate.elevation_at(point_x, self.prior_elevation)
-        # never let the estimate reach the vehicles' line (a wild sounding must not break BP^2)
-        self._estimated_z = np.minimum(z, self.line_height - 0.5)
+        bound = None
         if self.depth_margin is not None:
-            self._depth_bound = depth_uncertainty(self.estimate, point_x, floor=self.depth_margin)
+            bound = depth_uncertainty(self.estimate, point_x, floor=self.depth_margin)
+        self._set_estimate(self.estimate.elevation_at(point_x, self.prior_elevation), bound)
         self.estimate_version += 1
+
+    def _set_estimate(self, z, depth_bound):
+        """The seabed rates are credited on: ``z`` (m, on the domain's points) and, with
+        conservative crediting, the ends of its plausible band z +- ``depth_bound`` (m), set
+        once per estimate. None of it may reach the vehicles' line (a wild sounding must not
+        break BP^2)."""
+        ceiling = self.line_height - 0.5
+        self._estimated_z = np.minimum(z, ceiling)
+        self._depth_band = None
+        if depth_bound is not None:
+            deeper = np.minimum(self._estimated_z - depth_bound, ceiling)
+            shallower = np.minimum(self._estimated_z + depth_bound, ceiling)
+            self._depth_band = (deeper, shallower)
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
         """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is checked, then
@@ -165,7 +177,7 @@ class ImagingSensor:
             )
         heights = np.full(vehicle_x.shape[0], self.line_height)
         args = (math.sin(self.steering_angle), self.array.half_phase, self.array.n_elements)
-        if self._depth_bound is None:
+        if self._depth_band is None:
             beam_coverage_rate(
                 vehicle_x, heights, point_x, self._estimated_z, *args, out_rate, out_rate_gradient
             )
@@ -173,8 +185,7 @@ class ImagingSensor:
         # the least rate over the plausible depths [z - delta, z + delta]: for a vehicle at a
         # given offset the arrival angle is monotonic in z, and BP^2 is unimodal over the main
         # lobe, so the least lies at one of the two ends
-        deeper = np.minimum(self._estimated_z - self._depth_bound, self.line_height - 0.5)
-        shallower = np.minimum(self._estimated_z + self._depth_bound, self.line_height - 0.5)
+        deeper, shallower = self._depth_band
         beam_coverage_rate(vehicle_x, heights, point_x, deeper, *args, out_rate, out_rate_gradient)
         rate = np.empty_like(out_rate)
         gradient = np.empty_like(out_rate_gradient)

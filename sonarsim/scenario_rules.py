@@ -14,7 +14,7 @@ import numpy as np
 
 from .checks import is_integer, is_real
 from .errors import ScenarioError
-from .scenario_schema import check_value, real_rule, validate_table
+from .scenario_schema import check_value, field_default, real_rule, validate_table
 from .scenario_tables import (
     MAX_RECORDED_VALUES,
     ControlConfig,
@@ -25,10 +25,6 @@ from .scenario_tables import (
     SimulationConfig,
 )
 from .seabed_shapes import checked_points, read_profile_file
-
-
-def _default(config_class, name):
-    return config_class.__dataclass_fields__[name].default
 
 
 def _real(dotted, value):
@@ -67,7 +63,7 @@ def _seabed_checks(raw, base_dir):
 
     def center(dotted, value, known):
         if not profile:
-            return _real(dotted, _default(SeabedConfig, "center") if value is None else value)
+            return _real(dotted, field_default(SeabedConfig, "center") if value is None else value)
         first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
         if value is None:
             return 0.5 * (first + last)
@@ -82,7 +78,7 @@ def _seabed_checks(raw, base_dir):
     def length(dotted, value, known):
         meta = SeabedConfig.__dataclass_fields__["length"].metadata
         if not profile:
-            default = _default(SeabedConfig, "length")
+            default = field_default(SeabedConfig, "length")
             return check_value(dotted, default if value is None else value, meta, known)
         first, last = known["seabed.points"][0][0], known["seabed.points"][-1][0]
         if value is None:
@@ -116,7 +112,9 @@ def _fleet_checks(raw, seabed):
         return end
 
     def line_height(dotted, value, known):
-        height = _real(dotted, _default(FleetConfig, "line_height") if value is None else value)
+        height = _real(
+            dotted, field_default(FleetConfig, "line_height") if value is None else value
+        )
         x = np.linspace(seabed.x_start, seabed.x_end, seabed.n_points)
         highest = float(np.max(seabed.elevation_at(x)))
         if seabed.points is not None:
@@ -179,7 +177,7 @@ def _failures(dotted, value, known):
 
 
 def _angles(dotted, value, known):
-    angles = _default(ImagingConfig, "angles_deg") if value is None else value
+    angles = field_default(ImagingConfig, "angles_deg") if value is None else value
     if not (isinstance(angles, (list, tuple)) and len(angles) == 3):
         raise ScenarioError(f"{dotted} = {angles!r}: must be [start, stop, step] in degrees")
 

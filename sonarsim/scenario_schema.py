@@ -58,6 +58,11 @@ def key(default, *, kind, doc, unit="", low=None, high=None, low_open=False, cho
     return dataclasses.field(default=default, metadata=metadata, compare=compare)
 
 
+def field_default(config_class, name):
+    """The default of field ``name`` of a dataclass (a scenario table or a library class)."""
+    return config_class.__dataclass_fields__[name].default
+
+
 def real_rule(*, low=None, high=None, low_open=False):
     """The metadata of an unnamed real value (a list item) for :func:`check_value`."""
     return dict(kind="real", low=low, high=high, low_open=low_open, rule=None)
@@ -146,10 +151,9 @@ def validate_table(table, config_class, raw, known, custom=None):
         for keys whose value is decided by other keys (called with the raw value or None)
     """
     custom = custom or {}
-    defaults = config_class()
     for field in dataclasses.fields(config_class):
         dotted = f"{table}.{field.name}"
-        value = raw.get(field.name, getattr(defaults, field.name))
+        value = raw.get(field.name, field.default)
         if field.name in custom:
             value = custom[field.name](dotted, raw.get(field.name), known)
         elif value is not None:

@@ -11,7 +11,7 @@ from dyncov.config import LAWS, TARGET_SELECTIONS, ControllerConfig
 from .array import LineArray
 from .imaging import PingConfig
 from .profile import DEPTH_MARGIN
-from .scenario_schema import Bound, key
+from .scenario_schema import Bound, field_default, key
 from .seabed_shapes import SEABED_SHAPES, elevation
 
 MAX_VEHICLES = 100
@@ -22,21 +22,16 @@ MAX_RECORDED_VALUES = 1.6e8
 targets at 25 B each)."""
 
 
-def _library_default(config_class, name):
-    """The default of ``name`` in the library's own class: one definition of each default."""
-    return config_class.__dataclass_fields__[name].default
-
-
-def _array(name):
-    return _library_default(LineArray, name)
+def _array(name):  # each shared default is the library class's own: one definition
+    return field_default(LineArray, name)
 
 
 def _control(name):
-    return _library_default(ControllerConfig, name)
+    return field_default(ControllerConfig, name)
 
 
 def _ping(name):
-    return _library_default(PingConfig, name)
+    return field_default(PingConfig, name)
 
 
 def _key_value(dotted):

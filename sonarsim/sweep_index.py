@@ -76,6 +76,11 @@ def write_index(folder, spec, summaries):
 def read_index(path):
     """The table of a sweep's index file, as a dict of column name -> ndarray (``run``: the
     run ids)."""
+    return _read_index(path)[0]
+
+
+def _read_index(path):
+    """(the table as read_index gives it, the sweep's name), from one read of the file."""
     import h5py
 
     from .storage import RunFileError
@@ -93,11 +98,12 @@ def read_index(path):
             if version not in (1, INDEX_LAYOUT_VERSION):
                 raise RunFileError(f"{path}: sweep index layout {version} is not known here")
             group = handle["table"] if version == 1 else handle
-            return {
+            table = {
                 name: (column.asstr()[()] if column.dtype.kind == "O" else column[()])
                 for name, column in group.items()
                 if isinstance(column, h5py.Dataset)
             }
+            return table, str(handle.attrs.get("name", ""))
     except OSError as exc:
         raise RunFileError(f"{path}: cannot read the sweep index ({exc})") from None
 
@@ -127,7 +133,7 @@ def open_sweep(folder):
     index_path = folder / INDEX_FILE
     if not index_path.is_file():
         raise RunFileError(f"{folder}: no {INDEX_FILE}; is this a sweep's output folder?")
-    table = read_index(index_path)
+    table, sweep_name = _read_index(index_path)
     runs = []
     for run_id, file_name in zip(table["run"], table["file"], strict=True):
         path = folder / file_name
@@ -138,14 +144,7 @@ def open_sweep(folder):
             raise RunFileError(f"{path}: cannot open run {run_id} ({exc})") from None
     # the runs' own attributes (seed, time_to_cover, ...) are columns along run, not attributes
     combined = xr.concat(runs, dim="run", join="outer", combine_attrs="drop", data_vars="all")
-    combined.attrs = {"format": "sonarsim-sweep", "name": _sweep_name(index_path)}
+    combined.attrs = {"format": "sonarsim-sweep", "name": sweep_name}
     combined = combined.assign_coords(run=table["run"])
     columns = {name: ("run", values) for name, values in table.items() if name != "run"}
     return combined.assign(columns)
-
-
-def _sweep_name(index_path):
-    import h5py
-
-    with h5py.File(index_path, "r") as handle:
-        return str(handle.attrs.get("name", ""))

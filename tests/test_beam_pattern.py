@@ -160,7 +160,7 @@ def test_sensors_refuse_mismatched_arguments_before_the_kernel_reads_them(rng):
         prior_elevation=1.0,
         rng=rng,
     )
-    imaging._estimated_z = point_z.copy()  # an estimate without pinging
+    imaging._set_estimate(point_z.copy(), None)  # an estimate without pinging
     good = dict(out_rate=np.empty((2, 5)), out_rate_gradient=np.empty((2, 5)))
     for model in (beam_sensor, imaging.coverage_model()):
         model.evaluate(vehicle_x, point_x, point_z, **good)

@@ -53,8 +53,7 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
         prior_elevation=0.0,
         rng=rng,
     )
-    sensor._estimated_z = estimate_z.copy()  # an estimate without pinging
-    sensor._depth_bound = delta
+    sensor._set_estimate(estimate_z.copy(), delta)  # an estimate without pinging
     vehicle_x = rng.uniform(-6.0, 6.0, 3)
     rate, gradient = np.empty((3, point_x.size)), np.empty((3, point_x.size))
     sensor.coverage_model().evaluate(
@@ -71,7 +70,7 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
     main_lobe = at_estimate > 0.5 * array.n_elements**2
     assert np.all(rate[main_lobe] <= at_estimate[main_lobe] * (1 + 1e-12))
     assert np.any(rate < 0.99 * at_estimate)  # it is not the estimate's own rate
-    sensor._depth_bound = None  # conservative crediting off: the estimate's rate
+    sensor._set_estimate(estimate_z.copy(), None)  # not conservative: the estimate's rate
     sensor.coverage_model().evaluate(
         vehicle_x, point_x, estimate_z, out_rate=rate, out_rate_gradient=gradient
     )
