@@ -49,6 +49,7 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     import sonarsim
+    from sonarsim.acquisition import Acquisition
     from sonarsim.echoes import echo_rms
     from sonarsim.imaging import PingConfig, half_beams
     from sonarsim.ping_elements import element_signals
@@ -71,7 +72,12 @@ def main(argv=None):
 
     clean_rf = config("signal", 0.0)
     elements = element_signals(  # the whole window, noise-free, after TVG
-        (x, z, reflectivity), 0.0, VEHICLE_Z, config=clean_rf, array=array, rng=None
+        (x, z, reflectivity),
+        0.0,
+        VEHICLE_Z,
+        config=clean_rf,
+        acquisition=Acquisition.for_ping(clean_rf, array),
+        rng=None,
     )
     documented = (args.noise * echo_rms(elements)) ** 2 * array.n_elements
     r = np.hypot(x, z - VEHICLE_Z)

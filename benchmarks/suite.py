@@ -249,6 +249,7 @@ def processing_section(table, floor, array, rng, repeats, results):
     """After echo synthesis: RF (DAS + fused envelope/peak) against complex baseband
     (demodulation + phase-corrected DAS + |b| and its maximum), on the same element signals
     of one gated paper ping."""
+    from sonarsim.acquisition import Acquisition
     from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
     from sonarsim.beamforming import delay_and_sum
     from sonarsim.detection import envelope_peaks
@@ -260,9 +261,14 @@ def processing_section(table, floor, array, rng, repeats, results):
         (-10.5, 10.5), lambda x: 2.5 * np.abs(x), spacing=array.wavelength / 2, rng=rng
     )
     config = PingConfig(mode="iq", detector="peak")
-    gate = echo_gate(scatterers, 0.0, 30.0, config=config, array=array, align=config.decimation)
-    signals = element_signals(scatterers, 0.0, 30.0, config=config, array=array, rng=rng, gate=gate)
-    start = config.window(array)[0] + gate[0] / config.sample_rate
+    acquisition = Acquisition.for_ping(config, array)
+    gate = echo_gate(
+        scatterers, 0.0, 30.0, config=config, acquisition=acquisition, align=config.decimation
+    )
+    signals = element_signals(
+        scatterers, 0.0, 30.0, config=config, acquisition=acquisition, rng=rng, gate=gate
+    )
+    start = config.window(acquisition)[0] + gate[0] / config.sample_rate
     angles = config.angles
 
     def rf():

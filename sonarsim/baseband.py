@@ -100,9 +100,9 @@ def delay_and_sum_iq(
     ----------
     iq : ndarray, shape (n_elements, n_samples), complex, at ``sample_rate`` (Hz)
     angles : ndarray, rad, in [-pi/2, pi/2]
-    array : LineArray or Elements: the elements, their medium and the carrier; or, for any
-        other layout, element_x (ndarray, shape (n_elements,), m), sound_speed (m/s) and
-        carrier (Hz)
+    array : LineArray, Acquisition or Elements: the elements, their medium and the carrier;
+        or, for any other layout, element_x (ndarray, shape (n_elements,), m), sound_speed
+        (m/s) and carrier (Hz)
     carrier : float, Hz, the frequency the signals were demodulated with (default: the
         array's; it may not differ from it)
     weights : ndarray, shape (n_elements,), or None (unitary)

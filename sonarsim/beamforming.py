@@ -74,8 +74,8 @@ def delay_and_sum(
     signals : ndarray, shape (n_elements, n_samples), float32 or float64
     sample_rate : float, Hz
     angles : ndarray, shape (n_angles,), rad, steering angles from the downward vertical
-    array : LineArray or Elements (``array.subarray(part)``): the elements and their medium;
-        or, for any other layout, both of
+    array : LineArray, Acquisition or Elements (``array.subarray(part)``): the elements and
+        their medium; or, for any other layout, both of
     element_x : ndarray, shape (n_elements,), m, positions relative to the array centre
     sound_speed : float, m/s
     weights : ndarray, shape (n_elements,), or None (unitary, as in the paper)

@@ -4,24 +4,15 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import Receivers, Recording, Scatterers, synthesize
-from .absorption import francois_garrison
-from .array import LineArray
+from ._kernels.echoes import Receivers, Scatterers, synthesize
+from .acquisition import Acquisition
 from .errors import SonarsimInputError
 from .noise import add_gaussian_noise
-from .pulse import ToneBurst
 
 
 def sample_times(start_time, n_samples, sample_rate):
     """t_n = start_time + n / sample_rate, s, shape (n_samples,)."""
     return start_time + np.arange(n_samples) / sample_rate
-
-
-def time_varying_gain(times, sound_speed, absorption_db_per_m):
-    """Gain g(t) = r^2 10^(alpha 2 r / 20), r = c t / 2: undoes two-way spherical spreading
-    and absorption for a monostatic echo arriving at t (s). Shape of ``times``."""
-    r = 0.5 * sound_speed * np.asarray(times, dtype=np.float64)
-    return r * r * 10.0 ** (absorption_db_per_m * 2.0 * r / 20.0)
 
 
 def synthesize_echoes(
@@ -31,6 +22,7 @@ def synthesize_echoes(
     *,
     vehicle_x,
     vehicle_z,
+    acquisition=None,
     array=None,
     pulse=None,
     sample_rate=5e6,
@@ -52,6 +44,8 @@ def synthesize_echoes(
     scatterer_x, scatterer_z : ndarray, shape (M,), m
     reflectivity : ndarray, shape (M,), complex (dimensionless; see seabed_scatterers)
     vehicle_x, vehicle_z : float, m, the array centre
+    acquisition : Acquisition (the array, its medium and the pulse), or None: built from
+        ``array``, ``pulse`` and ``absorption_db_per_m`` (pass either it or those, not both)
     array : LineArray (default: the paper's 40 elements, 1.5 mm, 500 kHz, 1500 m/s)
     pulse : ToneBurst (default: 500 kHz, 100 kHz bandwidth)
     sample_rate : float, Hz
@@ -59,7 +53,7 @@ def synthesize_echoes(
     n_samples : int
     absorption_db_per_m : float or None: None = Francois-Garrison at the pulse's carrier
         (10 degC, 35 ppt, pH 8, surface); 0 disables absorption
-    tvg : bool, apply time_varying_gain
+    tvg : bool, apply the acquisition's time-varying gain (Acquisition.time_varying_gain)
     noise_level : float, >= 0: additive white Gaussian noise with standard deviation
         noise_level x the RMS seabed echo amplitude on one element (after TVG, over the
         samples where the echo is present; MODEL.md §3: 0.5)
@@ -70,8 +64,14 @@ def synthesize_echoes(
     ndarray, shape (n_elements, n_samples), float64: pressure, arbitrary units
     (1 = a unit-reflectivity scatterer at 1 m without absorption, before TVG).
     """
-    array = array or LineArray()
-    pulse = pulse or ToneBurst(frequency=array.frequency)
+    if acquisition is None:
+        acquisition = Acquisition(array=array, pulse=pulse, absorption_db_per_m=absorption_db_per_m)
+    elif not (array is None and pulse is None and absorption_db_per_m is None):
+        raise SonarsimInputError(
+            "pass acquisition=... or array, pulse and absorption_db_per_m, not both: the "
+            "acquisition carries them"
+        )
+    array, pulse = acquisition.array, acquisition.pulse
     x = np.ascontiguousarray(scatterer_x, dtype=np.float64)
     z = np.ascontiguousarray(scatterer_z, dtype=np.float64)
     c_m = np.asarray(reflectivity, dtype=np.complex128)
@@ -100,20 +100,18 @@ def synthesize_echoes(
         raise SonarsimInputError("noise_level > 0 needs rng (a numpy.random.Generator)")
     if np.any(z >= vehicle_z):
         raise SonarsimInputError("scatterers must lie below the array (z < vehicle_z)")
-    if absorption_db_per_m is None:
-        absorption_db_per_m = float(francois_garrison(pulse.frequency))
     out = np.zeros((array.n_elements, int(n_samples)))
     synthesize(
         Receivers(
             vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
         ),
         scatterer_set(x, z, c_m),
-        recording(array, pulse, absorption_db_per_m, start_time, sample_rate),
+        acquisition.recording(start_time, sample_rate),
         out,
     )
     if tvg:
         times = sample_times(start_time, n_samples, sample_rate)
-        out *= time_varying_gain(times, array.sound_speed, absorption_db_per_m)[None, :]
+        out *= acquisition.time_varying_gain(times)[None, :]
     if noise_level > 0:
         add_gaussian_noise(out, noise_level * echo_rms(out), rng)
     return out
@@ -138,18 +136,4 @@ def scatterer_set(x, z, reflectivity):
         np.ascontiguousarray(z, dtype=np.float64),
         np.ascontiguousarray(reflectivity.real, dtype=np.float64),
         np.ascontiguousarray(reflectivity.imag, dtype=np.float64),
-    )
-
-
-def recording(array, pulse, absorption_db_per_m, start_time, sample_rate):
-    """The kernels' Recording: the array's medium (sound speed, absorption in dB/m), the
-    pulse's carrier and envelope, and the record's start (s) and rate (Hz)."""
-    return Recording(
-        sound_speed=float(array.sound_speed),
-        absorption_db_per_m=float(absorption_db_per_m),
-        omega=2 * math.pi * pulse.frequency,
-        sigma=float(pulse.sigma),
-        half_span=float(pulse.half_span),
-        start_time=float(start_time),
-        sample_rate=float(sample_rate),
     )

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .array import LineArray
+from .acquisition import Acquisition
 from .checks import integer_at_least, is_real, nonnegative_real, positive_real
 from .detection import DETECTORS, Triplets, analytic_signal, detect
 from .echoes import sample_times
@@ -118,10 +118,11 @@ class PingConfig:
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
         return np.radians(start + step * np.arange(count))
 
-    def phase_smoothing(self, array):
-        """Samples in the pulse's -6 dB envelope duration at this mode's rate (at least 1)."""
-        pulse = ToneBurst(frequency=array.frequency, bandwidth=self.bandwidth)
-        duration = 2 * pulse.sigma * math.sqrt(2 * math.log(2))
+    @property
+    def phase_smoothing(self):
+        """Samples in the pulse's -6 dB envelope duration at this mode's rate (at least 1);
+        the envelope's width depends on the bandwidth only (ToneBurst.sigma)."""
+        duration = 2 * ToneBurst(bandwidth=self.bandwidth).sigma * math.sqrt(2 * math.log(2))
         return max(1, int(round(duration * self.rate)))
 
     @property
@@ -139,10 +140,10 @@ class PingConfig:
         """RF samples per beam sample: the decimation in mode "iq", else 1."""
         return MODE_TABLE[self.mode].rf_per_sample(self)
 
-    def window(self, array):
-        """(start_time s, n_samples) of the range gate at this mode's rate, in the medium of
-        ``array`` (a LineArray: its sound speed)."""
-        sound_speed = array.sound_speed
+    def window(self, medium):
+        """(start_time s, n_samples) of the range gate at this mode's rate, in ``medium`` (an
+        Acquisition or a LineArray: its sound speed)."""
+        sound_speed = medium.sound_speed
         start = 2.0 * self.min_range / sound_speed
         n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.rate))
         return start, n
@@ -182,7 +183,7 @@ class Ping:
 def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
     """The one geometry check of every ping mode: finite positions, scatterer arrays of one
     length, every scatterer strictly below the array (z < vehicle_z; eq. 2's angle from the
-    vertical and the TVG assume it)."""
+    vertical and the TVG assume it). Returns the scatterers as arrays (x, z, reflectivity)."""
     if len(scatterers) != 3:
         raise SonarsimInputError("scatterers must be (x, z, reflectivity) from seabed_scatterers")
     x, z, reflectivity = (np.asarray(part) for part in scatterers)
@@ -205,6 +206,7 @@ def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
             f"scatterers must lie below the array (z < vehicle_z = {vehicle_z:g} m): "
             f"{int(above.sum())} of {z.size} are at or above it (highest z = {z.max():g} m)"
         )
+    return x, z, reflectivity
 
 
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
@@ -212,17 +214,38 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
 
     Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The full
     array's beams are their sum (delay-and-sum is linear). An odd array (amplitude detectors
-    only) splits into Ns // 2 elements on the left and the rest on the right.
+    only) splits into Ns // 2 elements on the left and the rest on the right. ``array`` is a
+    LineArray (the pulse and absorption then come from ``config``) or an Acquisition.
     """
-    check_ping_geometry(scatterers, vehicle_x, vehicle_z)
-    if array.n_elements % 2 and config.detector == "phase":
+    scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
+    acquisition = ping_acquisition(config, array)
+    if acquisition.n_elements % 2 and config.detector == "phase":
         raise SonarsimInputError(
-            f"n_elements = {array.n_elements}: the split-aperture (phase) detector needs an even "
-            "number of elements (the amplitude detectors take any)"
+            f"n_elements = {acquisition.n_elements}: the split-aperture (phase) detector needs "
+            "an even number of elements (the amplitude detectors take any)"
         )
     pipeline = MODE_TABLE[config.mode].half_beams
-    left, right = pipeline(scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng)
-    return left, right, config.window(array)[0]
+    left, right = pipeline(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
+    )
+    return left, right, config.window(acquisition)[0]
+
+
+def ping_acquisition(config, array):
+    """The Acquisition of a ping: ``array`` itself if it is one (its pulse bandwidth and
+    absorption must then be the config's, so the two cannot disagree), else the LineArray
+    ``array`` (None: the paper's) with the config's pulse and absorption."""
+    if not isinstance(array, Acquisition):
+        return Acquisition.for_ping(config, array)
+    expected = Acquisition.for_ping(config, array.array)
+    if (array.pulse, array.absorption_db_per_m) != (expected.pulse, expected.absorption_db_per_m):
+        raise SonarsimInputError(
+            f"the acquisition's pulse ({array.pulse.bandwidth:g} Hz bandwidth at "
+            f"{array.pulse.frequency:g} Hz) and absorption ({array.absorption_db_per_m:g} dB/m) "
+            f"differ from the ping config's (bandwidth {config.bandwidth:g} Hz, absorption "
+            f"{expected.absorption_db_per_m:g} dB/m): pass the LineArray, or make them agree"
+        )
+    return array
 
 
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
@@ -243,7 +266,7 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     scatterers : (x, z, reflectivity) from seabed_scatterers
     vehicle_x, vehicle_z : float, m, array centre
     config : PingConfig
-    array : LineArray
+    array : LineArray (default: the paper's), or an Acquisition that agrees with ``config``
     rng : numpy.random.Generator (noise)
 
     Returns
@@ -251,19 +274,19 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     Ping
     """
     config = config or PingConfig()
-    array = array or LineArray()
+    acquisition = ping_acquisition(config, array)
     if config.noise_level > 0 and rng is None:
         raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
-    check_ping_geometry(scatterers, vehicle_x, vehicle_z)
+    scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     fast_peak = MODE_TABLE[config.mode].fast_peak
     if fast_peak is not None and config.detector == "peak":
         triplets, envelopes, start, rate = fast_peak(
-            scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+            scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
         )
         return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate,
-                    array.sound_speed)  # fmt: skip
+                    acquisition.sound_speed)  # fmt: skip
     halves, start, rate = analytic_halves(
-        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+        scatterers, vehicle_x, vehicle_z, config=config, array=acquisition, rng=rng
     )
     envelopes = np.abs(halves[0] + halves[1])
     triplets = detect(
@@ -271,13 +294,14 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         envelopes=envelopes,
         angles=config.angles,
         sample_rate=rate,
-        medium=array,
+        medium=acquisition,
         start_time=start,
         detector=config.detector,
         halves=halves,
-        phase_smoothing=config.phase_smoothing(array),
+        phase_smoothing=config.phase_smoothing,
         noisy=config.noise_level > 0,
     )
     return Ping(
-        float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate, array.sound_speed
-    )
+        float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate,
+        acquisition.sound_speed,
+    )  # fmt: skip

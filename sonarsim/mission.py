@@ -65,7 +65,7 @@ class MissionResult:
     domain_z: np.ndarray
     time_lower_bound: float
     wall_time: float
-    imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.imaging_sensor, imported lazily)
+    imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.imaging_results, imported lazily)
     energy_bound: float = float("nan")
     min_separation: float = float("nan")
 
@@ -124,7 +124,8 @@ def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
     imaging = scenario.imaging.enabled and strategy == "controller"
     sensor = None
     if imaging:  # OpenCV and the imaging chain load only for missions that image
-        from .imaging_sensor import build_imaging_sensor, imaging_outcome
+        from .imaging_results import imaging_outcome
+        from .imaging_sensor import build_imaging_sensor
 
         sensor = build_imaging_sensor(scenario, seed=int(seed))
     config = scenario.controller_config()

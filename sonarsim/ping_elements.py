@@ -10,12 +10,10 @@ import math
 
 import numpy as np
 
-from .absorption import francois_garrison
 from .baseband import delay_and_sum_iq, demodulate
 from .beamforming import delay_and_sum
 from .detection import Triplets, echo_above_noise, envelope_peaks
 from .echoes import synthesize_echoes
-from .pulse import ToneBurst
 
 GATE_MARGIN = 256
 """RF samples kept beyond the span where echoes can arrive: more than the largest steering
@@ -23,7 +21,7 @@ delay across the array (69 samples at +-45 deg), the interpolation taps and the 
 filter's half length, so the gated beams equal the ungated ones inside the gate."""
 
 
-def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
+def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, acquisition, align=1):
     """(first, count): the RF samples of the range gate where echoes can arrive.
 
     Conservative bounds from the geometry: an echo of scatterer m reaches element l at
@@ -31,16 +29,16 @@ def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
     GATE_MARGIN samples are added on both sides and ``first`` is rounded down to a multiple
     of ``align`` (so decimated samples stay on the ungated grid). Without range gating, or
     when no echo can reach the gate, the whole gate."""
-    start, n = config.window(array)
+    start, n = config.window(acquisition)
     n_rf = n * config.rf_per_sample
     x, z, _ = scatterers
     if not config.range_gating or x.size == 0:
         return 0, n_rf
     r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
-    aperture = float(np.max(np.abs(array.element_x)))
-    half_span = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth).half_span
-    earliest = (2.0 * r_tx.min() - aperture) / array.sound_speed - half_span
-    latest = (2.0 * r_tx.max() + aperture) / array.sound_speed + half_span
+    aperture = float(np.max(np.abs(acquisition.element_x)))
+    half_span = acquisition.pulse.half_span
+    earliest = (2.0 * r_tx.min() - aperture) / acquisition.sound_speed - half_span
+    latest = (2.0 * r_tx.max() + aperture) / acquisition.sound_speed + half_span
     first = math.floor((earliest - start) * config.sample_rate) - GATE_MARGIN
     last = math.ceil((latest - start) * config.sample_rate) + GATE_MARGIN
     first = max(0, first // align * align)
@@ -50,53 +48,51 @@ def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, array, align=1):
     return first, last - first
 
 
-def element_signals(scatterers, vehicle_x, vehicle_z, *, config, array, rng, gate=None):
+def element_signals(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, gate=None):
     """Element signals (Ns, count) of one ping over ``gate`` = (first, count) RF samples of
     the range gate (None: all of it), after TVG and noise."""
     x, z, reflectivity = scatterers
-    start, n = config.window(array)
+    start, n = config.window(acquisition)
     if gate is None:
         gate = (0, n * config.rf_per_sample)
-    absorption = config.absorption_db_per_m
-    if absorption is None:
-        absorption = float(francois_garrison(array.frequency))
     return synthesize_echoes(
         x,
         z,
         reflectivity,
         vehicle_x=vehicle_x,
         vehicle_z=vehicle_z,
-        array=array,
-        pulse=ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth),
+        acquisition=acquisition,
         sample_rate=config.sample_rate,
         start_time=start + gate[0] / config.sample_rate,
         n_samples=gate[1],
-        absorption_db_per_m=absorption,
         tvg=True,
         noise_level=config.noise_level,
         rng=rng,
     )
 
 
-def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng):
     """The paper's chain with the peak detector: one full-array delay-and-sum, then the fused
     envelope/peak kernel (no Hilbert transform, no half-array beams); range-gated.
 
     Returns (triplets, envelopes (A, n / D), start time s, envelope rate Hz)."""
-    decimation = max(1, round(config.sample_rate / array.frequency))
-    gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=decimation)
-    signals = element_signals(
-        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
+    decimation = max(1, round(config.sample_rate / acquisition.frequency))
+    gate = echo_gate(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, align=decimation
     )
-    start, n = config.window(array)
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
+        gate=gate,
+    )  # fmt: skip
+    start, n = config.window(acquisition)
     beams = delay_and_sum(
-        signals, sample_rate=config.sample_rate, array=array, angles=config.angles,
+        signals, sample_rate=config.sample_rate, array=acquisition, angles=config.angles,
         n_taps=config.n_taps,
     )  # fmt: skip
     gated, index, strength = envelope_peaks(
         beams,
         sample_rate=config.sample_rate,
-        carrier=array.frequency,
+        carrier=acquisition.frequency,
         start_time=start + gate[0] / config.sample_rate,
         decimation=decimation,
     )
@@ -108,7 +104,10 @@ def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         valid &= echo_above_noise(strength, gated, samples=gated.shape[1] * decimation)
     t_star = start + (gate[0] + index) / config.sample_rate
     triplets = Triplets(
-        angle=config.angles, range=0.5 * array.sound_speed * t_star, strength=strength, valid=valid
+        angle=config.angles,
+        range=0.5 * acquisition.sound_speed * t_star,
+        strength=strength,
+        valid=valid,
     )
     return triplets, envelopes, start, config.sample_rate / decimation
 
@@ -120,28 +119,34 @@ def _embed(gated, offset, length):
     return full
 
 
-def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, demodulated):
+def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, demodulated):
     """Left and right half-array beams (A, n) over the whole range gate: real RF beams, or
     (``demodulated``, mode "iq") complex baseband beams at ``config.rate``."""
-    start, n = config.window(array)
+    start, n = config.window(acquisition)
     align = config.rf_per_sample
-    gate = echo_gate(scatterers, vehicle_x, vehicle_z, config=config, array=array, align=align)
-    signals = element_signals(
-        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng, gate=gate
+    gate = echo_gate(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, align=align
     )
-    half = array.n_elements // 2
-    parts = (slice(0, half), slice(half, array.n_elements))
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
+        gate=gate,
+    )  # fmt: skip
+    half = acquisition.n_elements // 2
+    parts = (slice(0, half), slice(half, acquisition.n_elements))
     if demodulated:
         iq = demodulate(
             signals,
             sample_rate=config.sample_rate,
-            carrier=array.frequency,
+            carrier=acquisition.frequency,
             decimation=config.decimation,
             start_time=start + gate[0] / config.sample_rate,
         )
         beams = (
             delay_and_sum_iq(
-                iq[part], sample_rate=config.rate, array=array.subarray(part), angles=config.angles
+                iq[part],
+                sample_rate=config.rate,
+                array=acquisition.subarray(part),
+                angles=config.angles,
             )
             for part in parts
         )
@@ -150,7 +155,7 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, 
         delay_and_sum(
             signals[part],
             sample_rate=config.sample_rate,
-            array=array.subarray(part),
+            array=acquisition.subarray(part),
             angles=config.angles,
             n_taps=config.n_taps,
         )  # fmt: skip

@@ -16,10 +16,8 @@ from ._kernels.echoes import (
     synthesize_beams,
     synthesize_beams_baseband,
 )
-from .absorption import francois_garrison
-from .echoes import echo_rms, recording, sample_times, scatterer_set, time_varying_gain
+from .echoes import echo_rms, sample_times, scatterer_set
 from .noise import add_gaussian_noise
-from .pulse import ToneBurst
 
 
 def gate_window(config, sound_speed, rate):
@@ -29,8 +27,8 @@ def gate_window(config, sound_speed, rate):
     return start, n
 
 
-def _beam_level(scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, start, n, rate,
-                array, *, baseband, n_elements, centre_offsets):  # fmt: skip
+def _beam_level(scatterers, vehicle_x, vehicle_z, angles, acquisition, start, n, rate, *,
+                baseband, n_elements, centre_offsets):  # fmt: skip
     """Eq. 2 beams (K, A, n) at ``rate`` of the sub-arrays centred ``centre_offsets`` (K)
     pitches from the array centre, after TVG: in baseband all K from one kernel pass, at RF
     one pass each."""
@@ -43,35 +41,33 @@ def _beam_level(scatterers, vehicle_x, vehicle_z, angles, pulse, absorption, sta
         source_x=float(vehicle_x),
         source_z=float(vehicle_z),
         sin_angles=np.sin(angles),
-        half_phase=float(array.half_phase),
+        half_phase=float(acquisition.array.half_phase),
         n_elements=int(n_elements),
     )
     points = scatterer_set(x, z, reflectivity)
-    record = recording(array, pulse, absorption, start, rate)
+    record = acquisition.recording(start, rate)
     if baseband:
         synthesize_beams_baseband(beams, offsets, points, record, out)
     else:
         for k, offset in enumerate(offsets):
             synthesize_beams(beams, float(offset), points, record, out[k])
-    out *= time_varying_gain(sample_times(start, n, rate), array.sound_speed, absorption)[
-        None, None, :
-    ]
+    out *= acquisition.time_varying_gain(sample_times(start, n, rate))[None, None, :]
     return out
 
 
-def element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array):
+def element_echo_rms(scatterers, vehicle_x, vehicle_z, config, acquisition):
     """RMS echo amplitude (after TVG) on one element at the array centre, as ``echo_rms``
     measures it on the element signals of mode "signal": eq. 2 for a one-element "array"
     (BP = 1) in complex baseband, whose RF signal has RMS |b~| / sqrt 2 over the echo."""
-    start, n = gate_window(config, array.sound_speed, config.baseband_rate)
-    element = _beam_level(scatterers, vehicle_x, vehicle_z, np.zeros(1), pulse, absorption,
-                          start, n, config.baseband_rate, array, baseband=True, n_elements=1,
+    start, n = gate_window(config, acquisition.sound_speed, config.baseband_rate)
+    element = _beam_level(scatterers, vehicle_x, vehicle_z, np.zeros(1), acquisition, start, n,
+                          config.baseband_rate, baseband=True, n_elements=1,
                           centre_offsets=(0.0,))  # fmt: skip
     return echo_rms(np.abs(element[0]) / math.sqrt(2))
 
 
-def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array,
-                           n_summed=None, *, baseband):  # fmt: skip
+def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, config, acquisition, n_summed=None,
+                           *, baseband):  # fmt: skip
     """Noise sigma of one half-array beam in modes "beam" and "baseband", calibrated at the
     element level as mode "signal" is (MODEL.md section 3).
 
@@ -83,30 +79,25 @@ def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption, 
     (one-sided 2 sigma^2 / f_s at RF, i.e. a complex envelope of two-sided density
     4 sigma^2 / f_s) needs E|n|^2 = 4 sigma^2 f_b / f_s: sigma sqrt(2 f_b / f_s) on each part,
     the noise that mode "iq" measures after its demodulation filter."""
-    rms = element_echo_rms(scatterers, vehicle_x, vehicle_z, pulse, absorption, config, array)
-    n_summed = array.n_elements // 2 if n_summed is None else n_summed
+    rms = element_echo_rms(scatterers, vehicle_x, vehicle_z, config, acquisition)
+    n_summed = acquisition.n_elements // 2 if n_summed is None else n_summed
     sigma = config.noise_level * rms * math.sqrt(n_summed)
     if baseband:
         sigma *= math.sqrt(2.0 * config.baseband_rate / config.sample_rate)
     return sigma
 
 
-def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, baseband):
+def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, baseband):
     """Left and right half-array beams (A, n) by eq. 2: real at ``sample_rate``, or
     (``baseband``) complex at ``baseband_rate``; with element-calibrated noise.
 
     Each half is a sub-array: h_left = Ns // 2 elements centred h_right / 2 pitches left of
     the array centre and h_right = Ns - h_left centred h_left / 2 right of it (Ns / 4 either
     side for an even array)."""
-    pulse = ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth)
-    absorption = config.absorption_db_per_m
-    if absorption is None:
-        absorption = float(francois_garrison(array.frequency))
-    start, n = config.window(array)
-    half = array.n_elements // 2
-    sizes = (half, array.n_elements - half)
-    level = (scatterers, vehicle_x, vehicle_z, config.angles, pulse, absorption, start, n,
-             config.rate, array)  # fmt: skip
+    start, n = config.window(acquisition)
+    half = acquisition.n_elements // 2
+    sizes = (half, acquisition.n_elements - half)
+    level = (scatterers, vehicle_x, vehicle_z, config.angles, acquisition, start, n, config.rate)
     if sizes[0] == sizes[1]:
         left, right = _beam_level(*level, baseband=baseband, n_elements=half,
                                   centre_offsets=(-0.5 * half, 0.5 * half))  # fmt: skip
@@ -116,8 +107,8 @@ def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng, base
         (right,) = _beam_level(*level, baseband=baseband, n_elements=sizes[1],
                                centre_offsets=(0.5 * sizes[0],))  # fmt: skip
     if config.noise_level > 0:
-        sigma = beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, pulse, absorption,
-                                       config, array, sizes[0], baseband=baseband)  # fmt: skip
+        sigma = beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, config, acquisition,
+                                       sizes[0], baseband=baseband)  # fmt: skip
         for part, size in zip((left, right), sizes, strict=True):  # sigma grows as sqrt(size)
             add_gaussian_noise(part, sigma * math.sqrt(size / sizes[0]), rng)
     return left, right

@@ -38,7 +38,7 @@ class PingMode:
     complex_beams : bool, the beams are complex baseband (no Hilbert transform needed)
     baseband_rate : bool, the beams come out at ``baseband_rate`` (else at ``sample_rate``)
     element_level : bool, element signals are synthesised (range gating applies)
-    half_beams : callable(scatterers, vehicle_x, vehicle_z, *, config, array, rng)
+    half_beams : callable(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng)
         -> (left, right) half-array beams, shape (A, n) each, over the whole range gate
     fast_peak : callable or None, the whole ping for the peak detector -> (triplets,
         envelopes, start time s, envelope rate Hz)

@@ -5,68 +5,23 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib import colormaps
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.collections import LineCollection, PolyCollection
-from matplotlib.figure import Figure
+from matplotlib.collections import PolyCollection
 
 from dyncov import Mode
 
 from .array import LineArray
+from .plotting_style import (
+    FAMILY_ABOVE,
+    figure_and_axes,
+    save,
+    series_colour,
+    single_panel,
+    vehicle_colours,
+    vehicle_traces,
+)
 
-DPI = 120
-FAMILY_ABOVE = 10
-"""Fleets larger than this are drawn as one family (a colour map by vehicle index, one
-collection per panel, no per-vehicle legend): one artist per vehicle does not scale."""
 OVERLAP_BELOW = 1e-3
 """m: vehicles closer than this after the start-up overlap on a figure's scale."""
-
-
-def _figure(*, width=6.4, height=4.0, **subplots):
-    figure = Figure(figsize=(width, height), layout="constrained")
-    FigureCanvasAgg(figure)
-    return figure, figure.subplots(**subplots)
-
-
-def _save(figure, path):
-    path = Path(path)
-    figure.savefig(path, dpi=DPI)
-    return path
-
-
-def _single_panel(path, draw, *args):
-    figure, ax = _figure()
-    draw(ax, *args)
-    return _save(figure, path)
-
-
-def _color(i):
-    """A distinct colour for each of the first ten series (tab10)."""
-    return colormaps["tab10"](i % 10)
-
-
-def vehicle_colours(n_vehicles):
-    """One colour per vehicle: tab10 up to FAMILY_ABOVE vehicles, else a map by index."""
-    if n_vehicles <= FAMILY_ABOVE:
-        return [_color(i) for i in range(n_vehicles)]
-    return list(colormaps["turbo"](np.linspace(0.05, 0.95, n_vehicles)))
-
-
-def _traces(ax, time, values, *, widths=0.8, label):
-    """One line per vehicle (column of ``values``); one LineCollection for a large fleet."""
-    n_vehicles = values.shape[1]
-    colours = vehicle_colours(n_vehicles)
-    if n_vehicles > FAMILY_ABOVE:
-        stride = max(1, time.shape[0] // 4000)  # a few thousand vertices per trace are enough
-        segments = [
-            np.column_stack([time[::stride], values[::stride, i]]) for i in range(n_vehicles)
-        ]
-        family = f"{label} of {n_vehicles} vehicles (colour: index)"
-        ax.add_collection(LineCollection(segments, colors=colours, linewidths=0.6, label=family))
-        ax.autoscale_view()
-        return
-    widths = np.broadcast_to(widths, (n_vehicles,))
-    for i in range(n_vehicles):
-        ax.plot(time, values[:, i], color=colours[i], lw=widths[i], label=f"{label}{i + 1}")
 
 
 def _overlap_note(ax, result):
@@ -122,7 +77,7 @@ def draw_beam_pattern(ax, array):
 
 def plot_beam_pattern(path, array=None):
     """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
-    return _single_panel(path, draw_beam_pattern, array or LineArray())
+    return single_panel(path, draw_beam_pattern, array or LineArray())
 
 
 def draw_deployment(ax, result):
@@ -162,18 +117,18 @@ def draw_deployment(ax, result):
 
 def plot_deployment(path, result):
     """Fig. 4: seabed, vehicles' line and the initial positions."""
-    return _single_panel(path, draw_deployment, result)
+    return single_panel(path, draw_deployment, result)
 
 
 def draw_controls(ax, result):
-    _traces(ax, result.time, result.controls, widths=_collapse_widths(result), label="u")
+    vehicle_traces(ax, result.time, result.controls, widths=_collapse_widths(result), label="u")
     ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
     ax.set_title("Control effort", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7)
 
 
 def draw_positions(ax, result):
-    _traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
+    vehicle_traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
     title = "Positions"
     perturbing = np.any(result.modes == Mode.PERTURBATION)
     if result.positions.shape[1] <= FAMILY_ABOVE and perturbing:
@@ -190,10 +145,10 @@ def draw_positions(ax, result):
 
 def plot_controls(path, result):
     """Fig. 5: control effort u_i(t), with the positions and modes beneath."""
-    figure, (top, bottom) = _figure(height=5.5, nrows=2, sharex=True)
+    figure, (top, bottom) = figure_and_axes(height=5.5, nrows=2, sharex=True)
     draw_controls(top, result)
     draw_positions(bottom, result)
-    return _save(figure, path)
+    return save(figure, path)
 
 
 def draw_error(ax, result):
@@ -228,7 +183,7 @@ def draw_error(ax, result):
 
 def plot_error(path, result):
     """Fig. 6: the normalised error e(t)."""
-    return _single_panel(path, draw_error, result)
+    return single_panel(path, draw_error, result)
 
 
 def snapshot_indices(snapshot_time, count=5):
@@ -278,17 +233,17 @@ def draw_coverage(ax, result):
 
 def plot_coverage(path, result):
     """Fig. 7: P(x, t) at several times, against C*."""
-    return _single_panel(path, draw_coverage, result)
+    return single_panel(path, draw_coverage, result)
 
 
 def plot_summary(path, result):
     """Deployment, error, controls and coverage of one run on one page."""
-    figure, axes = _figure(width=11.0, height=7.5, nrows=2, ncols=2)
+    figure, axes = figure_and_axes(width=11.0, height=7.5, nrows=2, ncols=2)
     draw_deployment(axes[0, 0], result)
     draw_error(axes[0, 1], result)
     draw_positions(axes[1, 0], result)
     draw_coverage(axes[1, 1], result)
-    return _save(figure, path)
+    return save(figure, path)
 
 
 def plot_error_comparison(path, results):
@@ -298,7 +253,7 @@ def plot_error_comparison(path, results):
     ----------
     results : dict, label -> MissionResult (same scenario and fleet size)
     """
-    figure, ax = _figure()
+    figure, ax = figure_and_axes()
     limit = None
     for i, (label, result) in enumerate(results.items()):
         done = (
@@ -306,13 +261,13 @@ def plot_error_comparison(path, results):
             if result.time_to_cover is not None
             else "not covered"
         )
-        ax.plot(result.time, result.error, color=_color(i), lw=1.0, label=f"{label}: {done}")
+        ax.plot(result.time, result.error, color=series_colour(i), lw=1.0, label=f"{label}: {done}")
         limit = result.time_lower_bound
     ax.axvline(limit, color="tab:red", ls=":", lw=0.8, label=f"dwell-time limit (LP) {limit:.1f} s")
     ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05), xscale="log")
     ax.set_title("Coverage error: the paper's laws and the coverage-front law", fontsize=9)
     ax.legend(loc="lower left", fontsize=7)
-    return _save(figure, path)
+    return save(figure, path)
 
 
 def write_mission_figures(folder, result):

@@ -4,13 +4,13 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.patches import Patch
 
-from .plotting import _figure, _save
+from .plotting_style import figure_and_axes, save
 
 
 def plot_profile(path, result):
     """Fig. 8: the actual seabed against the profile estimated from the soundings."""
     imaging = result.imaging
-    figure, ax = _figure(width=8.6, height=4.4)
+    figure, ax = figure_and_axes(width=8.6, height=4.4)
     valid = np.isfinite(imaging.sounding_x)
     ax.plot(
         imaging.sounding_x[valid],
@@ -63,7 +63,7 @@ def plot_profile(path, result):
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # off the data
     if kink_x.size:  # the kink up close: where the soundings are biased and the line is not
         _draw_kink_inset(ax, result, profile, kink_x[0], kink_z[0])
-    return _save(figure, path)
+    return save(figure, path)
 
 
 def _soundings_label(valid, detector):
@@ -146,7 +146,7 @@ def plot_mosaic(path, result, *, dynamic_range_db=40.0):
     level[below & finite] = np.nan
     masked = np.zeros(level.shape + (4,))
     masked[below & finite] = (0.8, 0.8, 0.8, 1.0)
-    figure, ax = _figure(width=7.0, height=5.0)
+    figure, ax = figure_and_axes(width=7.0, height=5.0)
     extent = (x[0], x[-1], z[0], z[-1])
     cmap = colormaps["inferno"].with_extremes(bad=(0, 0, 0, 0))
     shown = ax.imshow(level, origin="lower", extent=extent, cmap=cmap, vmin=-dynamic_range_db,
@@ -168,4 +168,4 @@ def plot_mosaic(path, result, *, dynamic_range_db=40.0):
     handles.append(Patch(color=(0.8, 0.8, 0.8), label=f"> {MASK_BELOW:g} m below the detected "
                          "seabed: masked (sidelobes and noise)"))  # fmt: skip
     ax.legend(handles=handles, loc="upper center", fontsize=7)
-    return _save(figure, path)
+    return save(figure, path)

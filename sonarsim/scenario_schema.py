@@ -206,8 +206,9 @@ def reference_markdown(tables, table_docs):
     lines = [
         "# Scenario keys",
         "",
-        "Generated from the scenario tables in `sonarsim/scenario_tables.py` by",
-        "`sonarsim keys --markdown`; a test checks that this file is in sync with the code.",
+        "Generated from the scenario tables in `sonarsim/scenario_tables.py` and",
+        "`sonarsim/scenario_imaging_table.py` by `sonarsim keys --markdown`; a test checks",
+        "that this file is in sync with the code.",
         "Every key is optional: an absent key takes its default (the paper's value, or this",
         "project's choice where the paper is silent: see MODEL.md). A bad value stops the run",
         "with one line naming the key, the value and this rule.",

@@ -73,3 +73,60 @@ def test_a_ping_knows_its_medium():
     k = np.array([0, 1, ranges.size - 1])
     expected = 0.5 * 1520.0 * (2 * config.min_range / 1520.0 + k / result.sample_rate)
     np.testing.assert_allclose(ranges[k], expected, rtol=1e-12)
+
+
+def test_an_acquisition_carries_the_medium_and_the_pulse(signals):
+    from sonarsim.acquisition import Acquisition
+
+    c, r = 1480.0, 9.0
+    acquisition = Acquisition(
+        array=LineArray(sound_speed=c),
+        pulse=sonarsim.ToneBurst(bandwidth=80e3),
+        absorption_db_per_m=0.0,
+    )
+    assert acquisition.sound_speed == c and acquisition.pulse.bandwidth == 80e3
+    angles = np.radians([-12.0, 0.0, 30.0])
+    np.testing.assert_array_equal(
+        sonarsim.delay_and_sum(signals, sample_rate=5e6, array=acquisition, angles=angles),
+        sonarsim.delay_and_sum(signals, sample_rate=5e6, array=acquisition.array, angles=angles),
+    )
+    # one unit scatterer r below the array centre: its echo on the centre element peaks at
+    # the two-way time 2 r / c with amplitude 1 / r^2 (no absorption, no TVG)
+    start = 0.0118  # s, the record starts shortly before the echo (2 r / c = 12.16 ms)
+    kwargs = dict(vehicle_x=0.0, vehicle_z=r, sample_rate=5e6, start_time=start, n_samples=4000,
+                  tvg=False, noise_level=0.0)  # fmt: skip
+    echo = sonarsim.synthesize_echoes([0.0], [0.0], [1.0], acquisition=acquisition, **kwargs)
+    centre = np.abs(sonarsim.envelope(echo[19:21].mean(axis=0, keepdims=True)))[0]
+    t_peak = start + np.argmax(centre) / 5e6
+    assert t_peak == pytest.approx(2 * r / c, abs=2 / 5e6)
+    assert centre.max() == pytest.approx(1 / r**2, rel=1e-3)
+    loose = sonarsim.synthesize_echoes(
+        [0.0], [0.0], [1.0], array=acquisition.array, pulse=acquisition.pulse,
+        absorption_db_per_m=0.0, **kwargs,
+    )  # fmt: skip
+    np.testing.assert_array_equal(echo, loose)
+    with pytest.raises(SonarsimInputError, match="not both"):
+        sonarsim.synthesize_echoes(
+            [0.0], [0.0], [1.0], acquisition=acquisition, array=acquisition.array, **kwargs
+        )
+    with pytest.raises(SonarsimInputError, match="absorption_db_per_m"):
+        Acquisition(absorption_db_per_m=-1.0)
+    with pytest.raises(SonarsimInputError, match="LineArray"):
+        Acquisition(array="paper")
+
+
+def test_a_ping_takes_an_acquisition_that_agrees_with_its_config():
+    from sonarsim.acquisition import Acquisition
+
+    c = 1530.0
+    config = sonarsim.PingConfig(mode="signal", noise_level=0.0, angles_deg=(-5, 5, 5))
+    acquisition = Acquisition.for_ping(config, LineArray(sound_speed=c))
+    depth = 12.0  # a point 12 m straight below: found at R* = 12 m on the 0 deg beam
+    result = sonarsim.ping(([0.0], [0.0], [1.0 + 0j]), 0.0, depth, config=config, array=acquisition)
+    assert result.sound_speed == c
+    middle = list(np.degrees(result.triplets.angle).round()).index(0.0)
+    resolution = c / (2 * config.bandwidth)
+    assert result.triplets.range[middle] == pytest.approx(depth, abs=resolution / 2)
+    other = Acquisition(array=LineArray(sound_speed=c), pulse=sonarsim.ToneBurst(bandwidth=50e3))
+    with pytest.raises(SonarsimInputError, match="differ from the ping config"):
+        sonarsim.ping(([0.0], [0.0], [1.0 + 0j]), 0.0, depth, config=config, array=other)

@@ -8,15 +8,8 @@ import pytest
 
 import sonarsim
 from sonarsim import ScenarioError, parse_scenario
-from sonarsim.plotting import (
-    FAMILY_ABOVE,
-    _figure,
-    draw_controls,
-    draw_deployment,
-    draw_positions,
-    vehicle_colours,
-    write_mission_figures,
-)
+from sonarsim.plotting import draw_controls, draw_deployment, draw_positions, write_mission_figures
+from sonarsim.plotting_style import FAMILY_ABOVE, figure_and_axes, vehicle_colours
 from sonarsim.scenario_tables import MAX_VEHICLES
 
 
@@ -42,7 +35,7 @@ def test_the_largest_fleet_is_drawn_as_one_family(tmp_path):
     paths = write_mission_figures(tmp_path, result)
     assert all(path.stat().st_size > 5000 for path in paths)
     for draw in (draw_deployment, draw_controls, draw_positions):
-        figure, ax = _figure()
+        figure, ax = figure_and_axes()
         draw(ax, result)
         artists = len(ax.lines) + len(ax.collections) + len(ax.patches)
         assert artists < 10, f"{draw.__name__}: {artists} artists for {MAX_VEHICLES} vehicles"
@@ -55,7 +48,7 @@ def test_ten_vehicles_have_ten_distinct_colours():
     assert len(set(many)) == FAMILY_ABOVE + 1
 
 
-def test_a_collapsed_fleet_is_said_so_on_the_figure():
+def test_a_collapsed_fleet_is_said_so_on_thefigure_and_axes():
     """Two vehicles a micrometre apart (as the paper's laws leave them): the traces are nested
     (different widths) and the figure says they lie on one another."""
     result = sonarsim.run_mission(short_paper(2), seed=0)
@@ -65,11 +58,11 @@ def test_a_collapsed_fleet_is_said_so_on_the_figure():
         history=dataclasses.replace(result.history, positions=on_one_another),
         min_separation=1e-6,
     )
-    figure, ax = _figure()
+    figure, ax = figure_and_axes()
     draw_positions(ax, collapsed)
     assert any("collapsed" in text.get_text() for text in ax.texts)
     widths = [line.get_linewidth() for line in ax.lines[:2]]
     assert widths[0] > 2 * widths[1]
-    figure, ax = _figure()
+    figure, ax = figure_and_axes()
     draw_positions(ax, result)  # 3 s in, the real vehicles are metres apart: no note
     assert not ax.texts

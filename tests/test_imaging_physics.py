@@ -7,9 +7,10 @@ import pytest
 
 import sonarsim
 from sonarsim.absorption import francois_garrison
+from sonarsim.acquisition import Acquisition
 from sonarsim.beamforming import delay_and_sum
 from sonarsim.detection import detect, envelope
-from sonarsim.echoes import echo_rms, synthesize_echoes, time_varying_gain
+from sonarsim.echoes import echo_rms, synthesize_echoes
 from sonarsim.pulse import ToneBurst
 from sonarsim.seabed import seabed_scatterers
 
@@ -172,7 +173,8 @@ def test_time_varying_gain_equalises_ranges():
         signals, _ = single_scatterer(r, 0.0, tvg=True)
         levels.append(envelope(signals[20]).max())
     np.testing.assert_allclose(levels, levels[0], rtol=5e-3)
-    assert time_varying_gain(np.array([2 * 10.0 / C]), C, 0.0)[0] == pytest.approx(100.0)
+    medium = Acquisition(array=sonarsim.LineArray(sound_speed=C), absorption_db_per_m=0.0)
+    assert medium.time_varying_gain(np.array([2 * 10.0 / C]))[0] == pytest.approx(100.0)
 
 
 def test_noise_is_half_the_echo_rms(rng):

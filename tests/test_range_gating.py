@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import sonarsim
+from sonarsim.acquisition import Acquisition
 from sonarsim.errors import ScenarioError
 from sonarsim.imaging import PingConfig, ping
 from sonarsim.ping_elements import GATE_MARGIN, echo_gate, element_signals
@@ -27,16 +28,25 @@ def patch_of_seabed(rng):
 def test_the_gate_holds_every_echo_sample_with_margin(rng, mode):
     scatterers = patch_of_seabed(rng)
     config = PingConfig(mode=mode, noise_level=0.0)
+    acquisition = Acquisition.for_ping(config, ARRAY)
     vehicle_x = rng.uniform(-2, 2)
-    full = element_signals(scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None)
-    first, count = echo_gate(scatterers, vehicle_x, 30.0, config=config, array=ARRAY)
+    full = element_signals(
+        scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition, rng=None
+    )
+    first, count = echo_gate(scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition)
     present = np.flatnonzero(np.any(full != 0, axis=0))
     assert present.size > 0
     assert first + GATE_MARGIN <= present[0] and present[-1] < first + count - GATE_MARGIN
     assert count < full.shape[1] / 4  # the point: most of the 2-35 m gate is empty water
     # synthesised over the gate only: the same samples
     gated = element_signals(
-        scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None, gate=(first, count)
+        scatterers,
+        vehicle_x,
+        30.0,
+        config=config,
+        acquisition=acquisition,
+        rng=None,
+        gate=(first, count),
     )
     # (the same up to the rounding of t_n - tau, which starts from another sample 0)
     np.testing.assert_allclose(
