@@ -5,6 +5,7 @@ Kernels are compiled by Numba on first use and cached on disk.
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .acquisition import Acquisition
 from .array import LineArray, beam_pattern, beam_pattern_derivative
 from .beamforming import delay_and_sum
 from .detection import Triplets, detect, envelope, envelope_peaks
@@ -45,6 +46,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
 
 __all__ = [
+    "Acquisition",
     "BeamPatternSensor",
     "LineArray",
     "MissionResult",

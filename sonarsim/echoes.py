@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import Receivers, Scatterers, synthesize
+from ._kernels.echoes import Receivers, Scatterers, synthesize, synthesize_baseband
 from .acquisition import Acquisition
 from .errors import SonarsimInputError
 from .noise import add_gaussian_noise
@@ -64,42 +64,18 @@ def synthesize_echoes(
     ndarray, shape (n_elements, n_samples), float64: pressure, arbitrary units
     (1 = a unit-reflectivity scatterer at 1 m without absorption, before TVG).
     """
-    if acquisition is None:
-        acquisition = Acquisition(array=array, pulse=pulse, absorption_db_per_m=absorption_db_per_m)
-    elif not (array is None and pulse is None and absorption_db_per_m is None):
-        raise SonarsimInputError(
-            "pass acquisition=... or array, pulse and absorption_db_per_m, not both: the "
-            "acquisition carries them"
-        )
+    acquisition, x, z, c_m = _checked_synthesis(
+        scatterer_x, scatterer_z, reflectivity, vehicle_x=vehicle_x, vehicle_z=vehicle_z,
+        acquisition=acquisition, array=array, pulse=pulse,
+        absorption_db_per_m=absorption_db_per_m, start_time=start_time, n_samples=n_samples,
+        noise_level=noise_level, rng=rng,
+    )  # fmt: skip
     array, pulse = acquisition.array, acquisition.pulse
-    x = np.ascontiguousarray(scatterer_x, dtype=np.float64)
-    z = np.ascontiguousarray(scatterer_z, dtype=np.float64)
-    c_m = np.asarray(reflectivity, dtype=np.complex128)
-    if x.ndim != 1 or z.shape != x.shape or c_m.shape != x.shape:
-        raise SonarsimInputError(
-            f"scatterer_x, scatterer_z, reflectivity must be 1-D of one length, got "
-            f"{x.shape}, {z.shape}, {c_m.shape}"
-        )
-    for name, value in (("scatterer_x", x), ("scatterer_z", z)):
-        if not np.all(np.isfinite(value)):
-            raise SonarsimInputError(f"{name} contains NaN or infinite values")
-    if not np.all(np.isfinite(c_m)):
-        raise SonarsimInputError("reflectivity contains NaN or infinite values")
-    if not (isinstance(n_samples, (int, np.integer)) and 0 < n_samples <= 100_000_000):
-        raise SonarsimInputError(f"n_samples = {n_samples!r}: must be an integer in [1, 1e8]")
     if not (math.isfinite(sample_rate) and sample_rate > 2 * (pulse.frequency + pulse.bandwidth)):
         raise SonarsimInputError(
             f"sample_rate = {sample_rate!r}: must exceed 2 (f0 + B) = "
             f"{2 * (pulse.frequency + pulse.bandwidth):g} Hz for the RF pulse"
         )
-    if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z) and math.isfinite(start_time)):
-        raise SonarsimInputError("vehicle_x, vehicle_z and start_time must be finite")
-    if not (math.isfinite(noise_level) and noise_level >= 0):
-        raise SonarsimInputError(f"noise_level = {noise_level!r}: must be >= 0")
-    if noise_level > 0 and rng is None:
-        raise SonarsimInputError("noise_level > 0 needs rng (a numpy.random.Generator)")
-    if np.any(z >= vehicle_z):
-        raise SonarsimInputError("scatterers must lie below the array (z < vehicle_z)")
     out = np.zeros((array.n_elements, int(n_samples)))
     synthesize(
         Receivers(
@@ -115,6 +91,118 @@ def synthesize_echoes(
     if noise_level > 0:
         add_gaussian_noise(out, noise_level * echo_rms(out), rng)
     return out
+
+
+def synthesize_echoes_baseband(
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    *,
+    vehicle_x,
+    vehicle_z,
+    acquisition=None,
+    sample_rate=500e3,
+    start_time=0.0,
+    n_samples,
+    rf_sample_rate=5e6,
+    tvg=True,
+    noise_level=0.5,
+    rng=None,
+):
+    """Complex baseband of every element's signal for one ping, synthesised directly at the
+    baseband rate: what ``synthesize_echoes`` gives at RF, demodulated at the pulse's carrier
+    f0 (the RF signal is Re{e~(t) e^{i 2 pi f0 t}}).
+
+    For each element and scatterer the complex envelope of the delayed, attenuated pulse,
+    a C_m e^{-i omega tau} g(t - tau), is evaluated at the baseband samples (exact for the
+    Gaussian tone burst, whose complex envelope is g); no RF samples are made.
+
+    Parameters
+    ----------
+    scatterer_x, scatterer_z, reflectivity, vehicle_x, vehicle_z, start_time, n_samples, tvg,
+    rng : as in synthesize_echoes (start_time and n_samples on the baseband grid)
+    acquisition : Acquisition (default: the paper's array, pulse and absorption)
+    sample_rate : float, Hz, the complex sample rate (at least twice the pulse bandwidth)
+    rf_sample_rate : float, Hz, the RF rate of the sensor whose noise is modelled: white
+        noise of sigma_e per RF sample (sigma_e = noise_level x the element's RMS echo at RF,
+        as synthesize_echoes draws it) has, in complex baseband at f_b, the same in-band
+        density with sigma_e sqrt(2 f_b / f_s) on each part
+    noise_level : float, >= 0, as in synthesize_echoes
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples), complex128: the complex envelope, in the units of
+    synthesize_echoes (its modulus is the RF signal's envelope).
+    """
+    acquisition, x, z, c_m = _checked_synthesis(
+        scatterer_x, scatterer_z, reflectivity, vehicle_x=vehicle_x, vehicle_z=vehicle_z,
+        acquisition=acquisition, array=None, pulse=None, absorption_db_per_m=None,
+        start_time=start_time, n_samples=n_samples, noise_level=noise_level, rng=rng,
+    )  # fmt: skip
+    bandwidth = acquisition.pulse.bandwidth
+    if not (math.isfinite(sample_rate) and sample_rate >= 2 * bandwidth):
+        raise SonarsimInputError(
+            f"sample_rate = {sample_rate!r}: must be at least 2 B = {2 * bandwidth:g} Hz for the "
+            "complex envelope of the pulse"
+        )
+    if not (math.isfinite(rf_sample_rate) and rf_sample_rate >= sample_rate):
+        raise SonarsimInputError(
+            f"rf_sample_rate = {rf_sample_rate!r}: must be finite and >= sample_rate (Hz)"
+        )
+    array = acquisition.array
+    out = np.zeros((array.n_elements, int(n_samples)), dtype=np.complex128)
+    synthesize_baseband(
+        Receivers(
+            vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
+        ),
+        scatterer_set(x, z, c_m),
+        acquisition.recording(start_time, sample_rate),
+        out,
+    )
+    if tvg:
+        times = sample_times(start_time, n_samples, sample_rate)
+        out *= acquisition.time_varying_gain(times)[None, :]
+    if noise_level > 0:
+        sigma_rf = noise_level * echo_rms(np.abs(out) / math.sqrt(2.0))  # RF RMS = |e~| / sqrt 2
+        add_gaussian_noise(out, sigma_rf * math.sqrt(2.0 * sample_rate / rf_sample_rate), rng)
+    return out
+
+
+def _checked_synthesis(scatterer_x, scatterer_z, reflectivity, *, vehicle_x, vehicle_z,
+                       acquisition, array, pulse, absorption_db_per_m, start_time, n_samples,
+                       noise_level, rng):  # fmt: skip
+    """The checks shared by RF and baseband synthesis: (acquisition, x, z, C_m) as arrays."""
+    if acquisition is None:
+        acquisition = Acquisition(array=array, pulse=pulse, absorption_db_per_m=absorption_db_per_m)
+    elif not (array is None and pulse is None and absorption_db_per_m is None):
+        raise SonarsimInputError(
+            "pass acquisition=... or array, pulse and absorption_db_per_m, not both: the "
+            "acquisition carries them"
+        )
+    x = np.ascontiguousarray(scatterer_x, dtype=np.float64)
+    z = np.ascontiguousarray(scatterer_z, dtype=np.float64)
+    c_m = np.asarray(reflectivity, dtype=np.complex128)
+    if x.ndim != 1 or z.shape != x.shape or c_m.shape != x.shape:
+        raise SonarsimInputError(
+            f"scatterer_x, scatterer_z, reflectivity must be 1-D of one length, got "
+            f"{x.shape}, {z.shape}, {c_m.shape}"
+        )
+    for name, value in (("scatterer_x", x), ("scatterer_z", z)):
+        if not np.all(np.isfinite(value)):
+            raise SonarsimInputError(f"{name} contains NaN or infinite values")
+    if not np.all(np.isfinite(c_m)):
+        raise SonarsimInputError("reflectivity contains NaN or infinite values")
+    if not (isinstance(n_samples, (int, np.integer)) and 0 < n_samples <= 100_000_000):
+        raise SonarsimInputError(f"n_samples = {n_samples!r}: must be an integer in [1, 1e8]")
+    if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z) and math.isfinite(start_time)):
+        raise SonarsimInputError("vehicle_x, vehicle_z and start_time must be finite")
+    if not (math.isfinite(noise_level) and noise_level >= 0):
+        raise SonarsimInputError(f"noise_level = {noise_level!r}: must be >= 0")
+    if noise_level > 0 and rng is None:
+        raise SonarsimInputError("noise_level > 0 needs rng (a numpy.random.Generator)")
+    if np.any(z >= vehicle_z):
+        raise SonarsimInputError("scatterers must lie below the array (z < vehicle_z)")
+    return acquisition, x, z, c_m
 
 
 def echo_rms(signals):

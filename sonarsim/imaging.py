@@ -2,7 +2,8 @@
 
 - "signal": element signals -> delay-and-sum -> envelope -> triplets (the reference); with
   the paper's peak detector one full-array beamformer and the fused envelope/peak kernel.
-- "iq": the same element signals demodulated to complex baseband before beamforming.
+- "iq": the same element signals, synthesised directly in complex baseband (as the sonar's
+  demodulator would give them) and beamformed there.
 - "beam": the paper's eq. 2, beams synthesised directly (no element signals).
 - "baseband": eq. 2 in complex baseband: the fast mode of closed-loop missions.
 
@@ -34,8 +35,9 @@ class PingConfig:
 
     Parameters
     ----------
-    mode : "signal" (element signals + delay-and-sum), "iq" (the same, demodulated to
-        complex baseband before beamforming), "beam" (eq. 2) or "baseband" (eq. 2 in baseband)
+    mode : "signal" (element signals + delay-and-sum), "iq" (the same in complex baseband:
+        element signals synthesised at sample_rate / D, IQ delay-and-sum), "beam" (eq. 2) or
+        "baseband" (eq. 2 in baseband)
     sample_rate : float, Hz. Default 5 MHz = 10 samples per carrier period: the RF signal's
         band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point Lagrange delays at 10
         samples per period keep the beam pattern within 0.02 dB of eq. 3 down to -30 dB.
@@ -132,7 +134,8 @@ class PingConfig:
 
     @property
     def decimation(self):
-        """RF samples per baseband sample when element signals are demodulated (mode "iq")."""
+        """D: RF samples per baseband sample of the element signals in mode "iq" (its rate is
+        sample_rate / D; the noise is that of the RF sensor at sample_rate)."""
         return max(1, int(round(self.sample_rate / self.baseband_rate)))
 
     @property

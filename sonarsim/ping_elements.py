@@ -1,19 +1,21 @@
 """The element-level ping pipelines, modes "signal" and "iq" (see ping_modes).
 
-Echo synthesis on every element at RF -> time-varying gain and noise -> (mode "iq": mixing,
-low-pass FIR and decimation to complex baseband) -> delay-and-sum of each half array. Both
-are range-gated by default: only the samples where echoes can arrive are synthesised and
-processed (``echo_gate``); the beams are zero elsewhere.
+Echo synthesis on every element -> time-varying gain and noise -> delay-and-sum of each half
+array: at RF in mode "signal"; in mode "iq" the element signals are synthesised directly in
+complex baseband at sample_rate / D (``synthesize_echoes_baseband``: no RF samples, no
+demodulation) and beamformed by the IQ delay-and-sum. Both are range-gated by default: only
+the samples where echoes can arrive are synthesised and processed (``echo_gate``); the beams
+are zero elsewhere.
 """
 
 import math
 
 import numpy as np
 
-from .baseband import delay_and_sum_iq, demodulate
+from .baseband import delay_and_sum_iq
 from .beamforming import delay_and_sum
 from .detection import Triplets, echo_above_noise, envelope_peaks
-from .echoes import synthesize_echoes
+from .echoes import synthesize_echoes, synthesize_echoes_baseband
 
 GATE_MARGIN = 256
 """RF samples kept beyond the span where echoes can arrive: more than the largest steering
@@ -71,6 +73,32 @@ def element_signals(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rn
     )
 
 
+def element_baseband_signals(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, gate):
+    """Complex baseband element signals (Ns, ceil(count / D)) of mode "iq" over the RF
+    samples ``gate`` = (first, count) of the range gate (first a multiple of D), synthesised
+    directly at ``config.rate`` = sample_rate / D, after TVG and noise (noise of the RF
+    sensor at ``sample_rate``, in band)."""
+    x, z, reflectivity = scatterers
+    start, _ = config.window(acquisition)
+    decimation = config.decimation
+    first = gate[0] // decimation
+    return synthesize_echoes_baseband(
+        x,
+        z,
+        reflectivity,
+        vehicle_x=vehicle_x,
+        vehicle_z=vehicle_z,
+        acquisition=acquisition,
+        sample_rate=config.rate,
+        start_time=start + first / config.rate,
+        n_samples=-(-gate[1] // decimation),
+        rf_sample_rate=config.sample_rate,
+        tvg=True,
+        noise_level=config.noise_level,
+        rng=rng,
+    )
+
+
 def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng):
     """The paper's chain with the peak detector: one full-array delay-and-sum, then the fused
     envelope/peak kernel (no Hilbert transform, no half-array beams); range-gated.
@@ -119,28 +147,21 @@ def _embed(gated, offset, length):
     return full
 
 
-def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, demodulated):
+def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, baseband):
     """Left and right half-array beams (A, n) over the whole range gate: real RF beams, or
-    (``demodulated``, mode "iq") complex baseband beams at ``config.rate``."""
+    (``baseband``, mode "iq") complex baseband beams at ``config.rate``."""
     start, n = config.window(acquisition)
     align = config.rf_per_sample
     gate = echo_gate(
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, align=align
     )
-    signals = element_signals(
-        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
-        gate=gate,
-    )  # fmt: skip
     half = acquisition.n_elements // 2
     parts = (slice(0, half), slice(half, acquisition.n_elements))
-    if demodulated:
-        iq = demodulate(
-            signals,
-            sample_rate=config.sample_rate,
-            carrier=acquisition.frequency,
-            decimation=config.decimation,
-            start_time=start + gate[0] / config.sample_rate,
-        )
+    if baseband:
+        iq = element_baseband_signals(
+            scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
+            gate=gate,
+        )  # fmt: skip
         beams = (
             delay_and_sum_iq(
                 iq[part],
@@ -151,6 +172,10 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
             for part in parts
         )
         return tuple(_embed(b, gate[0] // config.decimation, n) for b in beams)
+    signals = element_signals(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
+        gate=gate,
+    )  # fmt: skip
     beams = (
         delay_and_sum(
             signals[part],

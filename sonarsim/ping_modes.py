@@ -9,7 +9,8 @@ name: the ping, its config and the scenario read this table.
 mode       synthesis                 demodulation                beamformer          beams
 =========  ========================  ==========================  ==================  ========
 signal     element signals at RF     none                        delay-and-sum       real RF
-iq         element signals at RF     mix, low-pass FIR, decimate  IQ delay-and-sum   complex
+iq         element signals in        none (born in baseband)     IQ delay-and-sum    complex
+           complex baseband
 beam       eq. 2 beams at RF         none                        none (eq. 2)        real RF
 baseband   eq. 2 in complex baseband none (born in baseband)     none (eq. 2)        complex
 =========  ========================  ==========================  ==================  ========
@@ -78,18 +79,18 @@ MODE_TABLE = {
             complex_beams=False,
             baseband_rate=False,
             element_level=True,
-            half_beams=partial(element_half_beams, demodulated=False),
+            half_beams=partial(element_half_beams, baseband=False),
             fast_peak=peak_ping,
         ),
         PingMode(
             name="iq",
-            synthesis="element signals at RF",
-            demodulation="mixing, low-pass FIR, decimation to baseband_rate",
+            synthesis="element signals in complex baseband (direct, at sample_rate / D)",
+            demodulation="none (born in baseband)",
             beamformer="delay-and-sum of complex baseband with phase-corrected delays",
             complex_beams=True,
             baseband_rate=True,
             element_level=True,
-            half_beams=partial(element_half_beams, demodulated=True),
+            half_beams=partial(element_half_beams, baseband=True),
         ),
         PingMode(
             name="beam",

@@ -7,11 +7,15 @@ slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in 
 
 import numpy as np
 
-from .testing_baseband import (  # noqa: F401 (the baseband twins, re-exported)
+from .testing_beamforming import (  # noqa: F401 (the beamforming twins, re-exported)
+    delay_and_sum,
+    delay_and_sum_focused,
     delay_and_sum_iq,
     delay_and_sum_iq_polyphase,
+    delay_and_sum_polyphase,
     demodulate,
     envelope_peaks,
+    lagrange_weights,
 )
 
 
@@ -97,60 +101,6 @@ def synthesize(
     return out
 
 
-def lagrange_weights(fraction, n_taps):
-    """Lagrange weights on nodes -n/2+1 .. n/2 at ``fraction``, by the textbook product."""
-    nodes = np.arange(n_taps) - (n_taps // 2 - 1)
-    weights = np.ones(n_taps)
-    for k in range(n_taps):
-        for j in range(n_taps):
-            if j != k:
-                weights[k] *= (fraction - nodes[j]) / (nodes[k] - nodes[j])
-    return nodes, weights
-
-
-def delay_and_sum(signals, delays, weights, n_taps):
-    """b[a, n] = sum_l w_l p_l(n + delays[a, l]) with Lagrange interpolation, zero outside."""
-    n_elements, n_samples = signals.shape
-    out = np.zeros((delays.shape[0], n_samples))
-    padded_width = n_samples + 2 * (n_taps + int(np.ceil(np.abs(delays).max())) + 1)
-    pad = (padded_width - n_samples) // 2
-    for a in range(delays.shape[0]):
-        for l in range(n_elements):
-            shift = np.floor(delays[a, l])
-            nodes, lw = lagrange_weights(delays[a, l] - shift, n_taps)
-            padded = np.zeros(padded_width)
-            padded[pad : pad + n_samples] = signals[l]
-            for node, weight in zip(nodes, lw, strict=True):
-                start = pad + int(shift) + node
-                out[a] += weights[l] * weight * padded[start : start + n_samples]
-    return out
-
-
-def delay_and_sum_polyphase(signals, delays, weights, n_taps, upsampling):
-    """The polyphase DAS: each element's record (zero-padded) interpolated at p / U with
-    Lagrange (reference.delay_and_sum of one element), then linear between adjacent phases."""
-    n_elements, n_samples = signals.shape
-    pad = int(np.ceil(np.abs(delays).max())) + n_taps + 2
-    out = np.zeros((delays.shape[0], n_samples))
-    for l in range(n_elements):
-        padded = np.pad(signals[l], pad)[None, :]
-        bank = np.array(
-            [
-                delay_and_sum(padded, np.array([[p / upsampling]]), np.ones(1), n_taps)[0]
-                for p in range(upsampling + 1)
-            ]
-        )
-        n = np.arange(n_samples)
-        for a in range(delays.shape[0]):
-            whole = np.floor(delays[a, l])
-            fine = (delays[a, l] - whole) * upsampling
-            phase = min(int(np.floor(fine)), upsampling - 1)
-            beta = fine - phase
-            index = n + int(whole) + pad
-            out[a] += weights[l] * ((1 - beta) * bank[phase, index] + beta * bank[phase + 1, index])
-    return out
-
-
 def synthesize_windowed(
     element_x,
     element_z,
@@ -233,31 +183,4 @@ def eq2_beams(
             out[a] = (weight[:, None] * envelope * np.exp(-1j * omega * tau)[:, None]).sum(0)
         else:
             out[a] = np.real(weight[:, None] * envelope * np.exp(1j * omega * u)).sum(0)
-    return out
-
-
-def delay_and_sum_focused(
-    signals, element_x, angles, weights, n_taps, sample_rate, sound_speed, start_time
-):
-    """Dynamic-focus DAS: sample n of beam a reads element l at n + (|P - x_l| - R) fs / c,
-    P at range R = c t_n / 2 along angle a, by Lagrange interpolation (zero outside)."""
-    n_elements, n_samples = signals.shape
-    n = np.arange(n_samples)
-    r = 0.5 * sound_speed * (start_time + n / sample_rate)
-    out = np.zeros((len(angles), n_samples))
-    nodes = np.arange(n_taps) - (n_taps // 2 - 1)
-    for a, angle in enumerate(angles):
-        px, pz = r * np.sin(angle), -r * np.cos(angle)
-        for l in range(n_elements):
-            position = n + (np.hypot(px - element_x[l], pz) - r) / sound_speed * sample_rate
-            shift = np.floor(position)
-            fraction = position - shift
-            for k in range(n_taps):
-                weight = np.ones(n_samples)
-                for j in range(n_taps):
-                    if j != k:
-                        weight *= (fraction - nodes[j]) / (nodes[k] - nodes[j])
-                index = (shift + nodes[k]).astype(np.int64)
-                inside = (index >= 0) & (index < n_samples)
-                out[a, inside] += weights[l] * weight[inside] * signals[l, index[inside]]
     return out

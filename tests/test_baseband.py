@@ -235,3 +235,78 @@ def test_iq_ping_mode_matches_signal_mode_on_a_slope(right_slope):
     both = np.isfinite(ranges["signal"]) & np.isfinite(ranges["iq"])
     assert both.sum() >= 3
     assert np.max(np.abs(ranges["signal"][both] - ranges["iq"][both])) < 0.0075
+
+
+def test_baseband_synthesis_of_one_scatterer_is_the_closed_form(rng):
+    """e~(t) = a C e^{-i omega tau} g(t - tau) for one scatterer, on every element: the delay,
+    the 1 / (r_tx r_rx) spreading, the absorption and the carrier phase, written here."""
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.echoes import synthesize_echoes_baseband
+
+    acquisition = Acquisition(absorption_db_per_m=0.2)
+    c, f0 = acquisition.sound_speed, acquisition.pulse.frequency
+    sigma = acquisition.pulse.sigma
+    sx, sz = rng.uniform(-3, 3), rng.uniform(-2, 2)
+    vx, vz = rng.uniform(-1, 1), 12.0
+    reflectivity = complex(rng.normal(), rng.normal())
+    fb, start, n = 500e3, 2 * 9.0 / c, 4000
+    out = synthesize_echoes_baseband(
+        [sx], [sz], [reflectivity], vehicle_x=vx, vehicle_z=vz, acquisition=acquisition,
+        sample_rate=fb, start_time=start, n_samples=n, tvg=False, noise_level=0.0,
+    )  # fmt: skip
+    t = start + np.arange(n) / fb
+    for element in (0, 17, 39):
+        ex = vx + acquisition.element_x[element]
+        r_tx, r_rx = math.hypot(sx - vx, sz - vz), math.hypot(sx - ex, sz - vz)
+        tau = (r_tx + r_rx) / c
+        amplitude = 10 ** (-0.2 * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        u = t - tau
+        expected = amplitude * reflectivity * np.exp(-2j * np.pi * f0 * tau - u**2 / (2 * sigma**2))
+        expected[np.abs(u) > acquisition.pulse.half_span] = 0
+        np.testing.assert_allclose(out[element], expected, rtol=0, atol=1e-9 * amplitude)
+
+
+def test_baseband_synthesis_is_rf_synthesis_demodulated(rng):
+    """On a patch of seabed: direct baseband synthesis = RF synthesis followed by the reference
+    demodulator, within the demodulator's own error (its FIR passes the pulse's band with
+    ripple; checked against the demodulated RF on the same samples)."""
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.echoes import synthesize_echoes_baseband
+
+    acquisition = Acquisition()
+    x, z, refl = sonarsim.seabed_scatterers((-0.6, 0.6), lambda x: 0.4 * x, spacing=3e-3, rng=rng)
+    fs, decimation = 5e6, 10
+    start, n_rf = 2 * 16.5 / 1500.0, 20_000  # 16.5 m to 19.5 m: the echo (18-18.3 m) inside
+    common = dict(vehicle_x=0.1, vehicle_z=18.0, acquisition=acquisition, tvg=True,
+                  noise_level=0.0)  # fmt: skip
+    rf = synthesize_echoes(x, z, refl, sample_rate=fs, start_time=start, n_samples=n_rf, **common)
+    demodulated = reference.demodulate(
+        rf, lowpass_taps(fs, decimation), decimation, 500e3, start, fs
+    )
+    direct = synthesize_echoes_baseband(
+        x, z, refl, sample_rate=fs / decimation, start_time=start,
+        n_samples=n_rf // decimation, **common,
+    )  # fmt: skip
+    peak = np.abs(demodulated).max()
+    assert peak > 0
+    error = np.abs(direct - demodulated).max() / peak
+    assert error < 0.01, error
+    # and the echo's energy is the same to 0.1 %
+    assert np.sum(np.abs(direct) ** 2) == pytest.approx(np.sum(np.abs(demodulated) ** 2), rel=1e-3)
+
+
+def test_baseband_synthesis_noise_has_the_rf_in_band_density(rng):
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.echoes import echo_rms, synthesize_echoes_baseband
+
+    x, z, refl = sonarsim.seabed_scatterers((-0.5, 0.5), lambda x: 0 * x, spacing=3e-3, rng=rng)
+    common = dict(vehicle_x=0.0, vehicle_z=10.0, acquisition=Acquisition(), sample_rate=5e5,
+                  start_time=2 * 8.0 / 1500.0, n_samples=3000)  # fmt: skip
+    clean = synthesize_echoes_baseband(x, z, refl, noise_level=0.0, **common)
+    noisy = synthesize_echoes_baseband(x, z, refl, noise_level=0.5, rng=rng, **common)
+    sigma_rf = 0.5 * echo_rms(np.abs(clean) / math.sqrt(2))
+    noise = noisy - clean
+    # E|n|^2 = 4 sigma_rf^2 f_b / f_s: the RF noise's one-sided density 2 sigma^2 / f_s over f_b
+    assert np.mean(np.abs(noise) ** 2) == pytest.approx(4 * sigma_rf**2 * 5e5 / 5e6, rel=0.03)
+    with pytest.raises(sonarsim.SonarsimInputError, match="2 B"):
+        synthesize_echoes_baseband(x, z, refl, **dict(common, sample_rate=1e5), noise_level=0.0)

@@ -184,17 +184,9 @@ def test_focused_beam_of_a_near_point_peaks_at_its_range(rng):
         noise_level=0.0,
         absorption_db_per_m=0.0,
     )
-    focused = delay_and_sum(
-        signals,
-        sample_rate=fs,
-        element_x=array.element_x,
-        angles=[angle],
-        sound_speed=c,
-        focus="near",
-    )
-    plane = delay_and_sum(
-        signals, sample_rate=fs, element_x=array.element_x, angles=[angle], sound_speed=c
-    )
+    assert array.sound_speed == c
+    focused = delay_and_sum(signals, sample_rate=fs, array=array, angles=[angle], focus="near")
+    plane = delay_and_sum(signals, sample_rate=fs, array=array, angles=[angle])
     focused_envelope = envelope(focused[0])
     peak = np.argmax(focused_envelope)
     assert abs(peak / fs * c / 2 - r) < 1e-3

@@ -318,3 +318,56 @@ def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out)
                 row = out[k, a]
                 for j in range(count[m]):
                     row[low + j] += complex(weight_re * window[j], weight_im * window[j])
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize_baseband(receivers, scatterers, recording, out):
+    """Complex-baseband element signals written into ``out`` (complex128, (n_elements, N),
+    added to it): the complex envelope of what ``synthesize`` writes at RF,
+    e~_l(t_n) = sum_m a_lm C_m e^{-i omega tau_lm} g(t_n - tau_lm), evaluated directly at the
+    baseband rate (``recording.sample_rate``), with the same tau_lm, amplitudes a_lm and
+    Gaussian envelope g (exact for the pulse: its complex envelope is g itself). The RF signal
+    is Re{e~ e^{i omega t}}.
+
+    The transmit leg (range and direction from the source) is computed once per scatterer;
+    per element and scatterer, one receive range, one sine/cosine of the carrier phase and
+    the envelope over the pulse window (about 16 samples at 500 kHz) by the recurrence
+    g(u + dt) = g(u) rho, rho <- rho kappa (kappa = exp(-dt^2 / sigma^2))."""
+    element_x, element_z, source_x, source_z = receivers
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
+    n_elements, n_samples = out.shape
+    n_scatterers = scatterer_x.shape[0]
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    dt = 1.0 / sample_rate
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    transmit = np.empty(n_scatterers)
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        transmit[m] = math.sqrt(dx * dx + dz * dz)
+    for l in prange(n_elements):
+        row = out[l]
+        for m in range(n_scatterers):
+            r_tx = transmit[m]
+            dx_rx = scatterer_x[m] - element_x[l]
+            dz_rx = scatterer_z[m] - element_z
+            r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
+            path = r_tx + r_rx
+            tau = path / sound_speed
+            first, last = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
+            if first > last:
+                continue
+            loss = math.exp(-absorption_neper * path) / (r_tx * r_rx)
+            c = math.cos(omega * tau)
+            s = -math.sin(omega * tau)
+            weight_re = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+            weight_im = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+            u = start_time + first * dt - tau
+            envelope = math.exp(-u * u * inv_two_sigma2)
+            rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)  # g(u + dt) / g(u)
+            for n in range(first, last + 1):
+                row[n] += complex(weight_re * envelope, weight_im * envelope)
+                envelope *= rho
+                rho *= kappa
