@@ -60,10 +60,12 @@ class ControllerConfig:
     min_separation : float, >= 0, m
         "front": gaps between neighbours are never commanded below this.
     partition_interval : float, > 0, s
-        "front": how often the sectors are recomputed from P and the positions (and at once
-        when a vehicle fails). Every re-cut moves the boundaries a little, and a vehicle on
-        its way to a boundary then chases it: 2 s re-cuts gave N = 4 / 8 on the paper's
-        scenario 1.04-1.06x / 1.11-1.25x the LP limit, 0.1 s re-cuts 1.03-1.10x / 1.16-1.32x.
+        "front": the least time between two cuts of the sectors from P and the positions; a
+        cut is made once it has passed and some vehicle's sector has no open point left (and
+        at once when a vehicle fails). Every re-cut moves the boundaries a little, and a
+        vehicle on its way to a boundary then chases it: 2 s re-cuts at fixed intervals gave
+        N = 4 / 8 on the paper's scenario 1.04-1.06x / 1.11-1.25x the LP limit, 0.1 s re-cuts
+        1.03-1.10x / 1.16-1.32x.
     failures : tuple of (vehicle index, time s)
         Vehicles lost at those times: from then on they neither move nor cover.
     """

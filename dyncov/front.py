@@ -14,16 +14,19 @@ sectors and legs below are recomputed from them).
    finishing time max_i t_i is least, t_i = (distance from q_i to the nearer end of its
    sector's open points) / u_max + integral of tau over them (greedy cut for a trial time,
    bisection on it). The cut is made twice, the second time with d less the dose the first
-   cut's crossings at u_max will deliver on the way; it is recomputed every
-   ``partition_interval`` and when a vehicle fails.
+   cut's crossings at u_max will deliver on the way; it is recomputed when a vehicle fails
+   and, no sooner than ``partition_interval`` after the last cut, as soon as some vehicle's
+   sector has no open point left (a cut while every vehicle is still busy only moves the
+   seams under passes that are half done).
 3. Legs, over the open points [lo, hi] of the sector. From outside, cross at u_max to the
    near end; from an end, sweep across; from inside, cross at u_max to the nearer end, then
    sweep back (the other end if a vehicle is in the way, or if the next vehicle beyond will
-   start its own sweep there: two sweeps starting back to back leave the ground between them
-   short). A crossing held back by a neighbour ends where it is. A sweep ends at the end of
-   the open ground or, over fresh ground, at the first position another pass has already
-   visited (the visited map: the fraction of a pass at the pace each 1 cm position has
-   received, visited from VISITED on), so that passes tile the line instead of overlapping.
+   start its own sweep there: it is already crossing towards that end, or it is inside its
+   open ground, nearer to that end and has it as its nearer end; two sweeps starting back to
+   back leave the ground between them short). A crossing held back by a neighbour ends where
+   it is. A sweep ends at the end of the open ground; a sweep held back by a neighbour (two
+   sweeps meeting at a seam) goes on dwelling there for up to BLOCKED_WAIT s, delivering to the
+   seam's points, before it ends.
 4. Speed of a sweep that began at a and ends at e, at q:
 
        v_i = min(u_max, v_p(q) / alpha_i),
@@ -49,6 +52,9 @@ from .dose import PassDose, one_pass_speed
 from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
+BLOCKED_WAIT = 1.0
+"""s: a sweep held back by a neighbour keeps dwelling at the seam this long before it ends (a
+crossing held back ends at once)."""
 LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
 REACHED = 1e-6
@@ -59,8 +65,6 @@ left for a later pass."""
 NEGLIGIBLE = 0.02
 """A point whose dose still to come in this pass is below this fraction of B_full does not set
 the speed (its ratio would be noise)."""
-VISITED = 0.5
-"""A position counts as visited from this fraction of a pass at the pace on."""
 PACE_ITERATIONS = 8
 """Iterations of dyncov.dose.one_pass_speed for the pace (more iterations flatten B_full but
 give the pace ripples; 8 measured best: N = 2 median 1.025x the LP limit, 40 gave 1.03-1.07x)."""
@@ -117,9 +121,8 @@ class FrontController:
         self.plan_to = np.zeros(n_vehicles)
         self.plan_scale = np.zeros(n_vehicles)
         self.pass_start = np.zeros(n_vehicles)
-        self.fresh = np.zeros(n_vehicles, dtype=bool)
         self.blocked = np.zeros(n_vehicles, dtype=bool)
-        self.visited = None
+        self.held = np.zeros(n_vehicles)  # s a sweep has been held back by a neighbour
         self.makespan = float("nan")  # s, the latest finishing time the last cut predicted
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self._version = object()
@@ -149,30 +152,24 @@ class FrontController:
         self.modes[vehicle] = Mode.FAILED
         self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
         self._steps_to_partition = 0
+        self.makespan = float("nan")  # cut at once, busy or not
 
     def command(self, positions, integrals, coverage):
         config = self.config
         dose = self._pass_dose()
         need = config.c_star * (1.0 + config.coverage_margin) - coverage
         is_open = (coverage < config.c_star) & self.needed
+        if self._steps_to_partition <= 0 and np.isfinite(self.makespan):
+            alive = np.flatnonzero(self.active)
+            # every vehicle still has work: keep the seams
+            if all(open_ground(is_open, self.sector[i]).size for i in alive):
+                self._steps_to_partition = 1
         if self._steps_to_partition <= 0:
             self._partition(positions, dose, need, is_open)
             self._steps_to_partition = max(
                 1, int(round(config.partition_interval / config.time_step))
             )
         self._steps_to_partition -= 1
-        if self.visited is None or self.visited.shape != dose.positions.shape:
-            self.visited = np.zeros(dose.positions.shape[0])
-        # the fraction of a pass at the pace that each grid position has received
-        bins = np.clip(
-            np.rint((positions - dose.positions[0]) / dose.step).astype(np.int64),
-            0,
-            dose.positions.shape[0] - 1,
-        )
-        alive = np.flatnonzero(self.active)
-        np.add.at(
-            self.visited, bins[alive], config.time_step * dose.pace_at(positions[alive]) / dose.step
-        )
         command = np.zeros(positions.shape[0])
         for i in np.flatnonzero(self.active):
             command[i] = self._vehicle_command(i, positions, dose, need, is_open)
@@ -220,9 +217,15 @@ class FrontController:
         lo, hi = x[open_index[0]], x[open_index[-1]]
         s = self.direction[i]
         if s != 0 and not self.transit[i]:
-            self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
-        if s == 0 or self.blocked[i] or s * (self.leg_end[i] - q) <= REACHED:
-            self._plan_leg(i, positions, lo, hi, dose, is_open)
+            self.leg_end[i] = hi if s > 0 else lo
+        blocked = self.blocked[i]
+        if blocked and not self.transit[i]:  # a sweep held back at a seam dwells a while
+            self.held[i] += self.config.time_step
+            blocked = self.held[i] > BLOCKED_WAIT
+        else:
+            self.held[i] = 0.0
+        if s == 0 or blocked or s * (self.leg_end[i] - q) <= REACHED:
+            self._plan_leg(i, positions, lo, hi, is_open)
             s = self.direction[i]
         end = self.leg_end[i]
         distance = s * (end - q)
@@ -237,7 +240,7 @@ class FrontController:
         self.plan_from[i], self.plan_to[i], self.plan_scale[i] = q, end, self.scale[i]
         return s * min(speed, distance / self.config.time_step)
 
-    def _plan_leg(self, i, positions, lo, hi, dose, is_open):
+    def _plan_leg(self, i, positions, lo, hi, is_open):
         """Step 3 of the module docstring: the next leg of vehicle i, open ground [lo, hi]."""
         q = positions[i]
         s = self.direction[i]
@@ -264,21 +267,21 @@ class FrontController:
             self.leg_end[i] = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
         else:
             self.pass_start[i] = q
-            ahead = self._visited_ahead(q, s, dose)
-            self.fresh[i] = ahead.size > 0 and ahead[0] < VISITED
-            self.leg_end[i] = self._sweep_end(i, q, s, lo, hi, dose)
+            self.leg_end[i] = hi if s > 0 else lo
 
     def _neighbour_heads_for(self, i, s, end, positions, is_open):
-        """Whether the next vehicle beyond ``end`` (direction s) is inside its own open ground,
-        nearer to ``end`` than vehicle i and has ``end``'s side as its nearer end: it will start
-        its sweep there, and two sweeps starting back to back leave the ground between them
-        short."""
+        """Whether the next vehicle beyond ``end`` (direction s) will start its sweep there: it
+        is already crossing towards it, or it is inside its own open ground, nearer to ``end``
+        than vehicle i and has ``end``'s side as its nearer end (two sweeps starting back to
+        back leave the ground between them short)."""
         x = self.domain.x
         q = positions[i]
         beyond = np.flatnonzero(self.active & (s * (positions - end) > 0))
         if beyond.size == 0:
             return False
         j = beyond[np.argmin(np.abs(positions[beyond] - end))]
+        if self.transit[j] and self.direction[j] == -s:
+            return True
         own = open_ground(is_open, self.sector[j])
         if own.size == 0:
             return False
@@ -288,23 +291,6 @@ class FrontController:
         near_side = q_j - lo_j if s > 0 else hi_j - q_j
         far_side = hi_j - q_j if s > 0 else q_j - lo_j
         return near_side < far_side and abs(q_j - end) < abs(q - end)
-
-    def _visited_ahead(self, q, s, dose):
-        """The visited fractions of the grid positions strictly ahead of q in direction s."""
-        j = int(round((q - dose.positions[0]) / dose.step))
-        return self.visited[j + 1 :] if s > 0 else self.visited[:j][::-1]
-
-    def _sweep_end(self, i, q, s, lo, hi, dose):
-        """Where the sweep ends: the end of the open ground ahead, or, for a pass over fresh
-        ground, the first position ahead that another pass has already visited."""
-        end = hi if s > 0 else lo
-        if self.fresh[i]:
-            ahead = self._visited_ahead(q, s, dose)
-            hit = np.flatnonzero(ahead >= VISITED)
-            if hit.size:
-                visited_at = q + s * (hit[0] + 1) * dose.step
-                end = min(end, visited_at) if s > 0 else max(end, visited_at)
-        return end
 
     def _front_speed(self, i, positions, s, end, dose, need, mine):
         """Step 4 of the module docstring."""
