@@ -49,6 +49,7 @@ sectors and legs below are recomputed from them).
 import numpy as np
 
 from .dose import PassDose, one_pass_speed
+from .front_geometry import keep_apart, main_lobe, open_ground
 from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
@@ -68,26 +69,6 @@ the speed (its ratio would be noise)."""
 PACE_ITERATIONS = 8
 """Iterations of dyncov.dose.one_pass_speed for the pace (more iterations flatten B_full but
 give the pace ripples; 8 measured best: N = 2 median 1.025x the LP limit, 40 gave 1.03-1.07x)."""
-
-
-def main_lobe(rate):
-    """(first, axis, last): axis = argmax(rate), the beam's axis on the domain, and the first
-    and last index of the contiguous run around it where the rate falls away from the maximum
-    on both sides (up to the first local minimum: the first nulls)."""
-    peak = int(np.argmax(rate))
-    left = np.flatnonzero(np.diff(rate[: peak + 1]) <= 0)
-    first = int(left[-1]) + 1 if left.size else 0
-    right = np.flatnonzero(np.diff(rate[peak:]) >= 0)
-    last = peak + int(right[0]) if right.size else rate.shape[0] - 1
-    return first, peak, last
-
-
-def open_ground(is_open, sector):
-    """Indices of the open points of ``sector`` = (first, last) (empty if it has none)."""
-    first, last = sector
-    if last < first:
-        return np.empty(0, dtype=np.int64)
-    return np.flatnonzero(is_open[first : last + 1]) + first
 
 
 class FrontController:
@@ -327,22 +308,11 @@ class FrontController:
         return speed
 
     def _keep_apart(self, positions, command):
-        """Clip commands so that no gap between neighbours closes below min_separation."""
-        alive = np.flatnonzero(self.active)
-        if alive.size < 2:
-            return command
-        dt = self.config.time_step
-        half = 0.5 * self.config.min_separation
-        order = alive[np.argsort(positions[alive], kind="stable")]
-        q = positions[order]
-        u = command[order]
-        middle = 0.5 * (q[:-1] + q[1:])
-        upper = np.append((middle - half - q[:-1]) / dt, np.inf)
-        lower = np.insert((middle + half - q[1:]) / dt, 0, -np.inf)
-        clipped = np.minimum(np.maximum(u, lower), upper)
-        # a vehicle held back to a tenth of its command by a neighbour ends its leg
-        self.blocked[order] = np.abs(clipped) < 0.1 * np.abs(u)
-        command[order] = clipped
+        """Step 5: clip the commands (see front_geometry.keep_apart); a vehicle held back to a
+        tenth of its command by a neighbour ends its leg."""
+        command, self.blocked = keep_apart(
+            positions, command, self.active, self.config.min_separation, self.config.time_step
+        )
         return command
 
     def stop(self):
