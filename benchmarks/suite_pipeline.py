@@ -9,35 +9,101 @@ from benchmarks import problems
 from benchmarks._timing import median_time
 
 
+def linear_das_seconds(array, rng, repeats):
+    """Seconds of the yardstick: a plain Numba linear-interpolation delay-and-sum of the
+    reference problem (181 beams x 40 elements x 20,000 samples at 5 MHz, float64)."""
+    from benchmarks._linear_das import linear_das
+    from sonarsim.beamforming import plane_wave_delays
+
+    signals = rng.standard_normal((array.n_elements, problems.N_SAMPLES))
+    angles = problems.das_angles()
+    delays = plane_wave_delays(array.element_x, angles, array.sound_speed) * problems.SAMPLE_RATE
+    out = np.zeros((angles.size, signals.shape[1]))
+    return median_time(lambda: linear_das(signals, delays, out), repeats=repeats)
+
+
+def _iq_stages(scatterers, array, rng, config):
+    """Seconds of each stage of one mode-"iq" ping: baseband synthesis, the two half-array
+    IQ delay-and-sums, detection (the rest of ``ping``)."""
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.baseband import delay_and_sum_iq
+    from sonarsim.imaging import ping
+    from sonarsim.ping_elements import echo_gate, element_baseband_signals
+
+    acquisition = Acquisition.for_ping(config, array)
+    gate = echo_gate(
+        scatterers, 0.0, 30.0, config=config, acquisition=acquisition, align=config.decimation
+    )
+    started = time.perf_counter()
+    iq = element_baseband_signals(
+        scatterers, 0.0, 30.0, config=config, acquisition=acquisition, rng=rng, gate=gate
+    )
+    synthesis = time.perf_counter() - started
+    half = array.n_elements // 2
+    started = time.perf_counter()
+    for part in (slice(0, half), slice(half, array.n_elements)):
+        delay_and_sum_iq(
+            iq[part], sample_rate=config.rate, array=acquisition.subarray(part),
+            angles=config.angles,
+        )  # fmt: skip
+    beamforming = time.perf_counter() - started
+    started = time.perf_counter()
+    ping(scatterers, 0.0, 30.0, config=config, array=array, rng=rng)
+    whole = time.perf_counter() - started
+    return {"synthesis": synthesis, "IQ DAS": beamforming, "detection": whole - synthesis -
+            beamforming}  # fmt: skip
+
+
 def ping_section(table, array, rng, quick, results):
+    """Whole paper pings (the V at 30 m, 37,697 scatterers, 91 beams, 2-35 m gate) per mode
+    and detector, against the real-time yardstick (``linear_das_seconds``, same process)."""
     from sonarsim.imaging import PingConfig, ping
     from sonarsim.seabed import seabed_scatterers
 
+    yardstick = linear_das_seconds(array, rng, 3 if quick else 7)
+    table.add(
+        "yardstick: linear DAS 181x40x20k",
+        "plain Numba, linear interp.",
+        yardstick,
+        ours=yardstick,
+        note="the real-time yardstick of the ping rows' 'vs ours'",
+    )
+    results["linear_das_s"] = yardstick
     scatterers = seabed_scatterers(
         (-10.5, 10.5), lambda x: 2.5 * np.abs(x), spacing=array.wavelength / 2, rng=rng
     )
     repeats = 1 if quick else 3
     for mode, label in (
         ("signal", "RF: synthesis, DAS, envelope"),
-        ("iq", "element IQ: demod, IQ DAS"),
+        ("iq", "baseband synthesis, IQ DAS"),
         ("baseband", "eq. 2 in baseband"),
     ):
-        config = PingConfig(mode=mode, detector="peak")
-        run = lambda config=config: ping(scatterers, 0.0, 30.0, config=config, array=array, rng=rng)  # noqa: E731
-        run()
-        samples = []
-        for _ in range(repeats):
-            start = time.perf_counter()
+        for detector in ("peak", "phase"):
+            config = PingConfig(mode=mode, detector=detector)
+            run = lambda config=config: ping(  # noqa: E731
+                scatterers, 0.0, 30.0, config=config, array=array, rng=rng
+            )
             run()
-            samples.append(time.perf_counter() - start)
-        seconds = float(np.median(samples))
-        table.add(
-            f"ping, paper V at 30 m ({mode})",
-            label,
-            seconds,
-            note=f"{1 / seconds:.2f} pings/s; {config.angles.size} beams, 2-35 m gate",
-        )
-        results[f"ping_{mode}_s"] = seconds
+            samples = []
+            for _ in range(repeats):
+                start = time.perf_counter()
+                run()
+                samples.append(time.perf_counter() - start)
+            seconds = float(np.median(samples))
+            table.add(
+                f"ping, paper V ({mode}, {detector})",
+                label,
+                seconds,
+                ours=yardstick,
+                note=f"{1 / seconds:.2f} pings/s; {config.angles.size} beams, 2-35 m gate",
+            )
+            results[f"ping_{mode}_{detector}_s"] = seconds
+    stages = _iq_stages(scatterers, array, rng, PingConfig(mode="iq", detector="phase"))
+    results["ping_iq_phase_stages_s"] = stages
+    print(
+        "  iq/phase ping by stage: "
+        + ", ".join(f"{name} {seconds * 1e3:.0f} ms" for name, seconds in stages.items())
+    )
 
 
 def processing_section(table, floor, array, rng, repeats, results):
