@@ -22,12 +22,11 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.fft
 from scipy.fft import next_fast_len
-from scipy.ndimage import uniform_filter1d
 from scipy.signal import firwin
 
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
 from .checks import integer_at_least, is_real, positive_real
-from .detection_timing import centroid_index, zero_crossing_index
+from .detection_timing import centroid_index, zero_crossing_indices
 from .errors import SonarsimInputError
 
 DETECTORS = ("peak", "centroid", "phase")
@@ -258,26 +257,18 @@ def detect(
     if detector == "peak":
         index = peak.astype(np.float64)
     else:
+        residual = None
         if detector == "phase":
             if halves is None:
                 raise SonarsimInputError("detector='phase' needs the half-array beams (halves)")
-            cross = halves[1] * np.conj(halves[0])
-            if phase_smoothing > 1:
-                cross = uniform_filter1d(cross.real, phase_smoothing, axis=-1) + 1j * (
-                    uniform_filter1d(cross.imag, phase_smoothing, axis=-1)
-                )
-            phase = np.angle(cross)
-        index = np.empty(env.shape[0])
-        residual = np.full(env.shape[0], np.nan) if detector == "phase" else None
-        for a in range(env.shape[0]):
-            if strength[a] <= 0:  # no echo at all: invalid
-                index[a] = np.nan
-            elif detector == "phase":
-                index[a], residual[a] = zero_crossing_index(
-                    phase[a], env[a], peak[a], max_gap=max(2, 2 * phase_smoothing)
-                )
-            else:
-                index[a] = centroid_index(env[a], peak[a])
+            index, residual = zero_crossing_indices(
+                halves, env, peak, phase_smoothing, max(2, 2 * phase_smoothing)
+            )
+        else:
+            index = np.array(
+                [centroid_index(env[a], peak[a]) if strength[a] > 0 else np.nan
+                 for a in range(env.shape[0])]
+            )  # fmt: skip
     valid = (strength > 0) & np.isfinite(index)
     if noisy:
         valid &= echo_above_noise(strength, env)

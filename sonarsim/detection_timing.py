@@ -3,6 +3,9 @@ detectors (see detection), in samples from the beam's first."""
 
 import numpy as np
 
+from ._kernels.phase_zero import zero_crossings
+from .errors import SonarsimInputError
+
 
 def _region(row, peak):
     """First and last index of the contiguous samples around ``peak`` above half of it."""
@@ -33,53 +36,39 @@ ECHO_FLOOR = 0.05
 """The phase detector's span ends where the envelope falls below this fraction of its peak."""
 
 
-def zero_crossing_index(phase, row, peak, max_gap=1):
-    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad).
+def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
+    """(index, residual RMS rad), each shape (A,): where each beam's split-aperture phase
+    crosses zero, in samples, and the RMS residual of the line fitted to it.
 
-    The span is the echo's main lobe: the samples around the envelope peak up to the first
-    sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
-    envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
-    ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
-    echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
-    Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
-    envelope^2, and t* is its zero. The index is NaN (the triplet is invalid) where the peak
-    itself is outside the main lobe, fewer than 3 samples are fitted, the zero falls outside
-    the span; the residual is NaN where no line was fitted. (The residual is reported, not
-    used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
-    are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
-    the gridding (``Profile.nodes``) handles that.)
+    The phase is that of right x conj(left) averaged over ``smoothing`` samples. The span is
+    the echo's main lobe: the samples around the envelope peak up to the first sample whose
+    phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the envelope is at
+    least ECHO_FLOOR of the peak, or up to the first run of more than ``max_gap`` samples
+    (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique echo is bridged,
+    silence is not, so isolated samples away from the echo never join the fit. Over the span
+    the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by envelope^2, and
+    t* is its zero. The index is NaN (the triplet is invalid) where the peak itself is
+    outside the main lobe, fewer than 3 samples are fitted, or the zero falls outside the span;
+    the residual is NaN where no line was fitted. (The residual is reported, not used to
+    refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad are as
+    good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and the
+    gridding (``Profile.nodes``) handles that.)
+
+    A Numba kernel walks out from each peak (``_kernels.phase_zero``), so the phase is computed
+    over the echo, not the whole range gate; ``sonarsim.testing.zero_crossing_indices`` is its
+    whole-record NumPy twin.
     """
-    faint = row < ECHO_FLOOR * row[peak]
-    wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
-    if wild[peak] or faint[peak]:
-        return np.nan, np.nan
-    ends = wild.copy()
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], faint.astype(np.int8), [0]))))
-    for start, stop in zip(edges[0::2], edges[1::2], strict=True):  # runs of faint samples
-        if stop - start > max_gap:
-            ends[start:stop] = True
-    breaks = np.flatnonzero(ends)
-    position = np.searchsorted(breaks, peak)
-    low = breaks[position - 1] + 1 if position > 0 else 0
-    high = breaks[position] if position < breaks.size else row.shape[0]
-    use = ~faint[low:high]
-    if np.count_nonzero(use) < 3:
-        return np.nan, np.nan
-    n = np.arange(low, high, dtype=np.float64)[use]
-    fitted = phase[low:high][use]
-    weight = row[low:high][use] ** 2
-    total = np.sum(weight)
-    n_mean = np.sum(weight * n) / total
-    phase_mean = np.sum(weight * fitted) / total
-    spread = np.sum(weight * (n - n_mean) ** 2)
-    if spread <= 0:
-        return np.nan, np.nan
-    slope = np.sum(weight * (n - n_mean) * (fitted - phase_mean)) / spread
-    residual = fitted - phase_mean - slope * (n - n_mean)
-    residual_rms = float(np.sqrt(np.sum(weight * residual**2) / total))
-    if slope == 0:
-        return np.nan, residual_rms
-    zero = n_mean - phase_mean / slope
-    if not (low <= zero <= high - 1):
-        return np.nan, residual_rms
-    return float(zero), residual_rms
+    left, right = (np.ascontiguousarray(h, dtype=np.complex128) for h in halves)
+    envelopes = np.ascontiguousarray(envelopes, dtype=np.float64)
+    if not (left.shape == right.shape == envelopes.shape):
+        raise SonarsimInputError(
+            f"halves must be two arrays of the envelopes' shape {envelopes.shape}, got "
+            f"{left.shape} and {right.shape}"
+        )
+    index = np.empty(envelopes.shape[0])
+    residual = np.empty(envelopes.shape[0])
+    zero_crossings(
+        left, right, envelopes, np.ascontiguousarray(peaks, dtype=np.int64), ECHO_FLOOR,
+        PHASE_LIMIT, int(smoothing), int(max_gap), index, residual,
+    )  # fmt: skip
+    return index, residual

@@ -7,6 +7,7 @@ slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in 
 
 import numpy as np
 
+from .detection_timing import ECHO_FLOOR, PHASE_LIMIT
 from .testing_beamforming import (  # noqa: F401 (the beamforming twins, re-exported)
     delay_and_sum,
     delay_and_sum_focused,
@@ -184,3 +185,75 @@ def eq2_beams(
         else:
             out[a] = np.real(weight[:, None] * envelope * np.exp(1j * omega * u)).sum(0)
     return out
+
+
+def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
+    """Twin of sonarsim.detection_timing.zero_crossing_indices: the smoothed phase over every
+    sample (scipy's moving mean), then the span, fit and refusals of ``zero_crossing_index``."""
+    from scipy.ndimage import uniform_filter1d
+
+    cross = halves[1] * np.conj(halves[0])
+    if smoothing > 1:
+        cross = uniform_filter1d(cross.real, smoothing, axis=-1) + 1j * uniform_filter1d(
+            cross.imag, smoothing, axis=-1
+        )
+    phase = np.angle(cross)
+    index = np.full(envelopes.shape[0], np.nan)
+    residual = np.full(envelopes.shape[0], np.nan)
+    for a, peak in enumerate(peaks):
+        if envelopes[a, peak] > 0:
+            index[a], residual[a] = zero_crossing_index(phase[a], envelopes[a], peak, max_gap)
+    return index, residual
+
+
+def zero_crossing_index(phase, row, peak, max_gap=1):
+    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad), over
+    the whole record ``phase``, ``row`` (envelope) of one beam.
+
+    The span is the echo's main lobe: the samples around the envelope peak up to the first
+    sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
+    envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
+    ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
+    echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
+    Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
+    envelope^2, and t* is its zero. The index is NaN (the triplet is invalid) where the peak
+    itself is outside the main lobe, fewer than 3 samples are fitted, the zero falls outside
+    the span; the residual is NaN where no line was fitted. (The residual is reported, not
+    used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
+    are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
+    the gridding (``Profile.nodes``) handles that.)
+    """
+    faint = row < ECHO_FLOOR * row[peak]
+    wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
+    if wild[peak] or faint[peak]:
+        return np.nan, np.nan
+    ends = wild.copy()
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], faint.astype(np.int8), [0]))))
+    for start, stop in zip(edges[0::2], edges[1::2], strict=True):  # runs of faint samples
+        if stop - start > max_gap:
+            ends[start:stop] = True
+    breaks = np.flatnonzero(ends)
+    position = np.searchsorted(breaks, peak)
+    low = breaks[position - 1] + 1 if position > 0 else 0
+    high = breaks[position] if position < breaks.size else row.shape[0]
+    use = ~faint[low:high]
+    if np.count_nonzero(use) < 3:
+        return np.nan, np.nan
+    n = np.arange(low, high, dtype=np.float64)[use]
+    fitted = phase[low:high][use]
+    weight = row[low:high][use] ** 2
+    total = np.sum(weight)
+    n_mean = np.sum(weight * n) / total
+    phase_mean = np.sum(weight * fitted) / total
+    spread = np.sum(weight * (n - n_mean) ** 2)
+    if spread <= 0:
+        return np.nan, np.nan
+    slope = np.sum(weight * (n - n_mean) * (fitted - phase_mean)) / spread
+    residual = fitted - phase_mean - slope * (n - n_mean)
+    residual_rms = float(np.sqrt(np.sum(weight * residual**2) / total))
+    if slope == 0:
+        return np.nan, residual_rms
+    zero = n_mean - phase_mean / slope
+    if not (low <= zero <= high - 1):
+        return np.nan, residual_rms
+    return float(zero), residual_rms

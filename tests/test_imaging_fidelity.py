@@ -289,3 +289,46 @@ def test_one_pass_over_the_v_profiles_its_apex_within_5_cm(rng):
     assert profile.rmse(lambda x: 2.5 * np.abs(x)) <= 0.05
     kink_x, kink_z = profile.kinks
     assert kink_x.size == 1 and abs(kink_x[0]) < 0.05 and abs(kink_z[0]) < 0.05
+
+
+@pytest.mark.kernel
+def test_phase_zero_crossing_kernel_matches_its_twin(rng):
+    """The kernel walks out from each peak; the twin computes the phase over every sample:
+    the same indices and residuals, on a real noisy ping and on random records."""
+    from sonarsim import testing as reference
+    from sonarsim.detection_timing import zero_crossing_indices
+    from sonarsim.imaging import analytic_halves
+
+    scatterers = sonarsim.seabed_scatterers(
+        (-4.0, 4.0), lambda x: 2.5 * np.abs(x), spacing=0.005, rng=rng
+    )
+    config = PingConfig(mode="baseband", detector="phase", angles_deg=(-40, 40, 4))
+    halves, _, _ = analytic_halves(scatterers, 0.3, 15.0, config=config, array=ARRAY, rng=rng)
+    envelopes = np.abs(halves[0] + halves[1])
+    cases = [(halves, envelopes, config.phase_smoothing)]
+    # random records: a Gaussian echo with a linear phase ramp in noise, smoothing 1..5
+    for smoothing in (1, 2, 5):
+        n = 600
+        t = np.arange(n)
+        centre = rng.uniform(100, 500, 7)
+        echo = np.exp(-(((t[None, :] - centre[:, None]) / 25.0) ** 2))
+        ramp = rng.uniform(0.01, 0.05, 7)[:, None] * (t[None, :] - centre[:, None])
+        noise = 0.05 * (rng.standard_normal((2, 7, n)) + 1j * rng.standard_normal((2, 7, n)))
+        left = echo * np.exp(-0.5j * ramp) + noise[0]
+        right = echo * np.exp(0.5j * ramp) + noise[1]
+        cases.append(((left, right), np.abs(left + right), smoothing))
+    valid = 0
+    for (left, right), env, smoothing in cases:
+        peaks = np.argmax(env, axis=1)
+        gap = max(2, 2 * smoothing)
+        index, residual = zero_crossing_indices((left, right), env, peaks, smoothing, gap)
+        expected_index, expected_residual = reference.zero_crossing_indices(
+            (left, right), env, peaks, smoothing, gap
+        )
+        np.testing.assert_array_equal(np.isnan(index), np.isnan(expected_index))
+        np.testing.assert_allclose(index, expected_index, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(residual, expected_residual, rtol=1e-9, atol=1e-12)
+        valid += np.count_nonzero(np.isfinite(index))
+    assert valid > 20  # the comparison is not only of refusals
+    with pytest.raises(sonarsim.SonarsimInputError, match="halves"):
+        zero_crossing_indices((left[:, :10], right), env, peaks, 1, 2)
