@@ -61,25 +61,26 @@ print(json.dumps({"import": imported, "first_calls": first}))
 """
 
 
-def stream_flops(n=1024, repeats=2000):
-    """FLOP/s of the DAS's inner loop shape: 16 float64 streams from L2 multiply-added into
-    one in L1 (2 flops per stream element), on every thread: the rate a streaming kernel can
-    reach here, as opposed to the matrix product's register-blocked rate."""
+def stream_flops(n=1024, repeats=2000, dtype=np.float64):
+    """FLOP/s of the DAS's inner loop shape: 16 streams of ``dtype`` from L2 multiply-added
+    into one in L1 (2 flops per stream element), on every thread: the rate a streaming kernel
+    can reach here, as opposed to the matrix product's register-blocked rate (float32 has
+    twice the vector lanes, so it has its own floor)."""
     import numba
 
     threads = numba.get_num_threads()
     rng = np.random.default_rng(3)
-    target = np.zeros((threads, n))
+    target = np.zeros((threads, n), dtype=dtype)
     # rows n + 24 long: a power-of-two stride would put all 16 streams in the same cache sets
-    source = rng.random((threads, 16, n + 24))
-    coefficients = rng.random(16)
+    source = rng.random((threads, 16, n + 24)).astype(dtype)
+    coefficients = rng.random(16).astype(dtype)
     seconds = median_time(lambda: stream_fma(target, source, coefficients, repeats), repeats=5)
     return threads * repeats * n * 32 / seconds
 
 
-def matmul_flops(n=2048):
-    a = np.random.default_rng(0).normal(size=(n, n))
-    b = np.random.default_rng(1).normal(size=(n, n))
+def matmul_flops(n=2048, dtype=np.float64):
+    a = np.random.default_rng(0).normal(size=(n, n)).astype(dtype)
+    b = np.random.default_rng(1).normal(size=(n, n)).astype(dtype)
     seconds = median_time(lambda: a @ b, repeats=5)
     return 2 * n**3 / seconds
 

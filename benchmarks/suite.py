@@ -44,6 +44,15 @@ def once(function):
     return time.perf_counter() - start
 
 
+COLUMNS = (
+    "columns: median = of repeated calls in this process; vs ours = time / our float64 kernel "
+    "on the same problem\n(ping rows: time / the plain linear-interpolation DAS yardstick, "
+    "1.0x = real time at its rate); x floor = time / the\nproblem's floor on this machine "
+    "(benchmarks/problems.py: the larger of its flops at the measured rate and its\nbytes at "
+    "the copy rate; never below 1, or the floor is counted wrong); note = rates and context"
+)
+
+
 class Table:
     """Rows of (problem, implementation, seconds, ratio, x floor, note), printed as they come."""
 
@@ -58,6 +67,8 @@ class Table:
     def add(self, problem, implementation, seconds, *, ours=None, floor=None, note=""):
         ratio = seconds / ours if ours else None
         multiple = seconds / floor if floor else None
+        if multiple is not None and multiple < 1:
+            note = f"{note} [BELOW THE FLOOR: the floor is counted wrong]".strip()
         self.rows.append(
             dict(
                 problem=problem,
@@ -94,16 +105,20 @@ def das_section(table, floor, array, rng, repeats, quick, results):
     for dtype, label in ((np.float64, "float64"), (np.float32, "float32")):
         data = signals.astype(dtype)
         times[label] = median_time(lambda data=data: delay_and_sum(data, **common), repeats=repeats)
-        das_floor = problems.das_floor(floor, itemsize=np.dtype(dtype).itemsize)
+        suffix = "" if dtype is np.float64 else "_float32"  # each precision has its floor
+        das_floor = problems.das_floor(
+            floor, itemsize=np.dtype(dtype).itemsize, flops_key="matmul_flops" + suffix
+        )
         stream = problems.das_floor(
-            floor, itemsize=np.dtype(dtype).itemsize, flops_key="stream_flops"
+            floor, itemsize=np.dtype(dtype).itemsize, flops_key="stream_flops" + suffix
         )
         table.add(
             name,
             f"ours polyphase {label}",
             times[label],
             floor=das_floor,
-            note=f"{times[label] / stream:.1f}x the streaming floor",
+            note=f"{times[label] / stream:.1f}x the streaming floor"
+            + (" [BELOW: the floor is counted wrong]" if times[label] < stream else ""),
         )
     ours = times["float64"]
     das_floor = problems.das_floor(floor)
@@ -218,7 +233,11 @@ def synthesis_case(table, floor, array, pulse, scatterers, repeats, twin, result
 
 def main(argv=None, prog="python -m benchmarks"):
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fewer repeats, no slow twins")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="fewer repeats, no slow twins, no cold/warm start (under a minute on 2 cores)",
+    )
     parser.add_argument("--peers", action="store_true", help="also run acoular, arlpy, PyMUST")
     parser.add_argument("--peer-envs", type=Path, default=ROOT / ".peers")
     parser.add_argument("--json", type=Path, default=ROOT / "out" / "bench" / "bench.json")
@@ -236,6 +255,8 @@ def main(argv=None, prog="python -m benchmarks"):
         "matmul_flops": matmul_flops(),
         "copy_bytes_per_s": copy_bandwidth(),
         "stream_flops": stream_flops(),
+        "matmul_flops_float32": matmul_flops(dtype=np.float32),
+        "stream_flops_float32": stream_flops(dtype=np.float32),
     }
     results = {
         "machine": {
@@ -248,11 +269,14 @@ def main(argv=None, prog="python -m benchmarks"):
         "floor": floor,
     }
     print(
-        f"floor: float64 matrix product {floor['matmul_flops'] / 1e9:.1f} GFLOP/s, copy "
-        f"{floor['copy_bytes_per_s'] / 1e9:.1f} GB/s, 16-stream multiply-add "
-        f"{floor['stream_flops'] / 1e9:.1f} GFLOP/s; numba {numba.__version__}, "
+        f"floor: matrix product {floor['matmul_flops'] / 1e9:.1f} GFLOP/s float64, "
+        f"{floor['matmul_flops_float32'] / 1e9:.1f} float32; copy "
+        f"{floor['copy_bytes_per_s'] / 1e9:.1f} GB/s; 16-stream multiply-add "
+        f"{floor['stream_flops'] / 1e9:.1f} GFLOP/s float64, "
+        f"{floor['stream_flops_float32'] / 1e9:.1f} float32; numba {numba.__version__}, "
         f"{numba.get_num_threads()} threads"
     )
+    print(COLUMNS)
     table = Table()
     signals = das_section(table, floor, array, rng, repeats, args.quick, results)
     beams = envelope_section(table, floor, array, signals, repeats, results)
@@ -265,16 +289,18 @@ def main(argv=None, prog="python -m benchmarks"):
     gpu = sonarsim.gpu_status()
     results["gpu"] = gpu
     print(f"GPU delay-and-sum: {gpu}")
-    if not args.no_start:
+    if args.quick and not args.no_start:
+        print(
+            "cold/warm start: not measured with --quick (it compiles every kernel in a fresh "
+            "interpreter, ~40 s); run without --quick, or python -m benchmarks.floor"
+        )
+    elif not args.no_start:
         starts = start_times()
         results["start"] = starts
         print_start_times(starts)
     results["rows"] = table.rows
     results["wall_s"] = time.perf_counter() - started
-    print(
-        "medians of repeated calls in this process; 'vs ours' = time / our float64 time; "
-        "'x floor' = time / the kernel's floor (benchmarks/problems.py)"
-    )
+    print(COLUMNS)
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(results, indent=2, default=float))
     print(f"wrote {args.json} ({results['wall_s']:.0f} s)")

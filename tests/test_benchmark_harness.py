@@ -85,3 +85,33 @@ def test_bench_command_rejects_unknown_options(capsys):
         main(["bench", "--no-such-option"])
     assert stop.value.code == 2
     assert "sonarsim bench" in capsys.readouterr().err
+
+
+def test_the_real_time_yardstick_is_a_linear_interpolation_das(rng):
+    """benchmarks/_linear_das.py: sum over elements of the linear interpolation between the two
+    samples around n + delay, written out here for a random record."""
+    from benchmarks._linear_das import linear_das
+
+    signals = rng.standard_normal((5, 300))
+    delays = rng.uniform(-20.0, 20.0, (3, 5))
+    out = np.zeros((3, 300))
+    linear_das(signals, delays, out)
+    expected = np.zeros((3, 300))
+    for a in range(3):
+        for l in range(5):
+            for n in range(300):
+                t = n + delays[a, l]
+                i = int(np.floor(t))
+                if 0 <= i and i + 1 < 300:
+                    expected[a, n] += signals[l, i] + (t - i) * (signals[l, i + 1] - signals[l, i])
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-12)
+
+
+def test_a_time_below_its_floor_is_flagged(capsys):
+    from benchmarks.suite import Table
+
+    table = Table()
+    table.add("problem", "impl", 1.0, floor=2.0)
+    table.add("problem", "impl", 3.0, floor=2.0)
+    assert "counted wrong" in table.rows[0]["note"]
+    assert "counted wrong" not in table.rows[1]["note"]
