@@ -76,18 +76,8 @@ def synthesize_echoes(
             f"sample_rate = {sample_rate!r}: must exceed 2 (f0 + B) = "
             f"{2 * (pulse.frequency + pulse.bandwidth):g} Hz for the RF pulse"
         )
-    out = np.zeros((array.n_elements, int(n_samples)))
-    synthesize(
-        Receivers(
-            vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
-        ),
-        scatterer_set(x, z, c_m),
-        acquisition.recording(start_time, sample_rate),
-        out,
-    )
-    if tvg:
-        times = sample_times(start_time, n_samples, sample_rate)
-        out *= acquisition.time_varying_gain(times)[None, :]
+    out = _synthesized(synthesize, np.float64, acquisition, (x, z, c_m), vehicle_x, vehicle_z,
+                       start_time, sample_rate, n_samples, tvg)  # fmt: skip
     if noise_level > 0:
         add_gaussian_noise(out, noise_level * echo_rms(out), rng)
     return out
@@ -149,22 +139,31 @@ def synthesize_echoes_baseband(
         raise SonarsimInputError(
             f"rf_sample_rate = {rf_sample_rate!r}: must be finite and >= sample_rate (Hz)"
         )
+    out = _synthesized(synthesize_baseband, np.complex128, acquisition, (x, z, c_m), vehicle_x,
+                       vehicle_z, start_time, sample_rate, n_samples, tvg)  # fmt: skip
+    if noise_level > 0:
+        sigma_rf = noise_level * echo_rms(np.abs(out) / math.sqrt(2.0))  # RF RMS = |e~| / sqrt 2
+        add_gaussian_noise(out, sigma_rf * math.sqrt(2.0 * sample_rate / rf_sample_rate), rng)
+    return out
+
+
+def _synthesized(kernel, dtype, acquisition, scatterers, vehicle_x, vehicle_z, start_time,
+                 sample_rate, n_samples, tvg):  # fmt: skip
+    """The element signals that ``kernel`` (the RF or the baseband echo kernel) writes for
+    ``scatterers`` = (x, z, C_m), after the acquisition's time-varying gain when ``tvg``."""
     array = acquisition.array
-    out = np.zeros((array.n_elements, int(n_samples)), dtype=np.complex128)
-    synthesize_baseband(
+    out = np.zeros((array.n_elements, int(n_samples)), dtype=dtype)
+    kernel(
         Receivers(
             vehicle_x + array.element_x, float(vehicle_z), float(vehicle_x), float(vehicle_z)
         ),
-        scatterer_set(x, z, c_m),
+        scatterer_set(*scatterers),
         acquisition.recording(start_time, sample_rate),
         out,
     )
     if tvg:
         times = sample_times(start_time, n_samples, sample_rate)
         out *= acquisition.time_varying_gain(times)[None, :]
-    if noise_level > 0:
-        sigma_rf = noise_level * echo_rms(np.abs(out) / math.sqrt(2.0))  # RF RMS = |e~| / sqrt 2
-        add_gaussian_noise(out, sigma_rf * math.sqrt(2.0 * sample_rate / rf_sample_rate), rng)
     return out
 
 
