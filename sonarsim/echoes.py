@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import Receivers, Scatterers, synthesize, synthesize_baseband
+from ._kernels.echoes import Receivers, Scatterers, synthesize
+from ._kernels.echoes_baseband import synthesize_baseband
 from .acquisition import Acquisition
 from .errors import SonarsimInputError
 from .noise import add_gaussian_noise

@@ -11,11 +11,8 @@ import math
 
 import numpy as np
 
-from ._kernels.echoes import (
-    Beams,
-    synthesize_beams,
-    synthesize_beams_baseband,
-)
+from ._kernels.echoes import Beams, synthesize_beams
+from ._kernels.echoes_baseband import synthesize_beams_baseband
 from .echoes import echo_rms, sample_times, scatterer_set
 from .noise import add_gaussian_noise
 

@@ -1,0 +1,135 @@
+"""Echo synthesis in complex baseband: the complex envelope of each echo, a C_m
+e^{-i omega tau} g(t - tau), evaluated directly at the baseband rate (exact for the Gaussian
+tone burst, whose complex envelope is g): eq. 2 beams, and element signals.
+
+The geometry, the bundles (Scatterers, Receivers, Recording, Beams) and the pulse window are
+those of the RF kernels in ``echoes``.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ._jit import JIT_OPTIONS
+from .beam_pattern import array_factor
+from .echoes import pulse_window
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out):
+    """Complex-baseband beams of eq. 2: b~(t, theta) = sum_m A_m C_m BP e^{-i omega tau_m}
+    g(t - tau_m), tau_m = 2 r_m / c, for K sub-arrays of ``n_elements`` centred
+    centre_offsets[k] pitches from the array centre (BP gains e^{i 2 psi centre_offset}, as in
+    synthesize_beams); ``out`` is complex128 (K, A, N) at the baseband rate.
+
+    Only the pattern BP and the sub-array phases depend on the beam: the range, spreading,
+    absorption, carrier phase and the envelope's samples in the pulse window (about 16 at
+    500 kHz) are computed once per scatterer, then each (beam, scatterer) pair costs one
+    array factor (shared by the K sub-arrays) and K short multiply-adds over the window.
+    Memory: 8 bytes x window per scatterer."""
+    source_x, source_z, sin_angles, half_phase, n_elements = beams
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
+    n_beams, n_samples = out.shape[1], out.shape[2]
+    n_scatterers = scatterer_x.shape[0]
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    dt = 1.0 / sample_rate
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    width = int(math.floor(2.0 * half_span * sample_rate)) + 2  # >= samples in any window
+    direction = np.empty(n_scatterers)  # sin of the scatterer's angle from the vertical
+    amplitude_re = np.empty(n_scatterers)
+    amplitude_im = np.empty(n_scatterers)
+    first = np.zeros(n_scatterers, dtype=np.int64)
+    count = np.zeros(n_scatterers, dtype=np.int64)
+    envelope = np.zeros((n_scatterers, width))
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        r = math.sqrt(dx * dx + dz * dz)
+        direction[m] = dx / r
+        tau = 2.0 * r / sound_speed
+        loss = math.exp(-absorption_neper * 2.0 * r) / (r * r)
+        # demodulation: the carrier at the arrival, e^{-i omega tau}, goes into the amplitude
+        c = math.cos(omega * tau)
+        s = -math.sin(omega * tau)
+        amplitude_re[m] = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+        amplitude_im[m] = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+        low, high = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
+        first[m] = low
+        count[m] = max(0, high - low + 1)
+        for j in range(count[m]):
+            u = start_time + (low + j) * dt - tau
+            envelope[m, j] = math.exp(-u * u * inv_two_sigma2)
+    for a in prange(n_beams):
+        for m in range(n_scatterers):
+            if count[m] == 0:
+                continue
+            psi = half_phase * (direction[m] - sin_angles[a])
+            pattern = array_factor(psi, n_elements)[0]
+            low = first[m]
+            window = envelope[m]
+            for k in range(centre_offsets.shape[0]):
+                if centre_offsets[k] != 0.0:  # a sub-array: e^{i 2 psi centre_offset}
+                    phase_re = math.cos(2.0 * psi * centre_offsets[k])
+                    phase_im = math.sin(2.0 * psi * centre_offsets[k])
+                else:
+                    phase_re, phase_im = 1.0, 0.0
+                weight_re = pattern * (amplitude_re[m] * phase_re - amplitude_im[m] * phase_im)
+                weight_im = pattern * (amplitude_re[m] * phase_im + amplitude_im[m] * phase_re)
+                row = out[k, a]
+                for j in range(count[m]):
+                    row[low + j] += complex(weight_re * window[j], weight_im * window[j])
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def synthesize_baseband(receivers, scatterers, recording, out):
+    """Complex-baseband element signals written into ``out`` (complex128, (n_elements, N),
+    added to it): the complex envelope of what ``synthesize`` writes at RF,
+    e~_l(t_n) = sum_m a_lm C_m e^{-i omega tau_lm} g(t_n - tau_lm), evaluated directly at the
+    baseband rate (``recording.sample_rate``), with the same tau_lm, amplitudes a_lm and
+    Gaussian envelope g (exact for the pulse: its complex envelope is g itself). The RF signal
+    is Re{e~ e^{i omega t}}.
+
+    The transmit leg (range and direction from the source) is computed once per scatterer;
+    per element and scatterer, one receive range, one sine/cosine of the carrier phase and
+    the envelope over the pulse window (about 16 samples at 500 kHz) by the recurrence
+    g(u + dt) = g(u) rho, rho <- rho kappa (kappa = exp(-dt^2 / sigma^2))."""
+    element_x, element_z, source_x, source_z = receivers
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
+    n_elements, n_samples = out.shape
+    n_scatterers = scatterer_x.shape[0]
+    absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
+    dt = 1.0 / sample_rate
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    kappa = math.exp(-dt * dt / (sigma * sigma))
+    transmit = np.empty(n_scatterers)
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        transmit[m] = math.sqrt(dx * dx + dz * dz)
+    for l in prange(n_elements):
+        row = out[l]
+        for m in range(n_scatterers):
+            r_tx = transmit[m]
+            dx_rx = scatterer_x[m] - element_x[l]
+            dz_rx = scatterer_z[m] - element_z
+            r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
+            path = r_tx + r_rx
+            tau = path / sound_speed
+            first, last = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
+            if first > last:
+                continue
+            loss = math.exp(-absorption_neper * path) / (r_tx * r_rx)
+            c = math.cos(omega * tau)
+            s = -math.sin(omega * tau)
+            weight_re = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+            weight_im = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+            u = start_time + first * dt - tau
+            envelope = math.exp(-u * u * inv_two_sigma2)
+            rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)  # g(u + dt) / g(u)
+            for n in range(first, last + 1):
+                row[n] += complex(weight_re * envelope, weight_im * envelope)
+                envelope *= rho
+                rho *= kappa
