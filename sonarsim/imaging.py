@@ -212,6 +212,25 @@ def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
     return x, z, reflectivity
 
 
+def reachable_scatterers(scatterers, vehicle_x, vehicle_z, *, config, acquisition):
+    """The scatterers whose echo can reach the range gate on some element: the two-way path
+    r_tx + r_rx lies within 2 r_tx +- max |x_l| (triangle inequality), and the pulse lasts
+    +- its half span, so one whose every arrival falls outside [2 min_range / c,
+    2 max_range / c] adds nothing to any sample of the gate and is dropped (exact)."""
+    x, z, reflectivity = scatterers
+    r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
+    aperture = float(np.max(np.abs(acquisition.element_x)))
+    # path slack: the aperture, the pulse's half span and one sample (the gate's last sample
+    # lies up to one sample past 2 max_range / c)
+    slack = aperture + acquisition.sound_speed * (acquisition.pulse.half_span + 1.0 / config.rate)
+    keep = (2.0 * r_tx + slack >= 2.0 * config.min_range) & (
+        2.0 * r_tx - slack <= 2.0 * config.max_range
+    )
+    if np.all(keep):
+        return scatterers
+    return x[keep], z[keep], reflectivity[keep]
+
+
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
@@ -222,6 +241,9 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """
     scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     acquisition = ping_acquisition(config, array)
+    scatterers = reachable_scatterers(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition
+    )
     if acquisition.n_elements % 2 and config.detector == "phase":
         raise SonarsimInputError(
             f"n_elements = {acquisition.n_elements}: the split-aperture (phase) detector needs "
@@ -283,6 +305,9 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
     fast_peak = MODE_TABLE[config.mode].fast_peak
     if fast_peak is not None and config.detector == "peak":
+        scatterers = reachable_scatterers(
+            scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition
+        )
         triplets, envelopes, start, rate = fast_peak(
             scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
         )

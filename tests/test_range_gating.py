@@ -81,3 +81,33 @@ def test_scenario_switches_gating(paper):
     assert not off.imaging.ping_config().range_gating
     with pytest.raises(ScenarioError, match="range_gating"):
         sonarsim.parse_scenario("[imaging]\nrange_gating = 3\n")
+
+
+@pytest.mark.parametrize("mode", ["signal", "iq", "beam", "baseband"])
+def test_scatterers_that_cannot_reach_the_gate_are_dropped_exactly(rng, mode):
+    """A 120 m seabed under a vehicle at 30 m with a 10-25 m gate: the scatterers farther than
+    the gate (or nearer) are dropped before synthesis, and the beams equal those of the full
+    set (noise-free, every mode)."""
+    from sonarsim.imaging import half_beams, ping_acquisition, reachable_scatterers
+    from sonarsim.ping_modes import MODE_TABLE
+
+    scatterers = sonarsim.seabed_scatterers(
+        (-60.0, 60.0), lambda x: 12.0 + 0.05 * x, spacing=0.01, rng=rng
+    )
+    config = PingConfig(mode=mode, noise_level=0.0, min_range=10.0, max_range=25.0,
+                        angles_deg=(-40.0, 40.0, 10.0), detector="phase")  # fmt: skip
+    acquisition = ping_acquisition(config, ARRAY)
+    vehicle_x = rng.uniform(-5, 5)
+    kept = reachable_scatterers(scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition)
+    assert kept[0].size < scatterers[0].size / 2  # most of the 120 m is out of reach
+    # the boundary: every dropped scatterer's two-way range is outside the gate by the slack
+    r = np.hypot(scatterers[0] - vehicle_x, scatterers[1] - 30.0)
+    dropped = ~np.isin(scatterers[0], kept[0])
+    assert np.all((r[dropped] > 25.0) | (r[dropped] < 10.0))
+    culled = half_beams(scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None)
+    pipeline = MODE_TABLE[mode].half_beams  # the same pipeline on every scatterer
+    full = pipeline(scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition, rng=None)
+    for a, b in zip(culled[:2], full, strict=True):
+        scale = np.abs(b).max()
+        assert scale > 0
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale)
