@@ -102,6 +102,40 @@ def synthesize(
     return out
 
 
+def synthesize_baseband(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """Complex-baseband element signals: the RF twin's analytic echo times e^{-i omega t}
+    (demodulated at the carrier), a C e^{-i omega tau} g(t - tau), at every sample."""
+    t = start_time + np.arange(n_samples) / sample_rate
+    out = np.zeros((element_x.shape[0], n_samples), dtype=complex)
+    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
+    for l, ex in enumerate(element_x):
+        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
+        tau = (r_tx + r_rx) / sound_speed
+        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        u = t[None, :] - tau[:, None]
+        analytic = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
+        envelope = analytic * np.exp(-2j * np.pi * frequency * t)[None, :]
+        envelope = np.where(np.abs(u) <= half_span, envelope, 0.0)
+        out[l] = ((amplitude * reflectivity)[:, None] * envelope).sum(axis=0)
+    return out
+
+
 def synthesize_windowed(
     element_x,
     element_z,

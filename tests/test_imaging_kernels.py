@@ -321,3 +321,32 @@ def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypa
     np.testing.assert_allclose(second.envelopes, first.envelopes, rtol=0, atol=1e-12 * scale)
     assert np.array_equal(first.triplets.valid, second.triplets.valid)
     np.testing.assert_allclose(second.triplets.range, first.triplets.range, rtol=1e-12)
+
+
+def test_baseband_synthesis_matches_its_twin(rng):
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.echoes import synthesize_echoes_baseband
+
+    array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
+    acquisition = Acquisition(
+        array=array,
+        pulse=ToneBurst(bandwidth=rng.uniform(50e3, 200e3)),
+        absorption_db_per_m=rng.uniform(0, 0.3),
+    )
+    n_scatterers = 40
+    sx = rng.uniform(-0.2, 0.2, n_scatterers)
+    sz = rng.uniform(-1.98, -1.92, n_scatterers)
+    reflectivity = rng.normal(size=n_scatterers) + 1j * rng.normal(size=n_scatterers)
+    start, fb, n = 2 * 1.9 / 1500, 1e6, 150
+    signals = synthesize_echoes_baseband(
+        sx, sz, reflectivity, vehicle_x=0.3, vehicle_z=0.0, acquisition=acquisition,
+        sample_rate=fb, start_time=start, n_samples=n, tvg=False, noise_level=0.0,
+    )  # fmt: skip
+    pulse = acquisition.pulse
+    expected = reference.synthesize_baseband(
+        0.3 + array.element_x, 0.0, 0.3, 0.0, sx, sz, reflectivity, 1500.0,
+        acquisition.absorption_db_per_m, pulse.frequency, pulse.sigma, pulse.half_span, start,
+        fb, n,
+    )  # fmt: skip
+    assert np.abs(expected).max() > 0
+    np.testing.assert_allclose(signals, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
