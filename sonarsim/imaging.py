@@ -18,11 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .acquisition import Acquisition
 from .checks import integer_at_least, is_real, nonnegative_real, positive_real
 from .detection import DETECTORS, Triplets, analytic_signal, detect
 from .echoes import sample_times
 from .errors import SonarsimInputError
+from .ping_inputs import check_ping_geometry, ping_acquisition, reachable_scatterers
 from .ping_modes import MODE_TABLE, MODES
 from .pulse import ToneBurst
 
@@ -183,54 +183,6 @@ class Ping:
         return 0.5 * self.sound_speed * sample_times(self.start_time, n, self.sample_rate)
 
 
-def check_ping_geometry(scatterers, vehicle_x, vehicle_z):
-    """The one geometry check of every ping mode: finite positions, scatterer arrays of one
-    length, every scatterer strictly below the array (z < vehicle_z; eq. 2's angle from the
-    vertical and the TVG assume it). Returns the scatterers as arrays (x, z, reflectivity)."""
-    if len(scatterers) != 3:
-        raise SonarsimInputError("scatterers must be (x, z, reflectivity) from seabed_scatterers")
-    x, z, reflectivity = (np.asarray(part) for part in scatterers)
-    if not (
-        x.ndim == z.ndim == reflectivity.ndim == 1 and x.shape == z.shape == reflectivity.shape
-    ):
-        raise SonarsimInputError(
-            f"scatterers: x, z and reflectivity must be 1-D of one length, got shapes "
-            f"{x.shape}, {z.shape}, {reflectivity.shape}"
-        )
-    if not (math.isfinite(vehicle_x) and math.isfinite(vehicle_z)):
-        raise SonarsimInputError(f"vehicle at ({vehicle_x!r}, {vehicle_z!r}): must be finite (m)")
-    if not (
-        np.all(np.isfinite(x)) and np.all(np.isfinite(z)) and np.all(np.isfinite(reflectivity))
-    ):
-        raise SonarsimInputError("scatterers: x, z and reflectivity must be finite")
-    above = z >= vehicle_z
-    if np.any(above):
-        raise SonarsimInputError(
-            f"scatterers must lie below the array (z < vehicle_z = {vehicle_z:g} m): "
-            f"{int(above.sum())} of {z.size} are at or above it (highest z = {z.max():g} m)"
-        )
-    return x, z, reflectivity
-
-
-def reachable_scatterers(scatterers, vehicle_x, vehicle_z, *, config, acquisition):
-    """The scatterers whose echo can reach the range gate on some element: the two-way path
-    r_tx + r_rx lies within 2 r_tx +- max |x_l| (triangle inequality), and the pulse lasts
-    +- its half span, so one whose every arrival falls outside [2 min_range / c,
-    2 max_range / c] adds nothing to any sample of the gate and is dropped (exact)."""
-    x, z, reflectivity = scatterers
-    r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
-    aperture = float(np.max(np.abs(acquisition.element_x)))
-    # path slack: the aperture, the pulse's half span and one sample (the gate's last sample
-    # lies up to one sample past 2 max_range / c)
-    slack = aperture + acquisition.sound_speed * (acquisition.pulse.half_span + 1.0 / config.rate)
-    keep = (2.0 * r_tx + slack >= 2.0 * config.min_range) & (
-        2.0 * r_tx - slack <= 2.0 * config.max_range
-    )
-    if np.all(keep):
-        return scatterers
-    return x[keep], z[keep], reflectivity[keep]
-
-
 def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
@@ -254,23 +206,6 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
     )
     return left, right, config.window(acquisition)[0]
-
-
-def ping_acquisition(config, array):
-    """The Acquisition of a ping: ``array`` itself if it is one (its pulse bandwidth and
-    absorption must then be the config's, so the two cannot disagree), else the LineArray
-    ``array`` (None: the paper's) with the config's pulse and absorption."""
-    if not isinstance(array, Acquisition):
-        return Acquisition.for_ping(config, array)
-    expected = Acquisition.for_ping(config, array.array)
-    if (array.pulse, array.absorption_db_per_m) != (expected.pulse, expected.absorption_db_per_m):
-        raise SonarsimInputError(
-            f"the acquisition's pulse ({array.pulse.bandwidth:g} Hz bandwidth at "
-            f"{array.pulse.frequency:g} Hz) and absorption ({array.absorption_db_per_m:g} dB/m) "
-            f"differ from the ping config's (bandwidth {config.bandwidth:g} Hz, absorption "
-            f"{expected.absorption_db_per_m:g} dB/m): pass the LineArray, or make them agree"
-        )
-    return array
 
 
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):

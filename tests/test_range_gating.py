@@ -88,7 +88,8 @@ def test_scatterers_that_cannot_reach_the_gate_are_dropped_exactly(rng, mode):
     """A 120 m seabed under a vehicle at 30 m with a 10-25 m gate: the scatterers farther than
     the gate (or nearer) are dropped before synthesis, and the beams equal those of the full
     set (noise-free, every mode)."""
-    from sonarsim.imaging import half_beams, ping_acquisition, reachable_scatterers
+    from sonarsim.imaging import half_beams
+    from sonarsim.ping_inputs import ping_acquisition, reachable_scatterers
     from sonarsim.ping_modes import MODE_TABLE
 
     scatterers = sonarsim.seabed_scatterers(
