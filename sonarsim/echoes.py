@@ -71,7 +71,7 @@ def synthesize_echoes(
         absorption_db_per_m=absorption_db_per_m, start_time=start_time, n_samples=n_samples,
         noise_level=noise_level, rng=rng,
     )  # fmt: skip
-    array, pulse = acquisition.array, acquisition.pulse
+    pulse = acquisition.pulse
     if not (math.isfinite(sample_rate) and sample_rate > 2 * (pulse.frequency + pulse.bandwidth)):
         raise SonarsimInputError(
             f"sample_rate = {sample_rate!r}: must exceed 2 (f0 + B) = "

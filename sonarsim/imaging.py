@@ -22,7 +22,7 @@ from .checks import integer_at_least, is_real, nonnegative_real, positive_real
 from .detection import DETECTORS, Triplets, analytic_signal, detect
 from .echoes import sample_times
 from .errors import SonarsimInputError
-from .ping_inputs import check_ping_geometry, ping_acquisition, reachable_scatterers
+from .ping_inputs import ping_scene
 from .ping_modes import MODE_TABLE, MODES
 from .pulse import ToneBurst
 
@@ -191,11 +191,14 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     only) splits into Ns // 2 elements on the left and the rest on the right. ``array`` is a
     LineArray (the pulse and absorption then come from ``config``) or an Acquisition.
     """
-    scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
-    acquisition = ping_acquisition(config, array)
-    scatterers = reachable_scatterers(
-        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition
+    scatterers, acquisition = ping_scene(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
+    return _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng)
+
+
+def _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng):
+    """``half_beams`` of a scene already prepared by ``ping_scene``."""
     if acquisition.n_elements % 2 and config.detector == "phase":
         raise SonarsimInputError(
             f"n_elements = {acquisition.n_elements}: the split-aperture (phase) detector needs "
@@ -208,14 +211,19 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     return left, right, config.window(acquisition)[0]
 
 
+def _complex_halves(left, right, config):
+    """The half beams as complex signals: as they are in baseband, by Hilbert at RF."""
+    if MODE_TABLE[config.mode].complex_beams:
+        return left, right
+    return analytic_signal(left), analytic_signal(right)
+
+
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """Complex (analytic or baseband) left/right half beams, the gate's start and their rate."""
     left, right, start = half_beams(
         scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
     )
-    if not MODE_TABLE[config.mode].complex_beams:  # real RF beams: analytic signal by Hilbert
-        left, right = analytic_signal(left), analytic_signal(right)
-    return (left, right), start, config.rate
+    return _complex_halves(left, right, config), start, config.rate
 
 
 def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None):
@@ -234,23 +242,22 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     Ping
     """
     config = config or PingConfig()
-    acquisition = ping_acquisition(config, array)
     if config.noise_level > 0 and rng is None:
         raise SonarsimInputError("a noisy ping needs rng (a numpy.random.Generator)")
-    scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
+    scatterers, acquisition = ping_scene(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array
+    )
     fast_peak = MODE_TABLE[config.mode].fast_peak
     if fast_peak is not None and config.detector == "peak":
-        scatterers = reachable_scatterers(
-            scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition
-        )
         triplets, envelopes, start, rate = fast_peak(
             scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
         )
         return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate,
                     acquisition.sound_speed)  # fmt: skip
-    halves, start, rate = analytic_halves(
-        scatterers, vehicle_x, vehicle_z, config=config, array=acquisition, rng=rng
+    left, right, start = _scene_half_beams(
+        scatterers, vehicle_x, vehicle_z, config, acquisition, rng
     )
+    halves, rate = _complex_halves(left, right, config), config.rate
     envelopes = np.abs(halves[0] + halves[1])
     triplets = detect(
         None,

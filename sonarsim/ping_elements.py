@@ -16,6 +16,7 @@ from .baseband import delay_and_sum_iq
 from .beamforming import delay_and_sum
 from .detection import Triplets, echo_above_noise, envelope_peaks
 from .echoes import synthesize_echoes, synthesize_echoes_baseband
+from .ping_inputs import echo_arrivals
 
 GATE_MARGIN = 256
 """RF samples kept beyond the span where echoes can arrive: more than the largest steering
@@ -26,23 +27,18 @@ filter's half length, so the gated beams equal the ungated ones inside the gate.
 def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, acquisition, align=1):
     """(first, count): the RF samples of the range gate where echoes can arrive.
 
-    Conservative bounds from the geometry: an echo of scatterer m reaches element l at
-    (r_tx + r_rx) / c with |r_rx - r_tx| <= max |x_l|, and lasts +- the pulse's half span;
-    GATE_MARGIN samples are added on both sides and ``first`` is rounded down to a multiple
-    of ``align`` (so decimated samples stay on the ungated grid). Without range gating, or
-    when no echo can reach the gate, the whole gate."""
+    Conservative bounds from the geometry (``ping_inputs.echo_arrivals``); GATE_MARGIN
+    samples are added on both sides and ``first`` is rounded down to a multiple of ``align``
+    (so decimated samples stay on the ungated grid). Without range gating, or when no echo
+    can reach the gate, the whole gate."""
     start, n = config.window(acquisition)
     n_rf = n * config.rf_per_sample
     x, z, _ = scatterers
     if not config.range_gating or x.size == 0:
         return 0, n_rf
-    r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
-    aperture = float(np.max(np.abs(acquisition.element_x)))
-    half_span = acquisition.pulse.half_span
-    earliest = (2.0 * r_tx.min() - aperture) / acquisition.sound_speed - half_span
-    latest = (2.0 * r_tx.max() + aperture) / acquisition.sound_speed + half_span
-    first = math.floor((earliest - start) * config.sample_rate) - GATE_MARGIN
-    last = math.ceil((latest - start) * config.sample_rate) + GATE_MARGIN
+    earliest, latest = echo_arrivals(scatterers, vehicle_x, vehicle_z, acquisition)
+    first = math.floor((earliest.min() - start) * config.sample_rate) - GATE_MARGIN
+    last = math.ceil((latest.max() - start) * config.sample_rate) + GATE_MARGIN
     first = max(0, first // align * align)
     last = min(n_rf, last)
     if last <= first:

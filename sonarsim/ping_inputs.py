@@ -56,20 +56,40 @@ def ping_acquisition(config, array):
     return array
 
 
-def reachable_scatterers(scatterers, vehicle_x, vehicle_z, *, config, acquisition):
-    """The scatterers whose echo can reach the range gate on some element: the two-way path
-    r_tx + r_rx lies within 2 r_tx +- max |x_l| (triangle inequality), and the pulse lasts
-    +- its half span, so one whose every arrival falls outside [2 min_range / c,
-    2 max_range / c] adds nothing to any sample of the gate and is dropped (exact)."""
-    x, z, reflectivity = scatterers
+def echo_arrivals(scatterers, vehicle_x, vehicle_z, acquisition):
+    """(earliest, latest), s, shape (M,): when each scatterer's echo can be present on some
+    element. It reaches element l at (r_tx + r_rx) / c with |r_rx - r_tx| <= max |x_l|
+    (triangle inequality) and lasts +- the pulse's half span."""
+    x, z, _ = scatterers
     r_tx = np.hypot(x - vehicle_x, z - vehicle_z)
     aperture = float(np.max(np.abs(acquisition.element_x)))
-    # path slack: the aperture, the pulse's half span and one sample (the gate's last sample
-    # lies up to one sample past 2 max_range / c)
-    slack = aperture + acquisition.sound_speed * (acquisition.pulse.half_span + 1.0 / config.rate)
-    keep = (2.0 * r_tx + slack >= 2.0 * config.min_range) & (
-        2.0 * r_tx - slack <= 2.0 * config.max_range
+    c, half_span = acquisition.sound_speed, acquisition.pulse.half_span
+    return (2.0 * r_tx - aperture) / c - half_span, (2.0 * r_tx + aperture) / c + half_span
+
+
+def reachable_scatterers(scatterers, vehicle_x, vehicle_z, *, config, acquisition):
+    """The scatterers whose echo can reach the range gate on some element (``echo_arrivals``
+    within [2 min_range / c, 2 max_range / c], widened by one sample: the gate's last sample
+    lies up to one sample past 2 max_range / c); the others add nothing to any sample of the
+    gate and are dropped (exact)."""
+    earliest, latest = echo_arrivals(scatterers, vehicle_x, vehicle_z, acquisition)
+    c, sample = acquisition.sound_speed, 1.0 / config.rate
+    keep = (latest + sample >= 2.0 * config.min_range / c) & (
+        earliest - sample <= 2.0 * config.max_range / c
     )
     if np.all(keep):
         return scatterers
+    x, z, reflectivity = scatterers
     return x[keep], z[keep], reflectivity[keep]
+
+
+def ping_scene(scatterers, vehicle_x, vehicle_z, *, config, array):
+    """(scatterers, acquisition) of a ping, the one preparation every mode shares: the
+    geometry checked (``check_ping_geometry``), the acquisition (``ping_acquisition``), and
+    the scatterers that cannot reach the gate dropped (``reachable_scatterers``)."""
+    scatterers = check_ping_geometry(scatterers, vehicle_x, vehicle_z)
+    acquisition = ping_acquisition(config, array)
+    scatterers = reachable_scatterers(
+        scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition
+    )
+    return scatterers, acquisition

@@ -70,7 +70,7 @@ def beam_coverage_rate_closed_form(
     return value * value, 2.0 * value * dvalue * dpsi_dx
 
 
-def synthesize(
+def analytic_echoes(
     element_x,
     element_z,
     source_x,
@@ -87,9 +87,11 @@ def synthesize(
     sample_rate,
     n_samples,
 ):
-    """Element signals by direct evaluation of the analytic pulse at every sample."""
+    """sum_m a_m C_m s~(t - tau_m) on every element, by direct evaluation of the analytic
+    pulse s~(u) = exp(-u^2 / 2 sigma^2 + i 2 pi f0 u) (zero beyond +-half_span) at every
+    sample: shape (n_elements, n_samples), complex."""
     t = start_time + np.arange(n_samples) / sample_rate
-    out = np.zeros((element_x.shape[0], n_samples))
+    out = np.zeros((element_x.shape[0], n_samples), dtype=complex)
     r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
     for l, ex in enumerate(element_x):
         r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
@@ -98,8 +100,13 @@ def synthesize(
         u = t[None, :] - tau[:, None]
         pulse = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
         pulse = np.where(np.abs(u) <= half_span, pulse, 0.0)
-        out[l] = np.real((amplitude * reflectivity)[:, None] * pulse).sum(axis=0)
+        out[l] = ((amplitude * reflectivity)[:, None] * pulse).sum(axis=0)
     return out
+
+
+def synthesize(*args, **kwargs):
+    """Element signals at RF: the real part of ``analytic_echoes`` (same arguments)."""
+    return analytic_echoes(*args, **kwargs).real
 
 
 def synthesize_baseband(
@@ -119,21 +126,15 @@ def synthesize_baseband(
     sample_rate,
     n_samples,
 ):
-    """Complex-baseband element signals: the RF twin's analytic echo times e^{-i omega t}
-    (demodulated at the carrier), a C e^{-i omega tau} g(t - tau), at every sample."""
+    """Complex-baseband element signals: ``analytic_echoes`` demodulated at the carrier
+    (times e^{-i omega t}), a C e^{-i omega tau} g(t - tau)."""
+    echoes = analytic_echoes(
+        element_x, element_z, source_x, source_z, scatterer_x, scatterer_z, reflectivity,
+        sound_speed, absorption_db_per_m, frequency, sigma, half_span, start_time,
+        sample_rate, n_samples,
+    )  # fmt: skip
     t = start_time + np.arange(n_samples) / sample_rate
-    out = np.zeros((element_x.shape[0], n_samples), dtype=complex)
-    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
-    for l, ex in enumerate(element_x):
-        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
-        tau = (r_tx + r_rx) / sound_speed
-        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
-        u = t[None, :] - tau[:, None]
-        analytic = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
-        envelope = analytic * np.exp(-2j * np.pi * frequency * t)[None, :]
-        envelope = np.where(np.abs(u) <= half_span, envelope, 0.0)
-        out[l] = ((amplitude * reflectivity)[:, None] * envelope).sum(axis=0)
-    return out
+    return echoes * np.exp(-2j * np.pi * frequency * t)[None, :]
 
 
 def synthesize_windowed(

@@ -75,7 +75,7 @@ def _span(left, right, row, peak, floor, limit, smoothing, max_gap):
 def zero_crossing(left, right, row, peak, echo_floor, limit, smoothing, max_gap):
     """(index, residual RMS rad) of one beam; NaN where it is refused (see module)."""
     floor = echo_floor * row[peak]
-    if row[peak] < floor or abs(smoothed_phase(left, right, peak, smoothing)) >= limit:
+    if abs(smoothed_phase(left, right, peak, smoothing)) >= limit:  # the peak is never faint
         return np.nan, np.nan
     low, high = _span(left, right, row, peak, floor, limit, smoothing, max_gap)
     count = 0
