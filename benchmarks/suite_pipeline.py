@@ -24,34 +24,29 @@ def linear_das_seconds(array, rng, repeats):
 
 def _iq_stages(scatterers, array, rng, config):
     """Seconds of each stage of one mode-"iq" ping: baseband synthesis, the two half-array
-    IQ delay-and-sums, detection (the rest of ``ping``)."""
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.baseband import delay_and_sum_iq
+    IQ delay-and-sums (the iq pipeline less its synthesis), and detection (the rest of
+    ``ping``)."""
     from sonarsim.imaging import ping
-    from sonarsim.ping_elements import echo_gate, element_baseband_signals
+    from sonarsim.ping_elements import echo_gate, element_baseband_signals, element_half_beams
+    from sonarsim.ping_inputs import ping_acquisition
 
-    acquisition = Acquisition.for_ping(config, array)
+    acquisition = ping_acquisition(config, array)
+    common = dict(config=config, acquisition=acquisition, rng=rng)
+
+    def seconds(run):
+        started = time.perf_counter()
+        run()
+        return time.perf_counter() - started
+
     gate = echo_gate(
         scatterers, 0.0, 30.0, config=config, acquisition=acquisition, align=config.decimation
     )
-    started = time.perf_counter()
-    iq = element_baseband_signals(
-        scatterers, 0.0, 30.0, config=config, acquisition=acquisition, rng=rng, gate=gate
+    synthesis = seconds(
+        lambda: element_baseband_signals(scatterers, 0.0, 30.0, gate=gate, **common)
     )
-    synthesis = time.perf_counter() - started
-    half = array.n_elements // 2
-    started = time.perf_counter()
-    for part in (slice(0, half), slice(half, array.n_elements)):
-        delay_and_sum_iq(
-            iq[part], sample_rate=config.rate, array=acquisition.subarray(part),
-            angles=config.angles,
-        )  # fmt: skip
-    beamforming = time.perf_counter() - started
-    started = time.perf_counter()
-    ping(scatterers, 0.0, 30.0, config=config, array=array, rng=rng)
-    whole = time.perf_counter() - started
-    return {"synthesis": synthesis, "IQ DAS": beamforming, "detection": whole - synthesis -
-            beamforming}  # fmt: skip
+    halves = seconds(lambda: element_half_beams(scatterers, 0.0, 30.0, baseband=True, **common))
+    whole = seconds(lambda: ping(scatterers, 0.0, 30.0, config=config, array=array, rng=rng))
+    return {"synthesis": synthesis, "IQ DAS": halves - synthesis, "detection": whole - halves}
 
 
 def ping_section(table, array, rng, quick, results):
