@@ -14,7 +14,7 @@ credited as at its actual position to second order in the grid step).
 
 import numpy as np
 
-from .dose import line_grid, rate_chunks
+from .dose import line_grid, rate_table
 
 SPACING = 0.01
 """m, the grid of the dwell record."""
@@ -44,9 +44,6 @@ class DwellRecord:
         np.add.at(self.time, low + 1, dt * frac)
 
     def coverage(self, sensor, point_x, point_z):
-        """P on the domain points from the dwell so far with ``sensor``'s rates."""
-        visited = np.flatnonzero(self.time > 0)
-        total = np.zeros(np.shape(point_x)[0])
-        for part, rate in rate_chunks(sensor, point_x, point_z, self.positions[visited]):
-            total += self.time[visited][part] @ rate
-        return total
+        """P on the domain points from the dwell so far with ``sensor``'s rates (its rate
+        table on the whole grid: the front law's pass-dose table is the same one)."""
+        return self.time @ rate_table(sensor, point_x, point_z, self.positions)

@@ -20,7 +20,11 @@ import math
 
 import numpy as np
 
-from ._kernels.beam_pattern import beam_coverage_rate
+from ._kernels.beam_pattern import (
+    beam_coverage_rate,
+    least_beam_coverage_rate,
+    least_coverage_rate_table,
+)
 from .errors import SonarsimInputError
 from .imaging import ping
 from .profile import DEPTH_MARGIN, depth_uncertainty, grid_profile
@@ -90,9 +94,8 @@ class ImagingSensor:
         self.envelope_ranges = None
         self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
         self.estimate = None
-        self._estimated_z = None
+        self._model = None
         self.depth_margin = None if depth_margin is None else float(depth_margin)
-        self._depth_band = None
 
     def _ping_all(self, vehicle_x, point_x):
         for i, q in enumerate(vehicle_x):
@@ -141,15 +144,17 @@ class ImagingSensor:
     def _set_estimate(self, z, depth_bound):
         """The seabed rates are credited on: ``z`` (m, on the domain's points) and, with
         conservative crediting, the ends of its plausible band z +- ``depth_bound`` (m), set
-        once per estimate. None of it may reach the vehicles' line (a wild sounding must not
-        break BP^2)."""
+        once per estimate as a new EstimateModel. None of it may reach the vehicles' line (a
+        wild sounding must not break BP^2)."""
         ceiling = self.line_height - 0.5
-        self._estimated_z = np.minimum(z, ceiling)
-        self._depth_band = None
+        estimated_z = np.minimum(z, ceiling)
+        band = None
         if depth_bound is not None:
-            deeper = np.minimum(self._estimated_z - depth_bound, ceiling)
-            shallower = np.minimum(self._estimated_z + depth_bound, ceiling)
-            self._depth_band = (deeper, shallower)
+            band = (
+                np.minimum(estimated_z - depth_bound, ceiling),
+                np.minimum(estimated_z + depth_bound, ceiling),
+            )
+        self._model = EstimateModel(self, estimated_z, band)
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
         """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is checked, then
@@ -163,35 +168,16 @@ class ImagingSensor:
         self._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
 
     def coverage_model(self):
-        """A side-effect-free SensorModel of the current estimate (no pings, no counting):
-        what a controller may query for planning, e.g. dyncov.front's pass-dose table."""
-        return _EstimateModel(self)
+        """The EstimateModel of the current estimate: a side-effect-free SensorModel (no
+        pings, no counting) that a controller may query for planning, e.g. dyncov.front's
+        pass-dose table; the same object until the estimate changes."""
+        return self._model
 
     def _rates_on_estimate(self, vehicle_x, point_x, out_rate, out_rate_gradient):
         """The rates on the estimate; the arguments were checked (checked_sensor_arguments)."""
-        if self._estimated_z is None or point_x.shape != self._estimated_z.shape:
-            raise SonarsimInputError(
-                f"point_x has shape {point_x.shape}; the estimate is on "
-                f"{None if self._estimated_z is None else self._estimated_z.shape} points"
-            )
-        heights = np.full(vehicle_x.shape[0], self.line_height)
-        args = (math.sin(self.steering_angle), self.array.half_phase, self.array.n_elements)
-        if self._depth_band is None:
-            beam_coverage_rate(
-                vehicle_x, heights, point_x, self._estimated_z, *args, out_rate, out_rate_gradient
-            )
-            return
-        # the least rate over the plausible depths [z - delta, z + delta]: for a vehicle at a
-        # given offset the arrival angle is monotonic in z, and BP^2 is unimodal over the main
-        # lobe, so the least lies at one of the two ends
-        deeper, shallower = self._depth_band
-        beam_coverage_rate(vehicle_x, heights, point_x, deeper, *args, out_rate, out_rate_gradient)
-        rate = np.empty_like(out_rate)
-        gradient = np.empty_like(out_rate_gradient)
-        beam_coverage_rate(vehicle_x, heights, point_x, shallower, *args, rate, gradient)
-        lower = rate < out_rate
-        np.copyto(out_rate, rate, where=lower)
-        np.copyto(out_rate_gradient, gradient, where=lower)
+        if self._model is None:
+            raise SonarsimInputError("the imaging sensor has no estimate before its first ping")
+        self._model.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
 
     def soundings(self):
         """All soundings so far, (x*, z*) in m, NaN for invalid detections."""
@@ -212,18 +198,78 @@ def vehicle_frame_grid(ping_config, resolution):
     )
 
 
-class _EstimateModel:
-    """ImagingSensor's rates on its current estimated seabed, without pinging."""
+class EstimateModel:
+    """BP^2 rates on one seabed estimate of an ImagingSensor, without pinging.
 
-    def __init__(self, sensor):
-        self._sensor = sensor
+    ``estimated_z`` (m, on the domain's points) and, with conservative crediting, ``band``
+    = (deeper, shallower), the ends of its plausible depths; each point is then credited the
+    lesser of the two ends' rates. ``rate_table`` keeps its last table: the fleet loop's
+    re-crediting and the front law's pass-dose table ask for the same one per estimate.
+    """
+
+    def __init__(self, sensor, estimated_z, band):
         self.peak_rate = sensor.peak_rate
+        self.estimated_z = estimated_z
+        self.band = band
+        self._line_height = sensor.line_height
+        self._pattern = (
+            math.sin(sensor.steering_angle),
+            sensor.array.half_phase,
+            sensor.array.n_elements,
+        )
+        self._table = None
 
     def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        """dyncov.SensorModel.evaluate on this estimate (``point_z`` is checked, not used)."""
         vehicle_x, point_x, _ = checked_sensor_arguments(
             vehicle_x, point_x, point_z, out_rate, out_rate_gradient
         )
-        self._sensor._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
+        self.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
+
+    def rate_table(self, point_x, point_z, positions):
+        """dyncov.dose.rate_table on this estimate (the rates of ``evaluate``, without
+        gradients, in one kernel pass), read-only, computed once per grid."""
+        if self._table is not None:
+            last_x, last_positions, table = self._table
+            if np.array_equal(last_x, point_x) and np.array_equal(last_positions, positions):
+                return table
+        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        positions = np.ascontiguousarray(positions, dtype=np.float64)
+        self._check_points(point_x)
+        deeper, shallower = self.band or (self.estimated_z, self.estimated_z)
+        table = np.empty((positions.shape[0], point_x.shape[0]))
+        least_coverage_rate_table(
+            positions, self._line_height, point_x, deeper, shallower, *self._pattern, table
+        )
+        table.setflags(write=False)
+        self._table = (point_x.copy(), positions.copy(), table)
+        return table
+
+    def _check_points(self, point_x):
+        if point_x.shape != self.estimated_z.shape:
+            raise SonarsimInputError(
+                f"point_x has shape {point_x.shape}; the estimate is on "
+                f"{self.estimated_z.shape} points"
+            )
+
+    def rates(self, vehicle_x, point_x, out_rate, out_rate_gradient):
+        """The rates; the arguments were checked (checked_sensor_arguments)."""
+        self._check_points(point_x)
+        heights = np.full(vehicle_x.shape[0], self._line_height)
+        if self.band is None:
+            beam_coverage_rate(
+                vehicle_x, heights, point_x, self.estimated_z, *self._pattern,
+                out_rate, out_rate_gradient,
+            )  # fmt: skip
+            return
+        # the least rate over the plausible depths [z - delta, z + delta]: for a vehicle at a
+        # given offset the arrival angle is monotonic in z, and BP^2 is unimodal over the main
+        # lobe, so the least lies at one of the two ends
+        deeper, shallower = self.band
+        least_beam_coverage_rate(
+            vehicle_x, heights, point_x, deeper, shallower, *self._pattern,
+            out_rate, out_rate_gradient,
+        )  # fmt: skip
 
 
 def build_imaging_sensor(scenario, *, seed):

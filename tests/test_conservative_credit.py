@@ -65,8 +65,10 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
         r, g = np.empty_like(rate), np.empty_like(rate)
         beam.evaluate(vehicle_x, point_x, z, out_rate=r, out_rate_gradient=g)
         ends.append((r, g))
-    (deeper, _), (shallower, _), (at_estimate, _) = ends
+    (deeper, deeper_gradient), (shallower, shallower_gradient), (at_estimate, _) = ends
     np.testing.assert_allclose(rate, np.minimum(deeper, shallower), rtol=1e-12, atol=0)
+    lesser_gradient = np.where(shallower < deeper, shallower_gradient, deeper_gradient)
+    np.testing.assert_allclose(gradient, lesser_gradient, rtol=1e-12, atol=0)
     main_lobe = at_estimate > 0.5 * array.n_elements**2
     assert np.all(rate[main_lobe] <= at_estimate[main_lobe] * (1 + 1e-12))
     assert np.any(rate < 0.99 * at_estimate)  # it is not the estimate's own rate
@@ -75,3 +77,53 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
         vehicle_x, point_x, estimate_z, out_rate=rate, out_rate_gradient=gradient
     )
     np.testing.assert_allclose(rate, at_estimate, rtol=1e-12)
+
+
+def _bp_squared(vehicle_x, height, point_x, point_z, array):
+    """Eq. 3 written here: BP = sin(Ns psi) / sin(psi), psi = (omega d / 2c) sin(beta), with
+    beta the arrival angle from the downward vertical (theta = 0)."""
+    dx = point_x[None, :] - vehicle_x[:, None]
+    sin_beta = dx / np.hypot(dx, height - point_z[None, :])
+    psi = np.pi * array.frequency * array.spacing / array.sound_speed * sin_beta
+    with np.errstate(invalid="ignore", divide="ignore"):
+        bp = np.sin(array.n_elements * psi) / np.sin(psi)
+    return np.where(np.abs(psi) < 1e-12, float(array.n_elements), bp) ** 2
+
+
+def test_rate_table_is_the_least_bp_squared_and_computed_once_per_estimate():
+    """The estimate's rate table (re-crediting and the front law's pass dose both read it)
+    against eq. 3 evaluated here on the two ends of the band; asked again, the same table."""
+    rng = np.random.default_rng(5)
+    array = LineArray()
+    point_x = np.linspace(-5.0, 5.0, 201)
+    estimate_z = rng.uniform(0.0, 4.0) + 2.0 * np.abs(point_x) + rng.normal(0, 0.01, 201)
+    delta = rng.uniform(0.02, 0.4, point_x.size)
+    sensor = ImagingSensor(
+        (point_x, estimate_z, np.ones(point_x.size)),
+        array=array,
+        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        line_height=25.0,
+        ping_every=1,
+        cell_edges=np.linspace(-5, 5, 41),
+        prior_elevation=0.0,
+        rng=rng,
+    )
+    sensor._set_estimate(estimate_z.copy(), delta)
+    model = sensor.coverage_model()
+    assert sensor.coverage_model() is model  # one model per estimate
+    positions = np.sort(rng.uniform(-5.0, 5.0, 37))
+    table = model.rate_table(point_x, estimate_z, positions)
+    expected = np.minimum(
+        _bp_squared(positions, 25.0, point_x, estimate_z - delta, array),
+        _bp_squared(positions, 25.0, point_x, estimate_z + delta, array),
+    )
+    np.testing.assert_allclose(table, expected, rtol=1e-9, atol=1e-9 * array.n_elements**2)
+    assert model.rate_table(point_x, estimate_z, positions.copy()) is table
+    assert not table.flags.writeable
+    other = model.rate_table(point_x, estimate_z, positions[:5])  # another grid: recomputed
+    np.testing.assert_array_equal(other, table[:5])
+    sensor._set_estimate(estimate_z + 0.5, None)  # a new estimate: a new model and table
+    assert sensor.coverage_model() is not model
+    single = sensor.coverage_model().rate_table(point_x, estimate_z, positions)
+    expected = _bp_squared(positions, 25.0, point_x, estimate_z + 0.5, array)
+    np.testing.assert_allclose(single, expected, rtol=1e-9, atol=1e-9 * array.n_elements**2)

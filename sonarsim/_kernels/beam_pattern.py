@@ -85,12 +85,68 @@ def beam_coverage_rate(
     for ij in prange(n_vehicles * n_points):
         i = ij // n_points
         j = ij - i * n_points
+        out_rate[i, j], out_rate_gradient[i, j] = _rate_and_gradient(
+            point_x[j] - vehicle_x[i], vehicle_z[i] - point_z[j], sin_theta, half_phase, n_elements
+        )
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def least_beam_coverage_rate(
+    vehicle_x,
+    vehicle_z,
+    point_x,
+    deeper_z,
+    shallower_z,
+    sin_theta,
+    half_phase,
+    n_elements,
+    out_rate,
+    out_rate_gradient,
+):
+    """beam_coverage_rate on the seabed deeper_z and on shallower_z, keeping at each (i, j) the
+    lesser rate and its gradient (the rate of a conservatively credited estimate)."""
+    n_vehicles = vehicle_x.shape[0]
+    n_points = point_x.shape[0]
+    for ij in prange(n_vehicles * n_points):
+        i = ij // n_points
+        j = ij - i * n_points
         dx = point_x[j] - vehicle_x[i]
-        dz = vehicle_z[i] - point_z[j]
-        r2 = dx * dx + dz * dz
-        r = math.sqrt(r2)
-        psi = half_phase * (dx / r - sin_theta)
-        value, dvalue_dpsi = array_factor(psi, n_elements)
-        dpsi_dx = -half_phase * (dz / r) * dz / r2
-        out_rate[i, j] = value * value
-        out_rate_gradient[i, j] = 2.0 * value * dvalue_dpsi * dpsi_dx
+        args = (sin_theta, half_phase, n_elements)
+        rate, gradient = _rate_and_gradient(dx, vehicle_z[i] - deeper_z[j], *args)
+        other, other_gradient = _rate_and_gradient(dx, vehicle_z[i] - shallower_z[j], *args)
+        if other < rate:
+            rate, gradient = other, other_gradient
+        out_rate[i, j] = rate
+        out_rate_gradient[i, j] = gradient
+
+
+@njit(**JIT_OPTIONS)
+def _rate_and_gradient(dx, dz, sin_theta, half_phase, n_elements):
+    """BP^2 at horizontal offset dx = x_j - x_i and depth below the array dz (m), and its
+    derivative with respect to the vehicle's x_i."""
+    r2 = dx * dx + dz * dz
+    r = math.sqrt(r2)
+    psi = half_phase * (dx / r - sin_theta)
+    value, dvalue_dpsi = array_factor(psi, n_elements)
+    dpsi_dx = -half_phase * (dz / r) * dz / r2
+    return value * value, 2.0 * value * dvalue_dpsi * dpsi_dx
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def least_coverage_rate_table(
+    vehicle_x, vehicle_z, point_x, deeper_z, shallower_z, sin_theta, half_phase, n_elements, out
+):
+    """out[i, j] = the lesser BP^2 of vehicle position i (at height vehicle_z) at point j on the
+    seabed deeper_z[j] and on shallower_z[j] (the same array twice for a single depth): the
+    rate table of a conservatively credited estimate, without gradients, in one pass."""
+    n_points = point_x.shape[0]
+    two_depths = deeper_z is not shallower_z
+    for i in prange(vehicle_x.shape[0]):
+        for j in range(n_points):
+            dx = point_x[j] - vehicle_x[i]
+            args = (sin_theta, half_phase, n_elements)
+            least, _ = _rate_and_gradient(dx, vehicle_z - deeper_z[j], *args)
+            if two_depths:
+                other, _ = _rate_and_gradient(dx, vehicle_z - shallower_z[j], *args)
+                least = min(least, other)
+            out[i, j] = least
