@@ -186,12 +186,15 @@ def echo_above_noise(strength, envelopes, margin=ECHO_MARGIN, samples=None):
     sparse = envelopes[:, ::stride]
     live = sparse > 0
     count = np.count_nonzero(live, axis=1) * stride  # N, to within one stride
-    floor = np.array(
-        [
-            np.median(row[keep]) if np.any(keep) else 0.0
-            for row, keep in zip(sparse, live, strict=True)
-        ]
-    )
+    if np.all(live):  # gated beams: noise in every sample, the medians in one call
+        floor = np.median(sparse, axis=1)
+    else:
+        floor = np.array(
+            [
+                np.median(row[keep]) if np.any(keep) else 0.0
+                for row, keep in zip(sparse, live, strict=True)
+            ]
+        )
     n = np.maximum(2, count if samples is None else samples)
     return np.asarray(strength) > margin * np.sqrt(np.log(n) / math.log(2.0)) * floor
 

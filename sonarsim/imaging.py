@@ -194,21 +194,32 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     scatterers, acquisition = ping_scene(
         scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
-    return _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng)
+    left, right, offset = _scene_half_beams(
+        scatterers, vehicle_x, vehicle_z, config, acquisition, rng
+    )
+    start, n = config.window(acquisition)
+    return _in_window(left, offset, n), _in_window(right, offset, n), start
+
+
+def _in_window(gated, offset, length):
+    """``gated`` (A, m), window samples offset.., placed in zeros of shape (A, length)."""
+    full = np.zeros((gated.shape[0], length), dtype=gated.dtype)
+    full[:, offset : offset + gated.shape[1]] = gated
+    return full
 
 
 def _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng):
-    """``half_beams`` of a scene already prepared by ``ping_scene``."""
+    """The mode's (left, right, offset) half beams of a scene already prepared by
+    ``ping_scene`` (see PingMode.half_beams)."""
     if acquisition.n_elements % 2 and config.detector == "phase":
         raise SonarsimInputError(
             f"n_elements = {acquisition.n_elements}: the split-aperture (phase) detector needs "
             "an even number of elements (the amplitude detectors take any)"
         )
     pipeline = MODE_TABLE[config.mode].half_beams
-    left, right = pipeline(
+    return pipeline(
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
     )
-    return left, right, config.window(acquisition)[0]
 
 
 def _complex_halves(left, right, config):
@@ -254,23 +265,28 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         )
         return Ping(float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate,
                     acquisition.sound_speed)  # fmt: skip
-    left, right, start = _scene_half_beams(
+    left, right, offset = _scene_half_beams(
         scatterers, vehicle_x, vehicle_z, config, acquisition, rng
     )
-    halves, rate = _complex_halves(left, right, config), config.rate
-    envelopes = np.abs(halves[0] + halves[1])
+    start, n = config.window(acquisition)
+    rate = config.rate
+    if not MODE_TABLE[config.mode].complex_beams:  # the Hilbert transform sees the window
+        left, right, offset = _in_window(left, offset, n), _in_window(right, offset, n), 0
+    halves = _complex_halves(left, right, config)
+    gated = np.abs(halves[0] + halves[1])  # detected where the echoes are, placed after
     triplets = detect(
         None,
-        envelopes=envelopes,
+        envelopes=gated,
         angles=config.angles,
         sample_rate=rate,
         medium=acquisition,
-        start_time=start,
+        start_time=start + offset / rate,
         detector=config.detector,
         halves=halves,
         phase_smoothing=config.phase_smoothing,
         noisy=config.noise_level > 0,
     )
+    envelopes = gated if gated.shape[1] == n else _in_window(gated, offset, n)
     return Ping(
         float(vehicle_x), float(vehicle_z), triplets, envelopes, start, rate,
         acquisition.sound_speed,

@@ -136,16 +136,11 @@ def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng):
     return triplets, envelopes, start, config.sample_rate / decimation
 
 
-def _embed(gated, offset, length):
-    """``gated`` (A, m) placed at ``offset`` in zeros of shape (A, length)."""
-    full = np.zeros((gated.shape[0], length), dtype=gated.dtype)
-    full[:, offset : offset + gated.shape[1]] = gated[:, : length - offset]
-    return full
-
-
 def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, baseband):
-    """Left and right half-array beams (A, n) over the whole range gate: real RF beams, or
-    (``baseband``, mode "iq") complex baseband beams at ``config.rate``."""
+    """Left and right half-array beams over the samples the echoes reach, and where they begin
+    in the window: (left, right, offset), each (A, m) from window sample ``offset`` on (zero
+    elsewhere in the window): real RF beams, or (``baseband``, mode "iq") complex baseband
+    beams at ``config.rate``."""
     start, n = config.window(acquisition)
     align = config.rf_per_sample
     gate = echo_gate(
@@ -167,7 +162,7 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
             )
             for part in parts
         )
-        return tuple(_embed(b, gate[0] // config.decimation, n) for b in beams)
+        return _gated_pair(beams, gate[0] // config.decimation, n)
     signals = element_signals(
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng,
         gate=gate,
@@ -182,4 +177,11 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
         )  # fmt: skip
         for part in parts
     )
-    return tuple(_embed(b, gate[0], n) for b in beams)
+    return _gated_pair(beams, gate[0], n)
+
+
+def _gated_pair(beams, offset, length):
+    """(left, right, offset) of two gated beam arrays that begin at window sample ``offset``,
+    cut at the window's end (``length`` samples)."""
+    left, right = (b[:, : length - offset] for b in beams)
+    return left, right, offset

@@ -85,8 +85,9 @@ def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, config, acquisition
 
 
 def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng, baseband):
-    """Left and right half-array beams (A, n) by eq. 2: real at ``sample_rate``, or
-    (``baseband``) complex at ``baseband_rate``; with element-calibrated noise.
+    """Left and right half-array beams (A, n) by eq. 2 over the whole window, and their offset
+    in it, 0: real at ``sample_rate``, or (``baseband``) complex at ``baseband_rate``; with
+    element-calibrated noise.
 
     Each half is a sub-array: h_left = Ns // 2 elements centred h_right / 2 pitches left of
     the array centre and h_right = Ns - h_left centred h_left / 2 right of it (Ns / 4 either
@@ -108,4 +109,4 @@ def eq2_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng
                                        sizes[0], baseband=baseband)  # fmt: skip
         for part, size in zip((left, right), sizes, strict=True):  # sigma grows as sqrt(size)
             add_gaussian_noise(part, sigma * math.sqrt(size / sizes[0]), rng)
-    return left, right
+    return left, right, 0

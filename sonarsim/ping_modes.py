@@ -40,7 +40,8 @@ class PingMode:
     baseband_rate : bool, the beams come out at ``baseband_rate`` (else at ``sample_rate``)
     element_level : bool, element signals are synthesised (range gating applies)
     half_beams : callable(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng)
-        -> (left, right) half-array beams, shape (A, n) each, over the whole range gate
+        -> (left, right, offset): half-array beams, shape (A, m) each, from window sample
+        ``offset`` on (the window's other samples are zero: no echo reaches them)
     fast_peak : callable or None, the whole ping for the peak detector -> (triplets,
         envelopes, start time s, envelope rate Hz)
     """

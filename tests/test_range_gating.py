@@ -107,8 +107,12 @@ def test_scatterers_that_cannot_reach_the_gate_are_dropped_exactly(rng, mode):
     assert np.all((r[dropped] > 25.0) | (r[dropped] < 10.0))
     culled = half_beams(scatterers, vehicle_x, 30.0, config=config, array=ARRAY, rng=None)
     pipeline = MODE_TABLE[mode].half_beams  # the same pipeline on every scatterer
-    full = pipeline(scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition, rng=None)
+    *full, offset = pipeline(
+        scatterers, vehicle_x, 30.0, config=config, acquisition=acquisition, rng=None
+    )
     for a, b in zip(culled[:2], full, strict=True):
+        assert not np.any(a[:, :offset])  # nothing reaches the window before the offset
+        a = a[:, offset : offset + b.shape[1]]
         scale = np.abs(b).max()
         assert scale > 0
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * scale)
