@@ -35,6 +35,22 @@ def test_depth_uncertainty_from_spread_gaps_and_floor():
     assert np.all(depth_uncertainty(empty, points, floor=0.03) == 0.03)
 
 
+def _sensor_with_estimate(point_x, estimate_z, delta, array, line_height, rng):
+    """An ImagingSensor given the estimate ``estimate_z`` +- ``delta`` without pinging."""
+    sensor = ImagingSensor(
+        (point_x, estimate_z, np.ones(point_x.size)),
+        array=array,
+        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        line_height=line_height,
+        ping_every=1,
+        cell_edges=np.linspace(point_x[0], point_x[-1], 41),
+        prior_elevation=0.0,
+        rng=rng,
+    )
+    sensor._set_estimate(estimate_z.copy(), delta)
+    return sensor
+
+
 def test_credited_rate_is_the_least_over_the_plausible_depths():
     """Against the paper's BP^2 sensor on the seabeds delta above and below the estimate
     (an independent evaluation): never above either, equal to the lesser."""
@@ -43,17 +59,7 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
     point_x = np.linspace(-6.0, 6.0, 241)
     estimate_z = 3.0 + 0.5 * np.sin(point_x)
     delta = rng.uniform(0.02, 0.3, point_x.size)
-    sensor = ImagingSensor(
-        (point_x, estimate_z, np.ones(point_x.size)),
-        array=array,
-        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
-        line_height=30.0,
-        ping_every=1,
-        cell_edges=np.linspace(-6, 6, 49),
-        prior_elevation=0.0,
-        rng=rng,
-    )
-    sensor._set_estimate(estimate_z.copy(), delta)  # an estimate without pinging
+    sensor = _sensor_with_estimate(point_x, estimate_z, delta, array, 30.0, rng)
     vehicle_x = rng.uniform(-6.0, 6.0, 3)
     rate, gradient = np.empty((3, point_x.size)), np.empty((3, point_x.size))
     sensor.coverage_model().evaluate(
@@ -98,17 +104,7 @@ def test_rate_table_is_the_least_bp_squared_and_computed_once_per_estimate():
     point_x = np.linspace(-5.0, 5.0, 201)
     estimate_z = rng.uniform(0.0, 4.0) + 2.0 * np.abs(point_x) + rng.normal(0, 0.01, 201)
     delta = rng.uniform(0.02, 0.4, point_x.size)
-    sensor = ImagingSensor(
-        (point_x, estimate_z, np.ones(point_x.size)),
-        array=array,
-        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
-        line_height=25.0,
-        ping_every=1,
-        cell_edges=np.linspace(-5, 5, 41),
-        prior_elevation=0.0,
-        rng=rng,
-    )
-    sensor._set_estimate(estimate_z.copy(), delta)
+    sensor = _sensor_with_estimate(point_x, estimate_z, delta, array, 25.0, rng)
     model = sensor.coverage_model()
     assert sensor.coverage_model() is model  # one model per estimate
     positions = np.sort(rng.uniform(-5.0, 5.0, 37))
