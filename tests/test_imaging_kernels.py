@@ -350,3 +350,49 @@ def test_baseband_synthesis_matches_its_twin(rng):
     )  # fmt: skip
     assert np.abs(expected).max() > 0
     np.testing.assert_allclose(signals, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+
+
+@pytest.mark.kernel
+def test_vector_exp_and_carrier_phasor_agree_with_numpy_over_their_ranges(rng):
+    """The echo kernel's multiply-add exp and (cos, sin) (sonarsim._kernels.vector_math)
+    against NumPy's libm on fresh random arguments over the ranges they are used on."""
+    from numba import njit
+
+    from sonarsim._kernels.vector_math import EXP_LOWEST, bounded_exp, carrier_phasor
+
+    @njit
+    def exps(x, out):
+        for i in range(x.shape[0]):
+            out[i] = bounded_exp(x[i])
+
+    @njit
+    def phasors(cycles, cos_out, sin_out):
+        for i in range(cycles.shape[0]):
+            cos_out[i], sin_out[i] = carrier_phasor(cycles[i])
+
+    x = np.concatenate((rng.uniform(EXP_LOWEST, 1.0, 100_000), [EXP_LOWEST, 0.0, 1.0]))
+    value = np.empty_like(x)
+    exps(x, value)
+    np.testing.assert_allclose(value, np.exp(x), rtol=5e-14, atol=0)
+    # two-way paths of 0.1-100 m at 500 kHz, and exact half cycles (the reduction's ends)
+    cycles = np.concatenate((rng.uniform(30.0, 70_000.0, 100_000), [0.5, -0.5, 1e4 + 0.5]))
+    cos_value, sin_value = np.empty_like(cycles), np.empty_like(cycles)
+    phasors(cycles, cos_value, sin_value)
+    reduced = 2 * np.pi * (cycles - np.round(cycles))  # exact reduction, then libm
+    np.testing.assert_allclose(cos_value, np.cos(reduced), rtol=0, atol=2e-15)
+    np.testing.assert_allclose(sin_value, np.sin(reduced), rtol=0, atol=2e-15)
+
+
+def test_baseband_synthesis_refuses_absorption_outside_its_exact_range():
+    from sonarsim.acquisition import Acquisition
+    from sonarsim.echoes import synthesize_echoes_baseband
+
+    acquisition = Acquisition(
+        array=sonarsim.LineArray(n_elements=400, spacing=0.01), absorption_db_per_m=5.0
+    )  # 2 m either side of the source at 5 dB/m: 10 dB between the legs
+    with pytest.raises(sonarsim.SonarsimInputError, match="absorption 5 dB/m"):
+        synthesize_echoes_baseband(
+            np.array([0.0]), np.array([-10.0]), np.array([1.0 + 0j]), vehicle_x=0.0,
+            vehicle_z=0.0, acquisition=acquisition, start_time=0.0, n_samples=100,
+            noise_level=0.0,
+        )  # fmt: skip

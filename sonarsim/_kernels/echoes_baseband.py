@@ -14,6 +14,10 @@ from numba import njit, prange
 from ._jit import JIT_OPTIONS
 from .beam_pattern import array_factor
 from .echoes import pulse_window
+from .vector_math import bounded_exp, carrier_phasor
+
+SCATTERER_CHUNK = 256
+"""Scatterers per vectorised pass of synthesize_baseband (its per-chunk arrays stay in L1)."""
 
 
 @njit(parallel=True, **JIT_OPTIONS)
@@ -91,10 +95,15 @@ def synthesize_baseband(receivers, scatterers, recording, out):
     Gaussian envelope g (exact for the pulse: its complex envelope is g itself). The RF signal
     is Re{e~ e^{i omega t}}.
 
-    The transmit leg (range and direction from the source) is computed once per scatterer;
-    per element and scatterer, one receive range, one sine/cosine of the carrier phase and
-    the envelope over the pulse window (about 16 samples at 500 kHz) by the recurrence
-    g(u + dt) = g(u) rho, rho <- rho kappa (kappa = exp(-dt^2 / sigma^2))."""
+    The transmit leg (range, its absorption) is computed once per scatterer. Per element, the
+    scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk, the receive range,
+    the pulse window, the carrier phasor and the envelope's first sample and ratio (with
+    vector_math's exp and phasor, so that this loop vectorises), then the envelope over each
+    window (about 16 samples at 500 kHz) by the recurrence g(u + dt) = g(u) rho,
+    rho <- rho kappa (kappa = exp(-dt^2 / sigma^2)). The receive leg's absorption is the
+    transmit leg's times exp(-alpha (r_rx - r_tx)): the caller keeps alpha |r_rx - r_tx| <= 1
+    (alpha times the element's distance from the source), and |t - tau| <= 4 sigma in a window,
+    so every exponent lies where bounded_exp is exact."""
     element_x, element_z, source_x, source_z = receivers
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
@@ -104,32 +113,49 @@ def synthesize_baseband(receivers, scatterers, recording, out):
     dt = 1.0 / sample_rate
     inv_two_sigma2 = 0.5 / (sigma * sigma)
     kappa = math.exp(-dt * dt / (sigma * sigma))
+    cycles_per_second = omega / (2.0 * math.pi)
     transmit = np.empty(n_scatterers)
+    transmit_loss = np.empty(n_scatterers)  # exp(-2 alpha r_tx) / r_tx
     for m in prange(n_scatterers):
         dx = scatterer_x[m] - source_x
         dz = scatterer_z[m] - source_z
         transmit[m] = math.sqrt(dx * dx + dz * dz)
+        transmit_loss[m] = math.exp(-2.0 * absorption_neper * transmit[m]) / transmit[m]
     for l in prange(n_elements):
         row = out[l]
-        for m in range(n_scatterers):
-            r_tx = transmit[m]
-            dx_rx = scatterer_x[m] - element_x[l]
-            dz_rx = scatterer_z[m] - element_z
-            r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
-            path = r_tx + r_rx
-            tau = path / sound_speed
-            first, last = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
-            if first > last:
-                continue
-            loss = math.exp(-absorption_neper * path) / (r_tx * r_rx)
-            c = math.cos(omega * tau)
-            s = -math.sin(omega * tau)
-            weight_re = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
-            weight_im = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
-            u = start_time + first * dt - tau
-            envelope = math.exp(-u * u * inv_two_sigma2)
-            rho = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)  # g(u + dt) / g(u)
-            for n in range(first, last + 1):
-                row[n] += complex(weight_re * envelope, weight_im * envelope)
-                envelope *= rho
-                rho *= kappa
+        first_sample = np.empty(SCATTERER_CHUNK)
+        last_sample = np.empty(SCATTERER_CHUNK)
+        weight_re = np.empty(SCATTERER_CHUNK)
+        weight_im = np.empty(SCATTERER_CHUNK)
+        ratio = np.empty(SCATTERER_CHUNK)
+        for chunk in range(0, n_scatterers, SCATTERER_CHUNK):
+            size = min(SCATTERER_CHUNK, n_scatterers - chunk)
+            for k in range(size):  # vectorised: no branch, no libm call
+                m = chunk + k
+                r_tx = transmit[m]
+                dx_rx = scatterer_x[m] - element_x[l]
+                dz_rx = scatterer_z[m] - element_z
+                r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
+                tau = (r_tx + r_rx) / sound_speed
+                first = max(math.ceil((tau - half_span - start_time) * sample_rate), 0.0)
+                last = math.floor((tau + half_span - start_time) * sample_rate)
+                u = start_time + first * dt - tau
+                envelope = (
+                    bounded_exp(-u * u * inv_two_sigma2 - absorption_neper * (r_rx - r_tx))
+                    * transmit_loss[m]
+                    / r_rx
+                )
+                c, s = carrier_phasor(tau * cycles_per_second)
+                s = -s  # demodulation: e^{-i omega tau}
+                weight_re[k] = envelope * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+                weight_im[k] = envelope * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+                ratio[k] = bounded_exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
+                first_sample[k] = first
+                last_sample[k] = min(last, n_samples - 1.0)
+            for k in range(size):
+                g = 1.0
+                rho = ratio[k]
+                for n in range(int(first_sample[k]), int(last_sample[k]) + 1):
+                    row[n] += complex(weight_re[k] * g, weight_im[k] * g)
+                    g *= rho
+                    rho *= kappa

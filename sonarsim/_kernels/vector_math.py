@@ -1,0 +1,70 @@
+"""exp and the carrier's (cos, sin) as plain multiply-adds, so that a loop over scatterers
+vectorises (libm's scalar exp, sin and cos are about half of an echo kernel's time; numba
+vectorises no libm call without SVML). Each is exact to rounding over the range stated:
+
+- bounded_exp(x), -40 <= x <= 1: exp(x / 128)^128 with the Taylor series of degree 13 on
+  |x / 128| <= 0.32 (truncation below 2e-18); seven squarings double the relative rounding
+  error seven times: below 5e-14 relative (tests/test_imaging_kernels.py).
+- carrier_phasor(cycles): (cos, sin) of 2 pi cycles for any cycles (|cycles| < 2^52): reduced
+  exactly to the fraction f in [-1/2, 1/2], a = 2 pi f / 8, Taylor series of degree 15/16 on
+  |a| <= pi / 8 (truncation below 1e-18), three angle doublings: below 2e-15 absolute.
+"""
+
+import math
+
+from numba import njit
+
+from ._jit import JIT_OPTIONS
+
+EXP_LOWEST = -40.0
+"""The least argument bounded_exp is exact for."""
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def bounded_exp(x):
+    """exp(x) for EXP_LOWEST <= x <= 1 (see the module docstring)."""
+    y = x * (1.0 / 128.0)
+    p = 1.0 / 6227020800.0
+    p = p * y + 1.0 / 479001600.0
+    p = p * y + 1.0 / 39916800.0
+    p = p * y + 1.0 / 3628800.0
+    p = p * y + 1.0 / 362880.0
+    p = p * y + 1.0 / 40320.0
+    p = p * y + 1.0 / 5040.0
+    p = p * y + 1.0 / 720.0
+    p = p * y + 1.0 / 120.0
+    p = p * y + 1.0 / 24.0
+    p = p * y + 1.0 / 6.0
+    p = p * y + 0.5
+    p = p * y + 1.0
+    p = p * y + 1.0
+    for _ in range(7):
+        p = p * p
+    return p
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def carrier_phasor(cycles):
+    """(cos, sin) of 2 pi ``cycles`` (see the module docstring)."""
+    a = (cycles - math.floor(cycles + 0.5)) * (math.pi / 4.0)
+    a2 = a * a
+    s = 1.0 / 1307674368000.0
+    s = 1.0 / 6227020800.0 - a2 * s
+    s = 1.0 / 39916800.0 - a2 * s
+    s = 1.0 / 362880.0 - a2 * s
+    s = 1.0 / 5040.0 - a2 * s
+    s = 1.0 / 120.0 - a2 * s
+    s = 1.0 / 6.0 - a2 * s
+    s = a * (1.0 - a2 * s)
+    c = 1.0 / 20922789888000.0
+    c = 1.0 / 87178291200.0 - a2 * c
+    c = 1.0 / 479001600.0 - a2 * c
+    c = 1.0 / 3628800.0 - a2 * c
+    c = 1.0 / 40320.0 - a2 * c
+    c = 1.0 / 720.0 - a2 * c
+    c = 1.0 / 24.0 - a2 * c
+    c = 0.5 - a2 * c
+    c = 1.0 - a2 * c
+    for _ in range(3):
+        s, c = 2.0 * s * c, (c - s) * (c + s)
+    return c, s
