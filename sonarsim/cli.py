@@ -237,8 +237,10 @@ def _run_into(args, scenario, folder):
     )
     if result.imaging is not None:
         truth = result.true_min_coverage
+        imaging = result.imaging
         covered = (
-            f"{covered} on the estimate; true seabed min P = {truth:.3f} C* ("
+            f"{covered} on the estimate after {imaging.ping_time.size} pings (profile RMSE "
+            f"{imaging.profile_rmse:.3f} m); true seabed min P = {truth:.3f} C* ("
             + ("covered" if result.covered_on_true_seabed else "NOT covered on the true seabed")
             + ")"
         )

@@ -171,6 +171,10 @@ def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsy
     assert back.covered_on_true_seabed == (back.time_to_cover is not None and truth >= 1.0)
     assert f"true seabed min P = {truth:.3f} C*" in line
     assert ("NOT covered on the true seabed" in line) == (not back.covered_on_true_seabed)
+    # every vehicle (2) pings at t = 0, 2, 4, ... s up to the last step
+    pings = 2 * (int(np.floor(back.time[-1] / 2.0 + 1e-9)) + 1)
+    assert back.imaging.ping_time.size == pings
+    assert f"after {pings} pings (profile RMSE {back.imaging.profile_rmse:.3f} m)" in line
 
 
 def test_nominal_law_magnitude_matches_an_independent_quadrature():
