@@ -383,6 +383,32 @@ def test_vector_exp_and_carrier_phasor_agree_with_numpy_over_their_ranges(rng):
     np.testing.assert_allclose(sin_value, np.sin(reduced), rtol=0, atol=2e-15)
 
 
+@pytest.mark.kernel
+def test_vector_array_factor_is_eq3_sin_ratio_with_its_limits(rng):
+    """sin(n psi) / sin(psi) by NumPy away from the 0/0 points, and its limits there:
+    (-1)^(k (n - 1)) n at psi = k pi (eq. 3's main and grating lobes)."""
+    from numba import njit
+
+    from sonarsim._kernels.vector_math import vector_array_factor
+
+    @njit
+    def factors(psi, n, out):
+        for i in range(psi.shape[0]):
+            out[i] = vector_array_factor(psi[i], n)
+
+    for n in (int(rng.integers(2, 9)), 20, 40):
+        psi = rng.uniform(-np.pi, np.pi, 50_000)
+        psi = psi[np.abs(np.sin(psi)) > 1e-3]
+        value = np.empty_like(psi)
+        factors(psi, n, value)
+        np.testing.assert_allclose(value, np.sin(n * psi) / np.sin(psi), rtol=1e-11, atol=1e-12 * n)
+        limits = np.array([0.0, np.pi, -np.pi, 1e-7, np.pi - 1e-7])
+        value = np.empty_like(limits)
+        factors(limits, n, value)
+        expected = n * np.array([1, (-1) ** (n - 1), (-1) ** (n - 1), 1, (-1) ** (n - 1)])
+        np.testing.assert_allclose(value, expected, rtol=1e-9)
+
+
 def test_baseband_synthesis_refuses_absorption_outside_its_exact_range():
     from sonarsim.acquisition import Acquisition
     from sonarsim.echoes import synthesize_echoes_baseband

@@ -12,9 +12,8 @@ import numpy as np
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
-from .beam_pattern import array_factor
 from .echoes import pulse_window
-from .vector_math import bounded_exp, carrier_phasor
+from .vector_math import bounded_exp, carrier_phasor, vector_array_factor
 
 SCATTERER_CHUNK = 256
 """Scatterers per vectorised pass of synthesize_baseband (its per-chunk arrays stay in L1)."""
@@ -30,8 +29,9 @@ def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out)
     Only the pattern BP and the sub-array phases depend on the beam: the range, spreading,
     absorption, carrier phase and the envelope's samples in the pulse window (about 16 at
     500 kHz) are computed once per scatterer, then each (beam, scatterer) pair costs one
-    array factor (shared by the K sub-arrays) and K short multiply-adds over the window.
-    Memory: 8 bytes x window per scatterer."""
+    array factor (shared by the K sub-arrays) and K short multiply-adds over the window; the
+    pattern and the phases of SCATTERER_CHUNK scatterers at a time, with vector_math's
+    phasors, so that those loops vectorise. Memory: 8 bytes x window per scatterer."""
     source_x, source_z, sin_angles, half_phase, n_elements = beams
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
@@ -65,25 +65,33 @@ def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out)
         for j in range(count[m]):
             u = start_time + (low + j) * dt - tau
             envelope[m, j] = math.exp(-u * u * inv_two_sigma2)
+    n_parts = centre_offsets.shape[0]
     for a in prange(n_beams):
-        for m in range(n_scatterers):
-            if count[m] == 0:
-                continue
-            psi = half_phase * (direction[m] - sin_angles[a])
-            pattern = array_factor(psi, n_elements)[0]
-            low = first[m]
-            window = envelope[m]
-            for k in range(centre_offsets.shape[0]):
-                if centre_offsets[k] != 0.0:  # a sub-array: e^{i 2 psi centre_offset}
-                    phase_re = math.cos(2.0 * psi * centre_offsets[k])
-                    phase_im = math.sin(2.0 * psi * centre_offsets[k])
-                else:
-                    phase_re, phase_im = 1.0, 0.0
-                weight_re = pattern * (amplitude_re[m] * phase_re - amplitude_im[m] * phase_im)
-                weight_im = pattern * (amplitude_re[m] * phase_im + amplitude_im[m] * phase_re)
-                row = out[k, a]
-                for j in range(count[m]):
-                    row[low + j] += complex(weight_re * window[j], weight_im * window[j])
+        pattern = np.empty(SCATTERER_CHUNK)
+        weight_re = np.empty((n_parts, SCATTERER_CHUNK))
+        weight_im = np.empty((n_parts, SCATTERER_CHUNK))
+        for chunk in range(0, n_scatterers, SCATTERER_CHUNK):
+            size = min(SCATTERER_CHUNK, n_scatterers - chunk)
+            for i in range(size):  # vectorised: no libm call
+                psi = half_phase * (direction[chunk + i] - sin_angles[a])
+                pattern[i] = vector_array_factor(psi, n_elements)
+            for k in range(n_parts):
+                for i in range(size):  # the sub-array's phase e^{i 2 psi centre_offset}
+                    m = chunk + i
+                    psi = half_phase * (direction[m] - sin_angles[a])
+                    c, s = carrier_phasor(psi * centre_offsets[k] / math.pi)
+                    weight_re[k, i] = pattern[i] * (amplitude_re[m] * c - amplitude_im[m] * s)
+                    weight_im[k, i] = pattern[i] * (amplitude_re[m] * s + amplitude_im[m] * c)
+            for i in range(size):
+                m = chunk + i
+                low = first[m]
+                window = envelope[m]
+                for k in range(n_parts):
+                    row = out[k, a]
+                    for j in range(count[m]):
+                        row[low + j] += complex(
+                            weight_re[k, i] * window[j], weight_im[k, i] * window[j]
+                        )
 
 
 @njit(parallel=True, **JIT_OPTIONS)

@@ -5,6 +5,8 @@ vectorises no libm call without SVML). Each is exact to rounding over the range 
 - bounded_exp(x), -40 <= x <= 1: exp(x / 128)^128 with the Taylor series of degree 13 on
   |x / 128| <= 0.32 (truncation below 2e-18); seven squarings double the relative rounding
   error seven times: below 5e-14 relative (tests/test_imaging_kernels.py).
+- vector_array_factor(psi, n): sin(n psi) / sin(psi) (beam_pattern.array_factor's value) from
+  two phasors, with the same Taylor series within SERIES_BAND of its 0/0 points.
 - carrier_phasor(cycles): (cos, sin) of 2 pi cycles for any cycles (|cycles| < 2^52): reduced
   exactly to the fraction f in [-1/2, 1/2], a = 2 pi f / 8, Taylor series of degree 15/16 on
   |a| <= pi / 8 (truncation below 1e-18), three angle doublings: below 2e-15 absolute.
@@ -15,6 +17,7 @@ import math
 from numba import njit
 
 from ._jit import JIT_OPTIONS
+from .beam_pattern import SERIES_BAND
 
 EXP_LOWEST = -40.0
 """The least argument bounded_exp is exact for."""
@@ -68,3 +71,25 @@ def carrier_phasor(cycles):
     for _ in range(3):
         s, c = 2.0 * s * c, (c - s) * (c + s)
     return c, s
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def vector_array_factor(psi, n_elements):
+    """sin(n psi) / sin(psi) as beam_pattern.array_factor gives it (value only), without
+    libm: both sines from carrier_phasor, the series near psi = k pi chosen by a select."""
+    k = math.floor(psi / math.pi + 0.5)
+    y = psi - k * math.pi
+    half_turns = k * (n_elements - 1.0)
+    sign = 1.0 - 2.0 * (half_turns - 2.0 * math.floor(0.5 * half_turns))
+    n2 = float(n_elements) * float(n_elements)
+    y2 = y * y
+    series = (
+        sign
+        * n_elements
+        * (1.0 + y2 * ((1.0 - n2) / 6.0 + (3.0 * n2 * n2 - 10.0 * n2 + 7.0) / 360.0 * y2))
+    )
+    _, sine = carrier_phasor(psi * (0.5 / math.pi))
+    _, sine_n = carrier_phasor(psi * (0.5 * n_elements / math.pi))
+    near = abs(y) < SERIES_BAND
+    ratio = sine_n / (1.0 if near else sine)  # sine is 0 only within the band
+    return series if near else ratio
