@@ -60,9 +60,11 @@ LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
 REACHED = 1e-6
 """m: a leg has ended when its end is this close."""
-SCALE_CAP = 1.5
+SCALE_CAP = 1.2
 """A point that this pass could only finish at more than SCALE_CAP times the pace's dwell is
-left for a later pass."""
+left for a later pass (1.2 against 1.5 before: N = 1 and 2 unchanged, N = 4 worst seed 1.08 ->
+1.06x, N = 8 median 1.096 -> 1.090x, worst 1.18 -> 1.14x the LP limit; 1.0 and 1.1 were
+worse at N = 8, 1.3 gave 1.089 / 1.149)."""
 NEGLIGIBLE = 0.02
 """A point whose dose still to come in this pass is below this fraction of B_full does not set
 the speed (its ratio would be noise)."""
