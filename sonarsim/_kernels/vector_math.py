@@ -22,25 +22,25 @@ from .beam_pattern import SERIES_BAND
 EXP_LOWEST = -40.0
 """The least argument bounded_exp is exact for."""
 
+# Taylor coefficients, highest degree first (Horner): exp to degree 13; sin(a) / a and cos(a)
+# in a^2 to degrees 15 and 16
+EXP_SERIES = tuple(1.0 / math.factorial(k) for k in range(13, -1, -1))
+SIN_SERIES = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
+COS_SERIES = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(8, -1, -1))
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def _horner(x, coefficients):
+    value = 0.0
+    for c in coefficients:
+        value = value * x + c
+    return value
+
 
 @njit(inline="always", **JIT_OPTIONS)
 def bounded_exp(x):
     """exp(x) for EXP_LOWEST <= x <= 1 (see the module docstring)."""
-    y = x * (1.0 / 128.0)
-    p = 1.0 / 6227020800.0
-    p = p * y + 1.0 / 479001600.0
-    p = p * y + 1.0 / 39916800.0
-    p = p * y + 1.0 / 3628800.0
-    p = p * y + 1.0 / 362880.0
-    p = p * y + 1.0 / 40320.0
-    p = p * y + 1.0 / 5040.0
-    p = p * y + 1.0 / 720.0
-    p = p * y + 1.0 / 120.0
-    p = p * y + 1.0 / 24.0
-    p = p * y + 1.0 / 6.0
-    p = p * y + 0.5
-    p = p * y + 1.0
-    p = p * y + 1.0
+    p = _horner(x * (1.0 / 128.0), EXP_SERIES)
     for _ in range(7):
         p = p * p
     return p
@@ -51,23 +51,8 @@ def carrier_phasor(cycles):
     """(cos, sin) of 2 pi ``cycles`` (see the module docstring)."""
     a = (cycles - math.floor(cycles + 0.5)) * (math.pi / 4.0)
     a2 = a * a
-    s = 1.0 / 1307674368000.0
-    s = 1.0 / 6227020800.0 - a2 * s
-    s = 1.0 / 39916800.0 - a2 * s
-    s = 1.0 / 362880.0 - a2 * s
-    s = 1.0 / 5040.0 - a2 * s
-    s = 1.0 / 120.0 - a2 * s
-    s = 1.0 / 6.0 - a2 * s
-    s = a * (1.0 - a2 * s)
-    c = 1.0 / 20922789888000.0
-    c = 1.0 / 87178291200.0 - a2 * c
-    c = 1.0 / 479001600.0 - a2 * c
-    c = 1.0 / 3628800.0 - a2 * c
-    c = 1.0 / 40320.0 - a2 * c
-    c = 1.0 / 720.0 - a2 * c
-    c = 1.0 / 24.0 - a2 * c
-    c = 0.5 - a2 * c
-    c = 1.0 - a2 * c
+    s = a * _horner(a2, SIN_SERIES)
+    c = _horner(a2, COS_SERIES)
     for _ in range(3):
         s, c = 2.0 * s * c, (c - s) * (c + s)
     return c, s
