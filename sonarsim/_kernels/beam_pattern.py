@@ -22,18 +22,26 @@ def array_factor(psi, n_elements):
     k = math.floor(psi / math.pi + 0.5)
     y = psi - k * math.pi
     if abs(y) < SERIES_BAND:
-        sign = 1.0 if (k * (n_elements - 1)) % 2 == 0 else -1.0
-        n2 = float(n_elements) * float(n_elements)
-        c2 = (1.0 - n2) / 6.0
-        c4 = (3.0 * n2 * n2 - 10.0 * n2 + 7.0) / 360.0
-        y2 = y * y
-        value = sign * n_elements * (1.0 + y2 * (c2 + c4 * y2))
-        derivative = sign * n_elements * y * (2.0 * c2 + 4.0 * c4 * y2)
-        return value, derivative
+        return axis_series(y, k, n_elements)
     c = math.cos(psi)
     s = math.sin(psi)
     cn, sn = _rotate_power(c, s, n_elements)
     return sn / s, (n_elements * cn * s - sn * c) / (s * s)
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def axis_series(y, k, n_elements):
+    """(sin(n psi)/sin(psi), its derivative) near its 0/0 point psi = k pi from the series of
+    the module docstring, y = psi - k pi (branch-free: also the vectorised kernels' series)."""
+    half_turns = k * (n_elements - 1.0)
+    sign = 1.0 - 2.0 * (half_turns - 2.0 * math.floor(0.5 * half_turns))  # (-1)^(k (n - 1))
+    n2 = float(n_elements) * float(n_elements)
+    c2 = (1.0 - n2) / 6.0
+    c4 = (3.0 * n2 * n2 - 10.0 * n2 + 7.0) / 360.0
+    y2 = y * y
+    value = sign * n_elements * (1.0 + y2 * (c2 + c4 * y2))
+    derivative = sign * n_elements * y * (2.0 * c2 + 4.0 * c4 * y2)
+    return value, derivative
 
 
 @njit(**JIT_OPTIONS)

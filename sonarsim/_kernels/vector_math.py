@@ -17,7 +17,7 @@ import math
 from numba import njit
 
 from ._jit import JIT_OPTIONS
-from .beam_pattern import SERIES_BAND
+from .beam_pattern import SERIES_BAND, axis_series
 
 EXP_LOWEST = -40.0
 """The least argument bounded_exp is exact for."""
@@ -64,15 +64,7 @@ def vector_array_factor(psi, n_elements):
     libm: both sines from carrier_phasor, the series near psi = k pi chosen by a select."""
     k = math.floor(psi / math.pi + 0.5)
     y = psi - k * math.pi
-    half_turns = k * (n_elements - 1.0)
-    sign = 1.0 - 2.0 * (half_turns - 2.0 * math.floor(0.5 * half_turns))
-    n2 = float(n_elements) * float(n_elements)
-    y2 = y * y
-    series = (
-        sign
-        * n_elements
-        * (1.0 + y2 * ((1.0 - n2) / 6.0 + (3.0 * n2 * n2 - 10.0 * n2 + 7.0) / 360.0 * y2))
-    )
+    series, _ = axis_series(y, k, n_elements)
     _, sine = carrier_phasor(psi * (0.5 / math.pi))
     _, sine_n = carrier_phasor(psi * (0.5 * n_elements / math.pi))
     near = abs(y) < SERIES_BAND
