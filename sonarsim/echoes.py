@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 
+from ._kernels.echo_level import present_power
 from ._kernels.echoes import Receivers, Scatterers, synthesize
 from ._kernels.echoes_baseband import synthesize_baseband
 from .acquisition import Acquisition
@@ -149,7 +150,7 @@ def synthesize_echoes_baseband(
     out = _synthesized(synthesize_baseband, np.complex128, acquisition, (x, z, c_m), vehicle_x,
                        vehicle_z, start_time, sample_rate, n_samples, tvg)  # fmt: skip
     if noise_level > 0:
-        sigma_rf = noise_level * echo_rms(np.abs(out) / math.sqrt(2.0))  # RF RMS = |e~| / sqrt 2
+        sigma_rf = noise_level * echo_rms(out) / math.sqrt(2.0)  # RF RMS = |e~| / sqrt 2
         add_gaussian_noise(out, sigma_rf * math.sqrt(2.0 * sample_rate / rf_sample_rate), rng)
     return out
 
@@ -213,13 +214,15 @@ def _checked_synthesis(scatterer_x, scatterer_z, reflectivity, *, vehicle_x, veh
 
 def echo_rms(signals):
     """RMS echo amplitude on one element, over the samples where each element's echo is
-    present (first to last non-zero sample), averaged over elements."""
-    levels = []
-    for row in signals:
-        present = np.flatnonzero(row)
-        if present.size:
-            levels.append(np.mean(row[present[0] : present[-1] + 1] ** 2))
-    return math.sqrt(np.mean(levels)) if levels else 0.0
+    present (first to last non-zero sample), averaged over elements: sqrt of the mean over
+    the elements that have an echo of mean |x|^2 over that span (real or complex signals)."""
+    signals = np.ascontiguousarray(signals)
+    if signals.ndim == 1:
+        signals = signals[None, :]
+    power = np.zeros(signals.shape[0])
+    present = np.zeros(signals.shape[0], dtype=np.bool_)
+    present_power(signals, power, present)
+    return math.sqrt(np.mean(power[present])) if present.any() else 0.0
 
 
 def scatterer_set(x, z, reflectivity):

@@ -60,7 +60,7 @@ def element_echo_rms(scatterers, vehicle_x, vehicle_z, config, acquisition):
     element = _beam_level(scatterers, vehicle_x, vehicle_z, np.zeros(1), acquisition, start, n,
                           config.baseband_rate, baseband=True, n_elements=1,
                           centre_offsets=(0.0,))  # fmt: skip
-    return echo_rms(np.abs(element[0]) / math.sqrt(2))
+    return echo_rms(element[0]) / math.sqrt(2)
 
 
 def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, config, acquisition, n_summed=None,

@@ -16,13 +16,25 @@ pytestmark = pytest.mark.kernel
 
 
 def test_synthesis_matches_direct_evaluation(rng):
+    """At a random RF rate from just above the pulse's Nyquist rate, with echoes inside the
+    record and echoes cut by its first and its last sample."""
     array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
     pulse = ToneBurst(bandwidth=rng.uniform(50e3, 200e3))
-    n_scatterers = 40
-    sx = rng.uniform(-0.2, 0.2, n_scatterers)  # ranges 1.92-1.99 m, inside the window
-    sz = rng.uniform(-1.98, -1.92, n_scatterers)
+    fs = rng.uniform(1.02, 5.0) * 2 * (pulse.frequency + pulse.bandwidth)
+    start, n = 2 * 1.9 / 1500, int(140e-6 * fs)
+    end_range = 1.9 + 0.5 * 1500.0 * n / fs  # m, one way
+    edge = 0.5 * 1500.0 * pulse.half_span  # m, the pulse's half length in range
+    ranges = np.concatenate(
+        (
+            rng.uniform(1.9 + edge, end_range - edge, 30),
+            rng.uniform(1.9 - edge, 1.9 + edge, 5),
+            rng.uniform(end_range - edge, end_range + edge, 5),
+        )
+    )
+    bearing = rng.uniform(-0.05, 0.05, ranges.size)  # rad, from below the source at x = 0.3
+    sx, sz = 0.3 + ranges * np.sin(bearing), -ranges * np.cos(bearing)
+    n_scatterers = ranges.size
     reflectivity = rng.normal(size=n_scatterers) + 1j * rng.normal(size=n_scatterers)
-    start, fs, n = 2 * 1.9 / 1500, 5e6, 700
     absorption = rng.uniform(0, 0.3)
     signals = synthesize_echoes(
         sx,
@@ -358,12 +370,23 @@ def test_vector_exp_and_carrier_phasor_agree_with_numpy_over_their_ranges(rng):
     against NumPy's libm on fresh random arguments over the ranges they are used on."""
     from numba import njit
 
-    from sonarsim._kernels.vector_math import EXP_LOWEST, bounded_exp, carrier_phasor
+    from sonarsim._kernels.vector_math import (
+        EXP_LOWEST,
+        NEAR_EXP_REACH,
+        bounded_exp,
+        carrier_phasor,
+        near_exp,
+    )
 
     @njit
     def exps(x, out):
         for i in range(x.shape[0]):
             out[i] = bounded_exp(x[i])
+
+    @njit
+    def near_exps(x, out):
+        for i in range(x.shape[0]):
+            out[i] = near_exp(x[i])
 
     @njit
     def phasors(cycles, cos_out, sin_out):
@@ -374,6 +397,10 @@ def test_vector_exp_and_carrier_phasor_agree_with_numpy_over_their_ranges(rng):
     value = np.empty_like(x)
     exps(x, value)
     np.testing.assert_allclose(value, np.exp(x), rtol=5e-14, atol=0)
+    reach = NEAR_EXP_REACH
+    x = np.concatenate((rng.uniform(-reach, reach, 100_000), [-reach, 0.0, reach]))
+    near_exps(x, value)
+    np.testing.assert_allclose(value, np.exp(x), rtol=3e-15, atol=0)
     # two-way paths of 0.1-100 m at 500 kHz, and exact half cycles (the reduction's ends)
     cycles = np.concatenate((rng.uniform(30.0, 70_000.0, 100_000), [0.5, -0.5, 1e4 + 0.5]))
     cos_value, sin_value = np.empty_like(cycles), np.empty_like(cycles)

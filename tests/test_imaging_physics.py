@@ -185,6 +185,22 @@ def test_noise_is_half_the_echo_rms(rng):
     assert np.std(noisy - clean) == pytest.approx(0.5 * echo_rms(clean), rel=0.01)
 
 
+def test_echo_rms_is_the_mean_power_over_each_echo_span(rng):
+    """Rows whose echoes occupy different spans (zeros before and after, and inside), a row
+    with no echo (left out of the mean), real and complex: against the spans written here."""
+    signals = np.zeros((4, 500))
+    spans = [(10, 200), (0, 500), (480, 481)]  # [first, last + 1): the row's non-zero extent
+    for row, (first, end) in zip(signals[:3], spans, strict=True):  # row 3 stays silent
+        row[first:end] = rng.normal(size=end - first)
+        row[first] = row[end - 1] = 1.0 + rng.uniform()  # the extent's ends are non-zero
+    signals[0, 50:60] = 0.0  # zeros inside an echo stay in its span
+    powers = [np.mean(r[a:b] ** 2) for r, (a, b) in zip(signals[:3], spans, strict=True)]
+    assert echo_rms(signals) == pytest.approx(np.sqrt(np.mean(powers)), rel=1e-14)
+    phase = np.exp(1j * rng.uniform(0, 2 * np.pi, signals.shape))
+    assert echo_rms(signals * phase) == pytest.approx(np.sqrt(np.mean(powers)), rel=1e-14)
+    assert echo_rms(np.zeros((3, 10))) == 0.0
+
+
 def test_francois_garrison_values():
     # hand-computed from Francois & Garrison (1982) at 500 kHz, 10 degC, 35 ppt, pH 8, surface:
     # c = 1412 + 3.21 T + 1.19 S = 1485.75 m/s; boric acid f1 = 1.117 kHz, 0.116 dB/km;

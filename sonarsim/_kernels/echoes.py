@@ -6,9 +6,12 @@ absorption), and the element's signal gets Re{a C_m g(t_n - tau) e^{i omega (t_n
 g the Gaussian envelope, at every sample t_n within +-half_span of tau. The delay is exact:
 the analytic pulse is evaluated at t_n - tau, not rounded to a sample.
 
-Per sample the envelope-carrier product is advanced by a recurrence (exact up to rounding):
-c_{n+1} = c_n rho_n e^{i omega dt}, rho_{n+1} = rho_n kappa, with
-rho_n = g(u_n + dt)/g(u_n) and kappa = exp(-dt^2 / sigma^2).
+Within a window that starts at lag u0 = t_first - tau the pulse factors exactly,
+g(u0 + j dt) e^{i omega (u0 + j dt)} = [g(u0) e^{i omega u0}] rho^j [K_j e^{i omega j dt}],
+rho = exp(-u0 dt / sigma^2), K_j = exp(-(j dt)^2 / 2 sigma^2): one complex weight and one
+ratio per (element, scatterer) pair (pulse_start), a table shared by every pulse of the
+record (pulse_table), and per sample one power of rho and one multiply-add (add_pulse),
+in loops that vectorise.
 """
 
 import math
@@ -19,6 +22,11 @@ from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
 from .beam_pattern import array_factor
+from .vector_math import bounded_exp, carrier_phasor, near_exp
+
+SCATTERER_CHUNK = 256
+"""Scatterers per vectorised pass of the element-signal kernels (their per-chunk arrays stay
+in L1)."""
 
 
 class Scatterers(NamedTuple):
@@ -98,119 +106,140 @@ def eq2_weight(
     )
 
 
-STREAMS = 4  # interleaved recurrences per pulse: independent chains the CPU overlaps
-
-
 @njit(**JIT_OPTIONS)
-def pulse_constants(omega, sigma, sample_rate):
-    """What every pulse of a record shares: kappa = exp(-dt^2 / sigma^2) and the rotations
-    e^{i omega dt} and e^{i omega 4 dt} (computed once per kernel call, not per pulse)."""
+def pulse_table(omega, sigma, sample_rate, width):
+    """The pulse's samples at lag j from a window's first sample, without its shift:
+    K_j e^{i omega j dt}, K_j = exp(-(j dt)^2 / 2 sigma^2), j < width; (re, im) arrays."""
     dt = 1.0 / sample_rate
-    step = STREAMS * dt
-    kappa = math.exp(-dt * dt / (sigma * sigma))
+    table_re = np.empty(width)
+    table_im = np.empty(width)
+    for j in range(width):
+        lag = j * dt
+        k = math.exp(-0.5 * (lag / sigma) ** 2)
+        table_re[j] = k * math.cos(omega * lag)
+        table_im[j] = k * math.sin(omega * lag)
+    return table_re, table_im
+
+
+def window_width(half_span, sample_rate):
+    """Samples in the longest pulse window (the kernels' table and scratch length)."""
+    return int(math.floor(2.0 * half_span * sample_rate)) + 2
+
+
+window_width = njit(**JIT_OPTIONS)(window_width)
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def pulse_start(tau, log_gain, half_span, start_time, sample_rate, n_samples, inv_two_sigma2, f0):
+    """(first, last, envelope, cos, sin, ratio) of the pulse delayed by ``tau``: the window's
+    first and last sample (clipped to the record; first > last when it misses), the
+    envelope e^{log_gain} g(u0) and the carrier phasor e^{i omega u0} at its first sample
+    (u0 = t_first - tau), and the envelope's ratio per sample exp(-u0 dt / sigma^2).
+
+    Then the pulse at the window's j-th sample is the product envelope e^{i omega u0}
+    ratio^j K_j e^{i omega j dt} (K_j e^{i omega j dt} from pulse_table): exact, as
+    g(u0 + j dt) = g(u0) exp(-u0 j dt / sigma^2) K_j. No branch and no libm call (a loop of
+    these over scatterers vectorises): log_gain - u0^2 / 2 sigma^2 >= -40 (bounded_exp's
+    range) and |u0| dt / sigma^2 <= 8 (near_exp's) are the caller's to keep. Both hold for
+    |log_gain| <= 1 on any record the callers accept, as |u0| <= half_span + dt = 4 sigma + dt
+    and sigma B = sqrt(2 ln 2) / pi: at RF above 2 (f0 + B), dt < 0.89 sigma and
+    |u0| dt / sigma^2 < 4.4; in baseband at >= 2 B, dt <= 1.34 sigma and |u0| dt / sigma^2
+    <= 7.2, u0^2 / 2 sigma^2 <= 14.3."""
+    dt = 1.0 / sample_rate
+    first = max(math.ceil((tau - half_span - start_time) * sample_rate), 0.0)
+    last = min(math.floor((tau + half_span - start_time) * sample_rate), n_samples - 1.0)
+    u = start_time + first * dt - tau
+    c, s = carrier_phasor(u * f0)
     return (
-        kappa,
-        math.cos(omega * dt),
-        math.sin(omega * dt),
-        math.cos(omega * step),
-        math.sin(omega * step),
+        first,
+        last,
+        bounded_exp(log_gain - u * u * inv_two_sigma2),
+        c,
+        s,
+        near_exp(-2.0 * u * dt * inv_two_sigma2),
     )
 
 
-@njit(**JIT_OPTIONS)
-def add_pulse(
-    out_row, weight_re, weight_im, tau, omega, sigma, half_span, start_time, sample_rate, constants
-):
-    """out_row[n] += Re{weight g(t_n - tau) e^{i omega (t_n - tau)}} where |t_n - tau| <= span.
-
-    The window's samples are split into STREAMS interleaved sequences (n = first + s + 4 j),
-    each advanced by the recurrence with step 4 dt; their start values come from the 1-step
-    recurrence. Four independent multiply chains instead of one: the loop is no longer bound
-    by the latency of a complex multiply."""
-    dt = 1.0 / sample_rate
-    first, last = pulse_window(tau, half_span, start_time, sample_rate, out_row.shape[0])
-    if first > last:
+@njit(inline="always", **JIT_OPTIONS)
+def add_pulse(row, first, last, weight_re, weight_im, ratio, table_re, table_im, powers):
+    """row[first + j] += ratio^j Re{weight K_j e^{i omega j dt}} for first + j <= last (the
+    pulse of pulse_start, weight = its amplitude x envelope x phasor). ratio^j is built
+    four chains at a time in ``powers`` (scratch, at least the window's length), so that
+    both loops vectorise."""
+    count = int(last) - int(first) + 1
+    if count <= 0:
         return
-    inv_two_sigma2 = 0.5 / (sigma * sigma)
-    kappa, rot_re, rot_im, rot4_re, rot4_im = constants
-    u = start_time + first * dt - tau
-    envelope = math.exp(-u * u * inv_two_sigma2)
-    a_re = envelope * math.cos(omega * u)
-    a_im = envelope * math.sin(omega * u)
-    rho1 = math.exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)  # g(u + dt) / g(u)
-    # a 4-sample step: ra = g(u + 4 dt) / g(u) = rho1^4 kappa^6; kappa^4 larger per stream
-    # and kappa^16 larger per step
-    kappa2 = kappa * kappa
-    kappa_stream = kappa2 * kappa2
-    kappa_step = kappa_stream * kappa_stream * kappa_stream * kappa_stream
-    rho2 = rho1 * rho1
-    ra = rho2 * rho2 * kappa_stream * kappa2
-    rb = ra * kappa_stream
-    rc = rb * kappa_stream
-    rd = rc * kappa_stream
-    # streams b, c, d start 1, 2, 3 samples later: one 1-step recurrence each
-    b_re, b_im = (a_re * rot_re - a_im * rot_im) * rho1, (a_re * rot_im + a_im * rot_re) * rho1
-    rho1 *= kappa
-    c_re, c_im = (b_re * rot_re - b_im * rot_im) * rho1, (b_re * rot_im + b_im * rot_re) * rho1
-    rho1 *= kappa
-    d_re, d_im = (c_re * rot_re - c_im * rot_im) * rho1, (c_re * rot_im + c_im * rot_re) * rho1
-    count = last - first + 1
-    n = first
-    for _ in range(count // STREAMS):
-        out_row[n] += weight_re * a_re - weight_im * a_im
-        out_row[n + 1] += weight_re * b_re - weight_im * b_im
-        out_row[n + 2] += weight_re * c_re - weight_im * c_im
-        out_row[n + 3] += weight_re * d_re - weight_im * d_im
-        a_re, a_im = (a_re * rot4_re - a_im * rot4_im) * ra, (a_re * rot4_im + a_im * rot4_re) * ra
-        b_re, b_im = (b_re * rot4_re - b_im * rot4_im) * rb, (b_re * rot4_im + b_im * rot4_re) * rb
-        c_re, c_im = (c_re * rot4_re - c_im * rot4_im) * rc, (c_re * rot4_im + c_im * rot4_re) * rc
-        d_re, d_im = (d_re * rot4_re - d_im * rot4_im) * rd, (d_re * rot4_im + d_im * rot4_re) * rd
-        ra *= kappa_step
-        rb *= kappa_step
-        rc *= kappa_step
-        rd *= kappa_step
-        n += STREAMS
-    # the last count % 4 samples continue streams a, b, c in order
-    tail = count % STREAMS
-    if tail > 0:
-        out_row[n] += weight_re * a_re - weight_im * a_im
-    if tail > 1:
-        out_row[n + 1] += weight_re * b_re - weight_im * b_im
-    if tail > 2:
-        out_row[n + 2] += weight_re * c_re - weight_im * c_im
+    ratio2 = ratio * ratio
+    powers[0] = 1.0
+    powers[1] = ratio
+    powers[2] = ratio2
+    powers[3] = ratio2 * ratio
+    ratio4 = ratio2 * ratio2
+    for j in range(4, count):
+        powers[j] = powers[j - 4] * ratio4
+    window = row[int(first) : int(first) + count]
+    for j in range(count):
+        window[j] += powers[j] * (weight_re * table_re[j] - weight_im * table_im[j])
 
 
 @njit(parallel=True, **JIT_OPTIONS)
 def synthesize(receivers, scatterers, recording, out):
-    """Element signals (n_elements, n_samples) written into ``out`` (added to it)."""
+    """Element signals (n_elements, n_samples) written into ``out`` (added to it).
+
+    The transmit leg (range, its absorption) is computed once per scatterer. Per element the
+    scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk, the receive
+    range, the delay and pulse_start (a vectorised loop), then each window by add_pulse. The
+    receive leg's absorption is the transmit leg's times exp(-alpha (r_rx - r_tx)), in
+    pulse_start's bounded_exp: the caller keeps alpha |r_rx - r_tx| <= 1 (alpha times the
+    element's distance from the source)."""
     element_x, element_z, source_x, source_z = receivers
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
-    n_elements = out.shape[0]
+    n_elements, n_samples = out.shape
+    n_scatterers = scatterer_x.shape[0]
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
-    constants = pulse_constants(omega, sigma, sample_rate)
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    f0 = omega / (2.0 * math.pi)
+    width = window_width(half_span, sample_rate)
+    table_re, table_im = pulse_table(omega, sigma, sample_rate, width)
+    transmit = np.empty(n_scatterers)
+    transmit_loss = np.empty(n_scatterers)  # exp(-2 alpha r_tx) / r_tx
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        transmit[m] = math.sqrt(dx * dx + dz * dz)
+        transmit_loss[m] = math.exp(-2.0 * absorption_neper * transmit[m]) / transmit[m]
     for l in prange(n_elements):
-        for m in range(scatterer_x.shape[0]):
-            dx_tx = scatterer_x[m] - source_x
-            dz_tx = scatterer_z[m] - source_z
-            r_tx = math.sqrt(dx_tx * dx_tx + dz_tx * dz_tx)
-            dx_rx = scatterer_x[m] - element_x[l]
-            dz_rx = scatterer_z[m] - element_z
-            r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
-            path = r_tx + r_rx
-            amplitude = math.exp(-absorption_neper * path) / (r_tx * r_rx)
-            add_pulse(
-                out[l],
-                amplitude * reflectivity_re[m],
-                amplitude * reflectivity_im[m],
-                path / sound_speed,
-                omega,
-                sigma,
-                half_span,
-                start_time,
-                sample_rate,
-                constants,
-            )
+        row = out[l]
+        powers = np.empty(width)
+        first = np.empty(SCATTERER_CHUNK)
+        last = np.empty(SCATTERER_CHUNK)
+        weight_re = np.empty(SCATTERER_CHUNK)
+        weight_im = np.empty(SCATTERER_CHUNK)
+        ratio = np.empty(SCATTERER_CHUNK)
+        for chunk in range(0, n_scatterers, SCATTERER_CHUNK):
+            size = min(SCATTERER_CHUNK, n_scatterers - chunk)
+            for k in range(size):  # vectorised: no branch, no libm call
+                m = chunk + k
+                dx_rx = scatterer_x[m] - element_x[l]
+                dz_rx = scatterer_z[m] - element_z
+                r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
+                first[k], last[k], envelope, c, s, ratio[k] = pulse_start(
+                    (transmit[m] + r_rx) / sound_speed,
+                    -absorption_neper * (r_rx - transmit[m]),
+                    half_span,
+                    start_time,
+                    sample_rate,
+                    n_samples,
+                    inv_two_sigma2,
+                    f0,
+                )
+                amplitude = envelope * transmit_loss[m] / r_rx
+                weight_re[k] = amplitude * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+                weight_im[k] = amplitude * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+            for k in range(size):
+                add_pulse(row, first[k], last[k], weight_re[k], weight_im[k], ratio[k],
+                          table_re, table_im, powers)  # fmt: skip
 
 
 @njit(parallel=True, **JIT_OPTIONS)
@@ -224,10 +253,14 @@ def synthesize_beams(beams, centre_offset, scatterers, recording, out):
     source_x, source_z, sin_angles, half_phase, n_elements = beams
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
-    n_beams = out.shape[0]
+    n_beams, n_samples = out.shape
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
-    constants = pulse_constants(omega, sigma, sample_rate)
+    inv_two_sigma2 = 0.5 / (sigma * sigma)
+    f0 = omega / (2.0 * math.pi)
+    width = window_width(half_span, sample_rate)
+    table_re, table_im = pulse_table(omega, sigma, sample_rate, width)
     for a in prange(n_beams):
+        powers = np.empty(width)
         for m in range(scatterer_x.shape[0]):
             weight_re, weight_im, r = eq2_weight(
                 scatterer_x[m] - source_x,
@@ -240,15 +273,10 @@ def synthesize_beams(beams, centre_offset, scatterers, recording, out):
                 reflectivity_re[m],
                 reflectivity_im[m],
             )
-            add_pulse(
-                out[a],
-                weight_re,
-                weight_im,
-                2.0 * r / sound_speed,
-                omega,
-                sigma,
-                half_span,
-                start_time,
-                sample_rate,
-                constants,
-            )
+            first, last, envelope, c, s, ratio = pulse_start(
+                2.0 * r / sound_speed, 0.0, half_span, start_time, sample_rate, n_samples,
+                inv_two_sigma2, f0,
+            )  # fmt: skip
+            add_pulse(out[a], first, last, envelope * (weight_re * c - weight_im * s),
+                      envelope * (weight_re * s + weight_im * c), ratio, table_re, table_im,
+                      powers)  # fmt: skip

@@ -12,11 +12,8 @@ import numpy as np
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
-from .echoes import pulse_window
-from .vector_math import bounded_exp, carrier_phasor, vector_array_factor
-
-SCATTERER_CHUNK = 256
-"""Scatterers per vectorised pass of synthesize_baseband (its per-chunk arrays stay in L1)."""
+from .echoes import SCATTERER_CHUNK, pulse_start, pulse_window, window_width
+from .vector_math import carrier_phasor, vector_array_factor
 
 
 @njit(parallel=True, **JIT_OPTIONS)
@@ -40,7 +37,7 @@ def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out)
     absorption_neper = absorption_db_per_m * math.log(10.0) / 20.0
     dt = 1.0 / sample_rate
     inv_two_sigma2 = 0.5 / (sigma * sigma)
-    width = int(math.floor(2.0 * half_span * sample_rate)) + 2  # >= samples in any window
+    width = window_width(half_span, sample_rate)
     direction = np.empty(n_scatterers)  # sin of the scatterer's angle from the vertical
     amplitude_re = np.empty(n_scatterers)
     amplitude_im = np.empty(n_scatterers)
@@ -105,13 +102,12 @@ def synthesize_baseband(receivers, scatterers, recording, out):
 
     The transmit leg (range, its absorption) is computed once per scatterer. Per element, the
     scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk, the receive range,
-    the pulse window, the carrier phasor and the envelope's first sample and ratio (with
-    vector_math's exp and phasor, so that this loop vectorises), then the envelope over each
-    window (about 16 samples at 500 kHz) by the recurrence g(u + dt) = g(u) rho,
-    rho <- rho kappa (kappa = exp(-dt^2 / sigma^2)). The receive leg's absorption is the
-    transmit leg's times exp(-alpha (r_rx - r_tx)): the caller keeps alpha |r_rx - r_tx| <= 1
-    (alpha times the element's distance from the source), and |t - tau| <= 4 sigma in a window,
-    so every exponent lies where bounded_exp is exact."""
+    the delay, echoes.pulse_start (the window, the envelope's first sample and ratio) and the
+    carrier phasor e^{-i omega tau} (a vectorised loop), then the envelope over each window
+    (about 16 samples at 500 kHz) by the recurrence g(u + dt) = g(u) rho, rho <- rho kappa
+    (kappa = exp(-dt^2 / sigma^2)). The receive leg's absorption is the transmit leg's times
+    exp(-alpha (r_rx - r_tx)): the caller keeps alpha |r_rx - r_tx| <= 1 (alpha times the
+    element's distance from the source), so every exponent lies where pulse_start is exact."""
     element_x, element_z, source_x, source_z = receivers
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
@@ -121,6 +117,7 @@ def synthesize_baseband(receivers, scatterers, recording, out):
     dt = 1.0 / sample_rate
     inv_two_sigma2 = 0.5 / (sigma * sigma)
     kappa = math.exp(-dt * dt / (sigma * sigma))
+    step = math.exp(-dt * dt * inv_two_sigma2)
     cycles_per_second = omega / (2.0 * math.pi)
     transmit = np.empty(n_scatterers)
     transmit_loss = np.empty(n_scatterers)  # exp(-2 alpha r_tx) / r_tx
@@ -140,29 +137,28 @@ def synthesize_baseband(receivers, scatterers, recording, out):
             size = min(SCATTERER_CHUNK, n_scatterers - chunk)
             for k in range(size):  # vectorised: no branch, no libm call
                 m = chunk + k
-                r_tx = transmit[m]
                 dx_rx = scatterer_x[m] - element_x[l]
                 dz_rx = scatterer_z[m] - element_z
                 r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
-                tau = (r_tx + r_rx) / sound_speed
-                first = max(math.ceil((tau - half_span - start_time) * sample_rate), 0.0)
-                last = math.floor((tau + half_span - start_time) * sample_rate)
-                u = start_time + first * dt - tau
-                envelope = (
-                    bounded_exp(-u * u * inv_two_sigma2 - absorption_neper * (r_rx - r_tx))
-                    * transmit_loss[m]
-                    / r_rx
+                tau = (transmit[m] + r_rx) / sound_speed
+                first_sample[k], last_sample[k], envelope, _, _, ratio[k] = pulse_start(
+                    tau,
+                    -absorption_neper * (r_rx - transmit[m]),
+                    half_span,
+                    start_time,
+                    sample_rate,
+                    n_samples,
+                    inv_two_sigma2,
+                    cycles_per_second,
                 )
+                amplitude = envelope * transmit_loss[m] / r_rx
                 c, s = carrier_phasor(tau * cycles_per_second)
                 s = -s  # demodulation: e^{-i omega tau}
-                weight_re[k] = envelope * (reflectivity_re[m] * c - reflectivity_im[m] * s)
-                weight_im[k] = envelope * (reflectivity_re[m] * s + reflectivity_im[m] * c)
-                ratio[k] = bounded_exp(-(2.0 * u * dt + dt * dt) * inv_two_sigma2)
-                first_sample[k] = first
-                last_sample[k] = min(last, n_samples - 1.0)
+                weight_re[k] = amplitude * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+                weight_im[k] = amplitude * (reflectivity_re[m] * s + reflectivity_im[m] * c)
             for k in range(size):
                 g = 1.0
-                rho = ratio[k]
+                rho = ratio[k] * step  # g(u + dt) / g(u) at the first sample
                 for n in range(int(first_sample[k]), int(last_sample[k]) + 1):
                     row[n] += complex(weight_re[k] * g, weight_im[k] * g)
                     g *= rho

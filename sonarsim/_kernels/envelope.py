@@ -15,6 +15,9 @@ from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
 
+BLOCK = 512
+"""Decimated outputs per pass of the polyphase filter (its accumulators stay in L1)."""
+
 
 @njit(**JIT_OPTIONS)
 def _modulus_at(mixed_re, mixed_im, taps, start):
@@ -33,25 +36,49 @@ def envelope_peaks(beams, taps, decimation, mixer_re, mixer_im, envelope, peak_i
 
     envelope (A, M), M = ceil(N / D): the envelope at samples 0, D, 2D, ...;
     peak_index (A,) int64 and peak_value (A,): the full-rate sample of the envelope's maximum
-    (searched within D samples of the coarse maximum) and its value."""
+    (searched within D samples of the coarse maximum) and its value.
+
+    The decimated filter is computed in polyphase form: with the mixed beam stored by phases,
+    X[r, j] = x[j D + r], y[m] = sum_k h[k] x[m D + k] = sum_{p, r} h[p D + r] X[r, m + p], one
+    contiguous multiply-add over m per tap, BLOCK outputs at a time (a loop that vectorises;
+    the direct form is a reduction per output, which does not). Each output's terms are added
+    in the order of the direct form: the values are the same to the bit."""
     n_beams, n_samples = beams.shape
     n_taps = taps.shape[0]
     centre = (n_taps - 1) // 2
     n_coarse = envelope.shape[1]
+    n_blocks = n_coarse + (n_taps + decimation - 1) // decimation + 1  # x[j D + r], j < this
     for a in prange(n_beams):
-        # the beam mixed to baseband, zero-padded by the filter's half length on both sides
-        mixed_re = np.zeros(n_samples + n_taps)
-        mixed_im = np.zeros(n_samples + n_taps)
+        # the beam mixed to baseband, zero-padded by the filter's half length on both sides,
+        # then copied by phases: phases[r, j] = x[j D + r]
+        mixed_re = np.zeros(n_blocks * decimation)
+        mixed_im = np.zeros(n_blocks * decimation)
         row = beams[a]
         for n in range(n_samples):
             mixed_re[n + centre] = row[n] * mixer_re[n]
             mixed_im[n + centre] = row[n] * mixer_im[n]
+        phases_re = mixed_re.reshape((n_blocks, decimation)).T.copy()
+        phases_im = mixed_im.reshape((n_blocks, decimation)).T.copy()
+        acc_re = np.empty(BLOCK)
+        acc_im = np.empty(BLOCK)
         best = 0
-        for m in range(n_coarse):
-            value = _modulus_at(mixed_re, mixed_im, taps, m * decimation)
-            envelope[a, m] = value
-            if value > envelope[a, best]:
-                best = m
+        for block in range(0, n_coarse, BLOCK):
+            size = min(BLOCK, n_coarse - block)
+            acc_re[:] = 0.0
+            acc_im[:] = 0.0
+            for k in range(n_taps):
+                p, r = divmod(k, decimation)
+                h = taps[k]
+                source_re = phases_re[r, block + p : block + p + size]
+                source_im = phases_im[r, block + p : block + p + size]
+                for i in range(size):
+                    acc_re[i] += h * source_re[i]
+                    acc_im[i] += h * source_im[i]
+            for i in range(size):
+                value = 2.0 * math.sqrt(acc_re[i] * acc_re[i] + acc_im[i] * acc_im[i])
+                envelope[a, block + i] = value
+                if value > envelope[a, best]:
+                    best = block + i
         first = max(0, best * decimation - decimation)
         last = min(n_samples, best * decimation + decimation + 1)
         peak_index[a] = first

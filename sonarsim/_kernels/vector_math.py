@@ -5,6 +5,10 @@ vectorises no libm call without SVML). Each is exact to rounding over the range 
 - bounded_exp(x), -40 <= x <= 1: exp(x / 128)^128 with the Taylor series of degree 13 on
   |x / 128| <= 0.32 (truncation below 2e-18); seven squarings double the relative rounding
   error seven times: below 5e-14 relative (tests/test_imaging_kernels.py).
+- near_exp(x), |x| <= 8: exp(|x| / 8)^8 with the Taylor series of degree 17 on
+  |x / 8| <= 1 (truncation below 2e-16; all terms positive), inverted for x < 0; three
+  squarings: below 3e-15 relative. For ratios that are raised
+  to high powers (an echo's envelope step), where bounded_exp's error would compound.
 - vector_array_factor(psi, n): sin(n psi) / sin(psi) (beam_pattern.array_factor's value) from
   two phasors, with the same Taylor series within SERIES_BAND of its 0/0 points.
 - carrier_phasor(cycles): (cos, sin) of 2 pi cycles for any cycles (|cycles| < 2^52): reduced
@@ -21,10 +25,13 @@ from .beam_pattern import SERIES_BAND, axis_series
 
 EXP_LOWEST = -40.0
 """The least argument bounded_exp is exact for."""
+NEAR_EXP_REACH = 8.0
+"""near_exp is exact for |x| up to this."""
 
 # Taylor coefficients, highest degree first (Horner): exp to degree 13; sin(a) / a and cos(a)
 # in a^2 to degrees 15 and 16
 EXP_SERIES = tuple(1.0 / math.factorial(k) for k in range(13, -1, -1))
+NEAR_EXP_SERIES = tuple(1.0 / math.factorial(k) for k in range(17, -1, -1))
 SIN_SERIES = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(7, -1, -1))
 COS_SERIES = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(8, -1, -1))
 
@@ -38,12 +45,25 @@ def _horner(x, coefficients):
 
 
 @njit(inline="always", **JIT_OPTIONS)
-def bounded_exp(x):
-    """exp(x) for EXP_LOWEST <= x <= 1 (see the module docstring)."""
-    p = _horner(x * (1.0 / 128.0), EXP_SERIES)
-    for _ in range(7):
+def _squared_series(x, squarings, coefficients):
+    """exp(x) as exp(x / 2^squarings) from the series, squared ``squarings`` times."""
+    p = _horner(x * (0.5**squarings), coefficients)
+    for _ in range(squarings):
         p = p * p
     return p
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def bounded_exp(x):
+    """exp(x) for EXP_LOWEST <= x <= 1 (see the module docstring)."""
+    return _squared_series(x, 7, EXP_SERIES)
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def near_exp(x):
+    """exp(x) for |x| <= NEAR_EXP_REACH (see the module docstring)."""
+    p = _squared_series(abs(x), 3, NEAR_EXP_SERIES)  # a series without cancellation
+    return p if x >= 0.0 else 1.0 / p
 
 
 @njit(inline="always", **JIT_OPTIONS)
