@@ -16,6 +16,7 @@ Two detectors (paper §3.2 and beyond):
   strongest speckle anywhere in the beam to the axis.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -24,6 +25,7 @@ import scipy.fft
 from scipy.fft import next_fast_len
 from scipy.signal import firwin
 
+from ._kernels.envelope import demodulate as _demodulate_kernel
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
 from .checks import integer_at_least, is_real, positive_real
 from .detection_timing import centroid_index, zero_crossing_indices
@@ -84,6 +86,44 @@ def envelope_filter(sample_rate, carrier):
     return firwin(n_taps, carrier, window=("kaiser", 6.0), fs=sample_rate)
 
 
+def envelope_decimation(sample_rate, carrier):
+    """The default D of the envelope filter's output: one carrier period, round(fs / f0)."""
+    return max(1, round(sample_rate / carrier))
+
+
+def _mixing_inputs(beams, sample_rate, carrier, start_time, decimation):
+    """The checked beams (A, N) float64, D, the filter's taps and the mixer e^{-i omega t_n}
+    (re, im) of the fused kernels."""
+    beams = np.ascontiguousarray(beams, dtype=np.float64)
+    if beams.ndim != 2 or beams.shape[1] < 2:
+        raise SonarsimInputError(f"beams must have shape (n_angles, n_samples), got {beams.shape}")
+    if not (math.isfinite(carrier) and 0 < carrier < 0.5 * sample_rate):
+        raise SonarsimInputError(
+            f"carrier = {carrier!r} Hz: must be in (0, sample_rate / 2 = {0.5 * sample_rate!r})"
+        )
+    if decimation is None:
+        decimation = envelope_decimation(sample_rate, carrier)
+    if not (isinstance(decimation, int) and decimation >= 1):
+        raise SonarsimInputError(f"decimation = {decimation!r}: must be a positive integer")
+    mixer_re, mixer_im = _mixer(beams.shape[1], float(sample_rate), float(carrier),
+                                float(start_time))  # fmt: skip
+    return beams, decimation, _filter_taps(float(sample_rate), float(carrier)), mixer_re, mixer_im
+
+
+@functools.lru_cache(maxsize=4)
+def _mixer(n_samples, sample_rate, carrier, start_time):
+    """e^{-i omega t_n} (re, im), kept for the next call (a ping's two halves). The kernels
+    only read it (left writable: a read-only array would be one more numba specialisation)."""
+    phase = 2 * math.pi * carrier * (start_time + np.arange(n_samples) / sample_rate)
+    return np.cos(phase), -np.sin(phase)
+
+
+@functools.lru_cache(maxsize=4)
+def _filter_taps(sample_rate, carrier):
+    """envelope_filter, kept (read only by the kernels, as _mixer)."""
+    return envelope_filter(sample_rate, carrier)
+
+
 def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
     """Envelope (every D-th sample) and the full-rate peak of real RF beams, in one kernel.
 
@@ -103,32 +143,34 @@ def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=No
     -------
     (envelope (A, ceil(N / D)) at sample_rate / D, peak_index (A,) int, peak_value (A,))
     """
-    beams = np.ascontiguousarray(beams, dtype=np.float64)
-    if beams.ndim != 2 or beams.shape[1] < 2:
-        raise SonarsimInputError(f"beams must have shape (n_angles, n_samples), got {beams.shape}")
-    if not (math.isfinite(carrier) and 0 < carrier < 0.5 * sample_rate):
-        raise SonarsimInputError(
-            f"carrier = {carrier!r} Hz: must be in (0, sample_rate / 2 = {0.5 * sample_rate!r})"
-        )
-    if decimation is None:
-        decimation = max(1, round(sample_rate / carrier))
-    if not (isinstance(decimation, int) and decimation >= 1):
-        raise SonarsimInputError(f"decimation = {decimation!r}: must be a positive integer")
-    phase = 2 * math.pi * carrier * (start_time + np.arange(beams.shape[1]) / sample_rate)
+    beams, decimation, taps, mixer_re, mixer_im = _mixing_inputs(
+        beams, sample_rate, carrier, start_time, decimation
+    )
     envelope_out = np.empty((beams.shape[0], -(-beams.shape[1] // decimation)))
     peak_index = np.empty(beams.shape[0], dtype=np.int64)
     peak_value = np.empty(beams.shape[0])
     _envelope_peaks_kernel(
-        beams,
-        envelope_filter(sample_rate, carrier),
-        decimation,
-        np.cos(phase),
-        -np.sin(phase),
-        envelope_out,
-        peak_index,
-        peak_value,
+        beams, taps, decimation, mixer_re, mixer_im, envelope_out, peak_index, peak_value
     )
     return envelope_out, peak_index, peak_value
+
+
+def demodulate(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
+    """Complex baseband of real RF beams at sample_rate / D: 2 (h * (b e^{-i omega t})) at
+    samples 0, D, 2D, ... (the filter of ``envelope_peaks``; its modulus is that envelope).
+    It is the analytic signal b + i H b times e^{-i omega t} for beams whose band lies within
+    f0 +- f0/2, with the out-of-band noise filtered out. Arguments as in envelope_peaks.
+
+    Returns
+    -------
+    ndarray (A, ceil(N / D)), complex128
+    """
+    beams, decimation, taps, mixer_re, mixer_im = _mixing_inputs(
+        beams, sample_rate, carrier, start_time, decimation
+    )
+    out = np.empty((beams.shape[0], -(-beams.shape[1] // decimation)), dtype=np.complex128)
+    _demodulate_kernel(beams, taps, decimation, mixer_re, mixer_im, out)
+    return out
 
 
 @dataclass(frozen=True)

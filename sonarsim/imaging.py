@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .checks import integer_at_least, is_real, nonnegative_real, positive_real
-from .detection import DETECTORS, Triplets, analytic_signal, detect
+from .detection import DETECTORS, Triplets, demodulate, detect, envelope_decimation
 from .echoes import sample_times
 from .errors import SonarsimInputError
 from .ping_inputs import ping_scene
@@ -122,10 +122,16 @@ class PingConfig:
 
     @property
     def phase_smoothing(self):
-        """Samples in the pulse's -6 dB envelope duration at this mode's rate (at least 1);
-        the envelope's width depends on the bandwidth only (ToneBurst.sigma)."""
+        """Samples in the pulse's -6 dB envelope duration at this mode's beam rate (at least
+        1); see smoothing_samples."""
+        return self.smoothing_samples(self.rate)
+
+    def smoothing_samples(self, rate):
+        """Samples in the pulse's -6 dB envelope duration at ``rate`` Hz (at least 1): the
+        phase detector's smoothing at the rate it runs at (the envelope's width depends on
+        the bandwidth only, ToneBurst.sigma)."""
         duration = 2 * ToneBurst(bandwidth=self.bandwidth).sigma * math.sqrt(2 * math.log(2))
-        return max(1, int(round(duration * self.rate)))
+        return max(1, int(round(duration * rate)))
 
     @property
     def rate(self):
@@ -202,9 +208,11 @@ def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
 
 
 def _in_window(gated, offset, length):
-    """``gated`` (A, m), window samples offset.., placed in zeros of shape (A, length)."""
+    """``gated`` (A, m), window samples offset.., placed in zeros of shape (A, length) (cut at
+    the window's end)."""
     full = np.zeros((gated.shape[0], length), dtype=gated.dtype)
-    full[:, offset : offset + gated.shape[1]] = gated
+    kept = gated[:, : max(0, length - offset)]
+    full[:, offset : offset + kept.shape[1]] = kept
     return full
 
 
@@ -222,19 +230,48 @@ def _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng
     )
 
 
-def _complex_halves(left, right, config):
-    """The half beams as complex signals: as they are in baseband, by Hilbert at RF."""
+def _window_at(config, acquisition, rate):
+    """(start s, samples) of the range gate at ``rate`` (config.rate / an integer D)."""
+    start, n = config.window(acquisition)
+    return start, -(-n // round(config.rate / rate))
+
+
+def _complex_halves(left, right, offset, config, acquisition):
+    """The half beams as the detectors receive them, (left, right, offset, rate): complex
+    beams as they are; real RF beams demodulated to complex baseband at rate / D
+    (``detection.demodulate``, the envelope filter of the peak path; no FFT), from window
+    sample offset / D of that rate (gates start on multiples of D)."""
+    rate = config.rate
     if MODE_TABLE[config.mode].complex_beams:
-        return left, right
-    return analytic_signal(left), analytic_signal(right)
+        return left, right, offset, rate
+    decimation = envelope_decimation(rate, acquisition.frequency)
+    start, _ = config.window(acquisition)
+    left, right = (
+        demodulate(
+            part,
+            sample_rate=rate,
+            carrier=acquisition.frequency,
+            start_time=start + offset / rate,
+            decimation=decimation,
+        )
+        for part in (left, right)
+    )
+    return left, right, offset // decimation, rate / decimation
 
 
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
-    """Complex (analytic or baseband) left/right half beams, the gate's start and their rate."""
-    left, right, start = half_beams(
-        scatterers, vehicle_x, vehicle_z, config=config, array=array, rng=rng
+    """The complex left/right half beams the detectors receive (complex baseband: as the mode
+    makes them, or demodulated from real RF beams), over the window at their rate, the gate's
+    start and that rate (Hz)."""
+    scatterers, acquisition = ping_scene(
+        scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
-    return _complex_halves(left, right, config), start, config.rate
+    left, right, offset = _scene_half_beams(
+        scatterers, vehicle_x, vehicle_z, config, acquisition, rng
+    )
+    left, right, offset, rate = _complex_halves(left, right, offset, config, acquisition)
+    start, n = _window_at(config, acquisition, rate)
+    return (_in_window(left, offset, n), _in_window(right, offset, n)), start, rate
 
 
 def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None):
@@ -268,12 +305,10 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
     left, right, offset = _scene_half_beams(
         scatterers, vehicle_x, vehicle_z, config, acquisition, rng
     )
-    start, n = config.window(acquisition)
-    rate = config.rate
-    if not MODE_TABLE[config.mode].complex_beams:  # the Hilbert transform sees the window
-        left, right, offset = _in_window(left, offset, n), _in_window(right, offset, n), 0
-    halves = _complex_halves(left, right, config)
-    gated = np.abs(halves[0] + halves[1])  # detected where the echoes are, placed after
+    left, right, offset, rate = _complex_halves(left, right, offset, config, acquisition)
+    start, n = _window_at(config, acquisition, rate)
+    halves = (left, right)
+    gated = np.abs(left + right)  # detected where the echoes are, placed after
     triplets = detect(
         None,
         envelopes=gated,
@@ -283,7 +318,7 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         start_time=start + offset / rate,
         detector=config.detector,
         halves=halves,
-        phase_smoothing=config.phase_smoothing,
+        phase_smoothing=config.smoothing_samples(rate),
         noisy=config.noise_level > 0,
     )
     envelopes = gated if gated.shape[1] == n else _in_window(gated, offset, n)

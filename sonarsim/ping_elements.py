@@ -14,7 +14,7 @@ import numpy as np
 
 from .baseband import delay_and_sum_iq
 from .beamforming import delay_and_sum
-from .detection import Triplets, echo_above_noise, envelope_peaks
+from .detection import Triplets, echo_above_noise, envelope_decimation, envelope_peaks
 from .echoes import synthesize_echoes, synthesize_echoes_baseband
 from .ping_inputs import echo_arrivals
 
@@ -100,7 +100,7 @@ def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng):
     envelope/peak kernel (no Hilbert transform, no half-array beams); range-gated.
 
     Returns (triplets, envelopes (A, n / D), start time s, envelope rate Hz)."""
-    decimation = max(1, round(config.sample_rate / acquisition.frequency))
+    decimation = envelope_decimation(config.sample_rate, acquisition.frequency)
     gate = echo_gate(
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, align=decimation
     )
@@ -142,7 +142,12 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
     elsewhere in the window): real RF beams, or (``baseband``, mode "iq") complex baseband
     beams at ``config.rate``."""
     start, n = config.window(acquisition)
-    align = config.rf_per_sample
+    # decimated samples stay on the window's grid: that of the baseband synthesis ("iq"), or
+    # of the demodulation of the RF beams (imaging._complex_halves)
+    if baseband:
+        align = config.rf_per_sample
+    else:
+        align = envelope_decimation(config.sample_rate, acquisition.frequency)
     gate = echo_gate(
         scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, align=align
     )

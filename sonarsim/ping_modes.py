@@ -15,10 +15,11 @@ beam       eq. 2 beams at RF         none                        none (eq. 2)   
 baseband   eq. 2 in complex baseband none (born in baseband)     none (eq. 2)        complex
 =========  ========================  ==========================  ==================  ========
 
-Real RF beams reach the split-aperture detectors through their analytic signal (a Hilbert
-transform over the gated span); complex beams go as they are. Mode "signal" with the paper's
-peak detector has a faster path (``fast_peak``): one full-array beamformer and the fused
-envelope/peak kernel.
+Real RF beams reach the detectors demodulated to complex baseband at sample_rate / D, D = one
+carrier period (``detection.demodulate``: mixing, the envelope's low-pass FIR, decimation; no
+FFT); complex beams go as they are. Mode "signal" with the paper's peak detector has a faster
+path (``fast_peak``): one full-array beamformer and the fused envelope/peak kernel, whose
+peak is searched at the full rate.
 """
 
 from dataclasses import dataclass

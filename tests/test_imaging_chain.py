@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.detection import detect
+from sonarsim.detection import detect, envelope_filter
 from sonarsim.imaging import PingConfig, analytic_halves, half_beams, ping
 from sonarsim.profile import grid_profile
 from sonarsim.range_image import ImageGrid, Mosaic, scan_convert, to_png
@@ -64,9 +64,13 @@ def test_baseband_envelopes_match_rf_envelopes(right_slope):
     (bl, br), bstart, brate = analytic_halves(
         right_slope, 5.0, 30.0, config=bb, array=ARRAY, rng=None
     )
-    assert start == bstart and rate == 10 * brate
-    rf_env = np.abs(rl + rr)[:, ::10][:, : bl.shape[1]]
-    bb_env = np.abs(bl + br)[:, : rf_env.shape[1]]
+    # the RF beams reach the detectors demodulated at fs / 10: the baseband mode's rate
+    assert start == bstart and rate == brate == rf.sample_rate / 10
+    assert rl.shape == bl.shape
+    # away from the window's ends by the demodulation filter's half length (18 RF samples):
+    # an echo cut by the gate's edge is filtered against the zeros beyond it
+    edge = -(-(len(envelope_filter(rf.sample_rate, ARRAY.frequency)) // 2) // 10)
+    rf_env, bb_env = (np.abs(a + b)[:, edge:-edge] for a, b in ((rl, rr), (bl, br)))
     scale = rf_env.max()
     assert np.max(np.abs(rf_env - bb_env)) < 0.02 * scale
 
