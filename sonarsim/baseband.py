@@ -61,7 +61,7 @@ def demodulate(signals, *, sample_rate, carrier, decimation=10, start_time=0.0):
         raise SonarsimInputError(f"decimation = {decimation!r}: must be an integer in [1, 1000]")
     taps = lowpass_taps(sample_rate, decimation)
     out = np.empty((signals.shape[0], -(-signals.shape[1] // decimation)), dtype=np.complex128)
-    mixer = _mixer(signals.shape[1], sample_rate, carrier, start_time)
+    mixer = carrier_mixer(signals.shape[1], sample_rate, carrier, start_time)
     _demodulate_kernel(signals, taps, decimation, mixer.real.copy(), mixer.imag.copy(), out)
     return out
 
@@ -69,7 +69,7 @@ def demodulate(signals, *, sample_rate, carrier, decimation=10, start_time=0.0):
 MIXER_ROW = 1024  # samples per row of the mixer's outer product
 
 
-def _mixer(n_samples, sample_rate, carrier, start_time):
+def carrier_mixer(n_samples, sample_rate, carrier, start_time):
     """e^{-i omega (t0 + n / fs)}, n = 0..N-1, as the outer product of the row starts'
     phasors and one row's: N/1024 + 1024 complex exponentials instead of N (rounding only)."""
     omega = 2 * math.pi * carrier

@@ -66,6 +66,7 @@ def delay_and_sum(
     interpolation="polyphase",
     upsampling=DEFAULT_UPSAMPLING,
     device="cpu",
+    out=None,
 ):
     """Beam signals b(t, theta) = sum_l w_l p_l(t + tau_l(theta)).
 
@@ -89,6 +90,8 @@ def delay_and_sum(
     upsampling : int, 2..64: sub-sample phases of the polyphase bank
     device : "cpu" or "gpu" (plane waves, numba.cuda, n_taps-point Lagrange; a clear error
         where no CUDA GPU is present: see sonarsim.gpu_status())
+    out : ndarray or None: a zeroed C-contiguous array of shape (n_angles, n_samples) and the
+        signals' dtype to write the beams into (CPU only), or None for a new one
 
     Returns
     -------
@@ -120,7 +123,19 @@ def delay_and_sum(
         interpolation=interpolation,
         upsampling=upsampling,
     )
-    out = np.zeros((angles.shape[0], signals.shape[1]), dtype=signals.dtype)
+    shape = (angles.shape[0], signals.shape[1])
+    if out is None:
+        out = np.zeros(shape, dtype=signals.dtype)
+    elif not (
+        isinstance(out, np.ndarray)
+        and out.shape == shape
+        and out.dtype == signals.dtype
+        and out.flags.c_contiguous
+        and device == "cpu"
+    ):
+        raise SonarsimInputError(
+            f"out must be a C-contiguous {signals.dtype} array of shape {shape} (CPU only)"
+        )
     if device not in ("cpu", "gpu"):
         raise SonarsimInputError(f"device = {device!r}: must be 'cpu' or 'gpu'")
     if device == "gpu" and focus != "plane":

@@ -16,7 +16,6 @@ Two detectors (paper §3.2 and beyond):
   strongest speckle anywhere in the beam to the axis.
 """
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -25,8 +24,8 @@ import scipy.fft
 from scipy.fft import next_fast_len
 from scipy.signal import firwin
 
-from ._kernels.envelope import demodulate as _demodulate_kernel
 from ._kernels.envelope import envelope_peaks as _envelope_peaks_kernel
+from .baseband import carrier_mixer
 from .checks import integer_at_least, is_real, positive_real
 from .detection_timing import centroid_index, zero_crossing_indices
 from .errors import SonarsimInputError
@@ -91,39 +90,6 @@ def envelope_decimation(sample_rate, carrier):
     return max(1, round(sample_rate / carrier))
 
 
-def _mixing_inputs(beams, sample_rate, carrier, start_time, decimation):
-    """The checked beams (A, N) float64, D, the filter's taps and the mixer e^{-i omega t_n}
-    (re, im) of the fused kernels."""
-    beams = np.ascontiguousarray(beams, dtype=np.float64)
-    if beams.ndim != 2 or beams.shape[1] < 2:
-        raise SonarsimInputError(f"beams must have shape (n_angles, n_samples), got {beams.shape}")
-    if not (math.isfinite(carrier) and 0 < carrier < 0.5 * sample_rate):
-        raise SonarsimInputError(
-            f"carrier = {carrier!r} Hz: must be in (0, sample_rate / 2 = {0.5 * sample_rate!r})"
-        )
-    if decimation is None:
-        decimation = envelope_decimation(sample_rate, carrier)
-    if not (isinstance(decimation, int) and decimation >= 1):
-        raise SonarsimInputError(f"decimation = {decimation!r}: must be a positive integer")
-    mixer_re, mixer_im = _mixer(beams.shape[1], float(sample_rate), float(carrier),
-                                float(start_time))  # fmt: skip
-    return beams, decimation, _filter_taps(float(sample_rate), float(carrier)), mixer_re, mixer_im
-
-
-@functools.lru_cache(maxsize=4)
-def _mixer(n_samples, sample_rate, carrier, start_time):
-    """e^{-i omega t_n} (re, im), kept for the next call (a ping's two halves). The kernels
-    only read it (left writable: a read-only array would be one more numba specialisation)."""
-    phase = 2 * math.pi * carrier * (start_time + np.arange(n_samples) / sample_rate)
-    return np.cos(phase), -np.sin(phase)
-
-
-@functools.lru_cache(maxsize=4)
-def _filter_taps(sample_rate, carrier):
-    """envelope_filter, kept (read only by the kernels, as _mixer)."""
-    return envelope_filter(sample_rate, carrier)
-
-
 def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
     """Envelope (every D-th sample) and the full-rate peak of real RF beams, in one kernel.
 
@@ -143,34 +109,32 @@ def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=No
     -------
     (envelope (A, ceil(N / D)) at sample_rate / D, peak_index (A,) int, peak_value (A,))
     """
-    beams, decimation, taps, mixer_re, mixer_im = _mixing_inputs(
-        beams, sample_rate, carrier, start_time, decimation
-    )
+    beams = np.ascontiguousarray(beams, dtype=np.float64)
+    if beams.ndim != 2 or beams.shape[1] < 2:
+        raise SonarsimInputError(f"beams must have shape (n_angles, n_samples), got {beams.shape}")
+    if not (math.isfinite(carrier) and 0 < carrier < 0.5 * sample_rate):
+        raise SonarsimInputError(
+            f"carrier = {carrier!r} Hz: must be in (0, sample_rate / 2 = {0.5 * sample_rate!r})"
+        )
+    if decimation is None:
+        decimation = envelope_decimation(sample_rate, carrier)
+    if not (isinstance(decimation, int) and decimation >= 1):
+        raise SonarsimInputError(f"decimation = {decimation!r}: must be a positive integer")
+    mixer = carrier_mixer(beams.shape[1], sample_rate, carrier, start_time)
     envelope_out = np.empty((beams.shape[0], -(-beams.shape[1] // decimation)))
     peak_index = np.empty(beams.shape[0], dtype=np.int64)
     peak_value = np.empty(beams.shape[0])
     _envelope_peaks_kernel(
-        beams, taps, decimation, mixer_re, mixer_im, envelope_out, peak_index, peak_value
+        beams,
+        envelope_filter(sample_rate, carrier),
+        decimation,
+        np.ascontiguousarray(mixer.real),
+        np.ascontiguousarray(mixer.imag),
+        envelope_out,
+        peak_index,
+        peak_value,
     )
     return envelope_out, peak_index, peak_value
-
-
-def demodulate(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
-    """Complex baseband of real RF beams at sample_rate / D: 2 (h * (b e^{-i omega t})) at
-    samples 0, D, 2D, ... (the filter of ``envelope_peaks``; its modulus is that envelope).
-    It is the analytic signal b + i H b times e^{-i omega t} for beams whose band lies within
-    f0 +- f0/2, with the out-of-band noise filtered out. Arguments as in envelope_peaks.
-
-    Returns
-    -------
-    ndarray (A, ceil(N / D)), complex128
-    """
-    beams, decimation, taps, mixer_re, mixer_im = _mixing_inputs(
-        beams, sample_rate, carrier, start_time, decimation
-    )
-    out = np.empty((beams.shape[0], -(-beams.shape[1] // decimation)), dtype=np.complex128)
-    _demodulate_kernel(beams, taps, decimation, mixer_re, mixer_im, out)
-    return out
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .baseband import demodulate
 from .checks import integer_at_least, is_real, nonnegative_real, positive_real
-from .detection import DETECTORS, Triplets, demodulate, detect, envelope_decimation
+from .detection import DETECTORS, Triplets, detect, envelope_decimation
 from .echoes import sample_times
 from .errors import SonarsimInputError
 from .ping_inputs import ping_scene
@@ -238,9 +239,10 @@ def _window_at(config, acquisition, rate):
 
 def _complex_halves(left, right, offset, config, acquisition):
     """The half beams as the detectors receive them, (left, right, offset, rate): complex
-    beams as they are; real RF beams demodulated to complex baseband at rate / D
-    (``detection.demodulate``, the envelope filter of the peak path; no FFT), from window
-    sample offset / D of that rate (gates start on multiples of D)."""
+    beams as they are; real RF beams demodulated to complex baseband at rate / D, D one
+    carrier period (``baseband.demodulate``, the element demodulator of mode "iq": mixing,
+    Kaiser FIR, decimation; no FFT), from window sample offset / D of that rate (gates start
+    on multiples of D)."""
     rate = config.rate
     if MODE_TABLE[config.mode].complex_beams:
         return left, right, offset, rate
@@ -251,8 +253,8 @@ def _complex_halves(left, right, offset, config, acquisition):
             part,
             sample_rate=rate,
             carrier=acquisition.frequency,
-            start_time=start + offset / rate,
             decimation=decimation,
+            start_time=start + offset / rate,
         )
         for part in (left, right)
     )

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from . import workspace
 from .baseband import delay_and_sum_iq
 from .beamforming import delay_and_sum
 from .detection import Triplets, echo_above_noise, envelope_decimation, envelope_peaks
@@ -112,6 +113,7 @@ def peak_ping(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng):
     beams = delay_and_sum(
         signals, sample_rate=config.sample_rate, array=acquisition, angles=config.angles,
         n_taps=config.n_taps,
+        out=workspace.zeroed("peak beams", (config.angles.size, signals.shape[1])),
     )  # fmt: skip
     gated, index, strength = envelope_peaks(
         beams,
@@ -140,7 +142,8 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
     """Left and right half-array beams over the samples the echoes reach, and where they begin
     in the window: (left, right, offset), each (A, m) from window sample ``offset`` on (zero
     elsewhere in the window): real RF beams, or (``baseband``, mode "iq") complex baseband
-    beams at ``config.rate``."""
+    beams at ``config.rate``. The RF beams are this thread's workspace buffers, valid until
+    its next ping: the callers demodulate or copy them."""
     start, n = config.window(acquisition)
     # decimated samples stay on the window's grid: that of the baseband synthesis ("iq"), or
     # of the demodulation of the RF beams (imaging._complex_halves)
@@ -179,8 +182,9 @@ def element_half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition,
             array=acquisition.subarray(part),
             angles=config.angles,
             n_taps=config.n_taps,
+            out=workspace.zeroed(name, (config.angles.size, signals.shape[1])),
         )  # fmt: skip
-        for part in parts
+        for part, name in zip(parts, ("left RF beams", "right RF beams"), strict=True)
     )
     return _gated_pair(beams, gate[0], n)
 

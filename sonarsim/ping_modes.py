@@ -16,8 +16,8 @@ baseband   eq. 2 in complex baseband none (born in baseband)     none (eq. 2)   
 =========  ========================  ==========================  ==================  ========
 
 Real RF beams reach the detectors demodulated to complex baseband at sample_rate / D, D = one
-carrier period (``detection.demodulate``: mixing, the envelope's low-pass FIR, decimation; no
-FFT); complex beams go as they are. Mode "signal" with the paper's peak detector has a faster
+carrier period (``baseband.demodulate``: mixing, Kaiser FIR, decimation; no FFT); complex
+beams go as they are. Mode "signal" with the paper's peak detector has a faster
 path (``fast_peak``): one full-array beamformer and the fused envelope/peak kernel, whose
 peak is searched at the full rate.
 """

@@ -130,3 +130,37 @@ def test_a_ping_takes_an_acquisition_that_agrees_with_its_config():
     other = Acquisition(array=LineArray(sound_speed=c), pulse=sonarsim.ToneBurst(bandwidth=50e3))
     with pytest.raises(SonarsimInputError, match="differ from the ping config"):
         sonarsim.ping(([0.0], [0.0], [1.0 + 0j]), 0.0, depth, config=config, array=other)
+
+
+def test_delay_and_sum_writes_into_a_given_buffer_and_refuses_a_wrong_one(signals):
+    angles = np.radians([-20.0, 0.0, 7.5])
+    array = LineArray()
+    expected = sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=angles)
+    out = np.zeros((3, signals.shape[1]))
+    beams = sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=angles, out=out)
+    assert beams is out
+    np.testing.assert_array_equal(out, expected)
+    for bad in (np.zeros((3, 10)), np.zeros((3, signals.shape[1]), np.float32),
+                np.zeros((signals.shape[1], 3)).T):  # fmt: skip
+        with pytest.raises(SonarsimInputError, match="out must be"):
+            sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=angles, out=bad)
+
+
+def test_workspace_buffers_come_zeroed_and_are_per_thread():
+    import threading
+
+    from sonarsim import workspace
+
+    first = workspace.zeroed("test buffer", (4, 50))
+    first[:] = np.random.default_rng(3).normal(size=first.shape)
+    again = workspace.zeroed("test buffer", (2, 30))  # smaller: the same memory, zeroed
+    assert np.shares_memory(first, again) and not np.any(again) and again.shape == (2, 30)
+    other = {}
+    thread = threading.Thread(
+        target=lambda: other.update(b=workspace.zeroed("test buffer", (2, 30)))
+    )
+    thread.start()
+    thread.join()
+    assert not np.shares_memory(other["b"], again)
+    bigger = workspace.zeroed("test buffer", (10, 50))
+    assert bigger.shape == (10, 50) and not np.any(bigger)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sonarsim import testing as reference
-from sonarsim.detection import demodulate, envelope, envelope_filter, envelope_peaks
+from sonarsim.detection import envelope, envelope_filter, envelope_peaks
 from sonarsim.errors import SonarsimInputError
 
 pytestmark = pytest.mark.kernel
@@ -34,27 +34,6 @@ def test_envelope_and_peak_of_gaussian_bursts_match_the_closed_form(rng):
     # the peak: within one sample of the burst centre (the Gaussian's top is flat to 1e-4)
     assert np.all(np.abs(t[index] - centre) <= 1.0 / FS)
     np.testing.assert_allclose(value, amplitude, rtol=1e-3)
-
-
-def test_demodulated_bursts_are_their_complex_envelopes(rng):
-    """The burst A g(t) cos(w t + phi) has the complex baseband A g(t) e^{i phi} (the analytic
-    signal times e^{-i w t}): at every D-th sample, within the filter's pass-band error, for
-    D = one carrier period and for a D that is not."""
-    start = rng.uniform(0, 1e-3)
-    beams, t, _, amplitude, exact = gaussian_bursts(rng, 9, 5003, start_time=start)
-    phase = np.angle(
-        np.sum(beams * np.exp(-2j * np.pi * F0 * t)[None, :], axis=1)
-    )  # phi by direct summation (the image at 2 w sums to ~exp(-2 (w sigma)^2) of it)
-    for decimation in (10, 7):
-        baseband = demodulate(beams, sample_rate=FS, carrier=F0, start_time=start,
-                              decimation=decimation)  # fmt: skip
-        assert baseband.shape == (9, -(-5003 // decimation))
-        expected = exact[:, ::decimation] * np.exp(1j * phase)[:, None]
-        np.testing.assert_allclose(baseband, expected, atol=1e-3 * amplitude.max())
-        # its modulus is the fused kernel's envelope, to rounding
-        coarse, _, _ = envelope_peaks(beams, sample_rate=FS, carrier=F0, start_time=start,
-                                      decimation=decimation)  # fmt: skip
-        np.testing.assert_allclose(np.abs(baseband), coarse, rtol=1e-12, atol=1e-15)
 
 
 def test_kernel_matches_its_numpy_twin_on_noise(rng):
