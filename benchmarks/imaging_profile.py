@@ -68,7 +68,7 @@ def soundings_of_one_pass(seabed, *, mode, noise, step, angles_deg, rng, extent)
                 start_time=start,
                 detector=detector,
                 halves=halves,
-                phase_smoothing=config.phase_smoothing,
+                phase_smoothing=config.smoothing_samples(rate),
                 noisy=noise > 0,
             )
             x, z = triplets.project(q, VEHICLE_Z)
