@@ -264,7 +264,8 @@ def _complex_halves(left, right, offset, config, acquisition):
 def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     """The complex left/right half beams the detectors receive (complex baseband: as the mode
     makes them, or demodulated from real RF beams), over the window at their rate, the gate's
-    start and that rate (Hz)."""
+    start and that rate (Hz): count the phase detector's smoothing at it,
+    ``config.smoothing_samples(rate)``."""
     scatterers, acquisition = ping_scene(
         scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
