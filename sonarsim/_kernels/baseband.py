@@ -63,6 +63,23 @@ def _phase_taps(taps, decimation, r, j, source, m0, width, target):
     return 1
 
 
+@njit(**STREAMING_JIT_OPTIONS)
+def filtered_chunk(taps, decimation, phase_re, phase_im, m0, width, acc_re, acc_im):
+    """The decimated outputs m0 .. m0 + width - 1 of the filter over the mixed signal cut into
+    phases (``_split_phases``), in acc[:width] (re, im; returned as those views)."""
+    n_taps = taps.shape[0]
+    target_re = acc_re[:width]
+    target_im = acc_im[:width]
+    target_re[:] = 0.0
+    target_im[:] = 0.0
+    for r in range(decimation):
+        j = 0
+        while j * decimation + r < n_taps:
+            _phase_taps(taps, decimation, r, j, phase_re, m0, width, target_re)
+            j += _phase_taps(taps, decimation, r, j, phase_im, m0, width, target_im)
+    return target_re, target_im
+
+
 @njit(parallel=True, **STREAMING_JIT_OPTIONS)
 def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
     """signals (L, N) real, mixer = e^{-i omega t_n} (N,) -> out (L, M) complex128,
@@ -86,15 +103,9 @@ def demodulate(signals, taps, decimation, mixer_re, mixer_im, out):
         acc_im = np.empty(DEMODULATION_CHUNK)
         for m0 in range(0, n_out, DEMODULATION_CHUNK):
             width = min(DEMODULATION_CHUNK, n_out - m0)
-            target_re = acc_re[:width]
-            target_im = acc_im[:width]
-            target_re[:] = 0.0
-            target_im[:] = 0.0
-            for r in range(decimation):
-                j = 0
-                while j * decimation + r < n_taps:
-                    _phase_taps(taps, decimation, r, j, phase_re, m0, width, target_re)
-                    j += _phase_taps(taps, decimation, r, j, phase_im, m0, width, target_im)
+            target_re, target_im = filtered_chunk(
+                taps, decimation, phase_re, phase_im, m0, width, acc_re, acc_im
+            )
             row = out[l, m0 : m0 + width]
             for m in range(width):
                 row[m] = complex(target_re[m], target_im[m])

@@ -191,7 +191,12 @@ def synthesize(receivers, scatterers, recording, out):
     range, the delay and pulse_start (a vectorised loop), then each window by add_pulse. The
     receive leg's absorption is the transmit leg's times exp(-alpha (r_rx - r_tx)), in
     pulse_start's bounded_exp: the caller keeps alpha |r_rx - r_tx| <= 1 (alpha times the
-    element's distance from the source)."""
+    element's distance from the source).
+
+    echoes_baseband.synthesize_baseband has the same chunk loop with its own phase: written
+    out in each kernel, as one helper shared by the two (inlined, taking the chunk's arrays)
+    stopped LLVM from vectorising the loop (RF 74 -> 104 ms, baseband 27 -> 31-65 ms on the
+    paper ping)."""
     element_x, element_z, source_x, source_z = receivers
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording

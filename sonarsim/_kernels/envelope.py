@@ -4,7 +4,7 @@ The envelope of b(t) = A(t) cos(omega t + phi(t)) is |b(t)| = 2 |h * (b e^{-i om
 low-pass FIR of gain 1 that passes the pulse's band and stops the mixing image at 2 omega.
 It is evaluated only every D-th sample (the envelope is band-limited, D samples are a small
 fraction of the pulse) by the polyphase demodulator's pieces (``baseband._split_phases``,
-``_phase_taps``: the mixed beam cut once into its D phases, every tap a multiply-add over
+``filtered_chunk``: the mixed beam cut once into its D phases, every tap a multiply-add over
 contiguous outputs), the coarse maximum is found, and the exact full-rate maximum is taken
 within D samples of it: about (N / D + 2 D) K multiply-adds per beam instead of an FFT pair
 of length N.
@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit, prange
 
 from ._jit import STREAMING_JIT_OPTIONS
-from .baseband import DEMODULATION_CHUNK, _phase_taps, _split_phases
+from .baseband import DEMODULATION_CHUNK, _split_phases, filtered_chunk
 
 
 @njit(**STREAMING_JIT_OPTIONS)
@@ -54,15 +54,9 @@ def envelope_peaks(beams, taps, decimation, mixer_re, mixer_im, envelope, peak_i
         best = 0
         for m0 in range(0, n_coarse, DEMODULATION_CHUNK):
             width = min(DEMODULATION_CHUNK, n_coarse - m0)
-            target_re = acc_re[:width]
-            target_im = acc_im[:width]
-            target_re[:] = 0.0
-            target_im[:] = 0.0
-            for r in range(decimation):
-                j = 0
-                while j * decimation + r < n_taps:
-                    _phase_taps(taps, decimation, r, j, phase_re, m0, width, target_re)
-                    j += _phase_taps(taps, decimation, r, j, phase_im, m0, width, target_im)
+            target_re, target_im = filtered_chunk(
+                taps, decimation, phase_re, phase_im, m0, width, acc_re, acc_im
+            )
             for m in range(width):
                 value = 2.0 * math.sqrt(target_re[m] * target_re[m] + target_im[m] * target_im[m])
                 envelope[a, m0 + m] = value
