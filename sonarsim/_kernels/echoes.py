@@ -1,7 +1,7 @@
 """Time-domain echo synthesis: point scatterers, an ideal point source, a line of receivers.
 
 For element l and scatterer m: tau = (|r_m - source| + |r_m - x_l|) / c, amplitude
-a = gain_m / (r_tx r_rx) * 10^(-alpha (r_tx + r_rx) / 20) (spherical spreading each way and
+a = 10^(-alpha (r_tx + r_rx) / 20) / (r_tx r_rx) (spherical spreading each way and
 absorption), and the element's signal gets Re{a C_m g(t_n - tau) e^{i omega (t_n - tau)}},
 g the Gaussian envelope, at every sample t_n within +-half_span of tau. The delay is exact:
 the analytic pulse is evaluated at t_n - tau, not rounded to a sample.
