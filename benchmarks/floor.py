@@ -1,12 +1,13 @@
 """The machine's floor, and the delay-and-sum kernel as a multiple of it.
 
 Floor: the FLOP/s of a float64 matrix product (numpy's BLAS, all cores) and the GB/s of a
-large copy. The DAS reference problem of the performance issue (40 elements, 20,000 samples
-at 5 MHz, 181 plane-wave beams over +-45 deg) has beams x elements x samples = 144.8 M terms;
-counting 4 flops per term (an interpolated sample: two multiply-adds) at the matrix-product
-rate gives its compute floor; its memory floor is reading the 40 x 20,000 inputs once and
-writing the 181 x 20,000 outputs once. Also measured: cold start (import plus first calls
-with an empty Numba cache) and warm start (a filled cache), each in a fresh interpreter.
+large copy, each the best of its repeats (a floor is the best the machine does). The DAS
+reference problem of the performance issue (40 elements, 20,000 samples at 5 MHz, 181
+plane-wave beams over +-45 deg) has beams x elements x samples = 144.8 M terms; counting 4
+flops per term (an interpolated sample: two multiply-adds) at the matrix-product rate gives
+its compute floor; its memory floor is reading the 40 x 20,000 inputs once and writing the
+181 x 20,000 outputs once. Also measured: cold start (import plus first calls with an empty
+Numba cache) and warm start (a filled cache), each in a fresh interpreter.
 
     python -m benchmarks.floor
 """
@@ -25,7 +26,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from benchmarks._stream_kernel import stream_fma  # noqa: E402
-from benchmarks._timing import median_time  # noqa: E402
+from benchmarks._timing import best_time, median_time  # noqa: E402
 
 START_SCRIPT = """
 import json, time
@@ -74,21 +75,21 @@ def stream_flops(n=1024, repeats=2000, dtype=np.float64):
     # rows n + 24 long: a power-of-two stride would put all 16 streams in the same cache sets
     source = rng.random((threads, 16, n + 24)).astype(dtype)
     coefficients = rng.random(16).astype(dtype)
-    seconds = median_time(lambda: stream_fma(target, source, coefficients, repeats), repeats=5)
+    seconds = best_time(lambda: stream_fma(target, source, coefficients, repeats), repeats=5)
     return threads * repeats * n * 32 / seconds
 
 
 def matmul_flops(n=2048, dtype=np.float64):
     a = np.random.default_rng(0).normal(size=(n, n)).astype(dtype)
     b = np.random.default_rng(1).normal(size=(n, n)).astype(dtype)
-    seconds = median_time(lambda: a @ b, repeats=5)
+    seconds = best_time(lambda: a @ b, repeats=5)
     return 2 * n**3 / seconds
 
 
 def copy_bandwidth(n_bytes=512 * 2**20):
     source = np.ones(n_bytes // 8)
     target = np.empty_like(source)
-    seconds = median_time(lambda: np.copyto(target, source), repeats=5)
+    seconds = best_time(lambda: np.copyto(target, source), repeats=5)
     return 2 * n_bytes / seconds  # read + write
 
 
