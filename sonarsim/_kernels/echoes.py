@@ -130,11 +130,11 @@ window_width = njit(**JIT_OPTIONS)(window_width)
 
 
 @njit(inline="always", **JIT_OPTIONS)
-def pulse_start(tau, log_gain, half_span, start_time, sample_rate, n_samples, inv_two_sigma2, f0):
-    """(first, last, envelope, cos, sin, ratio) of the pulse delayed by ``tau``: the window's
-    first and last sample (clipped to the record; first > last when it misses), the
-    envelope e^{log_gain} g(u0) and the carrier phasor e^{i omega u0} at its first sample
-    (u0 = t_first - tau), and the envelope's ratio per sample exp(-u0 dt / sigma^2).
+def pulse_start(tau, log_gain, half_span, start_time, sample_rate, n_samples, inv_two_sigma2):
+    """(first, last, u0, envelope, ratio) of the pulse delayed by ``tau``: the window's first
+    and last sample (clipped to the record; first > last when it misses), the lag of its
+    first sample u0 = t_first - tau, the envelope e^{log_gain} g(u0) there, and the
+    envelope's ratio per sample exp(-u0 dt / sigma^2).
 
     Then the pulse at the window's j-th sample is the product envelope e^{i omega u0}
     ratio^j K_j e^{i omega j dt} (K_j e^{i omega j dt} from pulse_table): exact, as
@@ -149,13 +149,11 @@ def pulse_start(tau, log_gain, half_span, start_time, sample_rate, n_samples, in
     first = max(math.ceil((tau - half_span - start_time) * sample_rate), 0.0)
     last = min(math.floor((tau + half_span - start_time) * sample_rate), n_samples - 1.0)
     u = start_time + first * dt - tau
-    c, s = carrier_phasor(u * f0)
     return (
         first,
         last,
+        u,
         bounded_exp(log_gain - u * u * inv_two_sigma2),
-        c,
-        s,
         near_exp(-2.0 * u * dt * inv_two_sigma2),
     )
 
@@ -183,20 +181,77 @@ def add_pulse(row, first, last, weight_re, weight_im, ratio, table_re, table_im,
 
 
 @njit(parallel=True, **JIT_OPTIONS)
+def transmit_legs(scatterer_x, scatterer_z, source_x, source_z, absorption_neper):
+    """(r_tx, exp(-2 alpha r_tx) / r_tx) of every scatterer: the transmit leg, shared by the
+    elements (the 2 alpha: the amplitude's absorption is referred to the round trip, the
+    receive leg's difference is pulse_start's log_gain)."""
+    n_scatterers = scatterer_x.shape[0]
+    transmit = np.empty(n_scatterers)
+    transmit_loss = np.empty(n_scatterers)
+    for m in prange(n_scatterers):
+        dx = scatterer_x[m] - source_x
+        dz = scatterer_z[m] - source_z
+        transmit[m] = math.sqrt(dx * dx + dz * dz)
+        transmit_loss[m] = math.exp(-2.0 * absorption_neper * transmit[m]) / transmit[m]
+    return transmit, transmit_loss
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def element_pulses(x, z, scatterers, legs, chunk, size, medium, demodulated, pulses):
+    """The pulses of scatterers chunk .. chunk + size - 1 on the element at (x, z), into
+    ``pulses`` = (first, last, weight_re, weight_im, ratio) arrays: pulse_start's window and
+    ratio, and the weight a C_m e^{i omega u0} (RF: the carrier at the window's first
+    sample) or, ``demodulated``, a C_m e^{-i omega tau} (the complex envelope's phase). A
+    loop with no branch (a select of the phase) and no libm call (vectorised);
+    medium = (sound_speed, absorption_neper, half_span, start_time, sample_rate, n_samples,
+    inv_two_sigma2, f0)."""
+    scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
+    transmit, transmit_loss = legs
+    sound_speed, absorption_neper, half_span, start_time, sample_rate, n_samples, inv2s2, f0 = (
+        medium
+    )
+    first, last, weight_re, weight_im, ratio = pulses
+    for k in range(size):
+        m = chunk + k
+        dx = scatterer_x[m] - x
+        dz = scatterer_z[m] - z
+        r_rx = math.sqrt(dx * dx + dz * dz)
+        tau = (transmit[m] + r_rx) / sound_speed
+        first[k], last[k], u, envelope, ratio[k] = pulse_start(
+            tau, -absorption_neper * (r_rx - transmit[m]), half_span, start_time, sample_rate,
+            n_samples, inv2s2,
+        )  # fmt: skip
+        c, s = carrier_phasor(f0 * (-tau if demodulated else u))
+        amplitude = envelope * transmit_loss[m] / r_rx
+        weight_re[k] = amplitude * (reflectivity_re[m] * c - reflectivity_im[m] * s)
+        weight_im[k] = amplitude * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+
+
+def chunk_buffers():
+    """(first, last, weight_re, weight_im, ratio): scratch of element_pulses."""
+    return (
+        np.empty(SCATTERER_CHUNK),
+        np.empty(SCATTERER_CHUNK),
+        np.empty(SCATTERER_CHUNK),
+        np.empty(SCATTERER_CHUNK),
+        np.empty(SCATTERER_CHUNK),
+    )
+
+
+chunk_buffers = njit(inline="always", **JIT_OPTIONS)(chunk_buffers)
+
+
+@njit(parallel=True, **JIT_OPTIONS)
 def synthesize(receivers, scatterers, recording, out):
     """Element signals (n_elements, n_samples) written into ``out`` (added to it).
 
-    The transmit leg (range, its absorption) is computed once per scatterer. Per element the
-    scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk, the receive
-    range, the delay and pulse_start (a vectorised loop), then each window by add_pulse. The
+    The transmit leg (range, its absorption) is computed once per scatterer (transmit_legs).
+    Per element the scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk,
+    the receive range, the delay, the window and the weight (element_pulses, a vectorised
+    loop shared with echoes_baseband.synthesize_baseband), then each window by add_pulse. The
     receive leg's absorption is the transmit leg's times exp(-alpha (r_rx - r_tx)), in
     pulse_start's bounded_exp: the caller keeps alpha |r_rx - r_tx| <= 1 (alpha times the
-    element's distance from the source).
-
-    echoes_baseband.synthesize_baseband has the same chunk loop with its own phase: written
-    out in each kernel, as one helper shared by the two (inlined, taking the chunk's arrays)
-    stopped LLVM from vectorising the loop (RF 74 -> 104 ms, baseband 27 -> 31-65 ms on the
-    paper ping)."""
+    element's distance from the source)."""
     element_x, element_z, source_x, source_z = receivers
     scatterer_x, scatterer_z, reflectivity_re, reflectivity_im = scatterers
     sound_speed, absorption_db_per_m, omega, sigma, half_span, start_time, sample_rate = recording
@@ -207,41 +262,18 @@ def synthesize(receivers, scatterers, recording, out):
     f0 = omega / (2.0 * math.pi)
     width = window_width(half_span, sample_rate)
     table_re, table_im = pulse_table(omega, sigma, sample_rate, width)
-    transmit = np.empty(n_scatterers)
-    transmit_loss = np.empty(n_scatterers)  # exp(-2 alpha r_tx) / r_tx
-    for m in prange(n_scatterers):
-        dx = scatterer_x[m] - source_x
-        dz = scatterer_z[m] - source_z
-        transmit[m] = math.sqrt(dx * dx + dz * dz)
-        transmit_loss[m] = math.exp(-2.0 * absorption_neper * transmit[m]) / transmit[m]
+    legs = transmit_legs(scatterer_x, scatterer_z, source_x, source_z, absorption_neper)
+    medium = (sound_speed, absorption_neper, half_span, start_time, sample_rate, n_samples,
+              inv_two_sigma2, f0)  # fmt: skip
     for l in prange(n_elements):
         row = out[l]
         powers = np.empty(width)
-        first = np.empty(SCATTERER_CHUNK)
-        last = np.empty(SCATTERER_CHUNK)
-        weight_re = np.empty(SCATTERER_CHUNK)
-        weight_im = np.empty(SCATTERER_CHUNK)
-        ratio = np.empty(SCATTERER_CHUNK)
+        pulses = chunk_buffers()
+        first, last, weight_re, weight_im, ratio = pulses
         for chunk in range(0, n_scatterers, SCATTERER_CHUNK):
             size = min(SCATTERER_CHUNK, n_scatterers - chunk)
-            for k in range(size):  # vectorised: no branch, no libm call
-                m = chunk + k
-                dx_rx = scatterer_x[m] - element_x[l]
-                dz_rx = scatterer_z[m] - element_z
-                r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
-                first[k], last[k], envelope, c, s, ratio[k] = pulse_start(
-                    (transmit[m] + r_rx) / sound_speed,
-                    -absorption_neper * (r_rx - transmit[m]),
-                    half_span,
-                    start_time,
-                    sample_rate,
-                    n_samples,
-                    inv_two_sigma2,
-                    f0,
-                )
-                amplitude = envelope * transmit_loss[m] / r_rx
-                weight_re[k] = amplitude * (reflectivity_re[m] * c - reflectivity_im[m] * s)
-                weight_im[k] = amplitude * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+            element_pulses(element_x[l], element_z, scatterers, legs, chunk, size, medium, False,
+                           pulses)  # fmt: skip
             for k in range(size):
                 add_pulse(row, first[k], last[k], weight_re[k], weight_im[k], ratio[k],
                           table_re, table_im, powers)  # fmt: skip
@@ -278,10 +310,11 @@ def synthesize_beams(beams, centre_offset, scatterers, recording, out):
                 reflectivity_re[m],
                 reflectivity_im[m],
             )
-            first, last, envelope, c, s, ratio = pulse_start(
+            first, last, u, envelope, ratio = pulse_start(
                 2.0 * r / sound_speed, 0.0, half_span, start_time, sample_rate, n_samples,
-                inv_two_sigma2, f0,
+                inv_two_sigma2,
             )  # fmt: skip
+            c, s = carrier_phasor(u * f0)
             add_pulse(out[a], first, last, envelope * (weight_re * c - weight_im * s),
                       envelope * (weight_re * s + weight_im * c), ratio, table_re, table_im,
                       powers)  # fmt: skip

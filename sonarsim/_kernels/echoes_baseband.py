@@ -12,7 +12,14 @@ import numpy as np
 from numba import njit, prange
 
 from ._jit import JIT_OPTIONS
-from .echoes import SCATTERER_CHUNK, pulse_start, pulse_window, window_width
+from .echoes import (
+    SCATTERER_CHUNK,
+    chunk_buffers,
+    element_pulses,
+    pulse_window,
+    transmit_legs,
+    window_width,
+)
 from .vector_math import carrier_phasor, vector_array_factor
 
 
@@ -102,8 +109,8 @@ def synthesize_baseband(receivers, scatterers, recording, out):
 
     The transmit leg (range, its absorption) is computed once per scatterer. Per element, the
     scatterers go in chunks of SCATTERER_CHUNK: first, for the whole chunk, the receive range,
-    the delay, echoes.pulse_start (the window, the envelope's first sample and ratio) and the
-    carrier phasor e^{-i omega tau} (a vectorised loop), then the envelope over each window
+    the delay, the window, the envelope's first sample and ratio and the carrier phasor
+    e^{-i omega tau} (echoes.element_pulses, a vectorised loop), then the envelope over each window
     (about 16 samples at 500 kHz) by the recurrence g(u + dt) = g(u) rho, rho <- rho kappa
     (kappa = exp(-dt^2 / sigma^2)). The receive leg's absorption is the transmit leg's times
     exp(-alpha (r_rx - r_tx)): the caller keeps alpha |r_rx - r_tx| <= 1 (alpha times the
@@ -119,43 +126,17 @@ def synthesize_baseband(receivers, scatterers, recording, out):
     kappa = math.exp(-dt * dt / (sigma * sigma))
     step = math.exp(-dt * dt * inv_two_sigma2)
     cycles_per_second = omega / (2.0 * math.pi)
-    transmit = np.empty(n_scatterers)
-    transmit_loss = np.empty(n_scatterers)  # exp(-2 alpha r_tx) / r_tx
-    for m in prange(n_scatterers):
-        dx = scatterer_x[m] - source_x
-        dz = scatterer_z[m] - source_z
-        transmit[m] = math.sqrt(dx * dx + dz * dz)
-        transmit_loss[m] = math.exp(-2.0 * absorption_neper * transmit[m]) / transmit[m]
+    legs = transmit_legs(scatterer_x, scatterer_z, source_x, source_z, absorption_neper)
+    medium = (sound_speed, absorption_neper, half_span, start_time, sample_rate, n_samples,
+              inv_two_sigma2, cycles_per_second)  # fmt: skip
     for l in prange(n_elements):
         row = out[l]
-        first_sample = np.empty(SCATTERER_CHUNK)
-        last_sample = np.empty(SCATTERER_CHUNK)
-        weight_re = np.empty(SCATTERER_CHUNK)
-        weight_im = np.empty(SCATTERER_CHUNK)
-        ratio = np.empty(SCATTERER_CHUNK)
+        pulses = chunk_buffers()
+        first_sample, last_sample, weight_re, weight_im, ratio = pulses
         for chunk in range(0, n_scatterers, SCATTERER_CHUNK):
             size = min(SCATTERER_CHUNK, n_scatterers - chunk)
-            for k in range(size):  # vectorised: no branch, no libm call
-                m = chunk + k
-                dx_rx = scatterer_x[m] - element_x[l]
-                dz_rx = scatterer_z[m] - element_z
-                r_rx = math.sqrt(dx_rx * dx_rx + dz_rx * dz_rx)
-                tau = (transmit[m] + r_rx) / sound_speed
-                first_sample[k], last_sample[k], envelope, _, _, ratio[k] = pulse_start(
-                    tau,
-                    -absorption_neper * (r_rx - transmit[m]),
-                    half_span,
-                    start_time,
-                    sample_rate,
-                    n_samples,
-                    inv_two_sigma2,
-                    cycles_per_second,
-                )
-                amplitude = envelope * transmit_loss[m] / r_rx
-                c, s = carrier_phasor(tau * cycles_per_second)
-                s = -s  # demodulation: e^{-i omega tau}
-                weight_re[k] = amplitude * (reflectivity_re[m] * c - reflectivity_im[m] * s)
-                weight_im[k] = amplitude * (reflectivity_re[m] * s + reflectivity_im[m] * c)
+            element_pulses(element_x[l], element_z, scatterers, legs, chunk, size, medium, True,
+                           pulses)  # fmt: skip
             for k in range(size):
                 g = 1.0
                 rho = ratio[k] * step  # g(u + dt) / g(u) at the first sample
