@@ -141,12 +141,6 @@ def synthesize_echoes_baseband(
         raise SonarsimInputError(
             f"rf_sample_rate = {rf_sample_rate!r}: must be finite and >= sample_rate (Hz)"
         )
-    reach = np.max(np.abs(acquisition.array.element_x))  # m, element from the source
-    if acquisition.absorption_db_per_m * math.log(10.0) / 20.0 * reach > 1.0:
-        raise SonarsimInputError(
-            f"absorption {acquisition.absorption_db_per_m:g} dB/m over the array's half-length "
-            f"{reach:g} m exceeds 8.7 dB: outside the baseband echo kernel's exact range"
-        )
     out = _synthesized(synthesize_baseband, np.complex128, acquisition, (x, z, c_m), vehicle_x,
                        vehicle_z, start_time, sample_rate, n_samples, tvg)  # fmt: skip
     if noise_level > 0:
@@ -209,6 +203,14 @@ def _checked_synthesis(scatterer_x, scatterer_z, reflectivity, *, vehicle_x, veh
         raise SonarsimInputError("noise_level > 0 needs rng (a numpy.random.Generator)")
     if np.any(z >= vehicle_z):
         raise SonarsimInputError("scatterers must lie below the array (z < vehicle_z)")
+    # both echo kernels take the receive leg's absorption as exp(-alpha (r_rx - r_tx)) in
+    # their multiply-add exp (echoes.pulse_start), exact for alpha |r_rx - r_tx| <= 1
+    reach = np.max(np.abs(acquisition.array.element_x))  # m, element from the source
+    if acquisition.absorption_db_per_m * math.log(10.0) / 20.0 * reach > 1.0:
+        raise SonarsimInputError(
+            f"absorption {acquisition.absorption_db_per_m:g} dB/m over the array's half-length "
+            f"{reach:g} m exceeds 8.7 dB: outside the echo kernels' exact range"
+        )
     return acquisition, x, z, c_m
 
 

@@ -436,16 +436,18 @@ def test_vector_array_factor_is_eq3_sin_ratio_with_its_limits(rng):
         np.testing.assert_allclose(value, expected, rtol=1e-9)
 
 
-def test_baseband_synthesis_refuses_absorption_outside_its_exact_range():
+def test_echo_synthesis_refuses_absorption_outside_its_exact_range():
+    """RF and baseband: both kernels take the receive leg's absorption in pulse_start."""
     from sonarsim.acquisition import Acquisition
     from sonarsim.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition(
         array=sonarsim.LineArray(n_elements=400, spacing=0.01), absorption_db_per_m=5.0
     )  # 2 m either side of the source at 5 dB/m: 10 dB between the legs
-    with pytest.raises(sonarsim.SonarsimInputError, match="absorption 5 dB/m"):
-        synthesize_echoes_baseband(
-            np.array([0.0]), np.array([-10.0]), np.array([1.0 + 0j]), vehicle_x=0.0,
-            vehicle_z=0.0, acquisition=acquisition, start_time=0.0, n_samples=100,
-            noise_level=0.0,
-        )  # fmt: skip
+    for synthesis in (synthesize_echoes_baseband, synthesize_echoes):
+        with pytest.raises(sonarsim.SonarsimInputError, match="absorption 5 dB/m"):
+            synthesis(
+                np.array([0.0]), np.array([-10.0]), np.array([1.0 + 0j]), vehicle_x=0.0,
+                vehicle_z=0.0, acquisition=acquisition, start_time=0.0, n_samples=100,
+                noise_level=0.0,
+            )  # fmt: skip

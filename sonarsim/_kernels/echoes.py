@@ -71,15 +71,6 @@ class Beams(NamedTuple):
 
 
 @njit(**JIT_OPTIONS)
-def pulse_window(tau, half_span, start_time, sample_rate, n_samples):
-    """First and last sample index with |t_n - tau| <= half_span, clipped to the record
-    (first > last when the pulse misses it)."""
-    first = math.ceil((tau - half_span - start_time) * sample_rate)
-    last = math.floor((tau + half_span - start_time) * sample_rate)
-    return max(first, 0), min(last, n_samples - 1)
-
-
-@njit(**JIT_OPTIONS)
 def eq2_weight(
     dx,
     dz,

@@ -16,7 +16,7 @@ from .echoes import (
     SCATTERER_CHUNK,
     chunk_buffers,
     element_pulses,
-    pulse_window,
+    pulse_start,
     transmit_legs,
     window_width,
 )
@@ -63,11 +63,13 @@ def synthesize_beams_baseband(beams, centre_offsets, scatterers, recording, out)
         s = -math.sin(omega * tau)
         amplitude_re[m] = loss * (reflectivity_re[m] * c - reflectivity_im[m] * s)
         amplitude_im[m] = loss * (reflectivity_re[m] * s + reflectivity_im[m] * c)
-        low, high = pulse_window(tau, half_span, start_time, sample_rate, n_samples)
-        first[m] = low
-        count[m] = max(0, high - low + 1)
+        low, high, lag, _, _ = pulse_start(
+            tau, 0.0, half_span, start_time, sample_rate, n_samples, inv_two_sigma2
+        )
+        first[m] = int(low)
+        count[m] = max(0, int(high) - int(low) + 1)
         for j in range(count[m]):
-            u = start_time + (low + j) * dt - tau
+            u = lag + j * dt
             envelope[m, j] = math.exp(-u * u * inv_two_sigma2)
     n_parts = centre_offsets.shape[0]
     for a in prange(n_beams):
