@@ -137,7 +137,7 @@ def plan_lawnmower(domain, sensor, config, initial_positions):
     transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
     density = 1.0 / np.interp(domain.x, profile_x, profile_speed)  # s per m of sweep
     is_open = domain.weights > 0
-    order, ends_index, _ = partition(positions, domain.x, density, is_open, transit)
+    order, ends_index, directions, _ = partition(positions, domain.x, density, is_open, transit)
     starts_index = np.concatenate(([0], ends_index[:-1] + 1))
     starts = np.empty(positions.shape[0])
     ends = np.empty(positions.shape[0])
@@ -146,8 +146,7 @@ def plan_lawnmower(domain, sensor, config, initial_positions):
             starts[vehicle] = ends[vehicle] = positions[vehicle]
             continue
         a, b = domain.x[starts_index[k]], domain.x[ends_index[k]]
-        near_a = abs(positions[vehicle] - a) <= abs(positions[vehicle] - b)
-        starts[vehicle], ends[vehicle] = (a, b) if near_a else (b, a)
+        starts[vehicle], ends[vehicle] = (a, b) if directions[k] > 0 else (b, a)
     return starts, ends, profile_x, profile_speed
 
 

@@ -108,6 +108,7 @@ class FrontController:
         self.held = np.zeros(n_vehicles)  # s a sweep has been held back by a neighbour
         self.makespan = float("nan")  # s, the latest finishing time the last cut predicted
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
+        self.preferred = np.zeros(n_vehicles, dtype=np.int64)  # the last cut's sweep direction
         self._version = object()
         self._dose = None
         self._steps_to_partition = 0
@@ -168,21 +169,26 @@ class FrontController:
         for _ in range(2):
             density = np.where(
                 is_open,
-                np.maximum(expected / self.config.c_star * dose.paced_density(x), 1.0 / self.speed),
+                np.maximum(expected / dose.paced_total * dose.paced_density(x), 1.0 / self.speed),
                 1.0 / self.speed,
             )
-            order, ends, self.makespan = partition(
-                positions[alive], x, density, is_open, self.speed
+            order, ends, directions, self.makespan = partition(
+                positions[alive],
+                x,
+                density,
+                is_open,
+                self.speed,
+                separation=self.config.min_separation,
             )
             starts = np.concatenate(([0], ends[:-1] + 1))
             crossing = np.zeros(x.shape[0])
             for k, vehicle in enumerate(alive[order]):
                 self.sector[vehicle] = (starts[k], ends[k])
+                self.preferred[vehicle] = directions[k]
                 own = open_ground(is_open, self.sector[vehicle])
                 if own.size:
-                    q, lo, hi = positions[vehicle], x[own[0]], x[own[-1]]
-                    goal = lo if q < lo else hi if q > hi else (lo if q - lo < hi - q else hi)
-                    crossing += dose.between(q, goal) / self.speed
+                    goal = x[own[0]] if directions[k] > 0 else x[own[-1]]
+                    crossing += dose.between(positions[vehicle], goal) / self.speed
             expected = need - crossing
 
     def _vehicle_command(self, i, positions, dose, need, is_open):
@@ -201,7 +207,7 @@ class FrontController:
         s = self.direction[i]
         if s != 0 and not self.transit[i]:
             self.leg_end[i] = hi if s > 0 else lo
-        blocked = self.blocked[i]
+        blocked = self.blocked[i] and not (self.transit[i] and self._way_clears(i, positions))
         if blocked and not self.transit[i]:  # a sweep held back at a seam dwells a while
             self.held[i] += self.config.time_step
             blocked = self.held[i] > BLOCKED_WAIT
@@ -228,6 +234,15 @@ class FrontController:
         q = positions[i]
         s = self.direction[i]
         outside = False
+        preferred, self.preferred[i] = self.preferred[i], 0
+        if s == 0 and preferred != 0:  # a fresh leg: the cut's direction, from its start
+            start = lo if preferred > 0 else hi
+            if abs(q - start) <= REACHED:
+                s, transit = preferred, False
+            else:
+                s, transit = (1 if start > q else -1), True
+            self._set_leg(i, q, s, transit, start if transit else (hi if s > 0 else lo))
+            return
         if abs(q - lo) <= REACHED or (q <= lo and lo == hi):
             s, transit = 1, False
         elif abs(q - hi) <= REACHED:
@@ -245,12 +260,27 @@ class FrontController:
             elif self._neighbour_heads_for(i, s, end, positions, is_open):
                 s = -s
             transit = True
-        self.direction[i], self.transit[i], self.blocked[i] = s, transit, False
         if transit:  # outside: to the near end; inside: to the end ahead, then sweep back
-            self.leg_end[i] = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
+            end = (lo if s > 0 else hi) if outside else (lo if s < 0 else hi)
         else:
+            end = hi if s > 0 else lo
+        self._set_leg(i, q, s, transit, end)
+
+    def _set_leg(self, i, q, s, transit, end):
+        self.direction[i], self.transit[i], self.blocked[i] = s, transit, False
+        self.leg_end[i] = end
+        if not transit:
             self.pass_start[i] = q
-            self.leg_end[i] = hi if s > 0 else lo
+
+    def _way_clears(self, i, positions):
+        """Whether the neighbour that holds back vehicle i's crossing is itself crossing away
+        from it (the way clears within a fraction of a second: keep going)."""
+        s = self.direction[i]
+        ahead = np.flatnonzero(self.active & (s * (positions - positions[i]) > 0))
+        if ahead.size == 0:
+            return False
+        j = ahead[np.argmin(np.abs(positions[ahead] - positions[i]))]
+        return bool(self.transit[j] and self.direction[j] == s)
 
     def _neighbour_heads_for(self, i, s, end, positions, is_open):
         """Whether the next vehicle beyond ``end`` (direction s) will start its sweep there: it

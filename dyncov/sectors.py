@@ -1,23 +1,37 @@
-"""Contiguous sectors of least makespan: the line's open work cut among vehicles in the order
-of their positions (used by the coverage-front law, dyncov.front, and the lawnmower,
-dyncov.baselines).
+"""Contiguous sectors of least makespan, and the direction each is swept in: the line's open
+work cut among vehicles in the order of their positions (used by the coverage-front law,
+dyncov.front, and the lawnmower, dyncov.baselines).
 
-A vehicle at q that owns the sector [x_a, x_b] finishes at
-t = (distance from q to the nearer end of the sector's open points) / speed
-+ integral of the time density over those points. The cut that minimises max t over the
-vehicles is found by bisection on a trial time T: the vehicles, from the left, each take the
-longest sector they can finish by T (greedy), and T is feasible when the last one can finish
-the rest.
+A vehicle at q that owns the sector [x_a, x_b] and sweeps it in direction d = +1 (from its
+first open point lo to its last hi) or d = -1 (from hi to lo) finishes at
+
+    t = |q - start_d| / speed + integral of the time density over [lo, hi] + seam costs,
+
+start_{+1} = lo, start_{-1} = hi. Two neighbours that sweep in opposite directions meet at
+their common seam, both at its start (d = -1 then +1: they start back to back) or both at its
+end (+1 then -1): held ``separation`` apart, they leave the positions within separation / 2 of
+the seam unvisited, so each is charged the time of sweeping separation / 2 there,
+separation / 2 * density(seam). Neighbours sweeping the same way pass the seam one after
+the other and are charged nothing.
+
+The cut and the directions that minimise max t over the vehicles are found by bisection on a
+trial time T: for T, a dynamic programme over the vehicles from the left, with state (the
+vehicle's direction, its right neighbour's direction), gives each vehicle the longest sector it
+can finish by T after its left neighbours' best reach; T is feasible when the last vehicle can
+finish the rest. The programme holds four states per vehicle, so every one of the 2^N direction
+assignments is searched in O(N) greedy cuts.
 """
 
 import numpy as np
 
 BISECTION_STEPS = 40
+DIRECTIONS = (1, -1)
 
 
-def sector_costs(start, position, x, cum_time, next_open, prev_open, speed):
-    """Finishing time of a vehicle at ``position`` for every sector [x[start], x[b]],
-    b = start .. M-1 (non-decreasing in b), s."""
+def sector_costs(start, position, x, cum_time, next_open, prev_open, speed, direction):
+    """Finishing time of a vehicle at ``position`` sweeping in ``direction`` (+1 or -1) for
+    every sector [x[start], x[b]], b = start .. M-1 (non-decreasing in b: the time density is
+    at least 1 / speed), s, seam costs not included."""
     b = np.arange(start, x.shape[0])
     lo = next_open[start]
     if lo < 0:
@@ -25,67 +39,101 @@ def sector_costs(start, position, x, cum_time, next_open, prev_open, speed):
     hi = prev_open[b]
     has = hi >= lo
     x_lo, x_hi = x[lo], x[np.maximum(hi, lo)]
-    transit = np.where(
-        position <= x_lo,
-        x_lo - position,
-        np.where(position >= x_hi, position - x_hi, np.minimum(position - x_lo, x_hi - position)),
-    )
+    transit = np.abs(position - x_lo) if direction > 0 else np.abs(position - x_hi)
     work = cum_time[np.maximum(hi, lo)] - cum_time[lo]
     return np.where(has, transit / speed + work, 0.0)
 
 
-def partition(positions, x, time_density, is_open, speed):
-    """Sector ends (index of each vehicle's last point, vehicles in the order of ``positions``
-    sorted) minimising the latest finishing time; see the module docstring, step 2.
+def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
+    """Sector ends and sweep directions minimising the latest finishing time; see the module
+    docstring.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (N,), m
+    x : ndarray, shape (M,), m, increasing
+    time_density : ndarray, shape (M,), s per m of sweep, >= 1 / speed
+    is_open : ndarray, shape (M,), bool, the points that still need work
+    speed : float, m/s, the transit speed
+    separation : float, m, the gap neighbours are held to (0: no seam cost)
 
     Returns
     -------
     order : ndarray, shape (N,), vehicle indices from left to right
     ends : ndarray, shape (N,), int: sector k is points ends[k-1]+1 .. ends[k]
+    directions : ndarray, shape (N,), int, +1 or -1: the direction vehicle order[k] sweeps in
     makespan : float, s
     """
     order = np.argsort(positions, kind="stable")
     m = x.shape[0]
+    n = order.shape[0]
     gaps = np.diff(x)
     cum_time = np.concatenate(
         ([0.0], np.cumsum(0.5 * (time_density[:-1] + time_density[1:]) * gaps))
     )
+    seam_cost = 0.5 * separation * time_density
     index = np.arange(m)
     prev_open = np.maximum.accumulate(np.where(is_open, index, -1))
     following = np.where(is_open, index, m)
     next_open = np.minimum.accumulate(following[::-1])[::-1]
     next_open = np.where(next_open == m, -1, next_open)
 
-    def cut(limit):
-        ends = np.empty(order.shape[0], dtype=np.int64)
-        start = 0
-        for k, vehicle in enumerate(order):
-            if start >= m:  # the vehicles to the left hold every point
-                ends[k:] = m - 1
-                return ends, True
-            cost = sector_costs(start, positions[vehicle], x, cum_time, next_open, prev_open, speed)
-            if k == order.shape[0] - 1:
-                ends[k] = m - 1
-                return ends, cost[-1] <= limit
-            # reach = start - 1: this vehicle takes no point
-            ends[k] = start + int(np.searchsorted(cost, limit, side="right")) - 1
-            start = ends[k] + 1
-        return ends, True
-
-    low, high = 0.0, 0.0
-    for vehicle in order:  # one vehicle doing everything is always feasible
-        high = max(
-            high, sector_costs(0, positions[vehicle], x, cum_time, next_open, prev_open, speed)[-1]
+    def reach(start, k, direction, left_cost, right_turn, limit):
+        """Index of the last point vehicle order[k] can finish by ``limit`` from ``start``
+        (start - 1: none; -2: the last vehicle cannot finish the rest), charged ``left_cost``
+        and, if ``right_turn``, its right seam."""
+        if start >= m:  # the vehicles to the left hold every point
+            return m - 1
+        cost = sector_costs(
+            start, positions[order[k]], x, cum_time, next_open, prev_open, speed, direction
         )
-    high = high + 1e-9
-    best, _ = cut(high)
+        cost = cost + left_cost
+        if right_turn:
+            cost = np.maximum.accumulate(cost + seam_cost[start:])
+        got = start + int(np.searchsorted(cost, limit, side="right")) - 1
+        if k == n - 1:
+            return m - 1 if got == m - 1 else -2
+        return got
+
+    def cut(limit):
+        """(reach, ends, directions) of the best assignment finishing by ``limit``, or None."""
+        # best[(d, e)]: vehicles 0..k with vehicle k sweeping d and vehicle k + 1 sweeping e
+        best = {(0, d): (-1, [], []) for d in DIRECTIONS}
+        for k in range(n):
+            nexts = DIRECTIONS if k < n - 1 else (0,)
+            new = {}
+            for d in DIRECTIONS:
+                for e in nexts:
+                    for p in {key[0] for key in best}:
+                        if (p, d) not in best:
+                            continue
+                        previous = best[(p, d)]
+                        start = previous[0] + 1
+                        left_cost = seam_cost[min(start, m - 1)] if p not in (0, d) else 0.0
+                        right_turn = e not in (0, d)
+                        got = reach(start, k, d, left_cost, right_turn, limit)
+                        if got >= start - 1 and ((d, e) not in new or got > new[(d, e)][0]):
+                            new[(d, e)] = (got, previous[1] + [got], previous[2] + [d])
+            if not new:
+                return None
+            best = new
+        return max(best.values(), key=lambda value: value[0])
+
+    high = 0.0
+    for k in range(n):  # one vehicle doing everything is always feasible
+        cost = sector_costs(0, positions[order[k]], x, cum_time, next_open, prev_open, speed, 1)
+        high = max(high, cost[-1])
+    high += 1e-9 + 2.0 * float(np.max(seam_cost))
+    found = cut(high)
+    low = 0.0
     for _ in range(BISECTION_STEPS):
         mid = 0.5 * (low + high)
-        ends, feasible = cut(mid)
-        if feasible:
-            high, best = mid, ends
+        trial = cut(mid)
+        if trial is not None:
+            high, found = mid, trial
         else:
             low = mid
         if high - low < 1e-3:
             break
-    return order, best, high
+    _, ends, directions = found
+    return order, np.asarray(ends, dtype=np.int64), np.asarray(directions, dtype=np.int64), high
