@@ -10,16 +10,18 @@ first open point lo to its last hi) or d = -1 (from hi to lo) finishes at
 start_{+1} = lo, start_{-1} = hi. Two neighbours that sweep in opposite directions meet at
 their common seam, both at its start (d = -1 then +1: they start back to back) or both at its
 end (+1 then -1): held ``separation`` apart, they leave the positions within separation / 2 of
-the seam unvisited, so each is charged the time of sweeping separation / 2 there,
-separation / 2 * density(seam). Neighbours sweeping the same way pass the seam one after
-the other and are charged nothing.
+the seam unvisited, so each is charged the time of sweeping separation / 2 at its own open
+end of the seam, separation / 2 * density(lo or hi). Neighbours sweeping the same way pass the
+seam one after the other and are charged nothing.
 
 The cut and the directions that minimise max t over the vehicles are found by bisection on a
 trial time T: for T, a dynamic programme over the vehicles from the left, with state (the
 vehicle's direction, its right neighbour's direction), gives each vehicle the longest sector it
 can finish by T after its left neighbours' best reach; T is feasible when the last vehicle can
-finish the rest. The programme holds four states per vehicle, so every one of the 2^N direction
-assignments is searched in O(N) greedy cuts.
+finish the rest. The programme holds four states per vehicle, so the 2^N direction
+assignments are searched in O(N) greedy cuts. The longest reach is not always the best one
+when the seam cost varies along the line; on random small problems the result matched an
+exhaustive search over cuts and directions (tests/test_sectors.py).
 """
 
 import numpy as np
@@ -88,9 +90,11 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
             start, positions[order[k]], x, cum_time, next_open, prev_open, speed, direction
         )
         cost = cost + left_cost
-        if right_turn:
-            cost = np.maximum.accumulate(cost + seam_cost[start:])
-        got = start + int(np.searchsorted(cost, limit, side="right")) - 1
+        if right_turn:  # the seam cost varies with the seam: the last sector that fits
+            fits = np.flatnonzero(cost + seam_cost[np.maximum(prev_open[start:], 0)] <= limit)
+            got = start + (int(fits[-1]) if fits.size else -1)
+        else:
+            got = start + int(np.searchsorted(cost, limit, side="right")) - 1
         if k == n - 1:
             return m - 1 if got == m - 1 else -2
         return got
@@ -109,7 +113,9 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
                             continue
                         previous = best[(p, d)]
                         start = previous[0] + 1
-                        left_cost = seam_cost[min(start, m - 1)] if p not in (0, d) else 0.0
+                        left_cost = 0.0
+                        if p not in (0, d) and start < m and next_open[start] >= 0:
+                            left_cost = seam_cost[next_open[start]]
                         right_turn = e not in (0, d)
                         got = reach(start, k, d, left_cost, right_turn, limit)
                         if got >= start - 1 and ((d, e) not in new or got > new[(d, e)][0]):

@@ -1,0 +1,82 @@
+"""dyncov.sectors: the least-makespan cut and its sweep directions, against brute force."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from dyncov.sectors import partition
+
+
+def finishing_times(positions, x, density, is_open, speed, separation, ends, directions):
+    """Each vehicle's finishing time (vehicles from left to right), written from the module
+    docstring: transit to the sweep's start, the sweep's time over the open points, and
+    separation / 2 of sweep at its own open end of every seam whose two vehicles sweep
+    opposite ways."""
+    starts = [0] + [e + 1 for e in ends[:-1]]
+    times = []
+    for k, (a, b) in enumerate(zip(starts, ends, strict=True)):
+        own = [i for i in range(a, b + 1) if is_open[i]]
+        if not own:
+            times.append(0.0)
+            continue
+        lo, hi = own[0], own[-1]
+        start = x[lo] if directions[k] > 0 else x[hi]
+        work = np.trapezoid(density[lo : hi + 1], x[lo : hi + 1]) if hi > lo else 0.0
+        t = abs(positions[k] - start) / speed + work
+        if k > 0 and directions[k - 1] != directions[k]:
+            t += 0.5 * separation * density[lo]
+        if k < len(ends) - 1 and directions[k + 1] != directions[k]:
+            t += 0.5 * separation * density[hi]
+        times.append(t)
+    return times
+
+
+def brute_force(positions, x, density, is_open, speed, separation):
+    m, n = x.shape[0], positions.shape[0]
+    best = np.inf
+    for cuts in itertools.combinations(range(m - 1), n - 1):
+        ends = list(cuts) + [m - 1]
+        for directions in itertools.product((1, -1), repeat=n):
+            times = finishing_times(
+                positions, x, density, is_open, speed, separation, ends, directions
+            )
+            best = min(best, max(times))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_partition_matches_brute_force_over_cuts_and_directions(seed):
+    rng = np.random.default_rng(seed)
+    m, n, speed, separation = 24, 3, 2.0, rng.uniform(0.0, 0.6)
+    x = np.sort(rng.uniform(0.0, 6.0, m))
+    density = rng.uniform(1.0 / speed, 3.0, m)  # s/m, at least the transit's
+    is_open = rng.random(m) > 0.15
+    is_open[[0, -1]] = True
+    positions = np.sort(rng.uniform(0.0, 6.0, n))
+    expected = brute_force(positions, x, density, is_open, speed, separation)
+    order, ends, directions, makespan = partition(
+        positions, x, density, is_open, speed, separation=separation
+    )
+    assert np.array_equal(order, np.arange(n))
+    assert makespan == pytest.approx(expected, abs=2e-3)
+    achieved = finishing_times(
+        positions, x, density, is_open, speed, separation, list(ends), list(directions)
+    )
+    assert max(achieved) <= makespan + 1e-9
+    assert ends[-1] == m - 1 and np.all(np.diff(ends) >= 0)
+
+
+def test_a_seam_cost_turns_opposite_sweeps_into_a_relay():
+    """Two vehicles at the middle of a uniform line: without a seam cost they sweep outwards
+    from the middle, back to back; a seam cost large enough makes them sweep the same way."""
+    x = np.linspace(0.0, 10.0, 101)
+    density = np.full(x.shape[0], 2.0)
+    is_open = np.ones(x.shape[0], dtype=bool)
+    positions = np.array([4.9, 5.1])
+    _, _, free, free_time = partition(positions, x, density, is_open, 2.0)
+    assert list(free) == [-1, 1]
+    assert free_time == pytest.approx(0.05 + 10.0, abs=2e-3)  # 0.1 m to the middle, 5 m each
+    _, _, relay, relay_time = partition(positions, x, density, is_open, 2.0, separation=20.0)
+    assert relay[0] == relay[1]
+    assert relay_time < free_time + 0.5 * 20.0 * 2.0
