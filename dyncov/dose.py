@@ -151,6 +151,15 @@ class PassDose:
         (the dose of a crossing at speed v is this / v)."""
         return self._span(self.ahead, start, end, slice(None))
 
+    def lobe_maxima(self, values):
+        """For every grid position q_j, the largest of ``values`` (one per domain point) over
+        the main lobe of S(q_j, .) (dyncov.front_geometry.main_lobe)."""
+        if getattr(self, "_lobes", None) is None:
+            from .front_geometry import main_lobe
+
+            self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
+        return np.array([values[first : last + 1].max() for first, last in self._lobes])
+
     def rate_at(self, q):
         """S(q, x) for every domain point at the grid position nearest q, float32."""
         low, frac = self._row(q)

@@ -167,11 +167,10 @@ class FrontController:
         alive = np.flatnonzero(self.active)
         expected = need
         for _ in range(2):
-            density = np.where(
-                is_open,
-                np.maximum(expected / dose.paced_total * dose.paced_density(x), 1.0 / self.speed),
-                1.0 / self.speed,
-            )
+            # a sweep at q goes at the pace over the largest need-to-pass ratio in its lobe
+            ratio = np.where(is_open, expected / dose.paced_total, 0.0)
+            dwell = dose.lobe_maxima(ratio) / dose.pace_speed
+            density = np.maximum(np.interp(x, dose.positions, dwell), 1.0 / self.speed)
             order, ends, directions, self.makespan = partition(
                 positions[alive],
                 x,

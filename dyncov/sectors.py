@@ -22,11 +22,19 @@ finish the rest. The programme holds four states per vehicle, so the 2^N directi
 assignments are searched in O(N) greedy cuts. The longest reach is not always the best one
 when the seam cost varies along the line; on random small problems the result matched an
 exhaustive search over cuts and directions (tests/test_sectors.py).
+
+The least makespan leaves the other vehicles slack, and a greedy cut hands it to the vehicles
+on the left (a vehicle far away may be given ground a neighbour could finish at once). So the
+cut is refined lexicographically: the vehicles whose finishing time cannot drop below the
+makespan are fixed at it, the least common limit of the others is found by bisection in turn,
+and so on until every vehicle is fixed (at most N rounds).
 """
 
 import numpy as np
 
 BISECTION_STEPS = 40
+TOLERANCE = 1e-3
+"""s: the bisections stop when their bracket is this narrow."""
 DIRECTIONS = (1, -1)
 
 
@@ -46,7 +54,7 @@ def sector_costs(start, position, x, cum_time, next_open, prev_open, speed, dire
     return np.where(has, transit / speed + work, 0.0)
 
 
-def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
+def partition(positions, x, time_density, is_open, speed, *, separation=0.0, refine=True):
     """Sector ends and sweep directions minimising the latest finishing time; see the module
     docstring.
 
@@ -58,6 +66,8 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
     is_open : ndarray, shape (M,), bool, the points that still need work
     speed : float, m/s, the transit speed
     separation : float, m, the gap neighbours are held to (0: no seam cost)
+    refine : bool, after the least makespan, lower the other vehicles' finishing times in turn
+        (lexicographic min-max), so that no vehicle takes work a nearer one could finish sooner
 
     Returns
     -------
@@ -99,8 +109,9 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
             return m - 1 if got == m - 1 else -2
         return got
 
-    def cut(limit):
-        """(reach, ends, directions) of the best assignment finishing by ``limit``, or None."""
+    def cut(limits):
+        """(reach, ends, directions) of the best assignment in which vehicle order[k] finishes
+        by limits[k], or None."""
         # best[(d, e)]: vehicles 0..k with vehicle k sweeping d and vehicle k + 1 sweeping e
         best = {(0, d): (-1, [], []) for d in DIRECTIONS}
         for k in range(n):
@@ -117,7 +128,7 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
                         if p not in (0, d) and start < m and next_open[start] >= 0:
                             left_cost = seam_cost[next_open[start]]
                         right_turn = e not in (0, d)
-                        got = reach(start, k, d, left_cost, right_turn, limit)
+                        got = reach(start, k, d, left_cost, right_turn, limits[k])
                         if got >= start - 1 and ((d, e) not in new or got > new[(d, e)][0]):
                             new[(d, e)] = (got, previous[1] + [got], previous[2] + [d])
             if not new:
@@ -130,16 +141,32 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0):
         cost = sector_costs(0, positions[order[k]], x, cum_time, next_open, prev_open, speed, 1)
         high = max(high, cost[-1])
     high += 1e-9 + 2.0 * float(np.max(seam_cost))
-    found = cut(high)
-    low = 0.0
-    for _ in range(BISECTION_STEPS):
-        mid = 0.5 * (low + high)
-        trial = cut(mid)
-        if trial is not None:
-            high, found = mid, trial
-        else:
-            low = mid
-        if high - low < 1e-3:
+    vehicles = np.arange(n)
+    limits = np.full(n, high)
+    fixed = np.zeros(n, dtype=bool)
+    found = cut(limits)
+    makespan = None
+    for _ in range(n if refine else 1):
+        # the least common limit of the vehicles not yet fixed
+        low, high = 0.0, float(np.max(limits[~fixed]))
+        for _ in range(BISECTION_STEPS):
+            mid = 0.5 * (low + high)
+            trial = cut(np.where(fixed, limits, mid))
+            if trial is not None:
+                high, found = mid, trial
+            else:
+                low = mid
+            if high - low < TOLERANCE:
+                break
+        limits[~fixed] = high
+        makespan = high if makespan is None else makespan
+        # the vehicles that cannot finish sooner are fixed at it
+        free = np.flatnonzero(~fixed)
+        binding = [
+            k for k in free if cut(np.where(vehicles == k, high - 2 * TOLERANCE, limits)) is None
+        ]
+        fixed[binding or free] = True
+        if fixed.all():
             break
     _, ends, directions = found
-    return order, np.asarray(ends, dtype=np.int64), np.asarray(directions, dtype=np.int64), high
+    return order, np.asarray(ends, dtype=np.int64), np.asarray(directions, dtype=np.int64), makespan

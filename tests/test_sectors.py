@@ -80,3 +80,30 @@ def test_a_seam_cost_turns_opposite_sweeps_into_a_relay():
     _, _, relay, relay_time = partition(positions, x, density, is_open, 2.0, separation=20.0)
     assert relay[0] == relay[1]
     assert relay_time < free_time + 0.5 * 20.0 * 2.0
+
+
+def test_refinement_gives_slack_ground_to_the_vehicle_that_finishes_it_soonest():
+    """The makespan is set by a vehicle too far away for the others to help (10 s of work at
+    its feet); of two vehicles near the other end, the one at the end must take the end's open
+    points (the greedy cut alone hands them to its left neighbour, 0.6 m away)."""
+    x = np.round(np.linspace(0.0, 50.0, 5001), 6)
+    density = np.full(x.shape[0], 0.5)  # s/m: crossing at 2 m/s
+    is_open = np.zeros(x.shape[0], dtype=bool)
+    for low, high, dwell in ((0.0, 0.4, 25.0), (48.94, 49.23, 2.0), (49.99, 50.0, 2.0)):
+        inside = (x >= low) & (x <= high)
+        is_open |= inside
+        density[inside] = dwell
+    positions = np.array([0.0, 49.41, 50.0])
+    args = (positions, x, density, is_open, 2.0)
+    _, greedy_ends, _, greedy_time = partition(*args, refine=False)
+    _, ends, directions, makespan = partition(*args)
+    assert makespan == pytest.approx(greedy_time)
+    end_points = np.flatnonzero(x >= 49.99)
+    assert greedy_ends[1] >= end_points[-1]  # the greedy cut: the middle vehicle takes them
+    assert ends[1] < end_points[0]  # refined: the vehicle at the end does
+    times = finishing_times(positions, x, density, is_open, 2.0, 0.0, list(ends), list(directions))
+    greedy = finishing_times(positions, x, density, is_open, 2.0, 0.0, list(greedy_ends), [1, 1, 1])
+    assert max(times) == pytest.approx(times[0]) == pytest.approx(10.0, abs=2e-3)
+    assert sorted(times, reverse=True) <= sorted(greedy, reverse=True)
+    # the two near the end share its work: the later of them is done well before the greedy's
+    assert max(times[1:]) < max(greedy[1:]) - 0.1
