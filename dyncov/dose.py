@@ -25,6 +25,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from .errors import DyncovInputError
+from .front_geometry import main_lobe
 
 CHUNK = 256
 """Vehicle positions evaluated per sensor call (bounds memory)."""
@@ -95,6 +96,7 @@ class PassDose:
         self.ahead = self._to_line_end(rate)
         self.total = self.ahead[0].copy()
         self.rate = rate.astype(np.float32)
+        self._lobes = None  # (J, 2) first and last index of each position's main lobe
 
     def _to_line_end(self, integrand):
         """Trapezoid integral over q from q_j to the line's end of ``integrand`` (J, M) on the
@@ -138,10 +140,6 @@ class PassDose:
         trapezoid rule gives it."""
         return 1.0 / np.interp(q, self.positions, 1.0 / self.pace_speed)
 
-    def paced_density(self, x):
-        """1 / v_p at the points x, s/m (a pass's time per metre at the pace)."""
-        return 1.0 / np.interp(x, self.positions, self.pace_speed)
-
     def paced_between(self, start, end, columns):
         """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P."""
         return self._span(self.paced_ahead, start, end, columns)
@@ -154,9 +152,7 @@ class PassDose:
     def lobe_maxima(self, values):
         """For every grid position q_j, the largest of ``values`` (one per domain point) over
         the main lobe of S(q_j, .) (dyncov.front_geometry.main_lobe)."""
-        if getattr(self, "_lobes", None) is None:
-            from .front_geometry import main_lobe
-
+        if self._lobes is None:
             self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
         return np.array([values[first : last + 1].max() for first, last in self._lobes])
 

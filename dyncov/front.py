@@ -8,25 +8,32 @@ sectors and legs below are recomputed from them).
    B_+(q, x) = integral from q to line_end of S(q', x) / v_p(q') dq'. A pass at the pace over
    the positions a..b gives x the dose B(a..b; x) = |B_+(a, x) - B_+(b, x)|; a pass at
    v_p / alpha gives alpha times that. B_full(x) = B(line_start..line_end; x).
-2. Sectors. Point x needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*); sweeping it
-   costs tau(x) = max(d / C* / v_p(x), 1 / u_max) s per metre. The line is cut into
-   contiguous sectors, one per vehicle in the order of their positions, so that the latest
-   finishing time max_i t_i is least, t_i = (distance from q_i to the nearer end of its
-   sector's open points) / u_max + integral of tau over them (greedy cut for a trial time,
-   bisection on it). The cut is made twice, the second time with d less the dose the first
-   cut's crossings at u_max will deliver on the way; it is recomputed when a vehicle fails
-   and, no sooner than ``partition_interval`` after the last cut, as soon as some vehicle's
-   sector has no open point left (a cut while every vehicle is still busy only moves the
-   seams under passes that are half done).
-3. Legs, over the open points [lo, hi] of the sector. From outside, cross at u_max to the
-   near end; from an end, sweep across; from inside, cross at u_max to the nearer end, then
-   sweep back (the other end if a vehicle is in the way, or if the next vehicle beyond will
-   start its own sweep there: it is already crossing towards that end, or it is inside its
-   open ground, nearer to that end and has it as its nearer end; two sweeps starting back to
-   back leave the ground between them short). A crossing held back by a neighbour ends where
-   it is. A sweep ends at the end of the open ground; a sweep held back by a neighbour (two
-   sweeps meeting at a seam) goes on dwelling there for up to BLOCKED_WAIT s, delivering to the
-   seam's points, before it ends.
+2. Sectors. Point x needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*). A sweep
+   at q goes at the pace times the largest need-to-pass ratio d / B_full over the open points
+   of its main lobe (step 4), so sweeping position q costs
+   tau(q) = max(max_{x in lobe(q)} d(x) / B_full(x) / v_p(q), 1 / u_max) s per metre. The
+   line is cut into contiguous sectors, one per vehicle in the order of their positions, each
+   with a sweep direction, so that the latest finishing time max_i t_i is least,
+   t_i = (distance from q_i to its sweep's start) / u_max + integral of tau over the sector's
+   open points + seam costs (dyncov.sectors: neighbours sweeping opposite ways cannot both
+   visit their seam, min_separation apart, and are charged for it; a dynamic programme over
+   the directions inside a bisection on the time, refined so that slack ground goes to the
+   vehicle that finishes it soonest). The cut is made twice, the second time with d less the
+   dose the first cut's crossings at u_max will deliver on the way; it is recomputed when a
+   vehicle fails and, no sooner than ``partition_interval`` after the last cut, as soon as
+   some vehicle's sector has no open point left (a cut while every vehicle is still busy only
+   moves the seams under passes that are half done).
+3. Legs, over the open points [lo, hi] of the sector. A vehicle without a leg after a cut
+   crosses at u_max to its sweep's start (lo or hi, as the cut chose) and sweeps from there.
+   Later legs: from outside, cross at u_max to the near end; from an end, sweep across; from
+   inside, cross at u_max to the nearer end, then sweep back (the other end if a vehicle is in
+   the way, or if the next vehicle beyond will start its own sweep there: it is already
+   crossing towards that end, or it is inside its open ground, nearer to that end and has it
+   as its nearer end; two sweeps starting back to back leave the ground between them short).
+   A crossing held back by a neighbour ends where it is, unless that neighbour is itself
+   crossing away. A sweep ends at the end of the open ground; a sweep held back by a neighbour
+   (two sweeps meeting at a seam) goes on dwelling there for up to BLOCKED_WAIT s, delivering
+   to the seam's points, before it ends.
 4. Speed of a sweep that began at a and ends at e, at q:
 
        v_i = min(u_max, v_p(q) / alpha_i),

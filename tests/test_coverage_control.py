@@ -239,13 +239,32 @@ def test_pass_dose_table_matches_an_independent_quadrature():
     assert np.median(dose.paced_total[domain.weights > 0]) == pytest.approx(6000.0, rel=1e-3)
 
 
+def test_lobe_maxima_span_the_first_nulls_of_the_geometry():
+    """PassDose.lobe_maxima of x itself is the far edge of each position's main lobe: on the
+    V's right flank (z_b = 2.5 x, line at 30 m) the point seen at the first null,
+    (x - q) = tan(beta_null) (30 - 2.5 x), sin(beta_null) = lambda / (Ns d)."""
+    from dyncov.dose import PassDose
+
+    scenario = sonarsim.load_scenario()
+    domain, sensor = scenario.domain(), scenario.coverage_sensor()
+    config = scenario.controller_config()
+    dose = PassDose(domain, sensor, config.line_start, config.line_end)
+    far_edge = dose.lobe_maxima(domain.x)
+    slope = np.tan(np.arcsin(WAVELENGTH / (NS * SPACING)))
+    for q in np.random.default_rng(5).uniform(1.0, 8.0, 6):
+        j = int(np.argmin(np.abs(dose.positions - q)))
+        q = dose.positions[j]
+        expected = (q + 30.0 * slope) / (1.0 + 2.5 * slope)
+        assert far_edge[j] == pytest.approx(expected, abs=0.015)
+
+
 @pytest.mark.parametrize(("n_vehicles", "seed"), [(4, 2), (8, 0)])
 def test_front_law_is_near_the_dwell_time_limit(n_vehicles, seed):
-    """N = 4 (seed 2) measured 1.06x and N = 8 (seed 0) 1.11x the LP limit; the law must stay
-    within 1.1x / 1.15x, cover the true seabed (recomputed) and keep the vehicles apart."""
+    """N = 4 (seed 2) measured 1.046x and N = 8 (seed 0) 1.065x the LP limit; the law must stay
+    within 1.07x / 1.1x, cover the true seabed (recomputed) and keep the vehicles apart."""
     result = sonarsim.run_mission(paper(n_vehicles, law="front"), seed=seed)
     assert result.time_to_cover is not None
-    bound = 1.1 if n_vehicles == 4 else 1.15
+    bound = 1.07 if n_vehicles == 4 else 1.1
     assert result.time_to_cover <= bound * result.time_lower_bound
     assert recomputed_coverage(result).min() >= 6000.0
     assert result.min_separation >= 0.1
