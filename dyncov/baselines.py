@@ -13,8 +13,8 @@ Lawnmower (depth-matched, planned at t = 0). The line is cut into contiguous sec
 same least-makespan partition as the coverage-front law (dyncov.front: equal work, transit
 from the initial positions included, sweep directions chosen with the cut); each vehicle
 transits at full speed to its sweep's start and sweeps the sector once to the other end at
-the planned speed v(q), the speed profile
-at which a single pass over the whole line gives every point at least C*: starting from
+the planned speed v(q), the speed profile at which a single pass over the whole line gives
+every point at least C*: starting from
 v = D(q) / C* (D the dose of one pass per unit inverse speed, dyncov.dose), v(q) is corrected
 by P(q) / C* a few times and finally scaled so that min P = C* (by quadrature on the grid).
 """
