@@ -1,0 +1,139 @@
+"""The planar vehicle's sensor for coverage: a Mills cross (MODEL.md §6).
+
+The paper's 40-element array receives across track and a line projector transmits along
+track, so one ping insonifies a thin across-track strip and the receive beams resolve it:
+the coverage rate of vehicle i at seabed point p is
+
+    R_i(p) = BP_rx(beta)^2 * (BP_tx(alpha) / N_tx)^2,   |beta| <= beta_max (the swath),
+
+beta the arrival angle from the receive array's broadside plane (across track), alpha the
+angle from the across-track vertical plane (along track), each pattern by eq. 3. Under the
+track, across it (alpha = 0), R is the 1-D rate BP_rx^2; along it (beta = 0) with N_tx = N_rx
+at the same pitch, BP_tx^2. Kernel: sonarsim/_kernels/mills_cross.py.
+"""
+
+import math
+
+import numpy as np
+
+from ._kernels.mills_cross import mills_cross_rate
+from .array import LineArray
+from .errors import SonarsimInputError
+
+
+class MillsCrossSensor:
+    """Coverage rate R of a Mills-cross vehicle on the plane z = line_height.
+
+    Units: R in 1/s like the 1-D sensor (sonarsim.sensor.BeamPatternSensor); its peak is
+    N_rx^2, on the beam axis of both arrays.
+
+    Parameters
+    ----------
+    receive : LineArray, across track (default: the paper's 40 elements at lambda/2)
+    transmit : LineArray, along track (default: 40 elements at lambda/2)
+    line_height : float, m, z of the vehicles' plane
+    swath_deg : float, (0, 90] deg, beta_max: no coverage beyond the fan's edge
+    steering_angle_deg : float, deg, the receive beam's steering theta (0: broadside)
+    """
+
+    def __init__(
+        self,
+        *,
+        line_height,
+        receive=None,
+        transmit=None,
+        swath_deg=60.0,
+        steering_angle_deg=0.0,
+    ):
+        receive = LineArray() if receive is None else receive
+        transmit = LineArray() if transmit is None else transmit
+        for name, array in (("receive", receive), ("transmit", transmit)):
+            if not isinstance(array, LineArray):
+                raise SonarsimInputError(f"{name} must be a LineArray, got {type(array).__name__}")
+        if not math.isfinite(line_height):
+            raise SonarsimInputError(f"line_height = {line_height!r}: must be finite (m)")
+        if not (math.isfinite(swath_deg) and 0.0 < swath_deg <= 90.0):
+            raise SonarsimInputError(f"swath_deg = {swath_deg!r}: must be in (0, 90] degrees")
+        if not (math.isfinite(steering_angle_deg) and abs(steering_angle_deg) < 90.0):
+            raise SonarsimInputError(
+                f"steering_angle_deg = {steering_angle_deg!r}: must be in (-90, 90) degrees"
+            )
+        self.receive = receive
+        self.transmit = transmit
+        self.line_height = float(line_height)
+        self.swath = math.radians(swath_deg)
+        self.steering_angle = math.radians(steering_angle_deg)
+        self.peak_rate = float(receive.n_elements) ** 2
+
+    def evaluate(self, vehicle_xy, heading, point_xyz, *, out_rate, out_gradient):
+        """Write R_ij and its gradient with respect to vehicle i's position (heading held).
+
+        Parameters
+        ----------
+        vehicle_xy : ndarray, shape (N, 2), m
+        heading : ndarray, shape (N,), rad, psi from the x axis towards y
+        point_xyz : ndarray, shape (M, 3), m, seabed points below the plane
+        out_rate : ndarray, shape (N, M), float64, written: R (1/s)
+        out_gradient : ndarray, shape (N, M, 2), float64, written: dR/dq_x, dR/dq_y (1/s/m)
+        """
+        vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
+        heading = _finite("heading", heading, (vehicle_xy.shape[0],))
+        point_xyz = _finite("point_xyz", point_xyz, (None, 3))
+        if np.any(point_xyz[:, 2] >= self.line_height):
+            raise SonarsimInputError(
+                f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
+            )
+        shape = (vehicle_xy.shape[0], point_xyz.shape[0])
+        for name, out, expected in (
+            ("out_rate", out_rate, shape),
+            ("out_gradient", out_gradient, shape + (2,)),
+        ):
+            if (
+                not isinstance(out, np.ndarray)
+                or out.shape != expected
+                or out.dtype != np.float64
+                or not out.flags.c_contiguous
+                or not out.flags.writeable
+            ):
+                raise SonarsimInputError(
+                    f"{name} must be a writeable C-contiguous float64 array of shape "
+                    f"{expected}, got {getattr(out, 'dtype', type(out).__name__)} "
+                    f"{getattr(out, 'shape', '')}"
+                )
+        mills_cross_rate(
+            vehicle_xy,
+            heading,
+            self.line_height,
+            point_xyz,
+            math.sin(self.steering_angle),
+            self.receive.half_phase,
+            self.receive.n_elements,
+            self.transmit.half_phase,
+            self.transmit.n_elements,
+            math.sin(self.swath),
+            out_rate,
+            out_gradient,
+        )
+
+    def rate(self, vehicle_xy, heading, point_xyz):
+        """(R, dR/dq) as new arrays, shapes (N, M) and (N, M, 2); see evaluate."""
+        n = np.shape(vehicle_xy)[0] if np.ndim(vehicle_xy) == 2 else 0
+        m = np.shape(point_xyz)[0] if np.ndim(point_xyz) == 2 else 0
+        out_rate = np.empty((n, m))
+        out_gradient = np.empty((n, m, 2))
+        self.evaluate(vehicle_xy, heading, point_xyz, out_rate=out_rate, out_gradient=out_gradient)
+        return out_rate, out_gradient
+
+
+def _finite(name, values, shape):
+    """``values`` as a C-contiguous float64 array of ``shape`` (None: any length), finite."""
+    array = np.ascontiguousarray(values, dtype=np.float64)
+    if array.ndim != len(shape) or any(
+        want is not None and got != want for got, want in zip(array.shape, shape, strict=True)
+    ):
+        parts = ["n" if want is None else str(want) for want in shape]
+        wanted = "(" + ", ".join(parts) + ("," if len(parts) == 1 else "") + ")"
+        raise SonarsimInputError(f"{name} must have shape {wanted}, got {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise SonarsimInputError(f"{name} contains NaN or infinite values")
+    return array
