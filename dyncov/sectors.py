@@ -90,16 +90,19 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
     next_open = np.minimum.accumulate(following[::-1])[::-1]
     next_open = np.where(next_open == m, -1, next_open)
 
-    def reach(start, k, direction, left_cost, right_turn, limit):
+    def reach(start, k, direction, left_cost, right_turn, limit, costs):
         """Index of the last point vehicle order[k] can finish by ``limit`` from ``start``
         (start - 1: none; -2: the last vehicle cannot finish the rest), charged ``left_cost``
-        and, if ``right_turn``, its right seam."""
+        and, if ``right_turn``, its right seam; ``costs`` caches sector_costs by
+        (start, k, direction) within one cut."""
         if start >= m:  # the vehicles to the left hold every point
             return m - 1
-        cost = sector_costs(
-            start, positions[order[k]], x, cum_time, next_open, prev_open, speed, direction
-        )
-        cost = cost + left_cost
+        key = (start, k, direction)
+        if key not in costs:
+            costs[key] = sector_costs(
+                start, positions[order[k]], x, cum_time, next_open, prev_open, speed, direction
+            )
+        cost = costs[key] + left_cost
         if right_turn:  # the seam cost varies with the seam: the last sector that fits
             fits = np.flatnonzero(cost + seam_cost[np.maximum(prev_open[start:], 0)] <= limit)
             got = start + (int(fits[-1]) if fits.size else -1)
@@ -114,6 +117,7 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
         by limits[k], or None."""
         # best[(d, e)]: vehicles 0..k with vehicle k sweeping d and vehicle k + 1 sweeping e
         best = {(0, d): (-1, [], []) for d in DIRECTIONS}
+        costs = {}
         for k in range(n):
             nexts = DIRECTIONS if k < n - 1 else (0,)
             new = {}
@@ -128,7 +132,7 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
                         if p not in (0, d) and start < m and next_open[start] >= 0:
                             left_cost = seam_cost[next_open[start]]
                         right_turn = e not in (0, d)
-                        got = reach(start, k, d, left_cost, right_turn, limits[k])
+                        got = reach(start, k, d, left_cost, right_turn, limits[k], costs)
                         if got >= start - 1 and ((d, e) not in new or got > new[(d, e)][0]):
                             new[(d, e)] = (got, previous[1] + [got], previous[2] + [d])
             if not new:
