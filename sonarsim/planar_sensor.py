@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from ._kernels.mills_cross import mills_cross_rate
+from ._kernels.mills_cross import mills_cross_dose, mills_cross_rate
 from .array import LineArray
 from .errors import SonarsimInputError
 
@@ -78,11 +78,7 @@ class MillsCrossSensor:
         """
         vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
         heading = _finite("heading", heading, (vehicle_xy.shape[0],))
-        point_xyz = _finite("point_xyz", point_xyz, (None, 3))
-        if np.any(point_xyz[:, 2] >= self.line_height):
-            raise SonarsimInputError(
-                f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
-            )
+        point_xyz = self._points(point_xyz)
         shape = (vehicle_xy.shape[0], point_xyz.shape[0])
         for name, out, expected in (
             ("out_rate", out_rate, shape),
@@ -105,12 +101,7 @@ class MillsCrossSensor:
             heading,
             self.line_height,
             point_xyz,
-            math.sin(self.steering_angle),
-            self.receive.half_phase,
-            self.receive.n_elements,
-            self.transmit.half_phase,
-            self.transmit.n_elements,
-            math.sin(self.swath),
+            *self._kernel_constants(),
             out_rate,
             out_gradient,
         )
@@ -123,6 +114,74 @@ class MillsCrossSensor:
         out_gradient = np.empty((n, m, 2))
         self.evaluate(vehicle_xy, heading, point_xyz, out_rate=out_rate, out_gradient=out_gradient)
         return out_rate, out_gradient
+
+    def track_coverage(self, track_xy, track_heading, time_step, point_xyz):
+        """P at the points after recorded tracks: dt * sum over steps k and vehicles i of
+        R(q_i(k dt), psi_i(k dt); p), the controllers' forward-Euler sum (dyncov.run_fleet).
+
+        Parameters
+        ----------
+        track_xy : ndarray, shape (K, N, 2), m, positions at steps 0 .. K-1
+        track_heading : ndarray, shape (K, N), rad (see headings_from_track)
+        time_step : float, s
+        point_xyz : ndarray, shape (M, 3), m, below the plane
+
+        Returns
+        -------
+        ndarray, shape (M,): coverage in the units of R times s
+        """
+        track_xy = _finite("track_xy", track_xy, (None, None, 2))
+        track_heading = _finite("track_heading", track_heading, track_xy.shape[:2])
+        point_xyz = self._points(point_xyz)
+        if not (math.isfinite(time_step) and time_step > 0):
+            raise SonarsimInputError(f"time_step = {time_step!r}: must be > 0 s")
+        coverage = np.zeros(point_xyz.shape[0])
+        mills_cross_dose(
+            track_xy,
+            track_heading,
+            float(time_step),
+            self.line_height,
+            point_xyz,
+            *self._kernel_constants(),
+            coverage,
+        )
+        return coverage
+
+    def _points(self, point_xyz):
+        point_xyz = _finite("point_xyz", point_xyz, (None, 3))
+        if np.any(point_xyz[:, 2] >= self.line_height):
+            raise SonarsimInputError(
+                f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
+            )
+        return point_xyz
+
+    def _kernel_constants(self):
+        return (
+            math.sin(self.steering_angle),
+            self.receive.half_phase,
+            self.receive.n_elements,
+            self.transmit.half_phase,
+            self.transmit.n_elements,
+            math.sin(self.swath),
+        )
+
+
+def headings_from_track(track_xy, initial_heading):
+    """psi at every step of a track (K, N, 2): the direction of the step to the next position
+    (MODEL.md §6: the heading follows the velocity), kept where a vehicle does not move and at
+    the last step; ``initial_heading`` (N,) rad before any motion."""
+    track_xy = _finite("track_xy", track_xy, (None, None, 2))
+    heading = np.array(
+        _finite("initial_heading", initial_heading, (track_xy.shape[1],)), dtype=np.float64
+    )
+    out = np.empty(track_xy.shape[:2])
+    step = np.diff(track_xy, axis=0)
+    for k in range(track_xy.shape[0]):
+        if k < step.shape[0]:
+            moving = np.hypot(step[k, :, 0], step[k, :, 1]) > 0
+            heading[moving] = np.arctan2(step[k, moving, 1], step[k, moving, 0])
+        out[k] = heading
+    return out
 
 
 def _finite(name, values, shape):

@@ -21,6 +21,37 @@ from ._jit import JIT_OPTIONS
 from .beam_pattern import array_factor
 
 
+@njit(inline="always", **JIT_OPTIONS)
+def _pair(
+    rx, ry, rz, c, s, sin_theta, receive_half_phase, receive_elements, transmit_half_phase,
+    transmit_elements, sin_swath,
+):  # fmt: skip
+    """(R, dR/dq_x, dR/dq_y) for the offset r = p - q and heading (cos psi, sin psi) = (c, s)."""
+    rho = math.sqrt(rx * rx + ry * ry + rz * rz)
+    sin_beta = (-s * rx + c * ry) / rho
+    if abs(sin_beta) > sin_swath:
+        return 0.0, 0.0, 0.0
+    sin_alpha = (c * rx + s * ry) / rho
+    receive, dreceive = array_factor(receive_half_phase * (sin_beta - sin_theta), receive_elements)
+    transmit, dtransmit = array_factor(transmit_half_phase * sin_alpha, transmit_elements)
+    transmit /= transmit_elements
+    dtransmit /= transmit_elements
+    rate = receive * receive * transmit * transmit
+    # dR/d(sin beta) and dR/d(sin alpha)
+    by_beta = 2.0 * receive * dreceive * receive_half_phase * transmit * transmit
+    by_alpha = 2.0 * receive * receive * transmit * dtransmit * transmit_half_phase
+    # dR/dr through both direction cosines; dR/dq = -dR/dr
+    dbeta_x = (-s - sin_beta * rx / rho) / rho
+    dbeta_y = (c - sin_beta * ry / rho) / rho
+    dalpha_x = (c - sin_alpha * rx / rho) / rho
+    dalpha_y = (s - sin_alpha * ry / rho) / rho
+    return (
+        rate,
+        -(by_beta * dbeta_x + by_alpha * dalpha_x),
+        -(by_beta * dbeta_y + by_alpha * dalpha_y),
+    )
+
+
 @njit(parallel=True, **JIT_OPTIONS)
 def mills_cross_rate(
     vehicle_xy,
@@ -41,33 +72,57 @@ def mills_cross_rate(
     for ij in prange(vehicle_xy.shape[0] * n_points):
         i = ij // n_points
         j = ij - i * n_points
-        rx = point_xyz[j, 0] - vehicle_xy[i, 0]
-        ry = point_xyz[j, 1] - vehicle_xy[i, 1]
-        rz = point_xyz[j, 2] - line_height
-        rho = math.sqrt(rx * rx + ry * ry + rz * rz)
-        c = math.cos(heading[i])
-        s = math.sin(heading[i])
-        sin_beta = (-s * rx + c * ry) / rho
-        if abs(sin_beta) > sin_swath:
-            out_rate[i, j] = 0.0
-            out_gradient[i, j, 0] = 0.0
-            out_gradient[i, j, 1] = 0.0
-            continue
-        sin_alpha = (c * rx + s * ry) / rho
-        receive, dreceive = array_factor(
-            receive_half_phase * (sin_beta - sin_theta), receive_elements
+        out_rate[i, j], out_gradient[i, j, 0], out_gradient[i, j, 1] = _pair(
+            point_xyz[j, 0] - vehicle_xy[i, 0],
+            point_xyz[j, 1] - vehicle_xy[i, 1],
+            point_xyz[j, 2] - line_height,
+            math.cos(heading[i]),
+            math.sin(heading[i]),
+            sin_theta,
+            receive_half_phase,
+            receive_elements,
+            transmit_half_phase,
+            transmit_elements,
+            sin_swath,
         )
-        transmit, dtransmit = array_factor(transmit_half_phase * sin_alpha, transmit_elements)
-        transmit /= transmit_elements
-        dtransmit /= transmit_elements
-        out_rate[i, j] = receive * receive * transmit * transmit
-        # dR/d(sin beta) and dR/d(sin alpha)
-        by_beta = 2.0 * receive * dreceive * receive_half_phase * transmit * transmit
-        by_alpha = 2.0 * receive * receive * transmit * dtransmit * transmit_half_phase
-        # dR/dr_x, dR/dr_y through both direction cosines; dR/dq = -dR/dr
-        dbeta_x = (-s - sin_beta * rx / rho) / rho
-        dbeta_y = (c - sin_beta * ry / rho) / rho
-        dalpha_x = (c - sin_alpha * rx / rho) / rho
-        dalpha_y = (s - sin_alpha * ry / rho) / rho
-        out_gradient[i, j, 0] = -(by_beta * dbeta_x + by_alpha * dalpha_x)
-        out_gradient[i, j, 1] = -(by_beta * dbeta_y + by_alpha * dalpha_y)
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def mills_cross_dose(
+    track_xy,
+    track_heading,
+    dt,
+    line_height,
+    point_xyz,
+    sin_theta,
+    receive_half_phase,
+    receive_elements,
+    transmit_half_phase,
+    transmit_elements,
+    sin_swath,
+    out_coverage,
+):
+    """out_coverage[j] += dt sum_k sum_i R(track_xy[k, i], track_heading[k, i]; point j): the
+    forward-Euler coverage of recorded tracks, steps k in order for every point."""
+    n_steps, n_vehicles = track_heading.shape
+    for j in prange(point_xyz.shape[0]):
+        total = 0.0
+        for k in range(n_steps):
+            step = 0.0
+            for i in range(n_vehicles):
+                rate, _, _ = _pair(
+                    point_xyz[j, 0] - track_xy[k, i, 0],
+                    point_xyz[j, 1] - track_xy[k, i, 1],
+                    point_xyz[j, 2] - line_height,
+                    math.cos(track_heading[k, i]),
+                    math.sin(track_heading[k, i]),
+                    sin_theta,
+                    receive_half_phase,
+                    receive_elements,
+                    transmit_half_phase,
+                    transmit_elements,
+                    sin_swath,
+                )
+                step += rate
+            total += dt * step
+        out_coverage[j] += total
