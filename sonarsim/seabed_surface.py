@@ -83,6 +83,7 @@ class SeabedSurface:
 
     @property
     def is_strip(self):
+        """Whether this is a strip (one row: the 1-D seabed under a track along x)."""
         return self.y.shape[0] == 1
 
     @property
