@@ -8,6 +8,8 @@ accepted as they are.
 import math
 import numbers
 
+import numpy as np
+
 from .errors import SonarsimInputError
 
 
@@ -41,3 +43,19 @@ def integer_at_least(name, value, low):
     if not (is_integer(value) and value >= low):
         raise SonarsimInputError(f"{name} = {value!r}: must be an integer >= {low}")
     return int(value)
+
+
+def writeable_output(name, out, shape):
+    """SonarsimInputError unless ``out`` is a writeable C-contiguous float64 array of
+    ``shape`` (a kernel writing into anything else would fail or corrupt memory)."""
+    if (
+        not isinstance(out, np.ndarray)
+        or out.shape != tuple(shape)
+        or out.dtype != np.float64
+        or not out.flags.c_contiguous
+        or not out.flags.writeable
+    ):
+        raise SonarsimInputError(
+            f"{name} must be a writeable C-contiguous float64 array of shape {tuple(shape)}, "
+            f"got {getattr(out, 'dtype', type(out).__name__)} {getattr(out, 'shape', '')}"
+        )

@@ -16,8 +16,9 @@ import math
 
 import numpy as np
 
-from ._kernels.mills_cross import mills_cross_dose, mills_cross_rate
+from ._kernels.mills_cross import Arrays, mills_cross_dose, mills_cross_rate
 from .array import LineArray
+from .checks import writeable_output
 from .errors import SonarsimInputError
 
 
@@ -80,28 +81,14 @@ class MillsCrossSensor:
         heading = _finite("heading", heading, (vehicle_xy.shape[0],))
         point_xyz = self._points(point_xyz)
         shape = (vehicle_xy.shape[0], point_xyz.shape[0])
-        for name, out, expected in (
-            ("out_rate", out_rate, shape),
-            ("out_gradient", out_gradient, shape + (2,)),
-        ):
-            if (
-                not isinstance(out, np.ndarray)
-                or out.shape != expected
-                or out.dtype != np.float64
-                or not out.flags.c_contiguous
-                or not out.flags.writeable
-            ):
-                raise SonarsimInputError(
-                    f"{name} must be a writeable C-contiguous float64 array of shape "
-                    f"{expected}, got {getattr(out, 'dtype', type(out).__name__)} "
-                    f"{getattr(out, 'shape', '')}"
-                )
+        writeable_output("out_rate", out_rate, shape)
+        writeable_output("out_gradient", out_gradient, shape + (2,))
         mills_cross_rate(
             vehicle_xy,
             heading,
             self.line_height,
             point_xyz,
-            *self._kernel_constants(),
+            self._arrays(),
             out_rate,
             out_gradient,
         )
@@ -142,7 +129,7 @@ class MillsCrossSensor:
             float(time_step),
             self.line_height,
             point_xyz,
-            *self._kernel_constants(),
+            self._arrays(),
             coverage,
         )
         return coverage
@@ -155,8 +142,8 @@ class MillsCrossSensor:
             )
         return point_xyz
 
-    def _kernel_constants(self):
-        return (
+    def _arrays(self):
+        return Arrays(
             math.sin(self.steering_angle),
             self.receive.half_phase,
             self.receive.n_elements,

@@ -6,6 +6,7 @@ import numpy as np
 
 from ._kernels.beam_pattern import beam_coverage_rate
 from .array import LineArray
+from .checks import writeable_output
 from .errors import SonarsimInputError
 
 
@@ -31,18 +32,8 @@ def checked_sensor_arguments(vehicle_x, point_x, point_z, out_rate, out_rate_gra
             f"point_z has {point_z.shape[0]} values for {point_x.shape[0]} points (point_x)"
         )
     expected = (vehicle_x.shape[0], point_x.shape[0])
-    for name, out in (("out_rate", out_rate), ("out_rate_gradient", out_rate_gradient)):
-        if (
-            not isinstance(out, np.ndarray)
-            or out.shape != expected
-            or out.dtype != np.float64
-            or not out.flags.c_contiguous
-            or not out.flags.writeable
-        ):
-            raise SonarsimInputError(
-                f"{name} must be a writeable C-contiguous float64 array of shape {expected}, "
-                f"got {getattr(out, 'dtype', type(out).__name__)} {getattr(out, 'shape', '')}"
-            )
+    writeable_output("out_rate", out_rate, expected)
+    writeable_output("out_rate_gradient", out_rate_gradient, expected)
     return vehicle_x, point_x, point_z
 
 

@@ -14,6 +14,7 @@ d(sin beta)/dr = (a - sin beta r / rho) / rho and d(sin alpha)/dr = (h - sin alp
 """
 
 import math
+from typing import NamedTuple
 
 from numba import njit, prange
 
@@ -21,25 +22,38 @@ from ._jit import JIT_OPTIONS
 from .beam_pattern import array_factor
 
 
+class Arrays(NamedTuple):
+    """The two patterns' constants: the receiver's steering sin theta, half phases
+    omega d / (2 c) and element counts, and sin beta_max of the swath."""
+
+    sin_theta: float
+    receive_half_phase: float
+    receive_elements: int
+    transmit_half_phase: float
+    transmit_elements: int
+    sin_swath: float
+
+
 @njit(inline="always", **JIT_OPTIONS)
-def _pair(
-    rx, ry, rz, c, s, sin_theta, receive_half_phase, receive_elements, transmit_half_phase,
-    transmit_elements, sin_swath,
-):  # fmt: skip
+def _pair(rx, ry, rz, c, s, arrays):
     """(R, dR/dq_x, dR/dq_y) for the offset r = p - q and heading (cos psi, sin psi) = (c, s)."""
     rho = math.sqrt(rx * rx + ry * ry + rz * rz)
     sin_beta = (-s * rx + c * ry) / rho
-    if abs(sin_beta) > sin_swath:
+    if abs(sin_beta) > arrays.sin_swath:
         return 0.0, 0.0, 0.0
     sin_alpha = (c * rx + s * ry) / rho
-    receive, dreceive = array_factor(receive_half_phase * (sin_beta - sin_theta), receive_elements)
-    transmit, dtransmit = array_factor(transmit_half_phase * sin_alpha, transmit_elements)
-    transmit /= transmit_elements
-    dtransmit /= transmit_elements
+    receive_phase = arrays.receive_half_phase
+    transmit_phase = arrays.transmit_half_phase
+    receive, dreceive = array_factor(
+        receive_phase * (sin_beta - arrays.sin_theta), arrays.receive_elements
+    )
+    transmit, dtransmit = array_factor(transmit_phase * sin_alpha, arrays.transmit_elements)
+    transmit /= arrays.transmit_elements
+    dtransmit /= arrays.transmit_elements
     rate = receive * receive * transmit * transmit
     # dR/d(sin beta) and dR/d(sin alpha)
-    by_beta = 2.0 * receive * dreceive * receive_half_phase * transmit * transmit
-    by_alpha = 2.0 * receive * receive * transmit * dtransmit * transmit_half_phase
+    by_beta = 2.0 * receive * dreceive * receive_phase * transmit * transmit
+    by_alpha = 2.0 * receive * receive * transmit * dtransmit * transmit_phase
     # dR/dr through both direction cosines; dR/dq = -dR/dr
     dbeta_x = (-s - sin_beta * rx / rho) / rho
     dbeta_y = (c - sin_beta * ry / rho) / rho
@@ -53,20 +67,7 @@ def _pair(
 
 
 @njit(parallel=True, **JIT_OPTIONS)
-def mills_cross_rate(
-    vehicle_xy,
-    heading,
-    line_height,
-    point_xyz,
-    sin_theta,
-    receive_half_phase,
-    receive_elements,
-    transmit_half_phase,
-    transmit_elements,
-    sin_swath,
-    out_rate,
-    out_gradient,
-):
+def mills_cross_rate(vehicle_xy, heading, line_height, point_xyz, arrays, out_rate, out_gradient):
     """out_rate[i, j] = R of vehicle i at point j; out_gradient[i, j] = (dR/dq_x, dR/dq_y)."""
     n_points = point_xyz.shape[0]
     for ij in prange(vehicle_xy.shape[0] * n_points):
@@ -78,30 +79,12 @@ def mills_cross_rate(
             point_xyz[j, 2] - line_height,
             math.cos(heading[i]),
             math.sin(heading[i]),
-            sin_theta,
-            receive_half_phase,
-            receive_elements,
-            transmit_half_phase,
-            transmit_elements,
-            sin_swath,
+            arrays,
         )
 
 
 @njit(parallel=True, **JIT_OPTIONS)
-def mills_cross_dose(
-    track_xy,
-    track_heading,
-    dt,
-    line_height,
-    point_xyz,
-    sin_theta,
-    receive_half_phase,
-    receive_elements,
-    transmit_half_phase,
-    transmit_elements,
-    sin_swath,
-    out_coverage,
-):
+def mills_cross_dose(track_xy, track_heading, dt, line_height, point_xyz, arrays, out_coverage):
     """out_coverage[j] += dt sum_k sum_i R(track_xy[k, i], track_heading[k, i]; point j): the
     forward-Euler coverage of recorded tracks, steps k in order for every point."""
     n_steps, n_vehicles = track_heading.shape
@@ -116,12 +99,7 @@ def mills_cross_dose(
                     point_xyz[j, 2] - line_height,
                     math.cos(track_heading[k, i]),
                     math.sin(track_heading[k, i]),
-                    sin_theta,
-                    receive_half_phase,
-                    receive_elements,
-                    transmit_half_phase,
-                    transmit_elements,
-                    sin_swath,
+                    arrays,
                 )
                 step += rate
             total += dt * step
