@@ -19,7 +19,7 @@ class StepIntegrals:
     ----------
     error : float
         Integral of h(C* - P) phi over D (not normalised), (units of P)^n m.
-    gradient : ndarray, shape (n_vehicles,)
+    gradient : ndarray, shape (n_vehicles,) on a line, (n_vehicles, 2) on the plane
         Integral of h'(C* - P) dS_i/dq_i phi over D, for the nominal law.
     open_in_footprint : ndarray, shape (n_vehicles,), int
         Number of uncovered points (P < C*) in each vehicle's footprint (S >= footprint_rate).
@@ -40,9 +40,10 @@ class CoverageAccumulator:
     c_star : float, > 0, the required coverage C*
     exponent : float, > 1, the penalty exponent n
     footprint_rate : float, >= 0, rate at and above which a point is in a vehicle's footprint
+    n_coordinates : int, 1 (vehicles on a line) or 2 (on the plane)
     """
 
-    def __init__(self, weights, n_vehicles, *, c_star, exponent, footprint_rate):
+    def __init__(self, weights, n_vehicles, *, c_star, exponent, footprint_rate, n_coordinates=1):
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         if self.weights.ndim != 1:
             raise DyncovInputError(f"weights must be 1-D, got shape {self.weights.shape}")
@@ -54,12 +55,15 @@ class CoverageAccumulator:
         self.c_star = float(c_star)
         self.exponent = float(exponent)
         self.footprint_rate = float(footprint_rate)
+        if n_coordinates not in (1, 2):
+            raise DyncovInputError(f"n_coordinates = {n_coordinates!r}: must be 1 or 2")
+        self.n_coordinates = int(n_coordinates)
         n_points = self.weights.shape[0]
         n_blocks = -(-n_points // BLOCK_SIZE)
         self.coverage = np.zeros(n_points)
         self._coverage_next = np.zeros(n_points)
         self._error_partial = np.zeros(n_blocks)
-        self._gradient_partial = np.zeros((n_blocks, self.n_vehicles))
+        self._gradient_partial = np.zeros((n_blocks, self.n_vehicles, self.n_coordinates))
         self._open_partial = np.zeros((n_blocks, self.n_vehicles), dtype=np.int64)
 
     def step(self, rate, rate_gradient, dt):
@@ -67,21 +71,27 @@ class CoverageAccumulator:
 
         Parameters
         ----------
-        rate, rate_gradient : ndarray, shape (n_vehicles, n_points), float64, C-contiguous
+        rate : ndarray, shape (n_vehicles, n_points), float64
+        rate_gradient : ndarray, float64, shape (n_vehicles, n_points) on a line,
+            (n_vehicles, 2, n_points) on the plane (dS/dq_x, dS/dq_y)
 
         Returns
         -------
         StepIntegrals
         """
-        expected = (self.n_vehicles, self.weights.shape[0])
-        for name, array in (("rate", rate), ("rate_gradient", rate_gradient)):
+        n, m = self.n_vehicles, self.weights.shape[0]
+        gradient_shape = (n, m) if self.n_coordinates == 1 else (n, self.n_coordinates, m)
+        for name, array, expected in (
+            ("rate", rate, (n, m)),
+            ("rate_gradient", rate_gradient, gradient_shape),
+        ):
             if array.shape != expected or array.dtype != np.float64:
                 raise DyncovInputError(
                     f"{name} must be float64 of shape {expected}, got {array.dtype} {array.shape}"
                 )
         _coverage_step_kernel(
             np.ascontiguousarray(rate),
-            np.ascontiguousarray(rate_gradient),
+            np.ascontiguousarray(rate_gradient).reshape(n, self.n_coordinates, m),
             self.weights,
             self.coverage,
             self.c_star,
@@ -96,7 +106,7 @@ class CoverageAccumulator:
         )
         integrals = StepIntegrals(
             error=float(self._error_partial.sum()),
-            gradient=self._gradient_partial.sum(axis=0),
+            gradient=_squeeze(self._gradient_partial.sum(axis=0)),
             open_in_footprint=self._open_partial.sum(axis=0),
         )
         return integrals
@@ -104,3 +114,8 @@ class CoverageAccumulator:
     def commit(self):
         """Make the stepped coverage current (call after deciding the step is taken)."""
         self.coverage, self._coverage_next = self._coverage_next, self.coverage
+
+
+def _squeeze(gradient):
+    """(n_vehicles, 1) -> (n_vehicles,) on a line; (n_vehicles, 2) kept on the plane."""
+    return gradient[:, 0] if gradient.shape[1] == 1 else gradient

@@ -4,12 +4,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import finite_vector
 from .coverage import CoverageAccumulator
 from .errors import DyncovInputError
-from .laws import nominal_control, perturbation_control, saturate
+from .laws import nominal_control, perturbation_control
+from .motion import LineMotion, PlaneMotion, PlaneWorkspace, check_line_positions
 from .recredit import DwellRecord
 from .supervisor import NO_TARGET, Mode, Supervisor
+from .surface import SurfaceDomain
 
 PROGRESS_EVERY = 200
 """Steps between progress callbacks."""
@@ -23,8 +24,8 @@ class CoverageHistory:
     ----------
     time : ndarray, shape (T,), s
     error : ndarray, shape (T,), normalised e(t) (e(0) = 1)
-    positions : ndarray, shape (T, N), m
-    controls : ndarray, shape (T, N), m/s, applied from time[k] to time[k] + dt
+    positions : ndarray, shape (T, N) on a line, (T, N, 2) on the plane, m
+    controls : ndarray, shaped as positions, m/s, applied from time[k] to time[k] + dt
         (zero in the final row once e = 0)
     modes : ndarray, shape (T, N), int8, dyncov.Mode of each vehicle
     targets : ndarray, shape (T, N), int, domain index of the perturbation target or -1
@@ -32,6 +33,9 @@ class CoverageHistory:
     snapshot_time : ndarray, shape (S,), s
     snapshots : ndarray, shape (S, n_points), P at snapshot_time
     time_to_cover : float or None, s: the first time with e = 0
+    headings : ndarray, shape (T, N), rad, on the plane (psi during step k); None on a line
+    separation : ndarray, shape (T,), m, on the plane: the least pairwise distance at
+        time[k] (inf for one vehicle); None on a line
     """
 
     time: np.ndarray
@@ -44,6 +48,8 @@ class CoverageHistory:
     snapshot_time: np.ndarray
     snapshots: np.ndarray
     time_to_cover: float | None
+    headings: np.ndarray | None = None
+    separation: np.ndarray | None = None
 
 
 class SwitchingController:
@@ -53,7 +59,7 @@ class SwitchingController:
     ----------
     n_vehicles : int
     config : ControllerConfig
-    domain_x : ndarray, shape (n_points,), m
+    domain_x : ndarray, shape (n_points,) on a line, (n_points, 2) on the plane, m
     """
 
     def __init__(self, n_vehicles, config, domain_x):
@@ -90,77 +96,108 @@ class SwitchingController:
 
 
 def simulate_coverage(
-    domain, sensor, config, initial_positions, *, snapshot_interval=5.0, progress=None
+    domain,
+    sensor,
+    config,
+    initial_positions,
+    *,
+    snapshot_interval=5.0,
+    progress=None,
+    workspace=None,
 ):
     """Run a coverage controller on ``domain`` until e = 0: the paper's switching controller
     of §4 (``config.law = "paper"``) or the coverage-front law (``"front"``, dyncov.front).
 
+    On a line (``domain`` a dyncov.Domain) as in the paper; on the plane (a
+    dyncov.SurfaceDomain, MODEL.md §6) with the paper's laws generalised: law (7) takes the
+    gradient in both coordinates, law (8) the nearest uncovered grid point, and every step
+    passes the collision filter of ``workspace``.
+
     Parameters
     ----------
-    domain : dyncov.Domain
-    sensor : dyncov.SensorModel
+    domain : dyncov.Domain or dyncov.SurfaceDomain
+    sensor : dyncov.SensorModel (line) or dyncov.PlanarSensorModel (plane)
     config : dyncov.ControllerConfig
-    initial_positions : ndarray, shape (n_vehicles,), m, on [line_start, line_end]
+    initial_positions : ndarray, shape (n_vehicles,) on [line_start, line_end], or
+        (n_vehicles, 2) on the plane, m
     snapshot_interval : float, s, time between stored coverage snapshots
     progress : callable(time_s, error) or None, called every few hundred steps
+    workspace : dyncov.PlaneWorkspace or None (plane only; default PlaneWorkspace())
 
     Returns
     -------
     CoverageHistory
     """
-    positions = _check_positions(initial_positions, config)
+    motion = make_motion(domain, config, initial_positions, workspace)
+    n_vehicles = motion.initial_positions.shape[0]
     if config.law == "front":
+        if motion.n_coordinates != 1:
+            raise DyncovInputError('law = "front": only on a line so far; use "paper" on the plane')
         from .front import FrontController
 
-        controller = FrontController(positions.shape[0], config, domain, sensor)
+        controller = FrontController(n_vehicles, config, domain, sensor)
     else:
-        controller = SwitchingController(positions.shape[0], config, domain.x)
+        points = domain.x if motion.n_coordinates == 1 else domain.xy
+        controller = SwitchingController(n_vehicles, config, points)
     return run_fleet(
         domain,
         sensor,
         config,
-        positions,
+        motion.initial_positions,
         controller,
         snapshot_interval=snapshot_interval,
         progress=progress,
+        motion=motion,
     )
 
 
 def _check_positions(initial_positions, config):
-    positions = finite_vector(initial_positions, "initial_positions").copy()
-    if positions.shape[0] < 1:
-        raise DyncovInputError("initial_positions: at least one vehicle is needed")
-    outside = (positions < config.line_start) | (positions > config.line_end)
-    if np.any(outside):
-        raise DyncovInputError(
-            f"initial_positions {positions[outside].tolist()} lie outside the line "
-            f"[{config.line_start}, {config.line_end}] m"
-        )
-    return positions
+    return check_line_positions(initial_positions, config)
+
+
+def make_motion(domain, config, initial_positions, workspace=None):
+    """LineMotion for a dyncov.Domain, PlaneMotion for a dyncov.SurfaceDomain."""
+    if isinstance(domain, SurfaceDomain):
+        workspace = PlaneWorkspace() if workspace is None else workspace
+        return PlaneMotion(config, initial_positions, domain, workspace)
+    if workspace is not None:
+        raise DyncovInputError("workspace: only for a SurfaceDomain (vehicles on the plane)")
+    return LineMotion(config, initial_positions)
 
 
 def run_fleet(
-    domain, sensor, config, initial_positions, controller, *, snapshot_interval=5.0, progress=None
+    domain,
+    sensor,
+    config,
+    initial_positions,
+    controller,
+    *,
+    snapshot_interval=5.0,
+    progress=None,
+    motion=None,
 ):
     """Forward-Euler loop shared by every controller: sense, cover, command, move.
 
     At step k (time k dt): the sensor gives S_i(q_k); the accumulator measures e_k and the
     integrals on P_k; if e_k = 0 every vehicle stops and the run ends; otherwise the
-    controller's command is saturated and applied, q_{k+1} = clip(q_k + dt u_k) on the line,
-    and P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
+    controller's command is saturated and applied, q_{k+1} = q_k + dt u_k (kept on the line,
+    or on the plane through the collision filter: dyncov.motion), and
+    P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
     from its failure time on: its rate and command are zero (the controller is told through
     ``fail(i)`` where it has one). A sensor that learns the seabed (it has
-    ``estimate_version`` and ``coverage_model()``) has P re-credited on its latest estimate
-    whenever the estimate changes (dyncov.recredit), so that coverage credited early on a
-    wrong estimate does not stay credited.
+    ``estimate_version`` and ``coverage_model()``; on a line only) has P re-credited on its
+    latest estimate whenever the estimate changes (dyncov.recredit), so that coverage
+    credited early on a wrong estimate does not stay credited.
 
     Parameters
     ----------
     controller : object with ``command(positions, integrals, coverage) -> ndarray``,
         ``stop()``, and arrays ``modes`` and ``targets`` of shape (n_vehicles,)
+    motion : LineMotion or PlaneMotion, or None for the line (see :func:`make_motion`)
     Other parameters as in :func:`simulate_coverage`.
     """
-    positions = _check_positions(initial_positions, config)
+    motion = LineMotion(config, initial_positions) if motion is None else motion
+    positions = motion.initial_positions.copy()
     fail_time = np.full(positions.shape[0], np.inf)
     for vehicle, when in config.failures:
         if vehicle >= positions.shape[0]:
@@ -182,15 +219,19 @@ def run_fleet(
         c_star=config.c_star,
         exponent=config.exponent,
         footprint_rate=config.footprint_fraction * sensor.peak_rate,
+        n_coordinates=motion.n_coordinates,
     )
     error_scale = config.c_star**config.exponent * domain.weighted_length
     rate = np.empty((n_vehicles, domain.size))
-    rate_gradient = np.empty_like(rate)
+    rate_gradient = motion.gradient_buffer(domain.size)
 
     rows = max_steps + 1
     error = np.empty(rows)
-    position_log = np.empty((rows, n_vehicles))
-    control_log = np.zeros((rows, n_vehicles))
+    position_log = np.empty((rows,) + positions.shape)
+    control_log = np.zeros((rows,) + positions.shape)
+    planar = motion.n_coordinates == 2
+    heading_log = np.empty((rows, n_vehicles)) if planar else None
+    separation_log = np.empty(rows) if planar else None
     mode_log = np.empty((rows, n_vehicles), dtype=np.int8)
     target_log = np.empty((rows, n_vehicles), dtype=np.int64)
     snapshot_time, snapshots = [], []
@@ -198,14 +239,14 @@ def run_fleet(
 
     # a sensor that learns the seabed: coverage is re-credited on each new estimate
     learns = hasattr(sensor, "estimate_version") and hasattr(sensor, "coverage_model")
+    if learns and planar:
+        raise DyncovInputError("a sensor that learns the seabed runs on a line only so far")
     dwell = DwellRecord(config.line_start, config.line_end) if learns else None
     credited_version = getattr(sensor, "estimate_version", None)
 
     k = 0
     while True:
-        sensor.evaluate(
-            positions, domain.x, domain.z, out_rate=rate, out_rate_gradient=rate_gradient
-        )
+        motion.sense(sensor, positions, domain, rate, rate_gradient)
         version = getattr(sensor, "estimate_version", None)
         if dwell is not None and version != credited_version:
             # the estimate changed: credit the coverage so far on the latest estimate
@@ -222,6 +263,9 @@ def run_fleet(
         integrals = accumulator.step(rate, rate_gradient, dt)
         error[k] = integrals.error / error_scale
         position_log[k] = positions
+        if planar:
+            heading_log[k] = motion.heading
+            separation_log[k] = motion.separation(positions)
         if k % snapshot_every == 0:
             snapshot_time.append(k * dt)
             snapshots.append(accumulator.coverage.copy())
@@ -230,7 +274,7 @@ def run_fleet(
             time_to_cover = k * dt
         else:
             command = controller.command(positions, integrals, accumulator.coverage)
-            control_log[k] = saturate(command, config.max_speed)
+            control_log[k] = motion.saturate(command)
             control_log[k, failed] = 0.0
         mode_log[k] = controller.modes
         mode_log[k, failed] = Mode.FAILED
@@ -241,7 +285,7 @@ def run_fleet(
             break
         if dwell is not None:
             dwell.add(positions[~failed], dt)
-        positions = np.clip(positions + dt * control_log[k], config.line_start, config.line_end)
+        positions, control_log[k] = motion.step(positions, control_log[k], dt)
         accumulator.commit()
         k += 1
 
@@ -260,4 +304,6 @@ def run_fleet(
         snapshot_time=np.asarray(snapshot_time),
         snapshots=np.asarray(snapshots),
         time_to_cover=time_to_cover,
+        headings=None if heading_log is None else heading_log[:rows],
+        separation=None if separation_log is None else separation_log[:rows],
     )

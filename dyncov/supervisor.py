@@ -34,20 +34,27 @@ class Mode(IntEnum):
 NO_TARGET = -1
 
 
+def distance(points, centres, planar):
+    """|points - centres| (broadcast), m: along the line, or on the plane (``planar``: the
+    last axis of both holds (x, y))."""
+    offset = np.asarray(points) - np.asarray(centres)
+    return np.hypot(offset[..., 0], offset[..., 1]) if planar else np.abs(offset)
+
+
 def nearest_uncovered(position, open_x, open_index, excluded=None):
-    """Index of the uncovered point nearest to ``position`` along the line.
+    """Index of the uncovered point nearest to ``position`` (on the line, or on the plane).
 
     Parameters
     ----------
-    position : float, m
-    open_x : ndarray, shape (n_open,), m, positions of the uncovered points
+    position : float, or ndarray shape (2,), m
+    open_x : ndarray, shape (n_open,) or (n_open, 2), m, positions of the uncovered points
     open_index : ndarray, shape (n_open,), int, their domain indices
     excluded : ndarray of bool, shape (n_open,), or None: points not to choose
     """
-    distance = np.abs(open_x - position)
+    distance_to = distance(open_x, position, open_x.ndim == 2)
     if excluded is not None and not np.all(excluded):
-        distance = np.where(excluded, np.inf, distance)
-    return int(open_index[np.argmin(distance)])
+        distance_to = np.where(excluded, np.inf, distance_to)
+    return int(open_index[np.argmin(distance_to)])
 
 
 class Supervisor:
@@ -69,14 +76,14 @@ class Supervisor:
 
         Parameters
         ----------
-        positions : ndarray, shape (n_vehicles,), m
-        nominal : ndarray, shape (n_vehicles,), m/s, unsaturated nominal commands
+        positions : ndarray, shape (n_vehicles,) on a line, (n_vehicles, 2) on the plane, m
+        nominal : ndarray, shaped as positions, m/s, unsaturated nominal commands
         open_in_footprint : ndarray, shape (n_vehicles,), uncovered points in each W_i
         coverage : ndarray, shape (n_points,), current P
-        domain_x : ndarray, shape (n_points,), m
+        domain_x : ndarray, shape (n_points,) or (n_points, 2), m, the points' positions
         """
         cfg = self.config
-        slow = np.abs(nominal) < cfg.stall_speed
+        slow = distance(nominal, 0.0, domain_x.ndim == 2) < cfg.stall_speed
         has_open = open_in_footprint > 0
         was_nominal = self.modes == Mode.NOMINAL
         crowded = np.zeros_like(has_open)
@@ -109,7 +116,8 @@ class Supervisor:
         """Vehicles that should yield to a nearby nominal vehicle with priority."""
         n = positions.shape[0]
         index = np.arange(n)
-        near = np.abs(positions[:, None] - positions[None, :]) < self.config.claim_radius
+        planar = domain_x.ndim == 2
+        near = distance(positions[:, None], positions[None, :], planar) < self.config.claim_radius
         leads = (open_in_footprint[None, :] > open_in_footprint[:, None]) | (
             (open_in_footprint[None, :] == open_in_footprint[:, None])
             & (index[None, :] < index[:, None])
@@ -134,8 +142,8 @@ class Supervisor:
         centres = np.concatenate(claims)
         if centres.size == 0:
             return None
-        distance = np.abs(open_x[:, None] - centres[None, :]).min(axis=1)
-        return distance <= self.config.claim_radius
+        nearest = distance(open_x[:, None], centres[None, :], open_x.ndim == 2).min(axis=1)
+        return nearest <= self.config.claim_radius
 
     def stop(self):
         """e = 0: every vehicle stops."""

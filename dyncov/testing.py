@@ -33,6 +33,6 @@ def coverage_step(rate, rate_gradient, weights, coverage, c_star, exponent, foot
     is_open = deficit > 0
     error = np.sum(weights * penalty(deficit, exponent))
     h_prime = penalty_derivative(deficit, exponent)
-    gradient = (rate_gradient * (weights * h_prime)[None, :]).sum(axis=1)
+    gradient = (rate_gradient * (weights * h_prime)).sum(axis=-1)  # (N, M) or (N, 2, M)
     open_count = ((rate >= footprint_rate) & is_open[None, :]).sum(axis=1)
     return coverage + dt * rate.sum(axis=0), error, gradient, open_count

@@ -75,14 +75,15 @@ class MillsCrossSensor:
         heading : ndarray, shape (N,), rad, psi from the x axis towards y
         point_xyz : ndarray, shape (M, 3), m, seabed points below the plane
         out_rate : ndarray, shape (N, M), float64, written: R (1/s)
-        out_gradient : ndarray, shape (N, M, 2), float64, written: dR/dq_x, dR/dq_y (1/s/m)
+        out_gradient : ndarray, shape (N, 2, M), float64, written: dR/dq_x, dR/dq_y (1/s/m)
+            (the layout dyncov's coverage step reads: each component contiguous over points)
         """
         vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
         heading = _finite("heading", heading, (vehicle_xy.shape[0],))
         point_xyz = self._points(point_xyz)
         shape = (vehicle_xy.shape[0], point_xyz.shape[0])
         writeable_output("out_rate", out_rate, shape)
-        writeable_output("out_gradient", out_gradient, shape + (2,))
+        writeable_output("out_gradient", out_gradient, (shape[0], 2, shape[1]))
         mills_cross_rate(
             vehicle_xy,
             heading,
@@ -94,11 +95,11 @@ class MillsCrossSensor:
         )
 
     def rate(self, vehicle_xy, heading, point_xyz):
-        """(R, dR/dq) as new arrays, shapes (N, M) and (N, M, 2); see evaluate."""
+        """(R, dR/dq) as new arrays, shapes (N, M) and (N, 2, M); see evaluate."""
         n = np.shape(vehicle_xy)[0] if np.ndim(vehicle_xy) == 2 else 0
         m = np.shape(point_xyz)[0] if np.ndim(point_xyz) == 2 else 0
         out_rate = np.empty((n, m))
-        out_gradient = np.empty((n, m, 2))
+        out_gradient = np.empty((n, 2, m))
         self.evaluate(vehicle_xy, heading, point_xyz, out_rate=out_rate, out_gradient=out_gradient)
         return out_rate, out_gradient
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.errors import SonarsimInputError
+from dyncov.errors import InputError
 from sonarsim.planar_sensor import MillsCrossSensor, headings_from_track
 from sonarsim.seabed_surface import analytic_surface, strip
 
@@ -116,5 +116,7 @@ def test_surfaces_have_their_shapes_and_areas(rng):
     ],
 )
 def test_bad_input_is_named(call, fragment):
-    with pytest.raises(SonarsimInputError, match=__import__("re").escape(fragment)):
+    # the surface's own checks are dyncov's (DyncovInputError), the rest sonarsim's: both are
+    # the shared InputError the command line catches
+    with pytest.raises(InputError, match=__import__("re").escape(fragment)):
         call()

@@ -79,7 +79,9 @@ def test_rotating_the_vehicle_with_the_seabed_changes_nothing(rng):
     turned_points = np.column_stack((points[:, :2] @ rotation.T, points[:, 2]))
     turned_rate, turned_gradient = sensor.rate(q @ rotation.T, heading + turn, turned_points)
     np.testing.assert_allclose(turned_rate, rate, rtol=1e-9, atol=1e-12 * NS**2)
-    np.testing.assert_allclose(turned_gradient, gradient @ rotation.T, rtol=1e-7, atol=1e-9)
+    # the gradient (N, 2, M) turns with the vehicle: components on axis 1
+    expected = np.einsum("ab,nbm->nam", rotation, gradient)
+    np.testing.assert_allclose(turned_gradient, expected, rtol=1e-7, atol=1e-9)
 
 
 def test_gradient_matches_central_differences(rng):
@@ -96,7 +98,7 @@ def test_gradient_matches_central_differences(rng):
         ahead, _ = sensor.rate(q + shift, heading, points)
         behind, _ = sensor.rate(q - shift, heading, points)
         numeric = (ahead - behind) / (2 * step)
-        np.testing.assert_allclose(gradient[..., axis], numeric, rtol=1e-4, atol=1e-4 * NS**2)
+        np.testing.assert_allclose(gradient[:, axis], numeric, rtol=1e-4, atol=1e-4 * NS**2)
     assert np.max(np.abs(gradient)) > 10.0  # not zero by construction
 
 

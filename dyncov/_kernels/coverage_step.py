@@ -1,11 +1,12 @@
 """One forward-Euler step of effective coverage, with the integrals the control laws need.
 
-For every domain point j (weights w_j: trapezoid rule times density phi) and vehicle i, with the
-coverage rate S_ij and its derivative dS_ij/dq_i supplied by a sensor model:
+For every domain point j (weights w_j: trapezoid rule, or area weights, times density phi) and
+vehicle i, with the coverage rate S_ij and its derivatives dS_ij/dq_ic with respect to each
+coordinate c of the vehicle's position (one on a line, two on the plane) from a sensor model:
 
     deficit_j       = C* - P_j
     error           = sum_j w_j h(deficit_j),          h(x) = max(0, x)^n
-    gradient_i      = sum_j w_j h'(deficit_j) dS_ij/dq_i
+    gradient_ic     = sum_j w_j h'(deficit_j) dS_ij/dq_ic
     open_i          = #{j : deficit_j > 0 and S_ij >= footprint_rate}
     P_next_j        = P_j + dt * sum_i S_ij
 
@@ -37,6 +38,7 @@ def coverage_step(
     out_open_partial,
 ):
     n_vehicles, n_points = rate.shape
+    n_coordinates = rate_gradient.shape[1]  # rate_gradient: (n_vehicles, n_coordinates, n_points)
     n_blocks = out_error_partial.shape[0]
     for b in prange(n_blocks):
         start = b * block_size
@@ -55,32 +57,38 @@ def coverage_step(
                 is_open[jj] = True
         out_error_partial[b] = error
         for i in range(n_vehicles):
-            # branch-free, with four interleaved partial sums (a fixed order, so results stay
-            # deterministic without fastmath) so that the loop can use SIMD lanes
-            g0 = 0.0
-            g1 = 0.0
-            g2 = 0.0
-            g3 = 0.0
             n_open = 0
             jj = 0
             while jj + 4 <= width:
-                j = start + jj
-                g0 += slope[jj] * rate_gradient[i, j]
-                g1 += slope[jj + 1] * rate_gradient[i, j + 1]
-                g2 += slope[jj + 2] * rate_gradient[i, j + 2]
-                g3 += slope[jj + 3] * rate_gradient[i, j + 3]
                 for u in range(4):
-                    r = rate[i, j + u]
+                    r = rate[i, start + jj + u]
                     increment[jj + u] += r
                     n_open += is_open[jj + u] & (r >= footprint_rate)
                 jj += 4
             while jj < width:
                 r = rate[i, start + jj]
-                g0 += slope[jj] * rate_gradient[i, start + jj]
                 increment[jj] += r
                 n_open += is_open[jj] & (r >= footprint_rate)
                 jj += 1
-            out_gradient_partial[b, i] = (g0 + g1) + (g2 + g3)
             out_open_partial[b, i] = n_open
+            for c in range(n_coordinates):
+                # branch-free, with four interleaved partial sums (a fixed order, so results
+                # stay deterministic without fastmath) so that the loop can use SIMD lanes
+                g0 = 0.0
+                g1 = 0.0
+                g2 = 0.0
+                g3 = 0.0
+                jj = 0
+                while jj + 4 <= width:
+                    j = start + jj
+                    g0 += slope[jj] * rate_gradient[i, c, j]
+                    g1 += slope[jj + 1] * rate_gradient[i, c, j + 1]
+                    g2 += slope[jj + 2] * rate_gradient[i, c, j + 2]
+                    g3 += slope[jj + 3] * rate_gradient[i, c, j + 3]
+                    jj += 4
+                while jj < width:
+                    g0 += slope[jj] * rate_gradient[i, c, start + jj]
+                    jj += 1
+                out_gradient_partial[b, i, c] = (g0 + g1) + (g2 + g3)
         for jj in range(width):
             out_coverage_next[start + jj] = coverage[start + jj] + dt * increment[jj]

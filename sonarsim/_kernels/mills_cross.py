@@ -68,12 +68,12 @@ def _pair(rx, ry, rz, c, s, arrays):
 
 @njit(parallel=True, **JIT_OPTIONS)
 def mills_cross_rate(vehicle_xy, heading, line_height, point_xyz, arrays, out_rate, out_gradient):
-    """out_rate[i, j] = R of vehicle i at point j; out_gradient[i, j] = (dR/dq_x, dR/dq_y)."""
+    """out_rate[i, j] = R of vehicle i at point j; out_gradient[i, :, j] = (dR/dq_x, dR/dq_y)."""
     n_points = point_xyz.shape[0]
     for ij in prange(vehicle_xy.shape[0] * n_points):
         i = ij // n_points
         j = ij - i * n_points
-        out_rate[i, j], out_gradient[i, j, 0], out_gradient[i, j, 1] = _pair(
+        out_rate[i, j], out_gradient[i, 0, j], out_gradient[i, 1, j] = _pair(
             point_xyz[j, 0] - vehicle_xy[i, 0],
             point_xyz[j, 1] - vehicle_xy[i, 1],
             point_xyz[j, 2] - line_height,
