@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from .errors import DyncovInputError
 
 TARGET_SELECTIONS = ("nearest", "fleet_aware")
-LAWS = ("paper", "front")
+LAWS = ("paper", "front", "lanes")
 
 
 def _require(condition, name, value, rule):
@@ -51,9 +51,10 @@ class ControllerConfig:
         Simulated time limit; the run stops earlier when e = 0.
     line_start, line_end : float, m
         The vehicles' line is the segment [line_start, line_end]; positions are kept on it.
-    law : {"paper", "front"}
+    law : {"paper", "front", "lanes"}
         "paper": laws (7) and (8) switched by the supervisor, as in the paper. "front": this
-        project's coverage-front law (dyncov.front), not the paper's.
+        project's coverage-front law (dyncov.front), not the paper's, on a line. "lanes": the
+        front law carried to the plane (dyncov.lanes), on a SurfaceDomain only.
     coverage_margin : float, >= 0
         "front" aims at C* (1 + coverage_margin) while a point is open (a point counts as
         done at C*): the margin absorbs discretisation and a wrong seabed estimate.

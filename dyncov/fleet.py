@@ -132,10 +132,18 @@ def simulate_coverage(
     n_vehicles = motion.initial_positions.shape[0]
     if config.law == "front":
         if motion.n_coordinates != 1:
-            raise DyncovInputError('law = "front": only on a line so far; use "paper" on the plane')
+            raise DyncovInputError('law = "front" runs on a line; on the plane use "lanes"')
         from .front import FrontController
 
         controller = FrontController(n_vehicles, config, domain, sensor)
+    elif config.law == "lanes":
+        if motion.n_coordinates != 2:
+            raise DyncovInputError('law = "lanes" runs on the plane; on a line use "front"')
+        from .lanes import LaneController
+
+        controller = LaneController(
+            n_vehicles, config, domain, sensor, motion.workspace.collision_distance, motion.bounds
+        )
     else:
         points = domain.x if motion.n_coordinates == 1 else domain.xy
         controller = SwitchingController(n_vehicles, config, points)

@@ -71,7 +71,10 @@ class PlaneWorkspace:
 
     Parameters
     ----------
-    bounds : (x_min, x_max, y_min, y_max), m, or None for the surface's own rectangle
+    bounds : (x_min, x_max, y_min, y_max), m, or None for the surface's own rectangle grown
+        by ``margin`` on every side
+    margin : float, >= 0, m: how far beyond the surface vehicles may go when ``bounds`` is
+        None (a sweep that must give the surface's edge its whole pass overshoots it)
     collision_distance : float, >= 0, m: d_min, the least distance between two vehicles
         (MODEL.md §6 default 2 m; 0 turns collision avoidance off)
     initial_heading : float or sequence of float, rad, psi from the x axis towards y, before
@@ -79,6 +82,7 @@ class PlaneWorkspace:
     """
 
     bounds: tuple | None = None
+    margin: float = 0.0
     collision_distance: float = 2.0
     initial_heading: float | tuple = 0.0
 
@@ -87,6 +91,8 @@ class PlaneWorkspace:
             raise DyncovInputError(
                 f"collision_distance = {self.collision_distance!r}: must be >= 0 m"
             )
+        if not (np.isfinite(self.margin) and self.margin >= 0):
+            raise DyncovInputError(f"margin = {self.margin!r}: must be >= 0 m")
         if self.bounds is not None:
             bounds = np.asarray(self.bounds, dtype=np.float64)
             if (
@@ -109,7 +115,12 @@ class PlaneMotion:
     def __init__(self, config, initial_positions, domain, workspace):
         self.config = config
         self.workspace = workspace
-        self.bounds = domain.bounds if workspace.bounds is None else tuple(workspace.bounds)
+        if workspace.bounds is None:
+            x_min, x_max, y_min, y_max = domain.bounds
+            grow = workspace.margin
+            self.bounds = (x_min - grow, x_max + grow, y_min - grow, y_max + grow)
+        else:
+            self.bounds = tuple(float(b) for b in workspace.bounds)
         positions = np.array(initial_positions, dtype=np.float64)
         if positions.ndim != 2 or positions.shape[1] != 2 or positions.shape[0] < 1:
             raise DyncovInputError(
