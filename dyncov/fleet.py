@@ -128,31 +128,59 @@ def simulate_coverage(
     -------
     CoverageHistory
     """
-    motion = make_motion(domain, config, initial_positions, workspace)
+    return simulate_with(
+        _law_controller,
+        domain,
+        sensor,
+        config,
+        initial_positions,
+        snapshot_interval=snapshot_interval,
+        progress=progress,
+        workspace=workspace,
+    )
+
+
+def _law_controller(motion, domain, sensor, config):
+    """The controller of ``config.law`` for this motion."""
     n_vehicles = motion.initial_positions.shape[0]
     if config.law == "front":
         if motion.n_coordinates != 1:
             raise DyncovInputError('law = "front" runs on a line; on the plane use "lanes"')
         from .front import FrontController
 
-        controller = FrontController(n_vehicles, config, domain, sensor)
-    elif config.law == "lanes":
+        return FrontController(n_vehicles, config, domain, sensor)
+    if config.law == "lanes":
         if motion.n_coordinates != 2:
             raise DyncovInputError('law = "lanes" runs on the plane; on a line use "front"')
         from .lanes import LaneController
 
-        controller = LaneController(
+        return LaneController(
             n_vehicles, config, domain, sensor, motion.workspace.collision_distance, motion.bounds
         )
-    else:
-        points = domain.x if motion.n_coordinates == 1 else domain.xy
-        controller = SwitchingController(n_vehicles, config, points)
+    points = domain.x if motion.n_coordinates == 1 else domain.xy
+    return SwitchingController(n_vehicles, config, points)
+
+
+def simulate_with(
+    make_controller,
+    domain,
+    sensor,
+    config,
+    initial_positions,
+    *,
+    snapshot_interval=5.0,
+    progress=None,
+    workspace=None,
+):
+    """run_fleet with the motion of ``domain`` and ``make_controller(motion, domain, sensor,
+    config)``; other arguments as in :func:`simulate_coverage`."""
+    motion = make_motion(domain, config, initial_positions, workspace)
     return run_fleet(
         domain,
         sensor,
         config,
         motion.initial_positions,
-        controller,
+        make_controller(motion, domain, sensor, config),
         snapshot_interval=snapshot_interval,
         progress=progress,
         motion=motion,

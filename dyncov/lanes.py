@@ -406,26 +406,22 @@ def simulate_planar_lawnmower(
     progress=None,
 ):  # fmt: skip
     """Run the PlannedLawnmower on a SurfaceDomain (arguments as dyncov.simulate_coverage)."""
-    from .fleet import make_motion, run_fleet
+    from .fleet import simulate_with
 
-    motion = make_motion(domain, config, initial_positions, workspace)
-    if motion.n_coordinates != 2:
-        raise DyncovInputError("simulate_planar_lawnmower needs a SurfaceDomain")
-    controller = PlannedLawnmower(
-        motion.initial_positions.shape[0],
-        config,
-        domain,
-        sensor,
-        motion.workspace.collision_distance,
-        motion.bounds,
-    )
-    return run_fleet(
+    def lawnmower(motion, domain, sensor, config):
+        if motion.n_coordinates != 2:
+            raise DyncovInputError("simulate_planar_lawnmower needs a SurfaceDomain")
+        n_vehicles = motion.initial_positions.shape[0]
+        distance = motion.workspace.collision_distance
+        return PlannedLawnmower(n_vehicles, config, domain, sensor, distance, motion.bounds)
+
+    return simulate_with(
+        lawnmower,
         domain,
         sensor,
         config,
-        motion.initial_positions,
-        controller,
+        initial_positions,
         snapshot_interval=snapshot_interval,
         progress=progress,
-        motion=motion,
+        workspace=workspace,
     )
