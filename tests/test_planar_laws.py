@@ -141,3 +141,33 @@ def test_lane_law_needs_the_plane_and_a_speed_limit(paper):
         )
     with pytest.raises(DyncovInputError, match="n_vehicles"):
         planar_dwell_time_limit(surface, sensor, 0, C_STAR, (-3, 3, -3, 3), position_spacing=0.5)
+
+
+@pytest.mark.slow
+def test_the_planar_figure_says_what_the_run_did(small_survey, tmp_path):
+    """The figure of a planar run is drawn (a PNG of its size, not blank); a 1-D run or a
+    coverage of the wrong size is refused by name."""
+    from matplotlib.image import imread
+
+    from sonarsim.errors import SonarsimInputError
+    from sonarsim.plotting_planar import plot_planar_mission
+
+    surface, sensor, config, lanes, _, _ = small_survey
+    dose = sensor.track_coverage(
+        lanes.positions[:-1], lanes.headings[:-1], config.time_step, surface.points
+    )
+    path = plot_planar_mission(
+        tmp_path / "planar.png", surface, lanes, dose, C_STAR, collision_distance=2.0
+    )
+    image = imread(path)
+    assert image.shape[0] > 500 and image.shape[1] > 700
+    assert image[..., :3].std() > 0.05  # drawn, not blank
+    with pytest.raises(SonarsimInputError, match="points"):
+        plot_planar_mission(tmp_path / "bad.png", surface, lanes, dose[:-1], C_STAR)
+    line_history = dyncov.CoverageHistory(
+        *[getattr(lanes, f) for f in ("time", "error")],
+        lanes.positions[..., 0], lanes.controls[..., 0], lanes.modes, lanes.targets,
+        lanes.coverage, lanes.snapshot_time, lanes.snapshots, lanes.time_to_cover,
+    )  # fmt: skip
+    with pytest.raises(SonarsimInputError, match="planar run"):
+        plot_planar_mission(tmp_path / "line.png", surface, line_history, dose, C_STAR)

@@ -1,0 +1,95 @@
+"""The figure of a mission on the plane: the seabed with the vehicles' tracks, the coverage on
+the true surface (P / C*), the error e(t) and the least distance between two vehicles."""
+
+import numpy as np
+
+from .errors import SonarsimInputError
+from .plotting_style import figure_and_axes, save, vehicle_colours
+
+TRACK_VERTICES = 4000
+"""At most this many vertices per drawn track."""
+
+
+def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_distance=None):
+    """Write a 2 x 2 figure of a planar mission to ``path`` (PNG) and return the path.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain, the true surface
+    history : dyncov.CoverageHistory of a planar run (positions (T, N, 2), separation (T,))
+    coverage : ndarray, shape (M,), the coverage on the true surface (e.g. recomputed from the
+        tracks with MillsCrossSensor.track_coverage), units of P
+    c_star : float, > 0, the required coverage C*
+    collision_distance : float or None, m, d_min drawn on the separation panel
+    """
+    if history.separation is None or np.ndim(history.positions) != 3:
+        raise SonarsimInputError("plot_planar_mission needs a planar run (positions (T, N, 2))")
+    coverage = np.asarray(coverage, dtype=np.float64)
+    if coverage.shape != (surface.size,):
+        raise SonarsimInputError(
+            f"coverage has shape {coverage.shape}; the surface has {surface.size} points"
+        )
+    figure, axes = figure_and_axes(width=10.0, height=8.0, nrows=2, ncols=2)
+    extent = surface.bounds
+    seabed, ratio, error, separation = axes.ravel()
+
+    image = seabed.imshow(surface.z, origin="lower", extent=extent, cmap="viridis", aspect="equal")
+    figure.colorbar(image, ax=seabed, label="seabed elevation z_b, m")
+    stride = max(1, history.positions.shape[0] // TRACK_VERTICES)
+    colours = vehicle_colours(history.positions.shape[1])
+    for i, colour in enumerate(colours):
+        track = history.positions[::stride, i]
+        seabed.plot(track[:, 0], track[:, 1], color=colour, lw=0.7)
+        seabed.plot(*history.positions[0, i], "o", color=colour, ms=4)
+        seabed.plot(*history.positions[-1, i], "s", color=colour, ms=4)
+    seabed.set(xlabel="x, m", ylabel="y, m", title="Seabed and tracks (o start, s end)")
+
+    shade = ratio.imshow(
+        coverage.reshape(surface.shape) / c_star,
+        origin="lower",
+        extent=extent,
+        cmap="magma",
+        vmin=0.0,
+        vmax=max(1.5, float(np.quantile(coverage / c_star, 0.99))),
+        aspect="equal",
+    )
+    ratio.contour(
+        surface.x, surface.y, coverage.reshape(surface.shape) / c_star, levels=[1.0],
+        colors="cyan", linewidths=0.8,
+    )  # fmt: skip
+    figure.colorbar(shade, ax=ratio, label="P / C* on the true surface")
+    ratio.set(
+        xlabel="x, m",
+        ylabel="y, m",
+        title=f"Coverage: least {coverage.min() / c_star:.3f} C* (cyan: P = C*)",
+    )
+
+    positive = history.error > 0
+    error.semilogy(history.time[positive], history.error[positive], color="k", lw=1.0)
+    if history.time_to_cover is not None:
+        error.axvline(history.time_to_cover, color="0.5", ls="--", lw=0.8)
+    error.set(
+        xlabel="time, s",
+        ylabel="e(t)",
+        title="Coverage error"
+        + (
+            f" (e = 0 at {history.time_to_cover:.1f} s)"
+            if history.time_to_cover is not None
+            else " (not covered)"
+        ),
+    )
+    error.grid(True, which="both", alpha=0.3)
+
+    finite = np.isfinite(history.separation)
+    separation.plot(history.time[finite], history.separation[finite], color="k", lw=0.8)
+    if collision_distance:
+        separation.axhline(collision_distance, color="r", ls="--", lw=0.8, label="d_min")
+        separation.legend()
+    least = float(np.min(history.separation[finite])) if np.any(finite) else float("nan")
+    separation.set(
+        xlabel="time, s",
+        ylabel="least pairwise distance, m",
+        title=f"Separation: least {least:.2f} m",
+    )
+    separation.grid(True, alpha=0.3)
+    return save(figure, path)
