@@ -14,8 +14,9 @@ not the paper's). Every step it reads only the coverage P and the positions q_i.
    d(p) / sum_m D(a_pm, H_p) over its strip (the time its pass takes if every lane is swept
    once at one speed), plus its overshoot of one reach at each end.
 3. Legs. A vehicle without a lane takes the next open lane of its block in its progression
-   (the direction in which it goes through its block: from the block's end nearer to its
-   first lane), else the nearest open lane of its block (starting a progression), else the
+   (the direction in which it goes through its block, +y for every block or -y for every
+   block, whichever has the nearer farthest start), else the first open lane of its block in
+   that direction (starting a progression), else the
    nearest open lane that no vehicle holds within ``collision_distance`` (it helps, with no
    progression); none: it waits. It crosses at u_max to one reach before the end of the
    lane's open points nearer to it, and sweeps to one reach past the other end (the reach:
@@ -124,6 +125,7 @@ class LaneController:
         self.lane = np.full(n_vehicles, NO_TARGET, dtype=np.int64)
         self.direction = np.zeros(n_vehicles)
         self.start = np.zeros(n_vehicles)
+        self.swept = np.zeros(self.lane_y.shape[0], dtype=bool)  # swept to its end once
         self.progress = np.zeros(n_vehicles, dtype=np.int64)  # +-1: the block's lane order
         self.clock = 0.0
         self.last_position = None
@@ -180,6 +182,7 @@ class LaneController:
         any_open = np.array([np.any(o) for o in lane_open])
         if self.block is None:
             self.block = self._blocks(positions, need, lane_open)
+            self.heading_up = self._common_progression(positions, lane_open)
         command = np.zeros_like(positions)
         stuck = self._stuck(positions)
         for i in np.argsort(positions[:, 1]):
@@ -189,12 +192,10 @@ class LaneController:
             if stuck[i]:  # held by the collision filter for STUCK_TIME: give the lane up
                 self.blocked_until[i] = self.clock + STUCK_TIME
                 self.stuck_since[i] = self.clock
-            if (
-                lane == NO_TARGET
-                or stuck[i]
-                or not np.any(lane_open[lane])
-                or self._past_end(i, positions)
-            ):
+            finished = lane != NO_TARGET and self._past_end(i, positions)
+            if finished:
+                self.swept[lane] = True
+            if lane == NO_TARGET or stuck[i] or finished or not np.any(lane_open[lane]):
                 self._take_lane(i, positions, lane_open)
                 lane = self.lane[i]
             if lane == NO_TARGET:
@@ -235,6 +236,21 @@ class LaneController:
         block[:] = order[np.maximum(share, 0).astype(np.int64)]
         return block
 
+    def _common_progression(self, positions, lane_open):
+        """Whether every block is gone through towards +y (else -y): the direction whose
+        farthest start (a block's first lane) is nearest. All blocks going one way, a block's
+        first lane has the previous block's last lanes still to come beside it (step 4)."""
+        farthest = {}
+        for up in (True, False):
+            farthest[up] = 0.0
+            for i in np.flatnonzero(~self.failed):
+                lanes = np.flatnonzero(self.block == i)
+                if lanes.size:
+                    start = lanes[0] if up else lanes[-1]
+                    distance = self._distance_to(positions[i], start, lane_open[start])
+                    farthest[up] = max(farthest[up], distance)
+        return farthest[True] <= farthest[False]
+
     def _open_extent(self, lane, lane_open):
         columns = np.flatnonzero(np.any(lane_open, axis=0))
         return self.domain.x[columns[0]], self.domain.x[columns[-1]]
@@ -247,7 +263,11 @@ class LaneController:
         self.lane[i] = NO_TARGET
         self.sweeping[i] = False
         q = positions[i]
-        open_lanes = np.flatnonzero([np.any(o) for o in lane_open])
+        is_open = np.array([np.any(o) for o in lane_open])
+        # a lane swept once keeps open points that the lanes after it will finish (step 4
+        # counts on them): it is swept again only once no open lane is left unswept
+        fresh = is_open & ~self.swept
+        open_lanes = np.flatnonzero(fresh if np.any(fresh) else is_open)
         if open_lanes.size == 0:
             return
         held = {int(self.lane[j]) for j in range(self.lane.shape[0]) if self.lane[j] >= 0}
@@ -266,9 +286,10 @@ class LaneController:
             if ahead:
                 choice = min(ahead, key=lambda lane: abs(lane - previous))
         if choice is None and own:
-            choice = min(own, key=lambda lane: self._distance_to(q, lane, lane_open[lane]))
-            block = np.flatnonzero(self.block == i)
-            self.progress[i] = 1 if choice - block[0] <= block[-1] - choice else -1
+            # a progression starts at the end of the block's open lanes nearer to the vehicle
+            # and goes through all of them
+            choice = min(own) if self.heading_up else max(own)
+            self.progress[i] = 1 if self.heading_up else -1
         if choice is None:
             if not usable:
                 return  # every open lane is held, or swept within collision_distance: wait
@@ -327,7 +348,12 @@ class LaneController:
         reach = self.across_reach
         for other in range(self.lane_y.shape[0]):
             shift = self.lane_y[other] - self.lane_y[lane]
-            if other == lane or not lane_open_all[other] or abs(shift) > reach + self.spacing:
+            if (
+                other == lane
+                or not lane_open_all[other]
+                or self.swept[other]
+                or abs(shift) > reach + self.spacing
+            ):
                 continue
             j = self.block[other]
             if self.failed[j] or self.progress[j] == 0:

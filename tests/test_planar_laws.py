@@ -115,7 +115,7 @@ def test_lane_law_covers_the_true_surface_and_keeps_its_distance(small_survey):
 @pytest.mark.slow
 def test_no_mission_beats_the_planar_limit_and_the_law_beats_the_lawnmower(small_survey):
     """T_LP bounds every mission from below (here by 1.5x: travel and edges); the feedback law
-    finishes before the planned lawnmower (172.8 s against 204.9 s when written)."""
+    finishes before the planned lawnmower (139.4 s against 195.3 s when written; T_LP 111.6 s)."""
     _, _, _, lanes, mower, limit = small_survey
     assert mower.time_to_cover is not None and mower.error[-1] == 0.0
     assert limit.time <= limit.primal_time * (1 + 1e-9)
