@@ -398,23 +398,40 @@ class LaneController:
 
 class PlannedLawnmower(LaneController):
     """The planned boustrophedon baseline on the lane law's lanes and blocks: each lane is
-    swept at a speed fixed in advance, per column, so that every point receives C*(1 + margin)
-    if every lane is swept once at its planned speed,
+    swept across the whole workspace, [x_min, x_max] (a survey line runs past the area), at a
+    speed fixed in advance per column so that every point receives C*(1 + margin) if every
+    lane is swept once at its planned speed,
 
         v_l(x) = min(u_max, min over lane l's strip points p in column x of
-                     sum_m D(a_pm, H_p) / (C* (1 + margin))),
+                     sum_m [C(x_p - x_min, a_pm, H_p) - C(x_p - x_max, a_pm, H_p)]
+                     / (C* (1 + margin))),
 
-    (depth-matched: faster where the beam is wide), with no feedback from P; a lane left with
-    open points (an edge, or a neighbour swept at another speed) is swept again at its planned
-    speed, as a survey re-runs a line with gaps."""
+    (depth-matched: faster where the beam is wide; slower near the ends, where a pass is cut
+    short), with no feedback from P; a lane left with open points (a neighbour swept at
+    another speed) is swept again at its planned speed, as a survey re-runs a line with gaps."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         target = self.config.c_star * (1.0 + self.config.coverage_margin)
-        self.planned_speed = [
-            np.minimum(self.config.max_speed, total.min(axis=0) / target)
-            for total in self.lane_total
-        ]
+        x_min, x_max = self.bounds[:2]
+        x = self.domain.x[None, :]
+        self.planned_speed = []
+        for rows, points in zip(self.lane_rows, self.lane_points, strict=True):
+            depth = self.depth[points]
+            total = np.zeros(points.shape)
+            for y_m in self.lane_y:
+                across = self.domain.y[rows][:, None] - y_m
+                total += self.dose.cumulative(x - x_min, across, depth) - self.dose.cumulative(
+                    x - x_max, across, depth
+                )
+            self.planned_speed.append(np.minimum(self.config.max_speed, total.min(axis=0) / target))
+
+    def _take_lane(self, i, positions, lane_open):
+        super()._take_lane(i, positions, lane_open)
+        if self.lane[i] != NO_TARGET:  # the whole line, from one side of the workspace
+            x_min, x_max = self.bounds[:2]
+            forward = self.direction[i] > 0
+            self.start[i], self.end[i] = (x_min, x_max) if forward else (x_max, x_min)
 
     def _lane_command(self, i, q, need, lane_open, lane_open_all):
         command = super()._lane_command(i, q, need, lane_open, lane_open_all)
