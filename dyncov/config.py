@@ -6,7 +6,10 @@ from dataclasses import dataclass
 from .errors import DyncovInputError
 
 TARGET_SELECTIONS = ("nearest", "fleet_aware")
-LAWS = ("paper", "front", "lanes")
+LINE_LAWS = ("paper", "front")
+"""The laws for vehicles on a line (the paper's case; every scenario file so far)."""
+LAWS = LINE_LAWS + ("lanes",)
+"""Every law: "lanes" runs on the plane only."""
 
 
 def _require(condition, name, value, rule):

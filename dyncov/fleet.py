@@ -106,7 +106,8 @@ def simulate_coverage(
     workspace=None,
 ):
     """Run a coverage controller on ``domain`` until e = 0: the paper's switching controller
-    of §4 (``config.law = "paper"``) or the coverage-front law (``"front"``, dyncov.front).
+    of §4 (``config.law = "paper"``), the coverage-front law (``"front"``, dyncov.front, on a
+    line) or the lane law (``"lanes"``, dyncov.lanes, on the plane).
 
     On a line (``domain`` a dyncov.Domain) as in the paper; on the plane (a
     dyncov.SurfaceDomain, MODEL.md §6) with the paper's laws generalised: law (7) takes the

@@ -41,3 +41,37 @@ class SensorModel(Protocol):
             dS_ij/dx_i (P per s per m)
         """
         ...
+
+
+class PlanarSensorModel(Protocol):
+    """A sensor model for vehicles on the plane (dyncov.motion.PlaneMotion).
+
+    Attributes
+    ----------
+    peak_rate : float, the largest coverage rate one vehicle gives one point (P per s)
+    line_height : float, m, z of the vehicles' plane
+    """
+
+    peak_rate: float
+    line_height: float
+
+    def evaluate(
+        self,
+        vehicle_xy: np.ndarray,
+        heading: np.ndarray,
+        point_xyz: np.ndarray,
+        *,
+        out_rate: np.ndarray,
+        out_gradient: np.ndarray,
+    ) -> None:
+        """Write the rate R_ij and dR_ij/dq_i (heading held).
+
+        Parameters
+        ----------
+        vehicle_xy : ndarray, shape (N, 2), m
+        heading : ndarray, shape (N,), rad, from the x axis towards y
+        point_xyz : ndarray, shape (M, 3), m, seabed points below the plane
+        out_rate : ndarray, shape (N, M), float64, written: R (P per s)
+        out_gradient : ndarray, shape (N, 2, M), float64, written: dR/dq_x, dR/dq_y
+        """
+        ...

@@ -7,7 +7,7 @@ The defaults are the paper's mission, or this project's choice where the paper i
 
 from dataclasses import dataclass
 
-from dyncov.config import LAWS, TARGET_SELECTIONS, ControllerConfig
+from dyncov.config import LINE_LAWS, TARGET_SELECTIONS, ControllerConfig
 
 from .array import LineArray
 from .scenario_imaging_table import ImagingConfig, key_value
@@ -240,7 +240,7 @@ class ControlConfig:
     law: str = key(
         _control("law"),
         kind="choice",
-        choices=LAWS,
+        choices=LINE_LAWS,  # scenario files are 1-D so far; "lanes" is the plane's
         doc="paper: laws (7)+(8); front: dyncov.front",
     )
     coverage_margin: float = key(
