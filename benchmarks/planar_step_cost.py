@@ -66,7 +66,7 @@ def main(argv=None):
     print(f"{'N':>3} {'cells':>7} {'step ms':>9} {'ns/pair':>8} {'vs largest':>10}")
     for (n, m, t), p in zip(rows, pairs, strict=True):
         print(f"{n:3d} {m:7d} {1e3 * t:9.3f} {1e9 * t / p:8.2f} {t / p / per_pair_largest:10.2f}")
-    slope, intercept = np.polyfit(pairs, times, 1)
+    slope, intercept = np.polyfit(pairs, times, 1, w=1.0 / times)  # relative errors
     print(f"fit: t = {1e3 * intercept:.3f} ms + {1e9 * slope:.2f} ns x N M")
     import matplotlib
 
