@@ -256,9 +256,9 @@ class LaneController:
         return self.domain.x[columns[0]], self.domain.x[columns[-1]]
 
     def _take_lane(self, i, positions, lane_open):
-        """Next lane of vehicle i: the next open lane of its block in its progression, else
-        the nearest open lane of its block (the progression starts there, towards the block's
-        far end), else the nearest open lane nobody sweeps within collision_distance of."""
+        """Next lane of vehicle i (step 3): the next open lane of its block in its
+        progression, else its block's first open lane in the common direction (a progression
+        starts there), else the nearest open lane nobody holds within collision_distance."""
         previous = self.lane[i]
         self.lane[i] = NO_TARGET
         self.sweeping[i] = False
@@ -286,8 +286,8 @@ class LaneController:
             if ahead:
                 choice = min(ahead, key=lambda lane: abs(lane - previous))
         if choice is None and own:
-            # a progression starts at the end of the block's open lanes nearer to the vehicle
-            # and goes through all of them
+            # a progression starts at the block's first open lane in the common direction and
+            # goes through all of them
             choice = min(own) if self.heading_up else max(own)
             self.progress[i] = 1 if self.heading_up else -1
         if choice is None:
