@@ -24,7 +24,8 @@ from scipy.optimize import minimize_scalar
 
 from .dose import one_pass_speed, rate_chunks
 from .errors import DyncovInputError
-from .fleet import _check_positions, run_fleet
+from .fleet import run_fleet
+from .motion import check_line_positions
 from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
@@ -133,7 +134,7 @@ def plan_lawnmower(domain, sensor, config, initial_positions):
     starts, ends : ndarray, shape (n_vehicles,), m (in the order of ``initial_positions``)
     profile_x, profile_speed : ndarray, shape (J,), m and m/s
     """
-    positions = _check_positions(initial_positions, config)
+    positions = check_line_positions(initial_positions, config)
     profile_x, profile_speed = one_pass_speed(domain, sensor, config, iterations=PROFILE_ITERATIONS)
     transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
     density = 1.0 / np.interp(domain.x, profile_x, profile_speed)  # s per m of sweep

@@ -6,8 +6,8 @@ import numpy as np
 
 from .coverage import CoverageAccumulator
 from .errors import DyncovInputError
-from .laws import nominal_control, perturbation_control
-from .motion import LineMotion, PlaneMotion, PlaneWorkspace, check_line_positions
+from .laws import nominal_control, perturbation_control, saturate
+from .motion import LineMotion, PlaneMotion, PlaneWorkspace
 from .recredit import DwellRecord
 from .supervisor import NO_TARGET, Mode, Supervisor
 from .surface import SurfaceDomain
@@ -188,10 +188,6 @@ def simulate_with(
     )
 
 
-def _check_positions(initial_positions, config):
-    return check_line_positions(initial_positions, config)
-
-
 def make_motion(domain, config, initial_positions, workspace=None):
     """LineMotion for a dyncov.Domain, PlaneMotion for a dyncov.SurfaceDomain."""
     if isinstance(domain, SurfaceDomain):
@@ -311,7 +307,7 @@ def run_fleet(
             time_to_cover = k * dt
         else:
             command = controller.command(positions, integrals, accumulator.coverage)
-            control_log[k] = motion.saturate(command)
+            control_log[k] = saturate(command, config.max_speed)
             control_log[k, failed] = 0.0
         mode_log[k] = controller.modes
         mode_log[k, failed] = Mode.FAILED

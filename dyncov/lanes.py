@@ -196,7 +196,7 @@ class LaneController:
             if finished:
                 self.swept[lane] = True
             if lane == NO_TARGET or stuck[i] or finished or not np.any(lane_open[lane]):
-                self._take_lane(i, positions, lane_open)
+                self._take_lane(i, positions, lane_open, any_open)
                 lane = self.lane[i]
             if lane == NO_TARGET:
                 self.modes[i] = Mode.STOPPED
@@ -255,7 +255,7 @@ class LaneController:
         columns = np.flatnonzero(np.any(lane_open, axis=0))
         return self.domain.x[columns[0]], self.domain.x[columns[-1]]
 
-    def _take_lane(self, i, positions, lane_open):
+    def _take_lane(self, i, positions, lane_open, is_open):
         """Next lane of vehicle i (step 3): the next open lane of its block in its
         progression, else its block's first open lane in the common direction (a progression
         starts there), else the nearest open lane nobody holds within collision_distance."""
@@ -263,7 +263,6 @@ class LaneController:
         self.lane[i] = NO_TARGET
         self.sweeping[i] = False
         q = positions[i]
-        is_open = np.array([np.any(o) for o in lane_open])
         # a lane swept once keeps open points that the lanes after it will finish (step 4
         # counts on them): it is swept again only once no open lane is left unswept
         fresh = is_open & ~self.swept
@@ -426,8 +425,8 @@ class PlannedLawnmower(LaneController):
                 )
             self.planned_speed.append(np.minimum(self.config.max_speed, total.min(axis=0) / target))
 
-    def _take_lane(self, i, positions, lane_open):
-        super()._take_lane(i, positions, lane_open)
+    def _take_lane(self, i, positions, lane_open, is_open):
+        super()._take_lane(i, positions, lane_open, is_open)
         if self.lane[i] != NO_TARGET:  # the whole line, from one side of the workspace
             x_min, x_max = self.bounds[:2]
             forward = self.direction[i] > 0

@@ -3,10 +3,10 @@ plane (MODEL.md §6). dyncov.run_fleet is one loop for both; these classes hold 
 
 - ``LineMotion``: q_i on [line_start, line_end]; the sensor is called as
   ``evaluate(q, domain.x, domain.z, out_rate=, out_rate_gradient=)`` (dyncov.SensorModel);
-  saturation clips |u_i|; a step is q + dt u clipped to the line.
+  a step is q + dt u clipped to the line.
 - ``PlaneMotion``: q_i in R^2 inside a rectangle; headings psi_i follow the velocity (kept at
   rest); the sensor is called as ``evaluate(q, psi, domain.points, out_rate=, out_gradient=)``
-  with out_gradient of shape (N, 2, M) (dyncov.PlanarSensorModel); saturation limits ||u_i||;
+  with out_gradient of shape (N, 2, M) (dyncov.PlanarSensorModel);
   a step goes through the collision filter (dyncov.collision), which keeps every pair at least
   d_min apart, and the least pairwise distance is recorded each step.
 """
@@ -18,7 +18,6 @@ import numpy as np
 from ._validate import finite_vector
 from .collision import min_separation, pairwise_distances, safe_step
 from .errors import DyncovInputError
-from .laws import saturate
 
 
 def check_line_positions(initial_positions, config):
@@ -55,9 +54,6 @@ class LineMotion:
 
     def separation(self, positions):
         return None
-
-    def saturate(self, command):
-        return saturate(command, self.config.max_speed)
 
     def step(self, positions, control, dt):
         """(next positions, applied control): q + dt u kept on the line; u as commanded."""
@@ -168,9 +164,6 @@ class PlaneMotion:
 
     def separation(self, positions):
         return min_separation(positions)
-
-    def saturate(self, command):
-        return saturate(command, self.config.max_speed)
 
     def step(self, positions, control, dt):
         """(next positions, applied velocity) through the collision filter; headings follow."""
