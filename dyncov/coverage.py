@@ -5,6 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._kernels.coverage_step import coverage_step as _coverage_step_kernel
+from ._kernels.coverage_step_footprints import footprint_coverage_step
 from .errors import DyncovInputError
 
 BLOCK_SIZE = 512
@@ -28,6 +29,32 @@ class StepIntegrals:
     error: float
     gradient: np.ndarray
     open_in_footprint: np.ndarray
+
+
+@dataclass(frozen=True)
+class Footprints:
+    """Coverage rates at each vehicle's own points only (a sensor whose rate vanishes
+    elsewhere, e.g. sonarsim's windowed MillsCrossSensor): vehicle i's points are
+    ``index[offsets[i]:offsets[i + 1]]``.
+
+    Attributes
+    ----------
+    offsets : ndarray, shape (N + 1,), int64, non-decreasing, offsets[0] = 0
+    index : ndarray, shape (nnz,), int64, domain point indices
+    rate : ndarray, shape (nnz,), float64, S at those points (P per s)
+    gradient : ndarray, shape (d, nnz), float64, dS/dq per coordinate (P per s per m)
+    """
+
+    offsets: np.ndarray
+    index: np.ndarray
+    rate: np.ndarray
+    gradient: np.ndarray
+
+    def silence(self, vehicles):
+        """Zero the rates and gradients of ``vehicles`` (a boolean mask of shape (N,))."""
+        for i in np.flatnonzero(vehicles):
+            self.rate[self.offsets[i] : self.offsets[i + 1]] = 0.0
+            self.gradient[:, self.offsets[i] : self.offsets[i + 1]] = 0.0
 
 
 class CoverageAccumulator:
@@ -110,6 +137,51 @@ class CoverageAccumulator:
             open_in_footprint=self._open_partial.sum(axis=0),
         )
         return integrals
+
+    def step_footprints(self, footprints, dt):
+        """As :meth:`step`, with the rates given on each vehicle's footprint only (Footprints);
+        points outside every footprint get no dose. Returns StepIntegrals."""
+        n, m, d = self.n_vehicles, self.weights.shape[0], self.n_coordinates
+        offsets = np.asarray(footprints.offsets)
+        nnz = footprints.index.shape[0]
+        if (
+            offsets.shape != (n + 1,)
+            or offsets[0] != 0
+            or offsets[-1] != nnz
+            or np.any(np.diff(offsets) < 0)
+            or footprints.rate.shape != (nnz,)
+            or footprints.gradient.shape != (d, nnz)
+        ):
+            raise DyncovInputError(
+                f"footprints: offsets must run from 0 to nnz = {nnz} over {n} vehicles, "
+                f"rate (nnz,) and gradient ({d}, nnz)"
+            )
+        if nnz and (footprints.index.min() < 0 or footprints.index.max() >= m):
+            raise DyncovInputError(f"footprints: point indices must lie in [0, {m})")
+        gradient = np.empty((n, d))
+        n_open = np.empty(n, dtype=np.int64)
+        footprint_coverage_step(
+            offsets,
+            footprints.index,
+            footprints.rate,
+            footprints.gradient,
+            self.weights,
+            self.coverage,
+            self.c_star,
+            self.exponent,
+            self.footprint_rate,
+            float(dt),
+            BLOCK_SIZE,
+            self._coverage_next,
+            self._error_partial,
+            gradient,
+            n_open,
+        )
+        return StepIntegrals(
+            error=float(self._error_partial.sum()),
+            gradient=_squeeze(gradient),
+            open_in_footprint=n_open,
+        )
 
     def commit(self):
         """Make the stepped coverage current (call after deciding the step is taken)."""

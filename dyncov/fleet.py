@@ -217,7 +217,10 @@ def run_fleet(
     or on the plane through the collision filter: dyncov.motion), and
     P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
     from its failure time on: its rate and command are zero (the controller is told through
-    ``fail(i)`` where it has one). A sensor that learns the seabed (it has
+    ``fail(i)`` where it has one). On the plane, a sensor with ``windowed`` true gives its
+    rates on each vehicle's footprint only (``footprints(q, psi, domain)``, a
+    dyncov.coverage.Footprints), and P is stepped there (the same sums, cost proportional to
+    the footprints' size rather than to N M). A sensor that learns the seabed (it has
     ``estimate_version`` and ``coverage_model()``; on a line only) has P re-credited on its
     latest estimate whenever the estimate changes (dyncov.recredit), so that coverage
     credited early on a wrong estimate does not stay credited.
@@ -255,8 +258,13 @@ def run_fleet(
         n_coordinates=motion.n_coordinates,
     )
     error_scale = config.c_star**config.exponent * domain.weighted_length
-    rate = np.empty((n_vehicles, domain.size))
-    rate_gradient = motion.gradient_buffer(domain.size)
+    # a sensor whose rate vanishes outside each vehicle's footprint gives it there only
+    on_footprints = motion.n_coordinates == 2 and getattr(sensor, "windowed", False)
+    if on_footprints:
+        rate = rate_gradient = None
+    else:
+        rate = np.empty((n_vehicles, domain.size))
+        rate_gradient = motion.gradient_buffer(domain.size)
 
     rows = max_steps + 1
     error = np.empty(rows)
@@ -279,7 +287,10 @@ def run_fleet(
 
     k = 0
     while True:
-        motion.sense(sensor, positions, domain, rate, rate_gradient)
+        if on_footprints:
+            footprints = sensor.footprints(positions, motion.heading, domain)
+        else:
+            motion.sense(sensor, positions, domain, rate, rate_gradient)
         version = getattr(sensor, "estimate_version", None)
         if dwell is not None and version != credited_version:
             # the estimate changed: credit the coverage so far on the latest estimate
@@ -290,10 +301,13 @@ def run_fleet(
             failed[vehicle] = True
             if hasattr(controller, "fail"):
                 controller.fail(vehicle)
-        if np.any(failed):
+        if on_footprints:
+            footprints.silence(failed)
+            integrals = accumulator.step_footprints(footprints, dt)
+        else:
             rate[failed] = 0.0
             rate_gradient[failed] = 0.0
-        integrals = accumulator.step(rate, rate_gradient, dt)
+            integrals = accumulator.step(rate, rate_gradient, dt)
         error[k] = integrals.error / error_scale
         position_log[k] = positions
         if planar:

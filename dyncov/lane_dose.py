@@ -66,8 +66,12 @@ class LaneDose:
         return ALONG_REACH
 
     def full(self, across, depth):
-        """D(a, H): the dose of a whole pass per unit inverse speed."""
-        return self.cumulative(np.full(np.shape(across), np.inf), across, depth)
+        """D(a, H): the dose of a whole pass per unit inverse speed (the table's last column,
+        read linearly in a / H: the same value as ``cumulative`` at o = +inf)."""
+        across, depth = np.broadcast_arrays(
+            np.abs(np.asarray(across, dtype=np.float64)), np.asarray(depth, dtype=np.float64)
+        )
+        return depth * np.interp(across / depth, self.across, self.table[:, -1])
 
     def cumulative(self, along, across, depth):
         """C(o, a, H) at broadcast arrays, m (o clipped to the table: 0 behind, D ahead)."""
@@ -88,7 +92,7 @@ class LaneDose:
 
 def _cell(axis, values):
     """(index of the cell's lower node, fraction within it), values clipped to the axis."""
-    clipped = np.clip(values, axis[0], axis[-1])
-    index = np.clip(np.searchsorted(axis, clipped, side="right") - 1, 0, axis.shape[0] - 2)
+    clipped = np.minimum(np.maximum(values, axis[0]), axis[-1])
+    index = np.minimum(np.searchsorted(axis, clipped, side="right") - 1, axis.shape[0] - 2)
     fraction = (clipped - axis[index]) / (axis[index + 1] - axis[index])
     return index, fraction

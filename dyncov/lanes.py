@@ -343,16 +343,11 @@ class LaneController:
         reach give these points (across: offsets from lane ``lane``): the open lanes of
         vehicle i's block ahead of it, and the open lanes of another vehicle's block ahead of
         that vehicle; each assumed swept at this lane's speed, as in the steady state."""
-        total = np.zeros(across.shape)
-        reach = self.across_reach
-        for other in range(self.lane_y.shape[0]):
-            shift = self.lane_y[other] - self.lane_y[lane]
-            if (
-                other == lane
-                or not lane_open_all[other]
-                or self.swept[other]
-                or abs(shift) > reach + self.spacing
-            ):
+        reach = self.across_reach + self.spacing
+        nearby = np.flatnonzero(np.abs(self.lane_y - self.lane_y[lane]) <= reach)
+        shifts = []
+        for other in nearby:
+            if other == lane or not lane_open_all[other] or self.swept[other]:
                 continue
             j = self.block[other]
             if self.failed[j] or self.progress[j] == 0:
@@ -361,8 +356,11 @@ class LaneController:
             if current == NO_TARGET or self.block[current] != j:
                 continue
             if self.progress[j] * (other - current) > 0:
-                total += self.dose.full(across - shift, depth)
-        return total
+                shifts.append(self.lane_y[other] - self.lane_y[lane])
+        if not shifts:
+            return np.zeros(across.shape)
+        shifts = np.array(shifts).reshape((-1,) + (1,) * across.ndim)
+        return self.dose.full(across[None] - shifts, depth[None]).sum(axis=0)
 
     def _front_speed(self, i, q, need, lane_open, lane_open_all):
         lane = self.lane[i]

@@ -14,6 +14,14 @@ dual's: the LP's dual solution y (y >= 0, A'^T y <= 1 for the thinned A') is sca
 largest entry of A^T y over every grid position and ``check_headings`` headings with the full
 rates, which makes it feasible for the full programme on that grid, and C* sum y / scale / N
 is a lower bound of its optimum (weak duality). Fewer constraint points can only lower it.
+
+On large surveys the programme is too big to solve (100 m x 100 m: some 10^5 positions times
+headings), but weak duality needs only a feasible dual, not the optimal one:
+:func:`planar_dose_bound` takes y_p = w_p / H_p^2 (area weight over depth squared: a pass's
+dose scales like H and its width like H, so this y makes sum_p y_p R(q, psi; p) nearly the
+same at every q), scales it by its largest sum over a grid of positions and headings with the
+full rates, and reports C* sum y / scale / N. It is below T_LP on the same grid, and close to
+it where the survey is large against the footprint (the edges are then a small part).
 """
 
 from dataclasses import dataclass
@@ -25,7 +33,9 @@ from scipy.sparse import csc_matrix
 from .errors import DyncovInputError
 
 CHUNK = 512
-"""Positions evaluated per sensor call."""
+"""Positions evaluated per sensor call (fewer where the points are many: CHUNK_PAIRS)."""
+CHUNK_PAIRS = 2_000_000
+"""Largest position-point pairs per sensor call (memory: three float64 per pair)."""
 
 
 @dataclass(frozen=True)
@@ -142,10 +152,84 @@ def planar_dwell_time_limit(
     )
 
 
+@dataclass(frozen=True)
+class PlanarDoseBound:
+    """The dual bound of :func:`planar_dose_bound`.
+
+    Attributes
+    ----------
+    time : float, s, the lower bound for the fleet
+    dual : ndarray, shape (n_points,), the scaled dual y / scale on the constraint points
+    points : ndarray, shape (n_points,), int, their indices in the domain
+    dual_scale : float, the largest sum_p y_p R(q, psi; p) over the positions checked
+    """
+
+    time: float
+    dual: np.ndarray
+    points: np.ndarray
+    dual_scale: float
+
+
+def planar_dose_bound(
+    domain, sensor, n_vehicles, c_star, bounds, *, position_spacing=1.0, point_stride=2,
+    headings=8, rounds=4,
+):  # fmt: skip
+    """A lower bound on the time to cover for large surveys, from the dual y_p = w_p / H_p^2
+    on every ``point_stride``-th grid point in x and y (module docstring), checked at positions
+    ``position_spacing`` apart over ``bounds`` and ``headings`` headings evenly over [0, pi).
+    Arguments as in :func:`planar_dwell_time_limit`; the sensor must be the full model (no
+    window: the bound is on the physics). Returns PlanarDoseBound."""
+    if not (isinstance(n_vehicles, (int, np.integer)) and n_vehicles >= 1):
+        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
+    if not (np.isfinite(position_spacing) and position_spacing > 0):
+        raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
+    if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
+        raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
+    if getattr(sensor, "windowed", False):
+        raise DyncovInputError("planar_dose_bound needs the full sensor model, not a window")
+    x_min, x_max, y_min, y_max = (float(b) for b in bounds)
+    mesh_x, mesh_y = np.meshgrid(
+        np.arange(x_min, x_max + 1e-9, position_spacing),
+        np.arange(y_min, y_max + 1e-9, position_spacing),
+    )
+    positions = np.column_stack((mesh_x.ravel(), mesh_y.ravel()))
+    ny, nx = domain.shape
+    rows = np.arange(0, ny, point_stride)
+    columns = np.arange(0, nx, point_stride)
+    chosen = (rows[:, None] * nx + columns[None, :]).ravel()
+    points = np.ascontiguousarray(domain.points[chosen])
+    depth = sensor.line_height - points[:, 2]
+    dual = domain.weights[chosen] / depth**2
+    if not np.any(dual > 0):
+        raise DyncovInputError("the constraint points all have zero density")
+    # the position nearest each point: where its share of the dual is judged
+    nearest = (
+        np.clip(np.rint((points[:, 1] - y_min) / position_spacing), 0, mesh_x.shape[0] - 1)
+        * mesh_x.shape[1]
+        + np.clip(np.rint((points[:, 0] - x_min) / position_spacing), 0, mesh_x.shape[1] - 1)
+    ).astype(np.int64)
+    best = None
+    for _ in range(int(rounds)):
+        load = np.zeros(positions.shape[0])  # max over headings of sum_p y_p R(q, psi; p)
+        for heading in np.linspace(0.0, np.pi, int(headings), endpoint=False):
+            for start, rate in _rate_chunks(sensor, positions, heading, points):
+                part = load[start : start + rate.shape[0]]
+                np.maximum(part, rate @ dual, out=part)
+        scale = max(float(load.max()), 1e-300)
+        time = float(c_star * dual.sum() / scale / n_vehicles)
+        if best is None or time > best.time:
+            best = PlanarDoseBound(time, dual / scale, chosen, scale)
+        # multiplicative re-weighting: points whose vehicles above them deliver less (edges:
+        # part of their dose falls outside) weigh more, flattening the load
+        dual = dual * scale / np.maximum(load[nearest], 1e-300 * scale)
+    return best
+
+
 def _rate_chunks(sensor, positions, heading, points):
     """Yield (first index, R) for chunks of positions at one heading; R (chunk, n_points)."""
-    for start in range(0, positions.shape[0], CHUNK):
-        chunk = np.ascontiguousarray(positions[start : start + CHUNK])
+    size = max(1, min(CHUNK, CHUNK_PAIRS // max(1, points.shape[0])))
+    for start in range(0, positions.shape[0], size):
+        chunk = np.ascontiguousarray(positions[start : start + size])
         rate = np.empty((chunk.shape[0], points.shape[0]))
         gradient = np.empty((chunk.shape[0], 2, points.shape[0]))
         sensor.evaluate(

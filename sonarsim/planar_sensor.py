@@ -10,13 +10,26 @@ beta the arrival angle from the receive array's broadside plane (across track), 
 angle from the across-track vertical plane (along track), each pattern by eq. 3. Under the
 track, across it (alpha = 0), R is the 1-D rate BP_rx^2; along it (beta = 0) with N_tx = N_rx
 at the same pitch, BP_tx^2. Kernel: sonarsim/_kernels/mills_cross.py.
+
+A windowed sensor (``window_nulls = k``) keeps R only in the cross of the two main lobes, k
+nulls wide each: |sin alpha| <= k lambda / (N_tx d_tx) (across track, to the swath's edge) or
+|sin beta - sin theta| <= k lambda / (N_rx d_rx) (along track, to |alpha| <= beta_max). It
+drops sidelobe products only, so its coverage is never above the full model's (a mission it
+covers is covered); with k = 1 it keeps 98.5 % of the dose of a flat seabed 25 m down (tested),
+and a 100 m x 100 m grid at 0.25 m cells has about 12 000 of its 160 000 points in one
+vehicle's window. ``footprints`` evaluates it there only (sonarsim/_kernels/
+mills_cross_footprint.py), which is what makes large surveys affordable: the fleet loop then
+steps coverage on the footprints (dyncov.coverage.Footprints) instead of on every point.
 """
 
 import math
 
 import numpy as np
 
+from dyncov.coverage import Footprints
+
 from ._kernels.mills_cross import Arrays, mills_cross_dose, mills_cross_rate
+from ._kernels.mills_cross_footprint import band_rectangles, footprint_counts, footprint_fill
 from .array import LineArray
 from .checks import writeable_output
 from .errors import SonarsimInputError
@@ -35,6 +48,8 @@ class MillsCrossSensor:
     line_height : float, m, z of the vehicles' plane
     swath_deg : float, (0, 90] deg, beta_max: no coverage beyond the fan's edge
     steering_angle_deg : float, deg, the receive beam's steering theta (0: broadside)
+    window_nulls : int >= 1 or None: keep R within this many nulls of each main lobe (the
+        cross of the module docstring); None: the full pattern everywhere in the swath
     """
 
     def __init__(
@@ -45,6 +60,7 @@ class MillsCrossSensor:
         transmit=None,
         swath_deg=60.0,
         steering_angle_deg=0.0,
+        window_nulls=None,
     ):
         receive = LineArray() if receive is None else receive
         transmit = LineArray() if transmit is None else transmit
@@ -59,12 +75,82 @@ class MillsCrossSensor:
             raise SonarsimInputError(
                 f"steering_angle_deg = {steering_angle_deg!r}: must be in (-90, 90) degrees"
             )
+        if window_nulls is not None and (
+            isinstance(window_nulls, bool) or not isinstance(window_nulls, int) or window_nulls < 1
+        ):
+            raise SonarsimInputError(
+                f"window_nulls = {window_nulls!r}: must be an integer >= 1, or None (no window)"
+            )
+        self.window_nulls = window_nulls
         self.receive = receive
         self.transmit = transmit
         self.line_height = float(line_height)
         self.swath = math.radians(swath_deg)
         self.steering_angle = math.radians(steering_angle_deg)
         self.peak_rate = float(receive.n_elements) ** 2
+
+    @property
+    def windowed(self):
+        """Whether R is kept only in the main lobes' cross (then ``footprints`` applies)."""
+        return self.window_nulls is not None
+
+    def full_model(self):
+        """The same sensor without a window: the physics the window approximates from below."""
+        return MillsCrossSensor(
+            line_height=self.line_height,
+            receive=self.receive,
+            transmit=self.transmit,
+            swath_deg=math.degrees(self.swath),
+            steering_angle_deg=math.degrees(self.steering_angle),
+        )
+
+    def footprints(self, vehicle_xy, heading, domain):
+        """R and dR/dq at the grid points of each vehicle's window (a windowed sensor only).
+
+        Parameters
+        ----------
+        vehicle_xy : ndarray, shape (N, 2), m
+        heading : ndarray, shape (N,), rad
+        domain : dyncov.SurfaceDomain, below the plane
+
+        Returns
+        -------
+        dyncov.coverage.Footprints: vehicle i's points are index[offsets[i]:offsets[i + 1]]
+        (row-major grid indices), with their rate and gradient (2, nnz)
+        """
+        if not self.windowed:
+            raise SonarsimInputError("footprints: only a windowed sensor (window_nulls set)")
+        vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
+        heading = _finite("heading", heading, (vehicle_xy.shape[0],))
+        if float(domain.z.max()) >= self.line_height:
+            raise SonarsimInputError(
+                f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
+            )
+        arrays = self._arrays()
+        deepest = self.line_height - float(domain.z.min())
+        rectangles = band_rectangles(arrays, deepest)
+        grid = (domain.x, domain.y, domain.z)
+        counts = np.empty(vehicle_xy.shape[0], dtype=np.int64)
+        footprint_counts(vehicle_xy, heading, self.line_height, *grid, arrays, rectangles, counts)
+        offsets = np.zeros(vehicle_xy.shape[0] + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        total = int(offsets[-1])
+        index = np.empty(total, dtype=np.int64)
+        rate = np.empty(total)
+        gradient = np.empty((2, total))
+        footprint_fill(
+            vehicle_xy,
+            heading,
+            self.line_height,
+            *grid,
+            arrays,
+            rectangles,
+            offsets,
+            index,
+            rate,
+            gradient,
+        )
+        return Footprints(offsets, index, rate, gradient)
 
     def evaluate(self, vehicle_xy, heading, point_xyz, *, out_rate, out_gradient):
         """Write R_ij and its gradient with respect to vehicle i's position (heading held).
@@ -144,6 +230,17 @@ class MillsCrossSensor:
         return point_xyz
 
     def _arrays(self):
+        off = 2.0  # |sin| <= 1 < 2: every direction passes
+        window_transmit = window_receive = window_along = off
+        if self.windowed:
+            # first nulls at sin = pi / (N half_phase) = lambda / (N d)
+            window_transmit = (
+                self.window_nulls * math.pi / (self.transmit.n_elements * self.transmit.half_phase)
+            )
+            window_receive = (
+                self.window_nulls * math.pi / (self.receive.n_elements * self.receive.half_phase)
+            )
+            window_along = math.sin(self.swath)
         return Arrays(
             math.sin(self.steering_angle),
             self.receive.half_phase,
@@ -151,6 +248,9 @@ class MillsCrossSensor:
             self.transmit.half_phase,
             self.transmit.n_elements,
             math.sin(self.swath),
+            window_transmit,
+            window_receive,
+            window_along,
         )
 
 

@@ -51,7 +51,8 @@ def coverage_step(
         for jj in range(width):
             deficit = c_star - coverage[start + jj]
             if deficit > 0.0:
-                power = deficit ** (exponent - 1.0)
+                # pow(x, 1) = x exactly: the fast path for n = 2 changes no result
+                power = deficit if exponent == 2.0 else deficit ** (exponent - 1.0)
                 slope[jj] = weights[start + jj] * exponent * power
                 error += weights[start + jj] * power * deficit
                 is_open[jj] = True

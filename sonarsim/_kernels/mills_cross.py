@@ -8,7 +8,10 @@ r_z = p_z - z_line < 0) and rho = |r|:
     sin alpha = (r . h) / rho   (angle from the across-track vertical plane)
     R = BP_rx(beta)^2 * (BP_tx(alpha) / N_tx)^2   for |sin beta| <= sin beta_max, else 0,
 
-BP by eq. 3 for each array (beam_pattern.array_factor), the receiver steered to theta. With psi
+BP by eq. 3 for each array (beam_pattern.array_factor), the receiver steered to theta. A
+windowed sensor keeps R only in the cross of the two main-lobe bands (Arrays: |sin alpha| <=
+window_transmit or |sin beta - sin theta| <= window_receive, and |sin alpha| <= window_along);
+with the windows at 2 (off) every point passes. With psi
 held, R depends on r only, so dR/dq = -dR/dr (horizontal components), with
 d(sin beta)/dr = (a - sin beta r / rho) / rho and d(sin alpha)/dr = (h - sin alpha r / rho) / rho.
 """
@@ -24,7 +27,9 @@ from .beam_pattern import array_factor
 
 class Arrays(NamedTuple):
     """The two patterns' constants: the receiver's steering sin theta, half phases
-    omega d / (2 c) and element counts, and sin beta_max of the swath."""
+    omega d / (2 c) and element counts, sin beta_max of the swath, and the window's half
+    widths in sin alpha (transmit band), sin beta - sin theta (receive band) and its along-track
+    limit in sin alpha (2.0: no window)."""
 
     sin_theta: float
     receive_half_phase: float
@@ -32,16 +37,32 @@ class Arrays(NamedTuple):
     transmit_half_phase: float
     transmit_elements: int
     sin_swath: float
+    window_transmit: float
+    window_receive: float
+    window_along: float
 
 
 @njit(inline="always", **JIT_OPTIONS)
-def _pair(rx, ry, rz, c, s, arrays):
+def in_window(sin_alpha, sin_beta, arrays):
+    """Whether a direction lies in the sensor's window (always, for windows at 2)."""
+    if abs(sin_alpha) > arrays.window_along:
+        return False
+    return (
+        abs(sin_alpha) <= arrays.window_transmit
+        or abs(sin_beta - arrays.sin_theta) <= arrays.window_receive
+    )
+
+
+@njit(inline="always", **JIT_OPTIONS)
+def pair_rate(rx, ry, rz, c, s, arrays):
     """(R, dR/dq_x, dR/dq_y) for the offset r = p - q and heading (cos psi, sin psi) = (c, s)."""
     rho = math.sqrt(rx * rx + ry * ry + rz * rz)
     sin_beta = (-s * rx + c * ry) / rho
     if abs(sin_beta) > arrays.sin_swath:
         return 0.0, 0.0, 0.0
     sin_alpha = (c * rx + s * ry) / rho
+    if not in_window(sin_alpha, sin_beta, arrays):
+        return 0.0, 0.0, 0.0
     receive_phase = arrays.receive_half_phase
     transmit_phase = arrays.transmit_half_phase
     receive, dreceive = array_factor(
@@ -73,7 +94,7 @@ def mills_cross_rate(vehicle_xy, heading, line_height, point_xyz, arrays, out_ra
     for ij in prange(vehicle_xy.shape[0] * n_points):
         i = ij // n_points
         j = ij - i * n_points
-        out_rate[i, j], out_gradient[i, 0, j], out_gradient[i, 1, j] = _pair(
+        out_rate[i, j], out_gradient[i, 0, j], out_gradient[i, 1, j] = pair_rate(
             point_xyz[j, 0] - vehicle_xy[i, 0],
             point_xyz[j, 1] - vehicle_xy[i, 1],
             point_xyz[j, 2] - line_height,
@@ -93,7 +114,7 @@ def mills_cross_dose(track_xy, track_heading, dt, line_height, point_xyz, arrays
         for k in range(n_steps):
             step = 0.0
             for i in range(n_vehicles):
-                rate, _, _ = _pair(
+                rate, _, _ = pair_rate(
                     point_xyz[j, 0] - track_xy[k, i, 0],
                     point_xyz[j, 1] - track_xy[k, i, 1],
                     point_xyz[j, 2] - line_height,
