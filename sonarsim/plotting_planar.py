@@ -93,3 +93,44 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
     )
     separation.grid(True, alpha=0.3)
     return save(figure, path)
+
+
+def plot_planar_products(path, surface, gridded, mosaic, elevation):
+    """Write the survey's products to ``path`` (PNG): the depth and backscatter mosaics and
+    the gridded estimate's error against the true surface (m), each in plan view.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain, the true surface (its rectangle frames the panels)
+    gridded : swath_products.GriddedDepth; mosaic : swath_products.SwathMosaic
+    elevation : callable (x, y) -> z, m, the true surface
+    """
+    figure, axes = figure_and_axes(width=15.0, height=4.8, nrows=1, ncols=3)
+    depth, backscatter, error = axes
+    extent = surface.bounds
+    for axis, name, label, cmap in (
+        (depth, "depth", "mosaic z*, m", "viridis"),
+        (backscatter, "backscatter", "mosaic backscatter 20 log10 s*, dB", "gray"),
+    ):
+        image = axis.imshow(
+            mosaic.image(name), origin="lower", aspect="equal", cmap=cmap,
+            extent=(mosaic.x[0], mosaic.x[-1], mosaic.y[0], mosaic.y[-1]),
+        )  # fmt: skip
+        figure.colorbar(image, ax=axis, label=label)
+    grid_x, grid_y = np.meshgrid(gridded.x, gridded.y)
+    difference = gridded.z - elevation(grid_x, grid_y)
+    limit = float(np.nanpercentile(np.abs(difference), 99)) if np.any(gridded.count) else 1.0
+    image = error.imshow(
+        difference, origin="lower", aspect="equal", cmap="RdBu_r", vmin=-limit, vmax=limit,
+        extent=(gridded.x[0], gridded.x[-1], gridded.y[0], gridded.y[-1]),
+    )  # fmt: skip
+    figure.colorbar(image, ax=error, label="gridded z* - true z_b, m")
+    error.set_title(f"depth error (RMSE {gridded.rmse(elevation):.3f} m)")
+    depth.set_title("depth mosaic")
+    backscatter.set_title("backscatter mosaic")
+    for axis in axes:
+        axis.set_xlim(extent[0], extent[1])
+        axis.set_ylim(extent[2], extent[3])
+        axis.set_xlabel("x, m")
+        axis.set_ylabel("y, m")
+    return save(figure, path)

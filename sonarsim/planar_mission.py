@@ -1,0 +1,149 @@
+"""A planar survey end to end: the lane law on a seabed surface (dyncov), the coverage checked
+on the full sensor model, pings along the recorded tracks (sonarsim.planar_imaging), the
+gridded depth estimate and the OpenCV mosaics (sonarsim.swath_products), written as a planar
+run file (HDF5 that xarray opens), a GeoTIFF of the mosaics and of the gridded depth, and a
+figure.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from tqdm.auto import tqdm
+
+import dyncov
+from dyncov.motion import PlaneWorkspace
+
+from .errors import SonarsimInputError
+from .geodata import Georeference, write_geotiff
+from .planar_imaging import elevation_on, gate_for, survey_pings
+from .planar_sensor import MillsCrossSensor
+from .plotting_planar import plot_planar_mission, plot_planar_products
+from .storage_planar import write_planar_run
+from .swath_products import SwathMosaic, grid_soundings
+
+
+@dataclass(frozen=True)
+class PlanarSurvey:
+    """What run_planar_survey produced.
+
+    Attributes
+    ----------
+    history : dyncov.CoverageHistory
+    true_min_coverage : float, min P / C* of the full sensor model from the recorded tracks
+    depth_rmse : float, m, gridded estimate against the true surface (cells with soundings)
+    cells_filled : float, fraction of the depth cells with a sounding
+    n_pings : int
+    paths : dict name -> Path of the files written ("run", "geotiff", "figure", "products")
+    wall_time : float, s
+    """
+
+    history: object
+    true_min_coverage: float
+    depth_rmse: float
+    cells_filled: float
+    n_pings: int
+    paths: dict
+    wall_time: float
+
+
+def run_planar_survey(
+    surface, initial_positions, output, *, line_height, c_star=6000.0, max_speed=2.0,
+    time_step=0.1, collision_distance=2.0, margin=3.0, ping_interval=2.0, cell=0.5,
+    mosaic_resolution=0.25, ping_config=None, georeference=None, seed=0, progress=True,
+    overwrite=False,
+):  # fmt: skip
+    """Survey ``surface`` with the lane law and image it; write the products into ``output``.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain (analytic_surface, or read_bathymetry's)
+    initial_positions : ndarray (N, 2), m
+    output : folder for run.h5, mosaic.tif, survey.png and products.png
+    line_height : float, m, the vehicles' plane (above every seabed point)
+    c_star, max_speed (m/s), time_step (s), collision_distance (m), margin (m): the mission
+    ping_interval : float, s, between each vehicle's pings along its recorded track
+    cell : float, m, depth cells of the gridded estimate
+    mosaic_resolution : float, m, mosaic pixels
+    ping_config : sonarsim.imaging.PingConfig (default: mode "baseband", eq. 2 in complex
+        baseband, the fast alternative to "signal", its gate from planar_imaging.gate_for)
+    georeference : geodata.Georeference of the surface's local frame (GeoTIFF placement)
+    seed : int, speckle and noise
+    progress : bool, progress bars
+    overwrite : bool, replace existing files
+    """
+    started = time.perf_counter()
+    steps = {"ping_interval": ping_interval, "cell": cell, "time_step": time_step}
+    for name, value in dict(steps, mosaic_resolution=mosaic_resolution).items():
+        if not (math.isfinite(value) and value > 0):
+            raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
+    output = Path(output)
+    paths = {"run": output / "run.h5", "geotiff": output / "mosaic.tif",
+             "figure": output / "survey.png", "products": output / "products.png"}  # fmt: skip
+    existing = [str(p) for p in paths.values() if p.exists()]
+    if existing and not overwrite:
+        raise SonarsimInputError(f"{', '.join(existing)} exist; pass overwrite=True")
+    sensor = MillsCrossSensor(line_height=line_height, window_nulls=1)
+    config = dyncov.ControllerConfig(
+        c_star=c_star, max_speed=max_speed, time_step=time_step, duration=1e6, law="lanes"
+    )
+    workspace = PlaneWorkspace(margin=margin, collision_distance=collision_distance)
+    bar = tqdm(desc="coverage", unit="s", disable=not progress)
+    last = [0.0]
+
+    def report(t, error):
+        bar.update(t - last[0])
+        bar.set_postfix(e=f"{error:.4f}")
+        last[0] = t
+
+    history = dyncov.simulate_coverage(
+        surface, sensor, config, initial_positions, workspace=workspace, progress=report,
+        snapshot_interval=max(5.0, 50 * time_step),
+    )  # fmt: skip
+    bar.close()
+    true = sensor.full_model().track_coverage(
+        history.positions[:-1], history.headings[:-1], time_step, surface.points
+    )
+    every = max(1, int(round(ping_interval / time_step)))
+    ping_bar = tqdm(desc="pings", unit="step", disable=not progress)
+    pings = survey_pings(
+        surface, history.positions[:-1], history.headings[:-1], line_height, every=every,
+        config=ping_config or gate_for(surface, line_height, mode="baseband"),
+        rng=np.random.default_rng(seed),
+        progress=lambda done, total: (setattr(ping_bar, "total", total), ping_bar.update(1)),
+    )  # fmt: skip
+    ping_bar.close()
+    soundings = np.concatenate([p.soundings for p in pings])
+    x_min, x_max, y_min, y_max = surface.bounds
+    gridded = grid_soundings(
+        soundings,
+        np.arange(x_min, x_max + cell / 2, cell),
+        np.arange(y_min, y_max + cell / 2, cell),
+    )
+    mosaic = SwathMosaic((x_min, x_max), (y_min, y_max), mosaic_resolution)
+    for p in pings:
+        mosaic.add(p, along_width=max(mosaic_resolution, max_speed * every * time_step))
+    elevation = elevation_on(surface)
+    rmse = gridded.rmse(elevation)
+    output.mkdir(parents=True, exist_ok=True)
+    write_planar_run(
+        paths["run"], surface, history, c_star=c_star, strategy="lanes",
+        true_min_coverage=float(true.min() / c_star), collision_distance=collision_distance,
+        gridded=gridded, mosaic=mosaic, overwrite=overwrite,
+        attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed},
+    )  # fmt: skip
+    write_geotiff(
+        paths["geotiff"], mosaic.x, mosaic.y,
+        {"depth": mosaic.image("depth"), "backscatter": mosaic.image("backscatter")},
+        georeference=georeference or Georeference(), overwrite=overwrite,
+    )  # fmt: skip
+    plot_planar_mission(
+        paths["figure"], surface, history, true, c_star, collision_distance=collision_distance
+    )
+    plot_planar_products(paths["products"], surface, gridded, mosaic, elevation)
+    return PlanarSurvey(
+        history, float(true.min() / c_star), rmse, float(np.mean(gridded.count > 0)),
+        len(pings), paths, time.perf_counter() - started,
+    )  # fmt: skip

@@ -1,0 +1,180 @@
+"""Planar run files: one HDF5 file per mission on the plane (h5py, netCDF-4 style, so that
+``xarray.open_dataset(path, engine="h5netcdf")`` opens it), written atomically.
+
+/                     attrs: format = "sonarsim-planar-run", layout_version, sonarsim_version,
+                      strategy, time_to_cover (s, NaN if never), time_lower_bound (s),
+                      true_min_coverage (min P / C* from the recorded tracks), c_star,
+                      collision_distance (m), min_separation (m), created, and any extra
+                      attributes given (numbers or strings)
+/x (x), /y (y)        m, the seabed grid;  /seabed_z (y, x) m
+/time (time)          s;  /vehicle (vehicle);  /axis (axis) 0 = x, 1 = y
+/error (time);  /separation (time) m;  /positions (time, vehicle, axis) m
+/headings (time, vehicle) rad;  /coverage (y, x) P at the end
+/coverage_snapshots (snapshot_time, y, x), /snapshot_time (snapshot_time) s
+products, when given:
+/cell_x (cell_x), /cell_y (cell_y)  m;  /depth_estimate, /depth_count, /depth_spread
+                      (cell_y, cell_x): the gridded soundings (swath_products.GriddedDepth)
+/mosaic_x, /mosaic_y  m;  /mosaic_depth (m), /mosaic_backscatter (dB) (mosaic_y, mosaic_x)
+"""
+
+import math
+import os
+import tempfile
+from datetime import UTC, datetime
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from .errors import SonarsimInputError
+
+FORMAT = "sonarsim-planar-run"
+LAYOUT_VERSION = 1
+
+
+class PlanarRunFileError(SonarsimInputError):
+    """A file that is not a readable planar run file."""
+
+
+def write_planar_run(
+    path, surface, history, *, c_star, strategy, time_lower_bound=math.nan,
+    true_min_coverage=math.nan, collision_distance=math.nan, gridded=None, mosaic=None,
+    attributes=None, overwrite=False,
+):  # fmt: skip
+    """Write a planar mission (dyncov.CoverageHistory on a SurfaceDomain) and its products.
+
+    Parameters
+    ----------
+    path : str or Path
+    surface : dyncov.SurfaceDomain; history : dyncov.CoverageHistory (planar: headings set)
+    c_star : float; strategy : str; time_lower_bound, true_min_coverage,
+        collision_distance : float
+    gridded : swath_products.GriddedDepth or None; mosaic : swath_products.SwathMosaic or None
+    attributes : dict of extra root attributes, or None
+    overwrite : bool, replace an existing file (otherwise it raises)
+
+    Returns
+    -------
+    Path
+    """
+    if history.headings is None or np.ndim(history.positions) != 3:
+        raise SonarsimInputError("history must be a planar mission (positions (T, N, 2))")
+    if history.coverage.shape != (surface.size,):
+        raise SonarsimInputError("history's coverage does not match the surface's grid")
+    path = Path(path)
+    if path.exists() and not overwrite:
+        raise SonarsimInputError(f"{path} exists; pass overwrite=True to replace it")
+    folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
+    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
+    os.close(descriptor)
+    try:
+        with h5py.File(temporary, "w") as handle:
+            summary = (c_star, strategy, time_lower_bound, true_min_coverage, collision_distance)
+            _write(handle, surface, history, *summary, gridded, mosaic, attributes or {})
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _write(handle, surface, history, c_star, strategy, bound, true_min, distance, gridded,
+           mosaic, attributes):  # fmt: skip
+    from . import __version__
+
+    attrs = handle.attrs
+    attrs["format"] = FORMAT
+    attrs["layout_version"] = LAYOUT_VERSION
+    attrs["sonarsim_version"] = __version__
+    attrs["strategy"] = str(strategy)
+    attrs["time_to_cover"] = math.nan if history.time_to_cover is None else history.time_to_cover
+    attrs["time_lower_bound"] = float(bound)
+    attrs["true_min_coverage"] = float(true_min)
+    attrs["c_star"] = float(c_star)
+    attrs["collision_distance"] = float(distance)
+    attrs["min_separation"] = float(np.min(history.separation))
+    attrs["created"] = datetime.now(UTC).isoformat(timespec="seconds")
+    for key, value in attributes.items():
+        attrs[str(key)] = value
+    shape = surface.shape
+    n_vehicles = history.positions.shape[1]
+    variables = {
+        "x": (surface.x, ("x",), "m", "seabed grid, x"),
+        "y": (surface.y, ("y",), "m", "seabed grid, y"),
+        "time": (history.time, ("time",), "s", "time"),
+        "vehicle": (np.arange(n_vehicles), ("vehicle",), "1", "vehicle index"),
+        "axis": (np.arange(2), ("axis",), "1", "0: x, 1: y"),
+        "snapshot_time": (history.snapshot_time, ("snapshot_time",), "s", "snapshot times"),
+        "seabed_z": (surface.z, ("y", "x"), "m", "seabed elevation (z up)"),
+        "error": (history.error, ("time",), "1", "normalised coverage error e(t)"),
+        "separation": (history.separation, ("time",), "m", "least pairwise distance"),
+        "positions": (history.positions, ("time", "vehicle", "axis"), "m", "vehicle positions"),
+        "headings": (history.headings, ("time", "vehicle"), "rad", "headings from the x axis"),
+        "coverage": (history.coverage.reshape(shape), ("y", "x"), "1", "coverage P at the end"),
+        "coverage_snapshots": (
+            history.snapshots.reshape((-1,) + shape),
+            ("snapshot_time", "y", "x"),
+            "1",
+            "coverage P at snapshot_time",
+        ),
+    }
+    if gridded is not None:
+        variables.update(
+            cell_x=(gridded.x, ("cell_x",), "m", "depth cells, x"),
+            cell_y=(gridded.y, ("cell_y",), "m", "depth cells, y"),
+            depth_estimate=(gridded.z, ("cell_y", "cell_x"), "m", "mean sounding z per cell"),
+            depth_count=(gridded.count, ("cell_y", "cell_x"), "1", "soundings per cell"),
+            depth_spread=(gridded.spread, ("cell_y", "cell_x"), "m", "soundings' std per cell"),
+        )
+    if mosaic is not None:
+        variables.update(
+            mosaic_x=(mosaic.x, ("mosaic_x",), "m", "mosaic pixels, x"),
+            mosaic_y=(mosaic.y, ("mosaic_y",), "m", "mosaic pixels, y"),
+            mosaic_depth=(mosaic.image("depth"), ("mosaic_y", "mosaic_x"), "m", "depth mosaic"),
+            mosaic_backscatter=(
+                mosaic.image("backscatter"),
+                ("mosaic_y", "mosaic_x"),
+                "dB",
+                "backscatter mosaic",
+            ),
+        )
+    for name, (data, _dims, units, description) in variables.items():
+        data = np.asarray(data)
+        chunked = data.ndim >= 2 and data.size > 4096
+        dataset = handle.create_dataset(
+            name, data=data, chunks=True if chunked else None,
+            compression="gzip" if chunked else None, shuffle=chunked,
+        )  # fmt: skip
+        dataset.attrs["units"] = units
+        dataset.attrs["long_name"] = description
+    for name, (_data, dims, _units, _description) in variables.items():
+        if dims == (name,):
+            handle[name].make_scale(name)
+    for name, (_data, dims, _units, _description) in variables.items():
+        if dims != (name,):
+            for axis, dim in enumerate(dims):
+                handle[name].dims[axis].attach_scale(handle[dim])
+
+
+def read_planar_run(path):
+    """The root attributes and every variable of a planar run file, as (dict, dict of
+    ndarray). Raises PlanarRunFileError for anything that is not one."""
+    path = Path(path)
+    if not path.is_file():
+        raise PlanarRunFileError(f"{path}: no such file")
+    if not h5py.is_hdf5(path):
+        raise PlanarRunFileError(f"{path}: not an HDF5 file")
+    try:
+        with h5py.File(path, "r") as handle:
+            if handle.attrs.get("format") != FORMAT:
+                raise PlanarRunFileError(f"{path}: not a planar run file (no format = {FORMAT!r})")
+            if handle.attrs.get("layout_version") != LAYOUT_VERSION:
+                raise PlanarRunFileError(f"{path}: unknown layout_version")
+            attrs = dict(handle.attrs)
+            data = {name: handle[name][()] for name in handle}
+    except PlanarRunFileError:
+        raise
+    except (OSError, KeyError, ValueError, TypeError) as exc:
+        raise PlanarRunFileError(f"{path}: damaged or truncated planar run file ({exc})") from None
+    return attrs, data

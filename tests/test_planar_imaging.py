@@ -1,0 +1,234 @@
+"""Imaging on the plane: the strip's equivalent scatterers against 3-D geometry, soundings of
+one ping against the surface, gridding and mosaics against values placed by hand, GeoTIFF and
+netCDF bathymetry in and mosaics out, the planar run file in xarray, and bad input."""
+
+import math
+
+import h5py
+import numpy as np
+import pytest
+import rasterio
+import xarray as xr
+
+from sonarsim.array import LineArray
+from sonarsim.errors import SonarsimInputError
+from sonarsim.geodata import Georeference, read_bathymetry, write_geotiff
+from sonarsim.imaging import PingConfig
+from sonarsim.planar_imaging import (
+    PlanarPing,
+    elevation_on,
+    gate_for,
+    planar_ping,
+    strip_scatterers,
+)
+from sonarsim.seabed_surface import analytic_surface
+from sonarsim.storage_planar import PlanarRunFileError, read_planar_run
+from sonarsim.swath_products import SwathMosaic, grid_soundings
+
+HEIGHT = 30.0
+
+
+def _slope(half=30.0, cell=0.25):
+    axis = np.arange(-half, half + 1e-9, cell)
+    return analytic_surface("slope", axis, axis, elevation=5.0, gradient=(0.05, -0.08))
+
+
+def test_equivalent_scatterers_have_the_element_distances_of_the_3d_ones(rng):
+    """Each element of the across-track array at q + e a (z = z_line) is as far from the
+    scatterer's 3-D position as from its equivalent point (s, z_line - r) in the 1-D plane."""
+    surface = _slope()
+    receive = LineArray()
+    q, heading = np.array([1.5, -2.0]), rng.uniform(-math.pi, math.pi)
+    (s, z_equivalent, reflectivity), xyz = strip_scatterers(
+        elevation_on(surface), q, heading, HEIGHT, config=PingConfig(max_range=32.0),
+        receive=receive, transmit=LineArray(), rng=rng,
+    )  # fmt: skip
+    a = np.array([-math.sin(heading), math.cos(heading)])
+    h = np.array([math.cos(heading), math.sin(heading)])
+    pick = rng.choice(s.size, 500, replace=False)
+    for e in receive.element_x[[0, 17, 39]]:
+        element = np.array([*(q + e * a), HEIGHT])
+        direct = np.linalg.norm(xyz[pick] - element, axis=1)
+        equivalent = np.hypot(s[pick] - e, HEIGHT - z_equivalent[pick])
+        np.testing.assert_allclose(equivalent, direct, rtol=1e-12)
+    # on the surface, inside the transmit beam's first null (sin = 0.05) along track at the
+    # depth under the vehicle, H_q
+    np.testing.assert_allclose(xyz[:, 2], 5.0 + 0.05 * xyz[:, 0] - 0.08 * xyz[:, 1], atol=1e-9)
+    along = (xyz[:, :2] - q) @ h
+    depth_under = HEIGHT - (5.0 + 0.05 * q[0] - 0.08 * q[1])
+    reach = math.tan(math.asin(0.05)) * np.hypot((xyz[:, :2] - q) @ a, depth_under)
+    assert np.all(np.abs(along) <= reach + 1e-9)
+    assert np.mean(np.abs(along) > 0.5 * reach) == pytest.approx(0.5, abs=0.02)  # uniform
+    # five per range cell across: 1.5 mm apart
+    assert np.median(np.diff(np.sort(s))) == pytest.approx(1.5e-3, rel=1e-6)
+    assert np.all(np.isfinite(reflectivity))
+
+
+@pytest.mark.parametrize("mode", ["signal", "baseband"])
+def test_a_ping_sounds_the_surface_across_track(rng, mode):
+    surface = _slope()
+    q, heading = np.array([2.0, 1.0]), 0.7
+    config = gate_for(surface, HEIGHT, mode=mode)
+    assert config.max_range > (HEIGHT - surface.z.min()) / math.cos(math.radians(45.0))
+    result = planar_ping(surface, q, heading, HEIGHT, config=config, rng=rng)
+    assert isinstance(result, PlanarPing)
+    valid = np.all(np.isfinite(result.soundings), axis=1)
+    assert valid.sum() >= 80  # of 91 beams
+    xy = result.soundings[valid, :2] - q
+    h = np.array([math.cos(heading), math.sin(heading)])
+    np.testing.assert_allclose(xy @ h, 0.0, atol=1e-9)  # placed in the transmit plane
+    truth = 5.0 + 0.05 * result.soundings[valid, 0] - 0.08 * result.soundings[valid, 1]
+    error = result.soundings[valid, 2] - truth
+    assert abs(np.median(error)) < 0.05
+    assert np.sqrt(np.mean(error**2)) < 0.3
+
+
+def test_gridding_counts_means_and_spreads(rng):
+    soundings = np.column_stack((rng.uniform(0, 2, 400), rng.uniform(0, 1, 400),
+                                 rng.normal(-20, 0.3, 400)))  # fmt: skip
+    soundings[::37] = np.nan
+    gridded = grid_soundings(soundings, [0.0, 1.0, 2.0], [0.0, 0.5, 1.0])
+    valid = soundings[np.all(np.isfinite(soundings), axis=1)]
+    for row, (y0, y1) in enumerate(((0.0, 0.5), (0.5, 1.0))):
+        for column, (x0, x1) in enumerate(((0.0, 1.0), (1.0, 2.0))):
+            inside = valid[(valid[:, 0] >= x0) & (valid[:, 0] < x1) & (valid[:, 1] >= y0)
+                           & (valid[:, 1] < y1), 2]  # fmt: skip
+            assert gridded.count[row, column] == inside.size
+            assert gridded.z[row, column] == pytest.approx(inside.mean(), rel=1e-12)
+            assert gridded.spread[row, column] == pytest.approx(inside.std(ddof=1), rel=1e-9)
+    np.testing.assert_allclose(gridded.x, [0.5, 1.5])
+
+
+def test_a_swath_is_placed_where_its_soundings_are():
+    """One ping heading 30 deg, soundings on a line across track with z = -20 + 0.1 s: the
+    mosaic holds them under the line, and nothing away from the swath."""
+    heading = math.radians(30.0)
+    q = np.array([1.0, -1.0])
+    a = np.array([-math.sin(heading), math.cos(heading)])
+    s = np.linspace(-6.0, 6.0, 49)
+    soundings = np.column_stack((q + s[:, None] * a, -20.0 + 0.1 * s))
+    ping = PlanarPing(q, heading, soundings, np.full(s.size, 10.0), np.zeros(s.size))
+    mosaic = SwathMosaic((-10.0, 10.0), (-10.0, 10.0), 0.1)
+    mosaic.add(ping, along_width=1.0)
+    depth = mosaic.image("depth")
+    grid_x, grid_y = np.meshgrid(mosaic.x, mosaic.y)
+    offset = np.column_stack((grid_x.ravel() - q[0], grid_y.ravel() - q[1]))
+    across = offset @ a
+    along = offset @ np.array([math.cos(heading), math.sin(heading)])
+    inner = (np.abs(across) < 5.5) & (np.abs(along) < 0.35)
+    np.testing.assert_allclose(depth.ravel()[inner], -20.0 + 0.1 * across[inner], atol=0.02)
+    outside = (np.abs(across) > 6.3) | (np.abs(along) > 0.7)
+    assert np.all(np.isnan(depth.ravel()[outside]))
+    np.testing.assert_allclose(mosaic.image("backscatter").ravel()[inner], 20.0, atol=1e-4)
+
+
+def test_geotiff_round_trip_and_bathymetry_in(tmp_path, rng):
+    x = np.arange(0.0, 12.0, 0.5)
+    y = np.arange(0.0, 8.0, 0.5)
+    depth = -20.0 + rng.standard_normal((y.size, x.size))
+    origin = Georeference((500_000.0, 4_100_000.0), "EPSG:32631")
+    path = write_geotiff(tmp_path / "m.tif", x, y, {"depth": depth}, georeference=origin)
+    with rasterio.open(path) as dataset:
+        transform = dataset.transform
+        assert (transform.a, transform.e) == (0.5, -0.5)
+        assert transform.c == pytest.approx(500_000.0 - 0.25)  # west edge of the first cell
+        assert transform.f == pytest.approx(4_100_000.0 + y[-1] + 0.25)
+        assert dataset.crs.to_epsg() == 32631
+        assert dataset.descriptions == ("depth",)
+        np.testing.assert_allclose(dataset.read(1), depth[::-1].astype(np.float32))
+    surface, georeference = read_bathymetry(path)
+    np.testing.assert_allclose(surface.x, x)
+    np.testing.assert_allclose(surface.y, y)
+    np.testing.assert_allclose(surface.z, depth.astype(np.float32))
+    assert georeference.origin == pytest.approx((500_000.0, 4_100_000.0))
+    with pytest.raises(SonarsimInputError, match="exists"):
+        write_geotiff(path, x, y, {"depth": depth})
+    with rasterio.open(path) as dataset:  # the refused write left the file as it was
+        np.testing.assert_allclose(dataset.read(1), depth[::-1].astype(np.float32))
+
+
+def test_netcdf_bathymetry_with_cf_coordinates(tmp_path):
+    east = 300.0 + np.arange(10) * 2.0
+    north = 900.0 + np.arange(6)[::-1] * 2.0  # stored north to south
+    depth = 10.0 + np.add.outer(north, east) * 1e-3
+    data = xr.Dataset(
+        {"elevation": (("northing", "easting"), -depth)},
+        coords={
+            "easting": ("easting", east, {"standard_name": "projection_x_coordinate"}),
+            "northing": ("northing", north, {"standard_name": "projection_y_coordinate"}),
+        },
+    )  # fmt: skip
+    data.to_netcdf(tmp_path / "b.nc", engine="h5netcdf")
+    surface, georeference = read_bathymetry(tmp_path / "b.nc")
+    assert georeference.origin == (300.0, 900.0)
+    np.testing.assert_allclose(surface.x, np.arange(10) * 2.0)
+    np.testing.assert_allclose(surface.y, np.arange(6) * 2.0)
+    np.testing.assert_allclose(surface.z[0, 0], -(10.0 + (900.0 + 300.0) * 1e-3))
+    depths, _ = read_bathymetry(tmp_path / "b.nc", positive_down=True)
+    np.testing.assert_allclose(depths.z, -surface.z)
+
+
+def test_bathymetry_files_that_are_not_grids_are_refused(tmp_path):
+    (tmp_path / "notes.tif").write_text("not a raster")
+    with pytest.raises(SonarsimInputError, match="GeoTIFF"):
+        read_bathymetry(tmp_path / "notes.tif")
+    (tmp_path / "grid.csv").write_text("1,2\n3,4\n")
+    with pytest.raises(SonarsimInputError, match="tif"):
+        read_bathymetry(tmp_path / "grid.csv")
+    xr.Dataset({"v": (("lat", "lon"), np.zeros((2, 2)))},
+               coords={"lat": [0.0, 1.0], "lon": [0.0, 1.0]}).to_netcdf(
+        tmp_path / "geo.nc", engine="h5netcdf")  # fmt: skip
+    with pytest.raises(SonarsimInputError, match="metres"):
+        read_bathymetry(tmp_path / "geo.nc")
+
+
+@pytest.mark.slow
+def test_a_small_survey_end_to_end(tmp_path):
+    """The lane law on a small seamount, imaged: covered on the full model, soundings in
+    nearly every depth cell, the gridded depth within 0.2 m RMS of the surface, and the run
+    file, GeoTIFF and figures written and readable."""
+    from sonarsim.planar_mission import run_planar_survey
+
+    axis = np.arange(-6.0, 6.0 + 1e-9, 0.25)
+    surface = analytic_surface("seamount", axis, axis, elevation=5.0, height=3.0, width=2.0)
+    result = run_planar_survey(
+        surface, [[-4.0, -3.0], [3.0, 4.0]], tmp_path, line_height=HEIGHT, c_star=600.0,
+        ping_interval=0.5, cell=1.0, progress=False,
+    )  # fmt: skip
+    assert result.history.time_to_cover is not None
+    assert result.true_min_coverage >= 1.0
+    assert result.cells_filled > 0.95
+    assert result.depth_rmse < 0.2
+    data = xr.open_dataset(result.paths["run"], engine="h5netcdf")
+    assert data.sizes["x"] == axis.size and data.sizes["vehicle"] == 2
+    assert float(data.attrs["time_to_cover"]) == pytest.approx(result.history.time_to_cover)
+    np.testing.assert_allclose(data["seabed_z"].values, surface.z)
+    data.close()
+    with rasterio.open(result.paths["geotiff"]) as dataset:
+        assert dataset.count == 2 and dataset.transform.a == 0.25
+    for name in ("figure", "products"):
+        assert result.paths[name].stat().st_size > 10_000
+    with pytest.raises(SonarsimInputError, match="exist"):
+        run_planar_survey(surface, [[-4.0, -3.0]], tmp_path, line_height=HEIGHT, progress=False)
+
+
+def test_planar_run_files_are_checked(tmp_path):
+    with h5py.File(tmp_path / "other.h5", "w") as handle:
+        handle.attrs["format"] = "something else"
+    with pytest.raises(PlanarRunFileError, match="not a planar run"):
+        read_planar_run(tmp_path / "other.h5")
+    (tmp_path / "text.h5").write_text("hello")
+    with pytest.raises(PlanarRunFileError, match="not an HDF5"):
+        read_planar_run(tmp_path / "text.h5")
+
+
+def test_bad_ping_input_is_refused(rng):
+    surface = _slope(half=5.0)
+    with pytest.raises(SonarsimInputError, match="position"):
+        planar_ping(surface, (np.nan, 0.0), 0.0, HEIGHT, rng=rng)
+    with pytest.raises(SonarsimInputError, match="no seabed"):
+        planar_ping(surface, (500.0, 0.0), 0.0, HEIGHT, rng=rng)
+    with pytest.raises(SonarsimInputError, match="resolution"):
+        SwathMosaic((0, 1), (0, 1), 0.0)
+    with pytest.raises(SonarsimInputError, match="shape"):
+        grid_soundings(np.zeros((3, 2)), [0, 1], [0, 1])
