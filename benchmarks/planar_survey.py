@@ -41,6 +41,21 @@ CHECK_LOWEST = 1000
 CHECK_RANDOM = 4000
 
 
+BOUND_GRID = {"position_spacing": 2.0, "point_stride": 2, "rounds": 3}
+
+
+def _cached_bounds(path):
+    """One-vehicle bounds already in the JSON lines file (same grid), by shape."""
+    if path is None or not path.exists():
+        return {}
+    found = {}
+    for line in path.read_text().splitlines():
+        row = json.loads(line)
+        if "bound_one_vehicle" in row and row.get("bound_grid") == BOUND_GRID:
+            found[row["shape"]] = row["bound_one_vehicle"]
+    return found
+
+
 def survey(shape):
     from sonarsim.seabed_surface import analytic_surface
 
@@ -100,17 +115,23 @@ def main(argv=None):
     for shape in args.shapes.split(","):
         surface = survey(shape)
         started = time.perf_counter()
-        bound = planar_dose_bound(
-            surface, sensor.full_model(), 1, config.c_star, (-half, half, -half, half),
-            position_spacing=2.0, point_stride=2, rounds=3,
-        )  # fmt: skip
+        cached = _cached_bounds(args.json).get(shape)
+        if cached is None:
+            cached = planar_dose_bound(
+                surface, sensor.full_model(), 1, config.c_star, (-half, half, -half, half),
+                **BOUND_GRID,
+            ).time  # fmt: skip
         print(
-            f"{shape}: one vehicle's bound {bound.time:.0f} s "
-            f"({time.perf_counter() - started:.0f} s to compute)",
+            f"{shape}: one vehicle's bound {cached:.0f} s "
+            f"({time.perf_counter() - started:.0f} s to compute or read)",
             flush=True,
         )
+        if args.json:
+            with args.json.open("a") as stream:
+                stream.write(json.dumps({"shape": shape, "bound_one_vehicle": cached,
+                                         "bound_grid": BOUND_GRID}) + "\n")  # fmt: skip
         for n in args.fleets:
-            limit = bound.time / n
+            limit = cached / n
             for seed in args.seeds:
                 initial = deployment(n, SIZE, seed)
                 for strategy in args.strategies.split(","):
