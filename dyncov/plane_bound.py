@@ -93,22 +93,14 @@ def planar_dwell_time_limit(
     -------
     PlanarDwellLimit
     """
-    if not (isinstance(n_vehicles, (int, np.integer)) and n_vehicles >= 1):
-        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
-    if not (np.isfinite(position_spacing) and position_spacing > 0):
-        raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
-    if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
-        raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
+    _check_grid(n_vehicles, position_spacing, point_stride)
     x_min, x_max, y_min, y_max = (float(b) for b in bounds)
     grid_x = np.arange(x_min, x_max + 1e-9, position_spacing)
     grid_y = np.arange(y_min, y_max + 1e-9, position_spacing)
     mesh_x, mesh_y = np.meshgrid(grid_x, grid_y)
     positions = np.column_stack((mesh_x.ravel(), mesh_y.ravel()))
     headings = np.linspace(0.0, np.pi, int(headings), endpoint=False)
-    ny, nx = domain.shape
-    rows = np.arange(0, ny, point_stride)
-    columns = np.arange(0, nx, point_stride)
-    chosen = (rows[:, None] * nx + columns[None, :]).ravel()
+    chosen = _strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
 
     cut = threshold * sensor.peak_rate
@@ -179,12 +171,7 @@ def planar_dose_bound(
     ``position_spacing`` apart over ``bounds`` and ``headings`` headings evenly over [0, pi).
     Arguments as in :func:`planar_dwell_time_limit`; the sensor must be the full model (no
     window: the bound is on the physics). Returns PlanarDoseBound."""
-    if not (isinstance(n_vehicles, (int, np.integer)) and n_vehicles >= 1):
-        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
-    if not (np.isfinite(position_spacing) and position_spacing > 0):
-        raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
-    if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
-        raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
+    _check_grid(n_vehicles, position_spacing, point_stride)
     if getattr(sensor, "windowed", False):
         raise DyncovInputError("planar_dose_bound needs the full sensor model, not a window")
     x_min, x_max, y_min, y_max = (float(b) for b in bounds)
@@ -193,10 +180,7 @@ def planar_dose_bound(
         np.arange(y_min, y_max + 1e-9, position_spacing),
     )
     positions = np.column_stack((mesh_x.ravel(), mesh_y.ravel()))
-    ny, nx = domain.shape
-    rows = np.arange(0, ny, point_stride)
-    columns = np.arange(0, nx, point_stride)
-    chosen = (rows[:, None] * nx + columns[None, :]).ravel()
+    chosen = _strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
     depth = sensor.line_height - points[:, 2]
     dual = domain.weights[chosen] / depth**2
@@ -223,6 +207,23 @@ def planar_dose_bound(
         # part of their dose falls outside) weigh more, flattening the load
         dual = dual * scale / np.maximum(load[nearest], 1e-300 * scale)
     return best
+
+
+def _check_grid(n_vehicles, position_spacing, point_stride):
+    if not (isinstance(n_vehicles, (int, np.integer)) and n_vehicles >= 1):
+        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
+    if not (np.isfinite(position_spacing) and position_spacing > 0):
+        raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
+    if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
+        raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
+
+
+def _strided_points(domain, point_stride):
+    """Indices of every ``point_stride``-th grid point in x and y (the constraint points)."""
+    ny, nx = domain.shape
+    rows = np.arange(0, ny, point_stride)
+    columns = np.arange(0, nx, point_stride)
+    return (rows[:, None] * nx + columns[None, :]).ravel()
 
 
 def _rate_chunks(sensor, positions, heading, points):

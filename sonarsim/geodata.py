@@ -12,8 +12,6 @@ the mosaic's pixel centres plus the origin, each band described by name; written
 temporary name and renamed, so an existing file is never left half-written.
 """
 
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -21,6 +19,7 @@ import numpy as np
 
 from dyncov.surface import SurfaceDomain
 
+from .atomic_file import write_atomically
 from .errors import SonarsimInputError
 
 
@@ -51,9 +50,6 @@ def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
     import rasterio
     from rasterio.transform import Affine
 
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise SonarsimInputError(f"{path} exists; pass overwrite=True to replace it")
     georeference = georeference or Georeference()
     x, y = (_even_axis(name, v) for name, v in (("x", x), ("y", y)))
     if not bands:
@@ -70,11 +66,8 @@ def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
     east, north = georeference.origin
     # north-up: the west edge of the first column, the north edge of the first row
     transform = Affine(dx, 0.0, east + x[0] - dx / 2, 0.0, -dy, north + y[-1] + dy / 2)
-    folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-    os.close(descriptor)
-    try:
+
+    def write(temporary):
         with rasterio.open(
             temporary, "w", driver="GTiff", width=x.size, height=y.size, count=len(stack),
             dtype="float32", crs=georeference.crs, transform=transform, nodata=np.nan,
@@ -82,11 +75,8 @@ def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
             for k, (name, band) in enumerate(zip(bands, stack, strict=True), start=1):
                 dataset.write(band, k)
                 dataset.set_band_description(k, name)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+
+    return write_atomically(path, write, overwrite=overwrite)
 
 
 def read_bathymetry(path, *, variable=None, positive_down=False, density=None):

@@ -38,9 +38,7 @@ write never leaves a partial file under the final name.
 
 import dataclasses
 import math
-import os
 import platform
-import tempfile
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -49,6 +47,7 @@ import numpy as np
 
 from dyncov import CoverageHistory
 
+from .atomic_file import write_atomically
 from .errors import SonarsimInputError
 from .mission import HISTORY_FIELDS, MissionResult
 from .provenance import cpu_description, kernel_layout
@@ -170,24 +169,14 @@ def write_run(path, result, *, overwrite=False):
     """
     if not isinstance(result, MissionResult):
         raise SonarsimInputError(f"result must be a MissionResult, got {type(result).__name__}")
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise SonarsimInputError(f"{path} exists; pass overwrite=True (--overwrite) to replace it")
-    folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-    os.close(descriptor)
-    try:
+
+    def write(temporary):
         with h5py.File(temporary, "w") as handle:
             _write(handle, result)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+
+    return write_atomically(
+        path, write, overwrite=overwrite, hint="pass overwrite=True (--overwrite)"
+    )
 
 
 def read_run(path):

@@ -18,14 +18,13 @@ products, when given:
 """
 
 import math
-import os
-import tempfile
 from datetime import UTC, datetime
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from .atomic_file import write_atomically
 from .errors import SonarsimInputError
 
 FORMAT = "sonarsim-planar-run"
@@ -61,22 +60,13 @@ def write_planar_run(
         raise SonarsimInputError("history must be a planar mission (positions (T, N, 2))")
     if history.coverage.shape != (surface.size,):
         raise SonarsimInputError("history's coverage does not match the surface's grid")
-    path = Path(path)
-    if path.exists() and not overwrite:
-        raise SonarsimInputError(f"{path} exists; pass overwrite=True to replace it")
-    folder = path.parent if str(path.parent) else Path(".")
-    folder.mkdir(parents=True, exist_ok=True)
-    descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-    os.close(descriptor)
-    try:
+    summary = (c_star, strategy, time_lower_bound, true_min_coverage, collision_distance)
+
+    def write(temporary):
         with h5py.File(temporary, "w") as handle:
-            summary = (c_star, strategy, time_lower_bound, true_min_coverage, collision_distance)
             _write(handle, surface, history, *summary, gridded, mosaic, attributes or {})
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+
+    return write_atomically(path, write, overwrite=overwrite)
 
 
 def _write(handle, surface, history, c_star, strategy, bound, true_min, distance, gridded,
