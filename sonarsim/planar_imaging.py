@@ -72,7 +72,8 @@ def strip_scatterers(
 
     Parameters
     ----------
-    elevation : callable (x, y) -> z, m (NaN off the surface: those scatterers are dropped)
+    elevation : callable (x, y) -> z, m (NaN off the surface: those scatterers are dropped),
+        or a dyncov.SurfaceDomain
     position : (2,) m; heading : float, rad; line_height : float, m
     config : PingConfig (bandwidth: the across-track spacing; max_range: the swath reached)
     receive, transmit : LineArray (the across-track receiver, the along-track projector)
@@ -83,6 +84,7 @@ def strip_scatterers(
     (s, z_equivalent, reflectivity) for ``sonarsim.imaging.ping`` with the vehicle at
     (0, line_height); and the scatterers' (x, y, z), shape (K, 3), m
     """
+    elevation = elevation if callable(elevation) else elevation_on(elevation)
     qx, qy = (float(v) for v in position)
     c, s_ = math.cos(heading), math.sin(heading)
     spacing = receive.sound_speed / (2.0 * config.bandwidth) / SCATTERERS_PER_CELL

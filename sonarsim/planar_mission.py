@@ -1,8 +1,8 @@
 """A planar survey end to end: the lane law on a seabed surface (dyncov), the coverage checked
 on the full sensor model, pings along the recorded tracks (sonarsim.planar_imaging), the
-gridded depth estimate and the OpenCV mosaics (sonarsim.swath_products), written as a planar
-run file (HDF5 that xarray opens), a GeoTIFF of the mosaics and of the gridded depth, and a
-figure.
+gridded bathymetry and the OpenCV mosaics (sonarsim.swath_products), written as a planar run
+file (HDF5 that xarray opens), a GeoTIFF of the two mosaics (elevation, backscatter) and two
+figures.
 """
 
 import math
@@ -123,20 +123,26 @@ def run_planar_survey(
         np.arange(y_min, y_max + cell / 2, cell),
     )
     mosaic = SwathMosaic((x_min, x_max), (y_min, y_max), mosaic_resolution)
-    for p in pings:
-        mosaic.add(p, along_width=max(mosaic_resolution, max_speed * every * time_step))
+    # each swath as long as the distance its vehicle runs to its next ping (pings are in
+    # survey_pings' order: step by step, vehicle by vehicle)
+    tracks = history.positions[:-1]
+    steps = np.arange(0, tracks.shape[0], every)
+    run = np.linalg.norm(tracks[np.minimum(steps + every, tracks.shape[0] - 1)] - tracks[steps],
+                         axis=2).ravel()  # fmt: skip
+    for p, distance in zip(pings, run, strict=True):
+        mosaic.add(p, along_width=max(mosaic_resolution, float(distance)))
     elevation = elevation_on(surface)
     rmse = gridded.rmse(elevation)
     output.mkdir(parents=True, exist_ok=True)
     write_planar_run(
         paths["run"], surface, history, c_star=c_star, strategy="lanes",
         true_min_coverage=float(true.min() / c_star), collision_distance=collision_distance,
-        gridded=gridded, mosaic=mosaic, overwrite=overwrite,
+        gridded=gridded, mosaic=mosaic, true_coverage=true, overwrite=overwrite,
         attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed},
     )  # fmt: skip
     write_geotiff(
         paths["geotiff"], mosaic.x, mosaic.y,
-        {"depth": mosaic.image("depth"), "backscatter": mosaic.image("backscatter")},
+        {"elevation": mosaic.image("elevation"), "backscatter": mosaic.image("backscatter")},
         georeference=georeference or Georeference(), overwrite=overwrite,
     )  # fmt: skip
     plot_planar_mission(

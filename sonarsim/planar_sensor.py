@@ -15,11 +15,13 @@ A windowed sensor (``window_nulls = k``) keeps R only in the cross of the two ma
 nulls wide each: |sin alpha| <= k lambda / (N_tx d_tx) (across track, to the swath's edge) or
 |sin beta - sin theta| <= k lambda / (N_rx d_rx) (along track, to |alpha| <= beta_max). It
 drops sidelobe products only, so its coverage is never above the full model's (a mission it
-covers is covered); with k = 1 it keeps 98.5 % of the dose of a flat seabed 25 m down (tested),
-and a 100 m x 100 m grid at 0.25 m cells has about 12 000 of its 160 000 points in one
-vehicle's window. ``footprints`` evaluates it there only (sonarsim/_kernels/
-mills_cross_footprint.py), which is what makes large surveys affordable: the fleet loop then
-steps coverage on the footprints (dyncov.coverage.Footprints) instead of on every point.
+covers is covered); with k = 1, over a flat seabed 25 m down, it keeps 97.7 % of the dose the
+full model gives a 100 m square centred under the vehicle (tested), in about 9 500 of that
+square's 160 801 points at 0.25 m cells. (The full model has no along-track limit or
+transmission loss, so on larger squares its far sidelobes add more: the kept share falls.)
+``footprints`` evaluates it there only (sonarsim/_kernels/mills_cross_footprint.py), which is
+what makes large surveys affordable: the fleet loop then steps coverage on the footprints
+(dyncov.coverage.Footprints) instead of on every point.
 """
 
 import math

@@ -96,8 +96,9 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
 
 
 def plot_planar_products(path, surface, gridded, mosaic, elevation):
-    """Write the survey's products to ``path`` (PNG): the depth and backscatter mosaics and
-    the gridded estimate's error against the true surface (m), each in plan view.
+    """Write the survey's products to ``path`` (PNG): the elevation (bathymetry) and
+    backscatter mosaics and the gridded estimate's error against the true surface (m), each
+    in plan view.
 
     Parameters
     ----------
@@ -109,7 +110,7 @@ def plot_planar_products(path, surface, gridded, mosaic, elevation):
     depth, backscatter, error = axes
     extent = surface.bounds
     for axis, name, label, cmap in (
-        (depth, "depth", "mosaic z*, m", "viridis"),
+        (depth, "elevation", "mosaic elevation z*, m (z up)", "viridis"),
         (backscatter, "backscatter", "mosaic backscatter 20 log10 s*, dB", "gray"),
     ):
         image = axis.imshow(
@@ -126,7 +127,7 @@ def plot_planar_products(path, surface, gridded, mosaic, elevation):
     )  # fmt: skip
     figure.colorbar(image, ax=error, label="gridded z* - true z_b, m")
     error.set_title(f"depth error (RMSE {gridded.rmse(elevation):.3f} m)")
-    depth.set_title("depth mosaic")
+    depth.set_title("bathymetry mosaic")
     backscatter.set_title("backscatter mosaic")
     for axis in axes:
         axis.set_xlim(extent[0], extent[1])

@@ -12,9 +12,13 @@
 /headings (time, vehicle) rad;  /coverage (y, x) P at the end
 /coverage_snapshots (snapshot_time, y, x), /snapshot_time (snapshot_time) s
 products, when given:
-/cell_x (cell_x), /cell_y (cell_y)  m;  /depth_estimate, /depth_count, /depth_spread
-                      (cell_y, cell_x): the gridded soundings (swath_products.GriddedDepth)
-/mosaic_x, /mosaic_y  m;  /mosaic_depth (m), /mosaic_backscatter (dB) (mosaic_y, mosaic_x)
+/true_coverage (y, x) P of the full sensor model from the recorded tracks, when given
+                      (/coverage is the controller's, on the sensor it used)
+/cell_x (cell_x), /cell_y (cell_y)  m;  /elevation_estimate, /sounding_count,
+                      /elevation_spread (cell_y, cell_x): the gridded soundings
+                      (swath_products.GriddedDepth; z up)
+/mosaic_x, /mosaic_y  m;  /mosaic_elevation (m, z up), /mosaic_backscatter (dB)
+                      (mosaic_y, mosaic_x)
 """
 
 import math
@@ -38,7 +42,7 @@ class PlanarRunFileError(SonarsimInputError):
 def write_planar_run(
     path, surface, history, *, c_star, strategy, time_lower_bound=math.nan,
     true_min_coverage=math.nan, collision_distance=math.nan, gridded=None, mosaic=None,
-    attributes=None, overwrite=False,
+    true_coverage=None, attributes=None, overwrite=False,
 ):  # fmt: skip
     """Write a planar mission (dyncov.CoverageHistory on a SurfaceDomain) and its products.
 
@@ -49,6 +53,7 @@ def write_planar_run(
     c_star : float; strategy : str; time_lower_bound, true_min_coverage,
         collision_distance : float
     gridded : swath_products.GriddedDepth or None; mosaic : swath_products.SwathMosaic or None
+    true_coverage : ndarray (M,) or None, the full model's P from the tracks
     attributes : dict of extra root attributes, or None
     overwrite : bool, replace an existing file (otherwise it raises)
 
@@ -64,13 +69,14 @@ def write_planar_run(
 
     def write(temporary):
         with h5py.File(temporary, "w") as handle:
-            _write(handle, surface, history, *summary, gridded, mosaic, attributes or {})
+            _write(handle, surface, history, *summary, gridded, mosaic, attributes or {},
+                   true_coverage)  # fmt: skip
 
     return write_atomically(path, write, overwrite=overwrite)
 
 
 def _write(handle, surface, history, c_star, strategy, bound, true_min, distance, gridded,
-           mosaic, attributes):  # fmt: skip
+           mosaic, attributes, true_coverage):  # fmt: skip
     from . import __version__
 
     attrs = handle.attrs
@@ -101,7 +107,12 @@ def _write(handle, surface, history, c_star, strategy, bound, true_min, distance
         "separation": (history.separation, ("time",), "m", "least pairwise distance"),
         "positions": (history.positions, ("time", "vehicle", "axis"), "m", "vehicle positions"),
         "headings": (history.headings, ("time", "vehicle"), "rad", "headings from the x axis"),
-        "coverage": (history.coverage.reshape(shape), ("y", "x"), "1", "coverage P at the end"),
+        "coverage": (
+            history.coverage.reshape(shape),
+            ("y", "x"),
+            "1",
+            "coverage P at the end, as the controller credited it (its sensor)",
+        ),  # fmt: skip
         "coverage_snapshots": (
             history.snapshots.reshape((-1,) + shape),
             ("snapshot_time", "y", "x"),
@@ -109,19 +120,29 @@ def _write(handle, surface, history, c_star, strategy, bound, true_min, distance
             "coverage P at snapshot_time",
         ),
     }
+    if true_coverage is not None:
+        variables["true_coverage"] = (
+            np.asarray(true_coverage).reshape(shape), ("y", "x"), "1",
+            "coverage P of the full sensor model from the recorded tracks",
+        )  # fmt: skip
     if gridded is not None:
         variables.update(
             cell_x=(gridded.x, ("cell_x",), "m", "depth cells, x"),
             cell_y=(gridded.y, ("cell_y",), "m", "depth cells, y"),
-            depth_estimate=(gridded.z, ("cell_y", "cell_x"), "m", "mean sounding z per cell"),
-            depth_count=(gridded.count, ("cell_y", "cell_x"), "1", "soundings per cell"),
-            depth_spread=(gridded.spread, ("cell_y", "cell_x"), "m", "soundings' std per cell"),
+            elevation_estimate=(gridded.z, ("cell_y", "cell_x"), "m", "mean sounding z per cell"),
+            sounding_count=(gridded.count, ("cell_y", "cell_x"), "1", "soundings per cell"),
+            elevation_spread=(gridded.spread, ("cell_y", "cell_x"), "m", "soundings' z std"),
         )
     if mosaic is not None:
         variables.update(
             mosaic_x=(mosaic.x, ("mosaic_x",), "m", "mosaic pixels, x"),
             mosaic_y=(mosaic.y, ("mosaic_y",), "m", "mosaic pixels, y"),
-            mosaic_depth=(mosaic.image("depth"), ("mosaic_y", "mosaic_x"), "m", "depth mosaic"),
+            mosaic_elevation=(
+                mosaic.image("elevation"),
+                ("mosaic_y", "mosaic_x"),
+                "m",
+                "elevation mosaic, z up",
+            ),
             mosaic_backscatter=(
                 mosaic.image("backscatter"),
                 ("mosaic_y", "mosaic_x"),

@@ -1,16 +1,18 @@
-"""Products of a planar survey: the gridded depth estimate (count, mean, spread per cell) and
-plan-view mosaics of depth and backscatter placed and blended with OpenCV.
+"""Products of a planar survey: the gridded bathymetry (count, mean, spread of the soundings'
+elevation z* per cell) and plan-view mosaics of elevation and backscatter placed and blended
+with OpenCV. Elevations are z up, as the surface's (depth below the vehicles is z_line - z).
 
 Gridding: every valid sounding (x*, y*, z*) falls in one cell of the edges given; a cell
 holds its soundings' count, mean z* and spread (standard deviation, NaN below 2 soundings).
 
 Mosaic: each ping's swath becomes a small image in the vehicle's frame, one column per
-``resolution`` across track (the soundings' z* and backscatter 20 log10 s* interpolated along
-the array's axis between its detections) and as many rows as cover ``along_width`` (the distance
-run between pings) along track. cv2.warpAffine rotates it by the heading and places it at the
-vehicle's position in the mosaic's grid (bilinear, sub-pixel), into the bounding region it
-reaches only; overlapping swaths blend by weight, each pixel holding sum(w I) / sum(w)
-(w = 1 inside a swath, bilinear at its edges), as the range-image mosaic does.
+``resolution`` across track (the soundings' elevation z* and backscatter 20 log10 s*
+interpolated along the array's axis between its detections) and as many rows as cover
+``along_width`` (the distance run between pings) along track. cv2.warpAffine rotates it by
+the heading and places it at the vehicle's position in the mosaic's grid (bilinear,
+sub-pixel), into the bounding region it reaches only; overlapping swaths blend by weight,
+each pixel holding sum(w I) / sum(w) (w = 1 inside a swath, bilinear at its edges), as the
+range-image mosaic does.
 """
 
 import math
@@ -87,7 +89,8 @@ def grid_soundings(soundings, x_edges, y_edges):
 
 
 class SwathMosaic:
-    """Plan-view mosaics of depth and backscatter (dB) on a grid; see the module docstring.
+    """Plan-view mosaics of elevation (m, z up) and backscatter (dB) on a grid; see the module
+    docstring.
 
     Parameters
     ----------
@@ -106,7 +109,9 @@ class SwathMosaic:
         shape = (self.y.size, self.x.size)
         if shape[0] * shape[1] > 100_000_000:
             raise SonarsimInputError(f"mosaic of {shape[1]} x {shape[0]} pixels is too large")
-        self._sum = {name: np.zeros(shape, dtype=np.float32) for name in ("depth", "backscatter")}
+        self._sum = {
+            name: np.zeros(shape, dtype=np.float32) for name in ("elevation", "backscatter")
+        }
         self._weight = np.zeros(shape, dtype=np.float32)
 
     def add(self, planar_ping, along_width):
@@ -127,7 +132,7 @@ class SwathMosaic:
         columns = np.arange(across[0], across[-1] + 0.5 * res, res)
         rows = max(1, int(math.ceil(along_width / res)))
         values = {
-            "depth": np.interp(columns, across, planar_ping.soundings[valid, 2][order]),
+            "elevation": np.interp(columns, across, planar_ping.soundings[valid, 2][order]),
             "backscatter": np.interp(
                 columns, across, 20.0 * np.log10(planar_ping.strength[valid][order])
             ),
@@ -163,10 +168,10 @@ class SwathMosaic:
             self._sum[name][region] += place(np.repeat(line[None, :], rows, axis=0))
 
     def image(self, name):
-        """The blended mosaic ``name`` ("depth", m, or "backscatter", dB), shape (ny, nx),
+        """The blended mosaic ``name`` ("elevation", m, or "backscatter", dB), shape (ny, nx),
         NaN where no swath reached."""
         if name not in self._sum:
-            raise SonarsimInputError(f"mosaic {name!r}: must be 'depth' or 'backscatter'")
+            raise SonarsimInputError(f"mosaic {name!r}: must be 'elevation' or 'backscatter'")
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self._weight > 1e-3, self._sum[name] / self._weight, np.nan)
 

@@ -110,7 +110,7 @@ def test_a_swath_is_placed_where_its_soundings_are():
     ping = PlanarPing(q, heading, soundings, np.full(s.size, 10.0), np.zeros(s.size))
     mosaic = SwathMosaic((-10.0, 10.0), (-10.0, 10.0), 0.1)
     mosaic.add(ping, along_width=1.0)
-    depth = mosaic.image("depth")
+    depth = mosaic.image("elevation")
     grid_x, grid_y = np.meshgrid(mosaic.x, mosaic.y)
     offset = np.column_stack((grid_x.ravel() - q[0], grid_y.ravel() - q[1]))
     across = offset @ a
@@ -201,6 +201,8 @@ def test_a_small_survey_end_to_end(tmp_path):
     assert result.depth_rmse < 0.2
     data = xr.open_dataset(result.paths["run"], engine="h5netcdf")
     assert data.sizes["x"] == axis.size and data.sizes["vehicle"] == 2
+    assert float(data["true_coverage"].min()) / 600.0 == pytest.approx(result.true_min_coverage)
+    assert float(data["elevation_estimate"].count()) > 0.95 * data["elevation_estimate"].size
     assert float(data.attrs["time_to_cover"]) == pytest.approx(result.history.time_to_cover)
     np.testing.assert_allclose(data["seabed_z"].values, surface.z)
     data.close()
