@@ -90,8 +90,8 @@ def strip_scatterers(
     spacing = receive.sound_speed / (2.0 * config.bandwidth) / SCATTERERS_PER_CELL
     reach = config.max_range
     across = np.arange(-reach, reach + 0.5 * spacing, spacing)
-    tan_null = math.tan(math.asin(min(1.0, transmit.wavelength / (transmit.n_elements *
-                                                                   transmit.spacing))))  # fmt: skip
+    first_null = transmit.wavelength / (transmit.n_elements * transmit.spacing)  # sin alpha_1
+    tan_null = math.tan(math.asin(min(1.0, first_null)))
     depth_under = line_height - elevation(np.array([qx]), np.array([qy]))[0]
     depth_under = reach if not np.isfinite(depth_under) else depth_under
     half_along = tan_null * np.sqrt(across**2 + depth_under**2)
@@ -109,7 +109,8 @@ def strip_scatterers(
     )
     rho = np.hypot(across, radial)
     pattern, _ = transmit.pattern(np.arcsin(along / rho))
-    amplitude = pattern / transmit.n_elements * np.sqrt(spacing * 2.0 * half_along / 2.0)
+    # E|C|^2 = 2 (area / 2): the area each stands for, spacing x the strip's width 2 half_along
+    amplitude = pattern / transmit.n_elements * np.sqrt(spacing * half_along)
     speckle = rng.standard_normal(x.shape[0]) + 1j * rng.standard_normal(x.shape[0])
     equivalent = (across, line_height - radial, amplitude * speckle)
     return equivalent, np.column_stack((x, y, z))
