@@ -75,8 +75,8 @@ def run_planar_survey(
     overwrite : bool, replace existing files
     """
     started = time.perf_counter()
-    steps = {"ping_interval": ping_interval, "cell": cell, "time_step": time_step}
-    for name, value in dict(steps, mosaic_resolution=mosaic_resolution).items():
+    positive = {"ping_interval": ping_interval, "cell": cell, "time_step": time_step}
+    for name, value in dict(positive, mosaic_resolution=mosaic_resolution).items():
         if not (math.isfinite(value) and value > 0):
             raise SonarsimInputError(f"{name} = {value!r}: must be > 0")
     output = Path(output)
