@@ -134,6 +134,9 @@ def test_ctrl_c_while_the_command_starts_prints_one_line(tmp_path, delay):
         stderr=subprocess.PIPE,
         stdout=subprocess.PIPE,
         text=True,
+        # as from a terminal: a shell starts background jobs with SIGINT ignored, and a
+        # test run from one would pass that on (then Python never sees the Ctrl-C)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
