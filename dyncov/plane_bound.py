@@ -94,11 +94,7 @@ def planar_dwell_time_limit(
     PlanarDwellLimit
     """
     _check_grid(n_vehicles, position_spacing, point_stride)
-    x_min, x_max, y_min, y_max = (float(b) for b in bounds)
-    grid_x = np.arange(x_min, x_max + 1e-9, position_spacing)
-    grid_y = np.arange(y_min, y_max + 1e-9, position_spacing)
-    mesh_x, mesh_y = np.meshgrid(grid_x, grid_y)
-    positions = np.column_stack((mesh_x.ravel(), mesh_y.ravel()))
+    positions, _ = _position_grid(bounds, position_spacing)
     headings = np.linspace(0.0, np.pi, int(headings), endpoint=False)
     chosen = _strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
@@ -174,12 +170,7 @@ def planar_dose_bound(
     _check_grid(n_vehicles, position_spacing, point_stride)
     if getattr(sensor, "windowed", False):
         raise DyncovInputError("planar_dose_bound needs the full sensor model, not a window")
-    x_min, x_max, y_min, y_max = (float(b) for b in bounds)
-    mesh_x, mesh_y = np.meshgrid(
-        np.arange(x_min, x_max + 1e-9, position_spacing),
-        np.arange(y_min, y_max + 1e-9, position_spacing),
-    )
-    positions = np.column_stack((mesh_x.ravel(), mesh_y.ravel()))
+    positions, (ny, nx) = _position_grid(bounds, position_spacing)
     chosen = _strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
     depth = sensor.line_height - points[:, 2]
@@ -187,10 +178,10 @@ def planar_dose_bound(
     if not np.any(dual > 0):
         raise DyncovInputError("the constraint points all have zero density")
     # the position nearest each point: where its share of the dual is judged
+    x_min, _, y_min, _ = (float(b) for b in bounds)
     nearest = (
-        np.clip(np.rint((points[:, 1] - y_min) / position_spacing), 0, mesh_x.shape[0] - 1)
-        * mesh_x.shape[1]
-        + np.clip(np.rint((points[:, 0] - x_min) / position_spacing), 0, mesh_x.shape[1] - 1)
+        np.clip(np.rint((points[:, 1] - y_min) / position_spacing), 0, ny - 1) * nx
+        + np.clip(np.rint((points[:, 0] - x_min) / position_spacing), 0, nx - 1)
     ).astype(np.int64)
     best = None
     for _ in range(int(rounds)):
@@ -216,6 +207,16 @@ def _check_grid(n_vehicles, position_spacing, point_stride):
         raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
     if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
         raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
+
+
+def _position_grid(bounds, spacing):
+    """Vehicle positions ``spacing`` apart over bounds (x_min, x_max, y_min, y_max), row-major
+    (y, then x), and the grid's shape (ny, nx)."""
+    x_min, x_max, y_min, y_max = (float(b) for b in bounds)
+    mesh_x, mesh_y = np.meshgrid(
+        np.arange(x_min, x_max + 1e-9, spacing), np.arange(y_min, y_max + 1e-9, spacing)
+    )
+    return np.column_stack((mesh_x.ravel(), mesh_y.ravel())), mesh_x.shape
 
 
 def _strided_points(domain, point_stride):

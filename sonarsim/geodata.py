@@ -152,9 +152,9 @@ def _read_netcdf(path, variable):
         y_name, x_name = axes
         grid = grid.sortby(x_name).sortby(y_name).transpose(y_name, x_name)
         crs = grid.attrs.get("crs_wkt") or data.attrs.get("crs_wkt")
-        for mapping in (grid.attrs.get("grid_mapping"),):
-            if mapping and mapping in data and "crs_wkt" in data[mapping].attrs:
-                crs = data[mapping].attrs["crs_wkt"]
+        mapping = grid.attrs.get("grid_mapping")  # CF: a variable holding the CRS
+        if mapping and mapping in data and "crs_wkt" in data[mapping].attrs:
+            crs = data[mapping].attrs["crs_wkt"]
         return (
             np.asarray(grid[x_name], dtype=np.float64),
             np.asarray(grid[y_name], dtype=np.float64),

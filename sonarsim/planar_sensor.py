@@ -124,10 +124,7 @@ class MillsCrossSensor:
             raise SonarsimInputError("footprints: only a windowed sensor (window_nulls set)")
         vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
         heading = _finite("heading", heading, (vehicle_xy.shape[0],))
-        if float(domain.z.max()) >= self.line_height:
-            raise SonarsimInputError(
-                f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
-            )
+        self._check_below(float(domain.z.max()))
         arrays = self._arrays()
         deepest = self.line_height - float(domain.z.min())
         rectangles = band_rectangles(arrays, deepest)
@@ -225,11 +222,15 @@ class MillsCrossSensor:
 
     def _points(self, point_xyz):
         point_xyz = _finite("point_xyz", point_xyz, (None, 3))
-        if np.any(point_xyz[:, 2] >= self.line_height):
+        if point_xyz.shape[0]:
+            self._check_below(float(point_xyz[:, 2].max()))
+        return point_xyz
+
+    def _check_below(self, highest):
+        if highest >= self.line_height:
             raise SonarsimInputError(
                 f"seabed points must lie below the vehicles' plane z = {self.line_height} m"
             )
-        return point_xyz
 
     def _arrays(self):
         off = 2.0  # |sin| <= 1 < 2: every direction passes

@@ -49,6 +49,7 @@ from dyncov import CoverageHistory
 
 from .atomic_file import write_atomically
 from .errors import SonarsimInputError
+from .hdf5_variables import write_variables
 from .mission import HISTORY_FIELDS, MissionResult
 from .provenance import cpu_description, kernel_layout
 from .scenario import ScenarioError, parse_scenario
@@ -57,7 +58,8 @@ from .storage_imaging import read_imaging, write_imaging
 FORMAT = "sonarsim-run"
 LAYOUT_VERSION = 1
 
-# name in file -> (MissionResult field, dimensions, units, description)
+# name in file -> (MissionResult field, dimensions, units, description); a variable named
+# after its one dimension is that dimension's scale (hdf5_variables)
 VARIABLES = {
     "time": ("time", ("time",), "s", "simulated time"),
     "vehicle": (None, ("vehicle",), "1", "vehicle index"),
@@ -77,7 +79,6 @@ VARIABLES = {
         "effective coverage P at snapshot_time",
     ),
 }
-SCALES = ("time", "vehicle", "x", "snapshot_time")
 
 
 class RunFileError(SonarsimInputError):
@@ -131,25 +132,18 @@ def _write(handle, result):
     for key, value in _scenario_attributes(result.scenario).items():
         group.attrs[key] = value
     n_vehicles = result.positions.shape[1]
-    for name, (field, _dims, units, description) in VARIABLES.items():
-        data = np.arange(n_vehicles) if field is None else getattr(result, field)
-        chunked = data.ndim == 2 and data.size > 4096
-        dataset = handle.create_dataset(
-            name,
-            data=data,
-            chunks=True if chunked else None,
-            compression="gzip" if chunked else None,
-            shuffle=chunked,
-        )
-        dataset.attrs["units"] = units
-        dataset.attrs["long_name"] = description
-    for name in SCALES:
-        handle[name].make_scale(name)
-    for name, (_, dims, _, _) in VARIABLES.items():
-        if name in SCALES:
-            continue
-        for axis, dim in enumerate(dims):
-            handle[name].dims[axis].attach_scale(handle[dim])
+    write_variables(
+        handle,
+        {
+            name: (
+                np.arange(n_vehicles) if field is None else getattr(result, field),
+                dims,
+                units,
+                description,
+            )
+            for name, (field, dims, units, description) in VARIABLES.items()
+        },
+    )
     if result.imaging is not None:
         write_imaging(handle, result.imaging)
 

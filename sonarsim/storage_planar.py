@@ -30,6 +30,7 @@ import numpy as np
 
 from .atomic_file import write_atomically
 from .errors import SonarsimInputError
+from .hdf5_variables import write_variables
 
 FORMAT = "sonarsim-planar-run"
 LAYOUT_VERSION = 1
@@ -150,22 +151,7 @@ def _write(handle, surface, history, c_star, strategy, bound, true_min, distance
                 "backscatter mosaic",
             ),
         )
-    for name, (data, _dims, units, description) in variables.items():
-        data = np.asarray(data)
-        chunked = data.ndim >= 2 and data.size > 4096
-        dataset = handle.create_dataset(
-            name, data=data, chunks=True if chunked else None,
-            compression="gzip" if chunked else None, shuffle=chunked,
-        )  # fmt: skip
-        dataset.attrs["units"] = units
-        dataset.attrs["long_name"] = description
-    for name, (_data, dims, _units, _description) in variables.items():
-        if dims == (name,):
-            handle[name].make_scale(name)
-    for name, (_data, dims, _units, _description) in variables.items():
-        if dims != (name,):
-            for axis, dim in enumerate(dims):
-                handle[name].dims[axis].attach_scale(handle[dim])
+    write_variables(handle, variables)
 
 
 def read_planar_run(path):
