@@ -11,9 +11,11 @@ from dyncov.errors import InputError
 
 from .errors import SonarsimInputError
 from .mission import STRATEGIES, run_mission
-from .scenario import PAPER_SCENARIO, load_scenario
+from .scenario import PAPER_SCENARIO
+from .scenario_planar import PlanarScenario, load_any_scenario
 
 RUN_FILE = "mission.h5"
+PLANAR_RUN_FILE = "run.h5"
 KEYS_REFERENCE = "docs/scenario_keys.md (or: sonarsim keys)"
 
 
@@ -57,8 +59,9 @@ def _parser():
         "--strategy",
         choices=STRATEGIES,
         default="controller",
-        help="controller: the scenario's feedback law ([control] law, the paper's by default); "
-        "lawnmower: the planned, depth-matched sweep baseline (default: controller)",
+        help="controller: the scenario's feedback law ([control] law, the paper's by default; "
+        "the lane law on the plane); lawnmower: the planned, depth-matched sweep baseline "
+        "(on the plane: the planned boustrophedon) (default: controller)",
     )
     run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
     run.add_argument(
@@ -123,10 +126,14 @@ def _bench(args):
 
 
 def _keys(args):
+    from .scenario_planar_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
     from .scenario_schema import reference_markdown, reference_text
     from .scenario_tables import TABLE_DOCS, TABLES
 
-    print(reference_markdown(TABLES, TABLE_DOCS) if args.markdown else reference_text(TABLES))
+    if args.markdown:
+        print(reference_markdown(TABLES, TABLE_DOCS, PLANAR_TABLES, PLANAR_TABLE_DOCS))
+    else:
+        print(reference_text(TABLES, PLANAR_TABLES))
     return 0
 
 
@@ -148,7 +155,7 @@ def _sweep(args):
     return 0
 
 
-def _prepare_output(folder, overwrite):
+def _prepare_output(folder, overwrite, run_file=RUN_FILE):
     """The output folder, created if need be; returns (folder, the folders this call made)."""
     folder = Path(folder)
     made = [parent for parent in (folder, *folder.parents) if not parent.exists()]
@@ -160,9 +167,9 @@ def _prepare_output(folder, overwrite):
         ) from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise SonarsimInputError(f"--out {folder}: the folder is not writable")
-    if (folder / RUN_FILE).exists() and not overwrite:
+    if (folder / run_file).exists() and not overwrite:
         raise SonarsimInputError(
-            f"--out {folder}: {RUN_FILE} exists; pass --overwrite to replace it"
+            f"--out {folder}: {run_file} exists; pass --overwrite to replace it"
         )
     return folder, made
 
@@ -177,13 +184,49 @@ def _remove_if_empty(made):
 
 
 def _run(args):
-    scenario = load_scenario(args.scenario)
-    folder, made = _prepare_output(args.out, args.overwrite)
+    scenario = load_any_scenario(args.scenario)
+    planar = isinstance(scenario, PlanarScenario)
+    folder, made = _prepare_output(
+        args.out, args.overwrite, PLANAR_RUN_FILE if planar else RUN_FILE
+    )
     try:
-        return _run_into(args, scenario, folder)
+        return (_run_planar_into if planar else _run_into)(args, scenario, folder)
     except BaseException:
         _remove_if_empty(made)
         raise
+
+
+def _run_planar_into(args, scenario, folder):
+    from .planar_mission import run_planar_survey
+
+    strategy = "lanes" if args.strategy == "controller" else "lawnmower"
+    survey = run_planar_survey(
+        output=folder, strategy=strategy, progress=not args.no_progress,
+        overwrite=args.overwrite, **scenario.survey_arguments(args.seed),
+    )  # fmt: skip
+    c_star, t, bound = scenario.control.c_star, survey.time_to_cover, survey.time_lower_bound
+    covered = (
+        f"covered at t = {t:.1f} s"
+        if t is not None
+        else f"NOT covered within {scenario.simulation.duration:g} s "
+        f"(final e = {survey.history.error[-1]:.3g})"
+    )
+    if np.isfinite(bound):
+        covered += f"; dual dwell-time bound {bound:.1f} s"
+        covered += f" ({t / bound:.2f}x)" if t is not None else ""
+    print(
+        f"{scenario.name}, seed {args.seed}, {strategy}: {covered}; true seabed min P = "
+        f"{survey.true_min_coverage:.3f} C* (C* = {c_star:g}, full sensor model on the "
+        f"recorded tracks); least separation {survey.min_separation:.2f} m (d_min "
+        f"{scenario.fleet.min_separation:g} m); depth RMSE {survey.depth_rmse:.3f} m over "
+        f"{100 * survey.cells_filled:.1f} % of cells from {survey.n_pings} pings; wall time "
+        f"{survey.wall_time:.1f} s"
+    )
+    print(f"run file: {survey.paths['run']}")
+    print(f"geotiff:  {survey.paths['geotiff']}")
+    for name in ("figure", "products"):
+        print(f"figure:   {survey.paths[name]}")
+    return 0
 
 
 def _run_into(args, scenario, folder):

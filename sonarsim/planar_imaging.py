@@ -132,7 +132,7 @@ def gate_for(surface, line_height, *, mode="signal", margin=1.15, **settings):
 
 def planar_ping(
     surface, position, heading, line_height, *, config=None, receive=None, transmit=None,
-    rng,
+    rng, allow_miss=False,
 ):  # fmt: skip
     """Simulate and process one ping of a Mills-cross vehicle over a SurfaceDomain.
 
@@ -144,6 +144,8 @@ def planar_ping(
         reaching the deepest point at the fan's edge: ``gate_for``)
     receive, transmit : LineArray (default: the paper's 40 elements at lambda/2 each)
     rng : numpy.random.Generator (speckle and noise)
+    allow_miss : bool, True: a ping whose strip misses the surface (a vehicle beyond its
+        edge, heading along it) has no soundings; False: it raises
 
     Returns
     -------
@@ -166,6 +168,9 @@ def planar_ping(
         transmit=transmit, rng=rng,
     )  # fmt: skip
     if equivalent[0].size == 0:
+        if allow_miss:
+            nothing = np.empty(0)
+            return PlanarPing(position.copy(), float(heading), np.empty((0, 3)), nothing, nothing)
         raise SonarsimInputError(
             f"no seabed within the range gate ({config.max_range} m) of the ping at {position}"
         )
@@ -179,10 +184,12 @@ def planar_ping(
     )  # fmt: skip
 
 
-def survey_pings(surface, tracks, headings, line_height, *, every, config=None, rng,
-                 progress=None):  # fmt: skip
+def survey_pings(surface, tracks, headings, line_height, *, every, config=None, receive=None,
+                 transmit=None, rng, progress=None):  # fmt: skip
     """Ping each vehicle every ``every`` steps of recorded tracks (K, N, 2) with headings
-    (K, N). Returns the list of PlanarPing, step by step, vehicle by vehicle."""
+    (K, N); ``config``, ``receive``, ``transmit`` as planar_ping's. Returns the list of
+    PlanarPing, step by step, vehicle by vehicle (no soundings where a strip misses the
+    surface)."""
     tracks = np.asarray(tracks, dtype=np.float64)
     headings = np.asarray(headings, dtype=np.float64)
     if tracks.ndim != 3 or tracks.shape[2] != 2 or headings.shape != tracks.shape[:2]:
@@ -202,7 +209,10 @@ def survey_pings(surface, tracks, headings, line_height, *, every, config=None, 
                     float(headings[k, i]),
                     line_height,
                     config=config,
+                    receive=receive,
+                    transmit=transmit,
                     rng=rng,
+                    allow_miss=True,
                 )  # fmt: skip
             )
         if progress is not None:

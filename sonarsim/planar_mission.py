@@ -14,7 +14,9 @@ import numpy as np
 from tqdm.auto import tqdm
 
 import dyncov
+from dyncov.lanes import simulate_planar_lawnmower
 from dyncov.motion import PlaneWorkspace
+from dyncov.plane_bound import planar_dose_bound
 
 from .errors import SonarsimInputError
 from .geodata import Georeference, write_geotiff
@@ -24,6 +26,12 @@ from .plotting_planar import plot_planar_mission, plot_planar_products
 from .storage_planar import write_planar_run
 from .swath_products import SwathMosaic, grid_soundings
 
+STRATEGIES = ("lanes", "lawnmower")
+BOUND_POINT_SPACING = 0.5
+"""m, constraint points of the lower bound: samples the 2.5 m main lobes without aliasing"""
+BOUND_SETTINGS = {"position_spacing": 2.0, "headings": 8, "rounds": 3}
+"""the bound's vehicle positions (m apart), headings over [0, pi) and re-weighting rounds"""
+
 
 @dataclass(frozen=True)
 class PlanarSurvey:
@@ -32,7 +40,10 @@ class PlanarSurvey:
     Attributes
     ----------
     history : dyncov.CoverageHistory
+    time_to_cover : float or None, s (None: e > 0 at the time limit)
+    time_lower_bound : float, s, planar_dose_bound's (NaN when not computed)
     true_min_coverage : float, min P / C* of the full sensor model from the recorded tracks
+    min_separation : float, m, the least pairwise distance over the mission
     depth_rmse : float, m, gridded estimate against the true surface (cells with soundings)
     cells_filled : float, fraction of the depth cells with a sounding
     n_pings : int
@@ -41,7 +52,10 @@ class PlanarSurvey:
     """
 
     history: object
+    time_to_cover: float | None
+    time_lower_bound: float
     true_min_coverage: float
+    min_separation: float
     depth_rmse: float
     cells_filled: float
     n_pings: int
@@ -51,11 +65,13 @@ class PlanarSurvey:
 
 def run_planar_survey(
     surface, initial_positions, output, *, line_height, c_star=6000.0, max_speed=2.0,
-    time_step=0.1, collision_distance=2.0, margin=3.0, ping_interval=2.0, cell=0.5,
-    mosaic_resolution=0.25, ping_config=None, georeference=None, seed=0, progress=True,
-    overwrite=False,
+    time_step=0.1, duration=1e6, collision_distance=2.0, margin=3.0, strategy="lanes",
+    receive=None, transmit=None, swath_deg=60.0, ping_interval=2.0, cell=0.5,
+    mosaic_resolution=0.25, ping_config=None, georeference=None, seed=0, lower_bound=False,
+    scenario_text=None, progress=True, overwrite=False,
 ):  # fmt: skip
-    """Survey ``surface`` with the lane law and image it; write the products into ``output``.
+    """Survey ``surface`` with the lane law (or the planned lawnmower) and image it; write the
+    products into ``output``.
 
     Parameters
     ----------
@@ -63,7 +79,12 @@ def run_planar_survey(
     initial_positions : ndarray (N, 2), m
     output : folder for run.h5, mosaic.tif, survey.png and products.png
     line_height : float, m, the vehicles' plane (above every seabed point)
-    c_star, max_speed (m/s), time_step (s), collision_distance (m), margin (m): the mission
+    c_star, max_speed (m/s), time_step (s), duration (s, the time limit), collision_distance
+        (m), margin (m): the mission
+    strategy : "lanes" (the feedback lane law, dyncov.lanes) or "lawnmower" (the planned
+        boustrophedon, dyncov.lanes.PlannedLawnmower)
+    receive, transmit : LineArray of the Mills cross (default: the paper's 40 elements);
+        swath_deg : float, its swath half-angle
     ping_interval : float, s, between each vehicle's pings along its recorded track
     cell : float, m, depth cells of the gridded estimate
     mosaic_resolution : float, m, mosaic pixels
@@ -71,6 +92,9 @@ def run_planar_survey(
         baseband, the fast alternative to "signal", its gate from planar_imaging.gate_for)
     georeference : geodata.Georeference of the surface's local frame (GeoTIFF placement)
     seed : int, speckle and noise
+    lower_bound : bool, compute dyncov.plane_bound.planar_dose_bound for the fleet (full
+        sensor model; seconds on a 20 m square, minutes on a 100 m one)
+    scenario_text : str or None, the scenario's TOML, kept in the run file
     progress : bool, progress bars
     overwrite : bool, replace existing files
     """
@@ -85,9 +109,14 @@ def run_planar_survey(
     existing = [str(p) for p in paths.values() if p.exists()]
     if existing and not overwrite:
         raise SonarsimInputError(f"{', '.join(existing)} exist; pass overwrite=True")
-    sensor = MillsCrossSensor(line_height=line_height, window_nulls=1)
+    if strategy not in STRATEGIES:
+        raise SonarsimInputError(f"strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}")
+    sensor = MillsCrossSensor(
+        line_height=line_height, receive=receive, transmit=transmit, swath_deg=swath_deg,
+        window_nulls=1,
+    )  # fmt: skip
     config = dyncov.ControllerConfig(
-        c_star=c_star, max_speed=max_speed, time_step=time_step, duration=1e6, law="lanes"
+        c_star=c_star, max_speed=max_speed, time_step=time_step, duration=duration, law="lanes"
     )
     workspace = PlaneWorkspace(margin=margin, collision_distance=collision_distance)
     bar = tqdm(desc="coverage", unit="s", disable=not progress)
@@ -98,20 +127,32 @@ def run_planar_survey(
         bar.set_postfix(e=f"{error:.4f}")
         last[0] = t
 
-    history = dyncov.simulate_coverage(
+    simulate = dyncov.simulate_coverage if strategy == "lanes" else simulate_planar_lawnmower
+    history = simulate(
         surface, sensor, config, initial_positions, workspace=workspace, progress=report,
         snapshot_interval=max(5.0, 50 * time_step),
     )  # fmt: skip
     bar.close()
-    true = sensor.full_model().track_coverage(
+    full_model = sensor.full_model()
+    true = full_model.track_coverage(
         history.positions[:-1], history.headings[:-1], time_step, surface.points
     )
+    bound = math.nan
+    if lower_bound:
+        x_min, x_max, y_min, y_max = surface.bounds
+        area = (x_min - margin, x_max + margin, y_min - margin, y_max + margin)
+        spacing = float(np.min(np.diff(surface.x)))
+        bound = planar_dose_bound(
+            surface, full_model, len(initial_positions), c_star, area,
+            point_stride=max(1, int(round(BOUND_POINT_SPACING / spacing))),
+            **BOUND_SETTINGS,
+        ).time  # fmt: skip
     every = max(1, int(round(ping_interval / time_step)))
     ping_bar = tqdm(desc="pings", unit="step", disable=not progress)
     pings = survey_pings(
         surface, history.positions[:-1], history.headings[:-1], line_height, every=every,
         config=ping_config or gate_for(surface, line_height, mode="baseband"),
-        rng=np.random.default_rng(seed),
+        receive=receive, transmit=transmit, rng=np.random.default_rng(seed),
         progress=lambda done, total: (setattr(ping_bar, "total", total), ping_bar.update(1)),
     )  # fmt: skip
     ping_bar.close()
@@ -135,10 +176,12 @@ def run_planar_survey(
     rmse = gridded.rmse(elevation)
     output.mkdir(parents=True, exist_ok=True)
     write_planar_run(
-        paths["run"], surface, history, c_star=c_star, strategy="lanes",
-        true_min_coverage=float(true.min() / c_star), collision_distance=collision_distance,
-        gridded=gridded, mosaic=mosaic, true_coverage=true, overwrite=overwrite,
-        attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed},
+        paths["run"], surface, history, c_star=c_star, strategy=strategy,
+        time_lower_bound=bound, true_min_coverage=float(true.min() / c_star),
+        collision_distance=collision_distance, gridded=gridded, mosaic=mosaic,
+        true_coverage=true, overwrite=overwrite,
+        attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed,
+                    **({} if scenario_text is None else {"scenario": scenario_text})},
     )  # fmt: skip
     write_geotiff(
         paths["geotiff"], mosaic.x, mosaic.y,
@@ -146,10 +189,17 @@ def run_planar_survey(
         georeference=georeference or Georeference(), overwrite=overwrite,
     )  # fmt: skip
     plot_planar_mission(
-        paths["figure"], surface, history, true, c_star, collision_distance=collision_distance
+        paths["figure"],
+        surface,
+        history,
+        true,
+        c_star,
+        collision_distance=collision_distance,
+        time_lower_bound=bound,
     )
     plot_planar_products(paths["products"], surface, gridded, mosaic, elevation)
     return PlanarSurvey(
-        history, float(true.min() / c_star), rmse, float(np.mean(gridded.count > 0)),
-        len(pings), paths, time.perf_counter() - started,
+        history, history.time_to_cover, bound, float(true.min() / c_star),
+        float(history.separation.min()), rmse, float(np.mean(gridded.count > 0)), len(pings),
+        paths, time.perf_counter() - started,
     )  # fmt: skip

@@ -1,17 +1,23 @@
 """The figure of a mission on the plane: the seabed with the vehicles' tracks, the coverage on
-the true surface (P / C*), the error e(t) and the least distance between two vehicles."""
+the true surface (P / C*), the error e(t), the least distance between two vehicles and the
+credited coverage over time."""
 
 import numpy as np
 
 from .errors import SonarsimInputError
-from .plotting_style import figure_and_axes, save, vehicle_colours
+from .plotting_style import figure_and_axes, mosaic_figure, save, vehicle_colours
 
 TRACK_VERTICES = 4000
 """At most this many vertices per drawn track."""
+SNAPSHOT_PANELS = 4
+"""Panels of the credited coverage over time."""
 
 
-def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_distance=None):
-    """Write a 2 x 2 figure of a planar mission to ``path`` (PNG) and return the path.
+def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_distance=None,
+                        time_lower_bound=None):  # fmt: skip
+    """Write the figure of a planar mission to ``path`` (PNG) and return the path: the seabed
+    and tracks, P / C* on the true surface, e(t), the least separation, and a row of the
+    controller's credited P / C* at four times (its snapshots).
 
     Parameters
     ----------
@@ -21,6 +27,7 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
         tracks with MillsCrossSensor.track_coverage), units of P
     c_star : float, > 0, the required coverage C*
     collision_distance : float or None, m, d_min drawn on the separation panel
+    time_lower_bound : float or None, s, a lower bound on the time to cover, drawn on e(t)
     """
     if history.separation is None or np.ndim(history.positions) != 3:
         raise SonarsimInputError("plot_planar_mission needs a planar run (positions (T, N, 2))")
@@ -29,9 +36,14 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
         raise SonarsimInputError(
             f"coverage has shape {coverage.shape}; the surface has {surface.size} points"
         )
-    figure, axes = figure_and_axes(width=10.0, height=8.0, nrows=2, ncols=2)
+    panels = [f"s{k}" for k in range(SNAPSHOT_PANELS)]
+    half = SNAPSHOT_PANELS // 2
+    figure, axes = mosaic_figure(
+        [["seabed"] * half + ["ratio"] * half, ["error"] * half + ["separation"] * half, panels],
+        width=10.0, height=10.5,
+    )  # fmt: skip
     extent = surface.bounds
-    seabed, ratio, error, separation = axes.ravel()
+    seabed, ratio, error, separation = (axes[k] for k in ("seabed", "ratio", "error", "separation"))
 
     image = seabed.imshow(surface.z, origin="lower", extent=extent, cmap="viridis", aspect="equal")
     figure.colorbar(image, ax=seabed, label="seabed elevation z_b, m")
@@ -67,7 +79,10 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
     positive = history.error > 0
     error.semilogy(history.time[positive], history.error[positive], color="k", lw=1.0)
     if history.time_to_cover is not None:
-        error.axvline(history.time_to_cover, color="0.5", ls="--", lw=0.8)
+        error.axvline(history.time_to_cover, color="0.5", ls="--", lw=0.8, label="e = 0")
+    if time_lower_bound is not None and np.isfinite(time_lower_bound):
+        error.axvline(time_lower_bound, color="tab:blue", ls=":", lw=1.0, label="lower bound")
+        error.legend(loc="lower left")
     error.set(
         xlabel="time, s",
         ylabel="e(t)",
@@ -92,7 +107,23 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
         title=f"Separation: least {least:.2f} m",
     )
     separation.grid(True, alpha=0.3)
+    _snapshots([axes[k] for k in panels], surface, history, c_star)
     return save(figure, path)
+
+
+def _snapshots(axes, surface, history, c_star):
+    """The controller's credited P / C* at evenly spread snapshot times up to the end."""
+    count = history.snapshot_time.size
+    chosen = np.unique(np.linspace(0, count - 1, len(axes) + 1).round().astype(int))[-len(axes) :]
+    for ax, k in zip(axes, chosen, strict=False):
+        ax.imshow(
+            history.snapshots[k].reshape(surface.shape) / c_star, origin="lower",
+            extent=surface.bounds, cmap="magma", vmin=0.0, vmax=1.5, aspect="equal",
+        )  # fmt: skip
+        ax.set(title=f"t = {history.snapshot_time[k]:.0f} s", xticks=[], yticks=[])
+    axes[0].set_ylabel("credited P / C* (0 to 1.5)")
+    for ax in axes[len(chosen) :]:
+        ax.set_axis_off()
 
 
 def plot_planar_products(path, surface, gridded, mosaic, elevation):

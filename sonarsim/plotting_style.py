@@ -21,6 +21,13 @@ def figure_and_axes(*, width=6.4, height=4.0, **subplots):
     return figure, figure.subplots(**subplots)
 
 
+def mosaic_figure(layout, *, width, height):
+    """A figure and its axes by name, laid out as ``layout`` (Figure.subplot_mosaic)."""
+    figure = Figure(figsize=(width, height), layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure, figure.subplot_mosaic(layout)
+
+
 def save(figure, path):
     path = Path(path)
     figure.savefig(path, dpi=DPI)

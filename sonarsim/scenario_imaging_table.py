@@ -17,7 +17,8 @@ def key_value(dotted):
     return Bound(dotted, lambda known: known[dotted])
 
 
-def _modes():
+def mode_names():
+    """The ping modes (imported when a scenario is checked, not at import)."""
     from .ping_modes import MODES
 
     return MODES
@@ -43,7 +44,7 @@ class ImagingConfig:
     mode: str = key(
         "baseband",
         kind="choice",
-        choices=_modes,
+        choices=mode_names,
         doc="signal, iq: element signals; beam, baseband: eq. 2 (a lone ping defaults to signal; "
         "missions to baseband, fast in the loop)",
     )

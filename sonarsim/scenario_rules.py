@@ -93,7 +93,18 @@ def _seabed_checks(raw, base_dir):
             )
         return value
 
-    return {"points": points, "file": file, "center": center, "length": length}
+    def kind(dotted, value, known):
+        if value is None or value == "line":
+            return "line"
+        if value == "surface":
+            raise ScenarioError(
+                f'{dotted} = "surface": a planar survey, which this loader of line scenarios '
+                "does not take; sonarsim run reads it (sonarsim.load_any_scenario)"
+            )
+        meta = SeabedConfig.__dataclass_fields__["kind"].metadata
+        return check_value(dotted, value, meta, known)
+
+    return {"kind": kind, "points": points, "file": file, "center": center, "length": length}
 
 
 def _fleet_checks(raw, seabed):

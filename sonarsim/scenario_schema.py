@@ -201,31 +201,11 @@ def reference_rows(tables):
     return rows
 
 
-def reference_markdown(tables, table_docs):
-    """The reference of every scenario key, as Markdown (docs/scenario_keys.md)."""
-    lines = [
-        "# Scenario keys",
-        "",
-        "Generated from the scenario tables in `sonarsim/scenario_tables.py` and",
-        "`sonarsim/scenario_imaging_table.py` by `sonarsim keys --markdown`; a test checks",
-        "that this file is in sync with the code.",
-        "Every key is optional: an absent key takes its default (the paper's value, or this",
-        "project's choice where the paper is silent: see MODEL.md). A bad value stops the run",
-        "with one line naming the key, the value and this rule.",
-        "",
-    ]
+def _table_sections(tables, table_docs, title):
+    lines = []
     rows = reference_rows(tables)
-    lines += [
-        "## Top level",
-        "",
-        "| key | type | unit | default | rule | meaning |",
-        "| --- | --- | --- | --- | --- | --- |",
-        "| `name` | string | – | the file's name without .toml | a non-empty string | the "
-        "scenario's name (figures, run files); a file that holds no other key must give it |",
-        "",
-    ]
     for table in tables:
-        lines += [f"## [{table}]", "", table_docs[table], ""]
+        lines += [f"## {title(table)}", "", table_docs[table], ""]
         lines += [
             "| key | type | unit | default | rule | meaning |",
             "| --- | --- | --- | --- | --- | --- |",
@@ -236,16 +216,54 @@ def reference_markdown(tables, table_docs):
                 cells = [f"`{name}`", *row[1:]]
                 lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
         lines.append("")
+    return lines
+
+
+def reference_markdown(tables, table_docs, planar_tables, planar_docs):
+    """The reference of every scenario key, as Markdown (docs/scenario_keys.md): the line
+    scenarios' ``tables``, then the planar ones' (seabed.kind = "surface")."""
+    lines = [
+        "# Scenario keys",
+        "",
+        "Generated from the scenario tables in `sonarsim/scenario_tables.py`,",
+        "`sonarsim/scenario_imaging_table.py` and `sonarsim/scenario_planar_tables.py` by",
+        "`sonarsim keys --markdown`; a test checks that this file is in sync with the code.",
+        "Every key is optional: an absent key takes its default (the paper's value, or this",
+        "project's choice where the paper is silent: see MODEL.md). A bad value stops the run",
+        "with one line naming the key, the value and this rule.",
+        "",
+        "## Top level",
+        "",
+        "| key | type | unit | default | rule | meaning |",
+        "| --- | --- | --- | --- | --- | --- |",
+        "| `name` | string | – | the file's name without .toml | a non-empty string | the "
+        "scenario's name (figures, run files); a file that holds no other key must give it |",
+        "",
+    ]
+    lines += _table_sections(tables, table_docs, lambda table: f"[{table}]")
+    lines += [
+        '# The plane: `[seabed] kind = "surface"`',
+        "",
+        'A scenario whose `[seabed]` table says `kind = "surface"` is a planar survey',
+        "(MODEL.md §6), run by `sonarsim run` like a line scenario. Its tables have the same",
+        "names and these keys (the line scenarios' keys are refused in it).",
+        "",
+    ]
+    lines += _table_sections(planar_tables, planar_docs, lambda table: f"[{table}] (plane)")
     return "\n".join(lines)
 
 
-def reference_text(tables):
-    """The reference as plain text for a terminal (``sonarsim keys``)."""
+def reference_text(tables, planar_tables):
+    """The reference as plain text for a terminal (``sonarsim keys``); the planar keys are
+    marked (plane)."""
     out = [
         "name (string) default the file's name without .toml; a non-empty string\n"
         "    the scenario's name (figures, run files)"
     ]
-    for name, type_text, unit, default, rule, doc in reference_rows(tables):
-        unit_text = "" if unit == "–" else f" [{unit}]"
-        out.append(f"{name} ({type_text}{unit_text}) default {default}; {rule}\n    {doc}")
+    for mark, rows in (("", reference_rows(tables)), ("(plane) ", reference_rows(planar_tables))):
+        for name, type_text, unit, default, rule, doc in rows:
+            unit_text = "" if unit == "–" else f" [{unit}]"
+            out.append(
+                f"{mark}{name} ({type_text}{unit_text}) default {default}; {rule}\n    {doc}"
+            )
     return "\n".join(out)

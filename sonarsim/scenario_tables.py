@@ -26,6 +26,12 @@ def _array(name):  # each shared default is the library class's own: one definit
     return field_default(LineArray, name)
 
 
+def _seabed_kinds():
+    from .scenario_planar_tables import SEABED_KINDS
+
+    return SEABED_KINDS
+
+
 def _control(name):
     return field_default(ControllerConfig, name)
 
@@ -38,6 +44,11 @@ class SeabedConfig:
     z0 + amplitude sin(2 pi (x - x0) / wavelength); profile straight lines through points (x, z)
     given in the table or in a CSV, NPY or netCDF file."""
 
+    kind: str = key(
+        "line", kind="choice", choices=_seabed_kinds,
+        doc='line: this table, a seabed curve under the line; "surface": a planar survey '
+        "(its own tables: The plane, below)",
+    )  # fmt: skip
     shape: str = key("v", kind="choice", choices=SEABED_SHAPES, doc="the seabed's shape")
     slope: float = key(2.5, kind="real", doc="v, slope: dz/dx (v: negative for a ridge)")
     elevation: float = key(

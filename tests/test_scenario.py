@@ -195,13 +195,14 @@ def test_fuzzed_text_loads_or_raises_scenario_error(text):
 def test_the_shipped_reference_is_in_sync_with_the_code():
     from pathlib import Path
 
+    from sonarsim.scenario_planar_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
     from sonarsim.scenario_schema import reference_markdown
     from sonarsim.scenario_tables import TABLE_DOCS
 
     shipped = Path(__file__).parent.parent / "docs" / "scenario_keys.md"
-    expected = reference_markdown(TABLES, TABLE_DOCS) + "\n"
+    expected = reference_markdown(TABLES, TABLE_DOCS, PLANAR_TABLES, PLANAR_TABLE_DOCS) + "\n"
     assert shipped.read_text(encoding="utf-8") == expected, "run: sonarsim keys --markdown"
-    for table, config in TABLES.items():
+    for table, config in [*TABLES.items(), *PLANAR_TABLES.items()]:
         for field in config.__dataclass_fields__.values():
             assert field.metadata["doc"], f"{table}.{field.name} has no meaning written"
             assert f"| `{field.name}` |" in expected

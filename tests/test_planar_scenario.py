@@ -1,0 +1,162 @@
+"""Planar scenario files ([seabed] kind = "surface") and `sonarsim run` on the plane: the
+surface a file describes (against its closed form, or against a GeoTIFF written here with
+rasterio), the checks that refuse bad values with the key named, and a run end to end."""
+
+import math
+
+import h5py
+import numpy as np
+import pytest
+import rasterio
+from affine import Affine
+
+from sonarsim.cli import main
+from sonarsim.errors import ScenarioError
+from sonarsim.scenario import parse_scenario
+from sonarsim.scenario_planar import PlanarScenario, load_any_scenario
+
+SHIPPED = "sonarsim/scenarios/plane_seamount.toml"
+
+
+def write(folder, text, name="survey.toml"):
+    path = folder / name
+    path.write_text(text)
+    return path
+
+
+def planar(folder, seabed="", fleet="", rest=""):
+    text = f'name = "t"\n[seabed]\nkind = "surface"\n{seabed}\n[fleet]\n{fleet}\n{rest}\n'
+    return load_any_scenario(write(folder, text))
+
+
+def test_the_shipped_seamount_is_its_closed_form():
+    scenario = load_any_scenario(SHIPPED)
+    assert isinstance(scenario, PlanarScenario)
+    surface = scenario.surface
+    assert surface.shape == (81, 81)  # 20 m at 0.25 m, both ends included
+    assert surface.x[0] == -10.0 and surface.x[-1] == 10.0
+    z = surface.z
+    assert z[40, 40] == pytest.approx(5.0 + 4.0)  # the summit, at the origin
+    r2 = 10.0**2 + 10.0**2  # a corner
+    assert z[0, 0] == pytest.approx(5.0 + 4.0 * math.exp(-r2 / (2 * 3.0**2)))
+    j, i = 40, 52  # y = 0, x = 3 m: one width out
+    assert z[j, i] == pytest.approx(5.0 + 4.0 * math.exp(-0.5))
+
+
+def test_shapes_off_centre_and_the_v_and_slope_follow_their_keys(tmp_path):
+    v = planar(tmp_path, 'shape = "v"\nslope = 0.2\norigin = [3.0, 0.0]\nsize = [10.0, 6.0]\n'
+               "center = [5.0, -1.0]\ncell = 0.5")  # fmt: skip
+    assert v.surface.x[0] == 0.0 and v.surface.x[-1] == 10.0
+    assert v.surface.y[0] == -4.0 and v.surface.y[-1] == 2.0
+    assert np.allclose(v.surface.z, 5.0 + 0.2 * np.abs(v.surface.x - 3.0)[None, :])
+    slope = planar(tmp_path, 'shape = "slope"\ngradient = [0.1, -0.05]\nelevation = 2.0')
+    gx, gy = np.meshgrid(slope.surface.x, slope.surface.y)
+    assert np.allclose(slope.surface.z, 2.0 + 0.1 * gx - 0.05 * gy)
+
+
+def test_random_deployment_is_on_the_surface_d_min_apart_and_seeded(tmp_path):
+    scenario = planar(tmp_path, "size = [6.0, 6.0]", "n_vehicles = 8\nmin_separation = 1.5")
+    first = scenario.initial_positions(4)
+    assert first.shape == (8, 2)
+    assert np.all(np.abs(first) <= 3.0)
+    gaps = np.hypot(*(first[:, None] - first[None, :]).transpose(2, 0, 1))
+    assert gaps[~np.eye(8, dtype=bool)].min() >= 1.5
+    assert np.array_equal(first, scenario.initial_positions(4))
+    assert not np.array_equal(first, scenario.initial_positions(5))
+
+
+@pytest.mark.parametrize(
+    ("seabed", "fleet", "named"),
+    [
+        ('size = [10.0, 10.0]\nfile = "x.tif"', "", "seabed.size: not with seabed.file"),
+        ("length = 20.0", "", "unknown key seabed.length"),
+        ("cell = 30.0", "", "seabed.cell = 30.0"),
+        ("cell = 0.001", "", "more than 4,000,000"),
+        ("size = [10.0, -1.0]", "", "seabed.size[1] = -1.0"),
+        ('shape = "torus"', "", "seabed.shape = 'torus'"),
+        ("height = 40.0", "", "fleet.line_height = 30.0: the seabed rises to z = 45"),
+        ("", "n_vehicles = 2\ninitial_positions = [[0.0, 0.0]]", "must be a list of 2 pairs"),
+        ("", "initial_positions = [[0.0, 0.0], [1.0, 0.0]]", "closer than fleet.min_separation"),
+        ("", "initial_positions = [[0.0, 0.0], [20.0, 0.0]]", "initial_positions[1] = [20, 0]"),
+        ("", "initial_positions = [[0.0, 0.0], [5.0, nan]]", "initial_positions[1][1] = nan"),
+        ("", "n_vehicles = 65", "fleet.n_vehicles = 65"),
+        ("", "n_vehicles = 40\nmin_separation = 6.0", "no random deployment"),
+        ('variable = "z"', "", "seabed.variable: only with seabed.file"),
+    ],
+)
+def test_bad_values_are_refused_with_the_key_named(tmp_path, seabed, fleet, named):
+    with pytest.raises(ScenarioError, match=named.replace("[", r"\[").replace("]", r"\]")):
+        planar(tmp_path, seabed, fleet).initial_positions(0)
+
+
+def test_tables_the_plane_lacks_and_the_line_loader_refuse_planar_files(tmp_path):
+    with pytest.raises(ScenarioError, match="unknown key control.nominal_gain"):
+        planar(tmp_path, rest="[control]\nnominal_gain = 0.05")
+    with pytest.raises(ScenarioError, match=r"simulation.duration = 1000000000.0: 1e\+10 steps"):
+        planar(tmp_path, rest="[simulation]\nduration = 1e9")
+    with pytest.raises(ScenarioError, match="load_any_scenario"):
+        parse_scenario('[seabed]\nkind = "surface"')
+    # a line scenario with the kind written is the line scenario
+    assert parse_scenario('[seabed]\nkind = "line"') == parse_scenario("")
+
+
+def write_bathymetry_geotiff(path, easting, northing, depth):
+    """A projected, north-up depth grid written with rasterio alone (not the package)."""
+    rows, columns = depth.shape
+    transform = Affine(1.0, 0.0, easting - 0.5, 0.0, -1.0, northing + 0.5)
+    with rasterio.open(
+        path, "w", driver="GTiff", width=columns, height=rows, count=1, dtype="float64",
+        crs="EPSG:32633", transform=transform,
+    ) as dataset:  # fmt: skip
+        dataset.write(depth, 1)  # row 0 is the north edge
+
+
+def test_a_geotiff_scenario_is_the_file_in_local_metres(tmp_path):
+    rows, columns = 9, 12
+    east = 500_000.0 + np.arange(columns)  # pixel centres, 1 m apart
+    north = 4_100_000.0 - np.arange(rows)  # row 0 northmost
+    depth = 24.0 - 0.1 * (east - east[0])[None, :] + 0.2 * (north - north[-1])[:, None]
+    write_bathymetry_geotiff(tmp_path / "bay.tif", east[0], north[0], depth)
+    scenario = planar(tmp_path, 'file = "bay.tif"\npositive_down = true')
+    surface = scenario.surface
+    assert scenario.georeference.origin == (east[0], north[-1])  # the south-west pixel centre
+    assert "32633" in scenario.georeference.crs or "UTM zone 33N" in scenario.georeference.crs
+    assert np.allclose(surface.x, np.arange(columns)) and np.allclose(surface.y, np.arange(rows))
+    # elevation = -depth; local y grows northwards, so row j of the surface is row rows-1-j
+    assert np.allclose(surface.z, -depth[::-1])
+
+
+@pytest.mark.slow
+def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys):
+    rows = columns = 17
+    east, north = 300_000.0 + np.arange(columns), 5_000_000.0 - np.arange(rows)
+    grid_x, grid_y = np.meshgrid(east - east[8], north - north[8])
+    depth = 25.0 - 2.0 * np.exp(-(grid_x**2 + grid_y**2) / 8.0)  # a knoll, 2 m high
+    write_bathymetry_geotiff(tmp_path / "knoll.tif", east[0], north[0], depth)
+    path = write(
+        tmp_path,
+        'name = "knoll"\n[seabed]\nkind = "surface"\nfile = "knoll.tif"\npositive_down = true\n'
+        "[fleet]\nn_vehicles = 2\nline_height = 5.0\n[control]\nc_star = 300.0\n"
+        "[imaging]\nping_interval = 1.0\ncell = 1.0\n",
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--no-progress", "--seed", "2"]) == 0
+    last = capsys.readouterr().out
+    assert "knoll, seed 2, lanes: covered at t = " in last
+    with h5py.File(out / "run.h5", "r") as run:
+        true_min = float(run.attrs["true_min_coverage"])
+        assert true_min >= 1.0
+        assert run.attrs["strategy"] == "lanes"
+        assert 0 < float(run.attrs["time_lower_bound"]) < float(run.attrs["time_to_cover"])
+        assert 'file = "knoll.tif"' in run.attrs["scenario"]
+        assert float(np.min(run["true_coverage"][...])) / 300.0 == pytest.approx(true_min)
+    assert f"true seabed min P = {true_min:.3f} C*" in last
+    with rasterio.open(out / "mosaic.tif") as mosaic:  # placed by the file's georeference
+        x_min, y_max = mosaic.transform.c, mosaic.transform.f  # the north-west corner
+        assert x_min == pytest.approx(east[0] - 0.5 * mosaic.transform.a)
+        assert y_max == pytest.approx(north[0] + 0.5 * mosaic.transform.a)
+        assert mosaic.crs.to_epsg() == 32633
+    # the same folder again is refused (the run file is kept), --overwrite replaces it
+    assert main(["run", str(path), "--out", str(out), "--no-progress"]) == 2
+    assert "run.h5 exists" in capsys.readouterr().err
+    assert (out / "run.h5").stat().st_size > 0
