@@ -28,11 +28,15 @@ _LAZY = {
     "read_index": "sweep_index",
     "open_sweep": "sweep_index",
     "run_sweep": "sweep",
+    "load_any_scenario": "scenario_planar",
+    "PlanarScenario": "scenario_planar",
+    "run_planar_survey": "planar_mission",
 }
 
 
 def __getattr__(name):
-    """Import the HDF5 module (h5py) only when a run file is read or written."""
+    """Import the HDF5 module (h5py) only when a run file is read or written, and the plane's
+    modules only when a planar scenario or survey is used."""
     if name in _LAZY:
         from importlib import import_module
 
@@ -71,6 +75,9 @@ __all__ = [
     "beam_pattern",
     "beam_pattern_derivative",
     "load_scenario",
+    "load_any_scenario",
+    "PlanarScenario",
+    "run_planar_survey",
     "open_run",
     "open_sweep",
     "read_index",

@@ -119,13 +119,14 @@ def run_planar_survey(
         c_star=c_star, max_speed=max_speed, time_step=time_step, duration=duration, law="lanes"
     )
     workspace = PlaneWorkspace(margin=margin, collision_distance=collision_distance)
-    bar = tqdm(desc="coverage", unit="s", disable=not progress)
-    last = [0.0]
+    bar = tqdm(
+        total=1.0, desc=f"coverage ({strategy})", disable=not progress,
+        bar_format="{desc}: {percentage:3.0f}% of the way to e = 0 |{bar}| [{elapsed}{postfix}]",
+    )  # fmt: skip
 
     def report(t, error):
-        bar.update(t - last[0])
-        bar.set_postfix(e=f"{error:.4f}")
-        last[0] = t
+        bar.set_postfix_str(f"t = {t:.0f} s, e = {error:.4f}", refresh=False)
+        bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
 
     simulate = dyncov.simulate_coverage if strategy == "lanes" else simulate_planar_lawnmower
     history = simulate(
@@ -134,11 +135,21 @@ def run_planar_survey(
     )  # fmt: skip
     bar.close()
     full_model = sensor.full_model()
-    true = full_model.track_coverage(
-        history.positions[:-1], history.headings[:-1], time_step, surface.points
-    )
+    with tqdm(total=1, desc="coverage on the full model", unit="block",
+              disable=not progress) as check_bar:  # fmt: skip
+
+        def checked(done, total):
+            check_bar.total = total
+            check_bar.update(done - check_bar.n)
+
+        true = full_model.track_coverage(
+            history.positions[:-1], history.headings[:-1], time_step, surface.points,
+            progress=checked,
+        )  # fmt: skip
     bound = math.nan
     if lower_bound:
+        if progress:
+            tqdm.write("computing the dual dwell-time bound (dyncov.plane_bound)")
         x_min, x_max, y_min, y_max = surface.bounds
         area = (x_min - margin, x_max + margin, y_min - margin, y_max + margin)
         spacing = float(np.min(np.diff(surface.x)))

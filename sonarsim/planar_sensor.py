@@ -36,6 +36,9 @@ from .array import LineArray
 from .checks import writeable_output
 from .errors import SonarsimInputError
 
+PROGRESS_BLOCKS = 50
+"""Blocks of points of track_coverage when it reports progress."""
+
 
 class MillsCrossSensor:
     """Coverage rate R of a Mills-cross vehicle on the plane z = line_height.
@@ -188,7 +191,7 @@ class MillsCrossSensor:
         self.evaluate(vehicle_xy, heading, point_xyz, out_rate=out_rate, out_gradient=out_gradient)
         return out_rate, out_gradient
 
-    def track_coverage(self, track_xy, track_heading, time_step, point_xyz):
+    def track_coverage(self, track_xy, track_heading, time_step, point_xyz, *, progress=None):
         """P at the points after recorded tracks: dt * sum over steps k and vehicles i of
         R(q_i(k dt), psi_i(k dt); p), the controllers' forward-Euler sum (dyncov.run_fleet).
 
@@ -198,6 +201,8 @@ class MillsCrossSensor:
         track_heading : ndarray, shape (K, N), rad (see headings_from_track)
         time_step : float, s
         point_xyz : ndarray, shape (M, 3), m, below the plane
+        progress : callable(done, total) or None, called after each block of points (the
+            points are summed in blocks; each point's sum is the same either way)
 
         Returns
         -------
@@ -209,15 +214,20 @@ class MillsCrossSensor:
         if not (math.isfinite(time_step) and time_step > 0):
             raise SonarsimInputError(f"time_step = {time_step!r}: must be > 0 s")
         coverage = np.zeros(point_xyz.shape[0])
-        mills_cross_dose(
-            track_xy,
-            track_heading,
-            float(time_step),
-            self.line_height,
-            point_xyz,
-            self._arrays(),
-            coverage,
-        )
+        blocks = 1 if progress is None else PROGRESS_BLOCKS
+        edges = np.linspace(0, point_xyz.shape[0], blocks + 1).astype(np.int64)
+        for block, (start, stop) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+            mills_cross_dose(
+                track_xy,
+                track_heading,
+                float(time_step),
+                self.line_height,
+                point_xyz[start:stop],
+                self._arrays(),
+                coverage[start:stop],
+            )
+            if progress is not None:
+                progress(block + 1, blocks)
         return coverage
 
     def _points(self, point_xyz):

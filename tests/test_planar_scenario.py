@@ -160,3 +160,29 @@ def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys)
     assert main(["run", str(path), "--out", str(out), "--no-progress"]) == 2
     assert "run.h5 exists" in capsys.readouterr().err
     assert (out / "run.h5").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_sonarsim_run_lawnmower_on_the_plane_keeps_d_min_and_covers_the_true_surface(
+    tmp_path, capsys
+):
+    path = write(
+        tmp_path,
+        'name = "patch"\n[seabed]\nkind = "surface"\nshape = "v"\nslope = 0.2\n'
+        "size = [8.0, 6.0]\n[fleet]\nn_vehicles = 3\nmin_separation = 1.0\n"
+        "[control]\nc_star = 300.0\n[simulation]\nlower_bound = false\n"
+        '[imaging]\nping_interval = 1.0\ncell = 1.0\nmode = "beam"\n',
+    )
+    out = tmp_path / "out"
+    argv = ["run", str(path), "--out", str(out), "--no-progress", "--strategy", "lawnmower"]
+    assert main(argv) == 0
+    last = capsys.readouterr().out
+    assert "patch, seed 0, lawnmower: covered at t = " in last
+    assert "dual dwell-time bound" not in last  # lower_bound = false
+    with h5py.File(out / "run.h5", "r") as run:
+        assert run.attrs["strategy"] == "lawnmower"
+        assert float(run.attrs["true_min_coverage"]) >= 1.0
+        positions = run["positions"][...]  # (T, N, 2): the distances from the tracks
+    gaps = np.linalg.norm(positions[:, :, None] - positions[:, None, :], axis=3)
+    gaps[:, np.arange(3), np.arange(3)] = np.inf
+    assert gaps.min() >= 1.0 - 1e-9
