@@ -53,16 +53,29 @@ class PlanarPing:
     angle: np.ndarray
 
 
-def elevation_on(surface):
-    """z_b(x, y) of a SurfaceDomain, bilinear in its grid (NaN outside it)."""
+def elevation_on(surface, *, beyond="edge"):
+    """z_b(x, y) of a SurfaceDomain, bilinear in its grid.
+
+    ``beyond``: what lies outside the grid. "edge": the seabed goes on at its edge values
+    (each point takes the value of the nearest grid point on the edge, as
+    cv2.BORDER_REPLICATE), so beams that reach past the surveyed area see seabed there, as
+    they would at sea; "nothing": NaN (no seabed, no scatterers: a cliff into the void at the
+    edge, whose cut footprints bias the soundings of beams that straddle it)."""
     if surface.is_strip:
         raise SonarsimInputError("a strip has no second axis to image across; use a surface")
+    if beyond not in ("edge", "nothing"):
+        raise SonarsimInputError(f"beyond = {beyond!r}: must be 'edge' or 'nothing'")
     interpolate = RegularGridInterpolator(
         (surface.y, surface.x), surface.z, bounds_error=False, fill_value=np.nan
     )
-    return lambda x, y: interpolate(np.column_stack((np.ravel(y), np.ravel(x)))).reshape(
-        np.shape(x)
-    )
+    x_range, y_range = (surface.x[0], surface.x[-1]), (surface.y[0], surface.y[-1])
+
+    def elevation(x, y):
+        if beyond == "edge":
+            x, y = np.clip(x, *x_range), np.clip(y, *y_range)
+        return interpolate(np.column_stack((np.ravel(y), np.ravel(x)))).reshape(np.shape(x))
+
+    return elevation
 
 
 def strip_scatterers(
@@ -185,18 +198,18 @@ def planar_ping(
 
 
 def survey_pings(surface, tracks, headings, line_height, *, every, config=None, receive=None,
-                 transmit=None, rng, progress=None):  # fmt: skip
+                 transmit=None, rng, beyond="edge", progress=None):  # fmt: skip
     """Ping each vehicle every ``every`` steps of recorded tracks (K, N, 2) with headings
-    (K, N); ``config``, ``receive``, ``transmit`` as planar_ping's. Returns the list of
-    PlanarPing, step by step, vehicle by vehicle (no soundings where a strip misses the
-    surface)."""
+    (K, N); ``config``, ``receive``, ``transmit`` as planar_ping's, ``beyond`` as
+    elevation_on's. Returns the list of PlanarPing, step by step, vehicle by vehicle (no
+    soundings where a strip misses the seabed)."""
     tracks = np.asarray(tracks, dtype=np.float64)
     headings = np.asarray(headings, dtype=np.float64)
     if tracks.ndim != 3 or tracks.shape[2] != 2 or headings.shape != tracks.shape[:2]:
         raise SonarsimInputError("tracks must be (K, N, 2) and headings (K, N)")
     if not (isinstance(every, (int, np.integer)) and every >= 1):
         raise SonarsimInputError(f"every = {every!r}: must be an integer >= 1 (steps)")
-    elevation = elevation_on(surface)
+    elevation = elevation_on(surface, beyond=beyond)
     config = gate_for(surface, line_height) if config is None else config
     pings = []
     steps = range(0, tracks.shape[0], every)

@@ -229,8 +229,30 @@ def test_bad_ping_input_is_refused(rng):
     with pytest.raises(SonarsimInputError, match="position"):
         planar_ping(surface, (np.nan, 0.0), 0.0, HEIGHT, rng=rng)
     with pytest.raises(SonarsimInputError, match="no seabed"):
-        planar_ping(surface, (500.0, 0.0), 0.0, HEIGHT, rng=rng)
+        planar_ping(elevation_on(surface, beyond="nothing"), (500.0, 0.0), 0.0, HEIGHT,
+                    config=gate_for(surface, HEIGHT), rng=rng)  # fmt: skip
+    with pytest.raises(SonarsimInputError, match="beyond"):
+        elevation_on(surface, beyond="mirror")
     with pytest.raises(SonarsimInputError, match="resolution"):
         SwathMosaic((0, 1), (0, 1), 0.0)
     with pytest.raises(SonarsimInputError, match="shape"):
         grid_soundings(np.zeros((3, 2)), [0, 1], [0, 1])
+
+
+def test_the_seabed_goes_on_at_its_edge_values_beyond_the_grid(rng):
+    surface = _slope(half=5.0)  # z = 5 + 0.05 x - 0.08 y on [-5, 5]^2
+    inside = elevation_on(surface)
+    x, y = np.array([-9.0, 12.0, 2.0, 30.0]), np.array([1.0, -3.0, 40.0, -50.0])
+    # the nearest point of the square: x and y clipped to [-5, 5]
+    expected = 5.0 + 0.05 * np.clip(x, -5, 5) - 0.08 * np.clip(y, -5, 5)
+    assert np.allclose(inside(x, y), expected, atol=1e-12)
+    assert np.all(np.isnan(elevation_on(surface, beyond="nothing")(x, y)))
+    # a flat seabed ends nowhere: a ping straddling its edge sounds the same depth both sides
+    axis = np.arange(-5.0, 5.001, 0.25)
+    flat = analytic_surface("flat", axis, axis, elevation=5.0)
+    ping = planar_ping(flat, (4.0, 0.0), math.pi / 2, HEIGHT, rng=rng)  # swath along x
+    found = np.isfinite(ping.soundings[:, 2])
+    beyond = found & (ping.soundings[:, 0] > 6.0)
+    assert np.count_nonzero(beyond) > 10
+    # the peak detector's scatter (0.19 m RMS in one ping over a seamount), no edge bias
+    assert abs(np.median(ping.soundings[beyond, 2]) - 5.0) < 0.05
