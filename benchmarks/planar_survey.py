@@ -37,8 +37,6 @@ CELL = 0.25
 HEIGHT = 30.0
 MARGIN = 3.0
 TIME_STEP = 0.2
-CHECK_LOWEST = 1000
-CHECK_RANDOM = 4000
 
 
 BOUND_GRID = {"position_spacing": 2.0, "point_stride": 2, "rounds": 3}
@@ -68,6 +66,7 @@ def run_one(surface, sensor, config, initial, strategy, seed):
     import dyncov
     from dyncov.lanes import simulate_planar_lawnmower
     from dyncov.motion import PlaneWorkspace
+    from sonarsim.planar_check import check_coverage
 
     simulate = dyncov.simulate_coverage if strategy == "lane law" else simulate_planar_lawnmower
     started = time.perf_counter()
@@ -80,17 +79,16 @@ def run_one(surface, sensor, config, initial, strategy, seed):
         snapshot_interval=250.0,
     )
     wall = time.perf_counter() - started
-    rng = np.random.default_rng(1000 + seed)
-    lowest = np.argsort(history.coverage)[:CHECK_LOWEST]
-    chosen = np.union1d(lowest, rng.choice(surface.size, CHECK_RANDOM, replace=False))
-    true = sensor.full_model().track_coverage(
-        history.positions[:-1], history.headings[:-1], config.time_step, surface.points[chosen]
-    )
+    check = check_coverage(
+        sensor.full_model(), history, surface, config.time_step,
+        rng=np.random.default_rng(1000 + seed), budget=0,
+    )  # fmt: skip
+    chosen = check.points
     return {
         "time_to_cover": history.time_to_cover,
-        "true_min_coverage": float(true.min() / config.c_star),
+        "true_min_coverage": check.least(config.c_star),
         "credited_min_coverage": float(history.coverage.min() / config.c_star),
-        "true_over_credited_min": float(np.min(true / history.coverage[chosen])),
+        "true_over_credited_min": float(np.min(check.coverage[chosen] / history.coverage[chosen])),
         "min_separation": float(history.separation.min()),
         "steps": int(history.time.shape[0]),
         "wall_s": wall,

@@ -217,7 +217,8 @@ def _run_planar_into(args, scenario, folder):
     print(
         f"{scenario.name}, seed {args.seed}, {strategy}: {covered}; true seabed min P = "
         f"{survey.true_min_coverage:.3f} C* (C* = {c_star:g}, full sensor model on the "
-        f"recorded tracks); least separation {survey.min_separation:.2f} m (d_min "
+        f"recorded tracks, {survey.checked}); least separation {survey.min_separation:.2f} m "
+        f"(d_min "
         f"{scenario.fleet.min_separation:g} m); depth RMSE {survey.depth_rmse:.3f} m over "
         f"{100 * survey.cells_filled:.1f} % of cells from {survey.n_pings} pings; wall time "
         f"{survey.wall_time:.1f} s"

@@ -20,6 +20,7 @@ from dyncov.plane_bound import planar_dose_bound
 
 from .errors import SonarsimInputError
 from .geodata import Georeference, write_geotiff
+from .planar_check import FULL_CHECK_RATES, check_coverage
 from .planar_imaging import elevation_on, gate_for, survey_pings
 from .planar_sensor import MillsCrossSensor
 from .plotting_planar import plot_planar_mission, plot_planar_products
@@ -42,7 +43,9 @@ class PlanarSurvey:
     history : dyncov.CoverageHistory
     time_to_cover : float or None, s (None: e > 0 at the time limit)
     time_lower_bound : float, s, planar_dose_bound's (NaN when not computed)
-    true_min_coverage : float, min P / C* of the full sensor model from the recorded tracks
+    true_min_coverage : float, min P / C* of the full sensor model from the recorded tracks,
+        at the checked points
+    checked : str, which points were checked (planar_check: all, or a sample on large runs)
     min_separation : float, m, the least pairwise distance over the mission
     depth_rmse : float, m, gridded estimate against the true surface (cells with soundings)
     cells_filled : float, fraction of the depth cells with a sounding
@@ -55,6 +58,7 @@ class PlanarSurvey:
     time_to_cover: float | None
     time_lower_bound: float
     true_min_coverage: float
+    checked: str
     min_separation: float
     depth_rmse: float
     cells_filled: float
@@ -68,7 +72,7 @@ def run_planar_survey(
     time_step=0.1, duration=1e6, collision_distance=2.0, margin=3.0, strategy="lanes",
     receive=None, transmit=None, swath_deg=60.0, ping_interval=2.0, cell=0.5,
     mosaic_resolution=0.25, ping_config=None, georeference=None, seed=0, lower_bound=False,
-    scenario_text=None, progress=True, overwrite=False,
+    scenario_text=None, check_budget=FULL_CHECK_RATES, progress=True, overwrite=False,
 ):  # fmt: skip
     """Survey ``surface`` with the lane law (or the planned lawnmower) and image it; write the
     products into ``output``.
@@ -95,6 +99,8 @@ def run_planar_survey(
     lower_bound : bool, compute dyncov.plane_bound.planar_dose_bound for the fleet (full
         sensor model; seconds on a 20 m square, minutes on a 100 m one)
     scenario_text : str or None, the scenario's TOML, kept in the run file
+    check_budget : float, rates (steps x vehicles x points) up to which the full model's
+        coverage is checked at every point; above it, at a sample (sonarsim.planar_check)
     progress : bool, progress bars
     overwrite : bool, replace existing files
     """
@@ -142,9 +148,9 @@ def run_planar_survey(
             check_bar.total = total
             check_bar.update(done - check_bar.n)
 
-        true = full_model.track_coverage(
-            history.positions[:-1], history.headings[:-1], time_step, surface.points,
-            progress=checked,
+        check = check_coverage(
+            full_model, history, surface, time_step, rng=np.random.default_rng(seed),
+            budget=check_budget, progress=checked,
         )  # fmt: skip
     bound = math.nan
     if lower_bound:
@@ -188,10 +194,11 @@ def run_planar_survey(
     output.mkdir(parents=True, exist_ok=True)
     write_planar_run(
         paths["run"], surface, history, c_star=c_star, strategy=strategy,
-        time_lower_bound=bound, true_min_coverage=float(true.min() / c_star),
+        time_lower_bound=bound, true_min_coverage=check.least(c_star),
         collision_distance=collision_distance, gridded=gridded, mosaic=mosaic,
-        true_coverage=true, overwrite=overwrite,
+        true_coverage=check.coverage, overwrite=overwrite,
         attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed,
+                    "true_coverage_points": check.description(),
                     **({} if scenario_text is None else {"scenario": scenario_text})},
     )  # fmt: skip
     write_geotiff(
@@ -203,14 +210,14 @@ def run_planar_survey(
         paths["figure"],
         surface,
         history,
-        true,
+        check.coverage,
         c_star,
         collision_distance=collision_distance,
         time_lower_bound=bound,
     )
     plot_planar_products(paths["products"], surface, gridded, mosaic, elevation)
     return PlanarSurvey(
-        history, history.time_to_cover, bound, float(true.min() / c_star),
+        history, history.time_to_cover, bound, check.least(c_star), check.description(),
         float(history.separation.min()), rmse, float(np.mean(gridded.count > 0)), len(pings),
         paths, time.perf_counter() - started,
     )  # fmt: skip

@@ -24,7 +24,8 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
     surface : dyncov.SurfaceDomain, the true surface
     history : dyncov.CoverageHistory of a planar run (positions (T, N, 2), separation (T,))
     coverage : ndarray, shape (M,), the coverage on the true surface (e.g. recomputed from the
-        tracks with MillsCrossSensor.track_coverage), units of P
+        tracks with MillsCrossSensor.track_coverage), units of P; NaN at points not checked
+        (planar_check's sample: the credited map is drawn then)
     c_star : float, > 0, the required coverage C*
     collision_distance : float or None, m, d_min drawn on the separation panel
     time_lower_bound : float or None, s, a lower bound on the time to cover, drawn on e(t)
@@ -56,25 +57,27 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
         seabed.plot(*history.positions[-1, i], "s", color=colour, ms=4)
     seabed.set(xlabel="x, m", ylabel="y, m", title="Seabed and tracks (o start, s end)")
 
+    complete = bool(np.all(np.isfinite(coverage)))
+    # the full model's map where every point was checked; else the credited map (which the
+    # full model is never below), and the least of the checked points
+    shown = (coverage if complete else history.coverage).reshape(surface.shape) / c_star
+    least = float(np.nanmin(coverage) / c_star)
+    top = max(1.5, float(np.quantile(shown, 0.99)))
     shade = ratio.imshow(
-        coverage.reshape(surface.shape) / c_star,
-        origin="lower",
-        extent=extent,
-        cmap="magma",
-        vmin=0.0,
-        vmax=max(1.5, float(np.quantile(coverage / c_star, 0.99))),
-        aspect="equal",
+        shown, origin="lower", extent=extent, cmap="magma", vmin=0.0, vmax=top, aspect="equal"
     )
-    ratio.contour(
-        surface.x, surface.y, coverage.reshape(surface.shape) / c_star, levels=[1.0],
-        colors="cyan", linewidths=0.8,
-    )  # fmt: skip
-    figure.colorbar(shade, ax=ratio, label="P / C* on the true surface")
-    ratio.set(
-        xlabel="x, m",
-        ylabel="y, m",
-        title=f"Coverage: least {coverage.min() / c_star:.3f} C* (cyan: P = C*)",
-    )
+    ratio.contour(surface.x, surface.y, shown, levels=[1.0], colors="cyan", linewidths=0.8)
+    if complete:
+        figure.colorbar(shade, ax=ratio, label="P / C* on the true surface")
+        title = f"Coverage: least {least:.3f} C* (cyan: P = C*)"
+    else:
+        figure.colorbar(shade, ax=ratio, label="credited P / C* (the full model's is not less)")
+        checked = np.isfinite(coverage)
+        title = (
+            f"Credited coverage\n(full model at {np.count_nonzero(checked):,} points: "
+            f"least {least:.3f} C*)"
+        )
+    ratio.set(xlabel="x, m", ylabel="y, m", title=title)
 
     positive = history.error > 0
     error.semilogy(history.time[positive], history.error[positive], color="k", lw=1.0)
@@ -107,21 +110,22 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
         title=f"Separation: least {least:.2f} m",
     )
     separation.grid(True, alpha=0.3)
-    _snapshots([axes[k] for k in panels], surface, history, c_star)
+    _snapshots([axes[k] for k in panels], surface, history, c_star, top)
     return save(figure, path)
 
 
-def _snapshots(axes, surface, history, c_star):
-    """The controller's credited P / C* at evenly spread snapshot times up to the end."""
+def _snapshots(axes, surface, history, c_star, top):
+    """The controller's credited P / C* at evenly spread snapshot times up to the end, on the
+    colour scale 0 to ``top`` of the coverage panel."""
     count = history.snapshot_time.size
     chosen = np.unique(np.linspace(0, count - 1, len(axes) + 1).round().astype(int))[-len(axes) :]
     for ax, k in zip(axes, chosen, strict=False):
         ax.imshow(
             history.snapshots[k].reshape(surface.shape) / c_star, origin="lower",
-            extent=surface.bounds, cmap="magma", vmin=0.0, vmax=1.5, aspect="equal",
+            extent=surface.bounds, cmap="magma", vmin=0.0, vmax=top, aspect="equal",
         )  # fmt: skip
         ax.set(title=f"t = {history.snapshot_time[k]:.0f} s", xticks=[], yticks=[])
-    axes[0].set_ylabel("credited P / C* (0 to 1.5)")
+    axes[0].set_ylabel(f"credited P / C* (0 to {top:.2g})")
     for ax in axes[len(chosen) :]:
         ax.set_axis_off()
 

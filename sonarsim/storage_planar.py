@@ -13,6 +13,7 @@
 /coverage_snapshots (snapshot_time, y, x), /snapshot_time (snapshot_time) s
 products, when given:
 /true_coverage (y, x) P of the full sensor model from the recorded tracks, when given
+                      (NaN where not checked: attribute true_coverage_points)
                       (/coverage is the controller's, on the sensor it used)
 /cell_x (cell_x), /cell_y (cell_y)  m;  /elevation_estimate, /sounding_count,
                       /elevation_spread (cell_y, cell_x): the gridded soundings

@@ -186,3 +186,31 @@ def test_sonarsim_run_lawnmower_on_the_plane_keeps_d_min_and_covers_the_true_sur
     gaps = np.linalg.norm(positions[:, :, None] - positions[:, None, :], axis=3)
     gaps[:, np.arange(3), np.arange(3)] = np.inf
     assert gaps.min() >= 1.0 - 1e-9
+
+
+def test_the_sampled_check_holds_the_least_credited_points_and_the_full_values(rng):
+    import dyncov
+    from dyncov.motion import PlaneWorkspace
+    from sonarsim.planar_check import CHECK_LOWEST, check_coverage
+    from sonarsim.planar_sensor import MillsCrossSensor
+    from sonarsim.seabed_surface import analytic_surface
+
+    axis = np.arange(-20.0, 20.001, 0.25)  # 25,921 points: more than the sample
+    surface = analytic_surface("v", axis, axis, elevation=5.0, slope=0.1)
+    sensor = MillsCrossSensor(line_height=30.0, window_nulls=1)
+    config = dyncov.ControllerConfig(c_star=300.0, law="lanes", time_step=0.2, duration=30.0)
+    history = dyncov.simulate_coverage(
+        surface, sensor, config, [[-15.0, -15.0], [10.0, 12.0]], workspace=PlaneWorkspace()
+    )
+    full = sensor.full_model()
+    every = check_coverage(full, history, surface, 0.2, rng=rng)
+    sample = check_coverage(full, history, surface, 0.2, rng=rng, budget=0)
+    assert every.complete and not sample.complete
+    assert np.all(np.isfinite(every.coverage))
+    assert np.count_nonzero(np.isfinite(sample.coverage)) == sample.points.size
+    assert set(np.argsort(history.coverage)[:CHECK_LOWEST]) <= set(sample.points)
+    # the same sums at the sampled points, block by block or all at once
+    assert np.allclose(sample.coverage[sample.points], every.coverage[sample.points], rtol=1e-12)
+    # the window drops sidelobe products only: the full model is never below the credit
+    assert np.all(every.coverage >= history.coverage * (1 - 1e-12))
+    assert sample.least(300.0) >= every.least(300.0)
