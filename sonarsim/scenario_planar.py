@@ -111,8 +111,10 @@ def _seabed_checks(raw, base_dir):
             raise ScenarioError(
                 f"seabed.{given[0]}: not with seabed.file (the file's grid is the surface)"
             )
-    elif "variable" in raw:
-        raise ScenarioError("seabed.variable: only with seabed.file (a netCDF grid)")
+    else:
+        for name in ("variable", "positive_down"):
+            if name in raw:
+                raise ScenarioError(f"seabed.{name}: only with seabed.file (a bathymetry grid)")
 
     def pair(positive=False):
         def check(dotted, value, known):
@@ -149,12 +151,18 @@ def _surface(seabed, known):
 
     if seabed.file is not None:
         try:
-            return read_bathymetry(
+            surface, georeference = read_bathymetry(
                 known["seabed.file_path"], variable=seabed.variable,
                 positive_down=seabed.positive_down,
             )  # fmt: skip
         except SonarsimInputError as exc:
             raise ScenarioError(f"seabed.file = {seabed.file!r}: {exc}") from None
+        if surface.size > MAX_SURFACE_POINTS:
+            raise ScenarioError(
+                f"seabed.file = {seabed.file!r}: {surface.shape[1]} x {surface.shape[0]} grid "
+                f"points, more than {MAX_SURFACE_POINTS:,}; crop or coarsen the grid"
+            )
+        return surface, georeference
     axes = []
     for i, name in enumerate("xy"):
         count = int(math.floor(seabed.size[i] / seabed.cell + 1e-9)) + 1

@@ -82,6 +82,8 @@ def test_random_deployment_is_on_the_surface_d_min_apart_and_seeded(tmp_path):
         ("", "n_vehicles = 65", "fleet.n_vehicles = 65"),
         ("", "n_vehicles = 40\nmin_separation = 6.0", "no random deployment"),
         ('variable = "z"', "", "seabed.variable: only with seabed.file"),
+        ("positive_down = true", "", "seabed.positive_down: only with seabed.file"),
+        ('file = "missing.tif"', "", "seabed.file = 'missing.tif': .*no such file"),
     ],
 )
 def test_bad_values_are_refused_with_the_key_named(tmp_path, seabed, fleet, named):
@@ -124,6 +126,9 @@ def test_a_geotiff_scenario_is_the_file_in_local_metres(tmp_path):
     assert np.allclose(surface.x, np.arange(columns)) and np.allclose(surface.y, np.arange(rows))
     # elevation = -depth; local y grows northwards, so row j of the surface is row rows-1-j
     assert np.allclose(surface.z, -depth[::-1])
+    (tmp_path / "notes.txt").write_text("x z\n0 1\n")
+    with pytest.raises(ScenarioError, match="a bathymetry grid is a .tif/.tiff or .nc"):
+        planar(tmp_path, 'file = "notes.txt"')
 
 
 @pytest.mark.slow
