@@ -32,6 +32,8 @@ BOUND_POINT_SPACING = 0.5
 """m, constraint points of the lower bound: samples the 2.5 m main lobes without aliasing"""
 BOUND_SETTINGS = {"position_spacing": 2.0, "headings": 8, "rounds": 3}
 """the bound's vehicle positions (m apart), headings over [0, pi) and re-weighting rounds"""
+SNAPSHOT_BYTES = 64e6
+"""The coverage snapshots kept (in memory and in the run file) over the whole time limit."""
 
 
 @dataclass(frozen=True)
@@ -137,7 +139,7 @@ def run_planar_survey(
     simulate = dyncov.simulate_coverage if strategy == "lanes" else simulate_planar_lawnmower
     history = simulate(
         surface, sensor, config, initial_positions, workspace=workspace, progress=report,
-        snapshot_interval=max(5.0, 50 * time_step),
+        snapshot_interval=max(5.0, 50 * time_step, duration * 8 * surface.size / SNAPSHOT_BYTES),
     )  # fmt: skip
     bar.close()
     full_model = sensor.full_model()
@@ -149,7 +151,7 @@ def run_planar_survey(
             check_bar.update(done - check_bar.n)
 
         check = check_coverage(
-            full_model, history, surface, time_step, rng=np.random.default_rng(seed),
+            full_model, history, surface, time_step, rng=np.random.default_rng([seed, 1]),
             budget=check_budget, progress=checked,
         )  # fmt: skip
     bound = math.nan
