@@ -66,7 +66,8 @@ class SurfaceSeabedConfig:
     cell: float = key(
         0.25, kind="real", unit="m", low=0.0, low_open=True,
         rule=f"> 0; not with seabed.file; at most {MAX_SURFACE_POINTS:,} grid points",
-        doc="grid spacing of the surface (the controller's points)",
+        doc="grid spacing of the surface (the controller's points; the grid is the whole cells "
+        "that fit in size, centred on center)",
     )  # fmt: skip
     file: str | None = key(
         None, kind="custom", type_text="path", default_text="none",
