@@ -33,7 +33,10 @@ class CoverageHistory:
     snapshot_time : ndarray, shape (S,), s
     snapshots : ndarray, shape (S, n_points), P at snapshot_time
     time_to_cover : float or None, s: the first time with e = 0
-    headings : ndarray, shape (T, N), rad, on the plane (psi during step k); None on a line
+    headings : ndarray, shape (T, N), rad, on the plane: psi during step k, the direction of
+        step k - 1's velocity (the rates of step k are needed to compute its control, so the
+        heading follows the velocity one step late; row 0 is the initial heading); None on a
+        line
     separation : ndarray, shape (T,), m, on the plane: the least pairwise distance at
         time[k] (inf for one vehicle); None on a line
     """

@@ -63,7 +63,11 @@ def _parser():
         "the lane law on the plane); lawnmower: the planned, depth-matched sweep baseline "
         "(on the plane: the planned boustrophedon) (default: controller)",
     )
-    run.add_argument("--overwrite", action="store_true", help=f"replace an existing {RUN_FILE}")
+    run.add_argument(
+        "--overwrite",
+        action="store_true",
+        help=f"replace an existing {RUN_FILE} ({PLANAR_RUN_FILE} and its products on the plane)",
+    )
     run.add_argument(
         "--no-progress",
         action="store_true",
@@ -217,9 +221,14 @@ def _run_planar_into(args, scenario, folder):
     print(
         f"{scenario.name}, seed {args.seed}, {strategy}: {covered}; true seabed min P = "
         f"{survey.true_min_coverage:.3f} C* (C* = {c_star:g}, full sensor model on the "
-        f"recorded tracks, {survey.checked}); least separation {survey.min_separation:.2f} m "
-        f"(d_min "
-        f"{scenario.fleet.min_separation:g} m); depth RMSE {survey.depth_rmse:.3f} m over "
+        f"recorded tracks, {survey.checked}); "
+        + (
+            f"least separation {survey.min_separation:.2f} m (d_min "
+            f"{scenario.fleet.min_separation:g} m)"
+            if np.isfinite(survey.min_separation)
+            else "one vehicle"
+        )
+        + f"; depth RMSE {survey.depth_rmse:.3f} m over "
         f"{100 * survey.cells_filled:.1f} % of cells from {survey.n_pings} pings; wall time "
         f"{survey.wall_time:.1f} s"
     )

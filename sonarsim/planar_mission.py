@@ -200,6 +200,7 @@ def run_planar_survey(
         collision_distance=collision_distance, gridded=gridded, mosaic=mosaic,
         true_coverage=check.coverage, overwrite=overwrite,
         attributes={"depth_rmse": rmse, "n_pings": len(pings), "seed": seed,
+                    "time_step": time_step,
                     "true_coverage_points": check.description(),
                     **({} if scenario_text is None else {"scenario": scenario_text})},
     )  # fmt: skip

@@ -2,6 +2,7 @@
 the true surface (P / C*), the error e(t), the least distance between two vehicles and the
 credited coverage over time."""
 
+import matplotlib
 import numpy as np
 
 from .errors import SonarsimInputError
@@ -66,10 +67,12 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
     shade = ratio.imshow(
         shown, origin="lower", extent=extent, cmap="magma", vmin=0.0, vmax=top, aspect="equal"
     )
-    ratio.contour(surface.x, surface.y, shown, levels=[1.0], colors="cyan", linewidths=0.8)
+    below = bool(np.nanmin(shown) < 1.0)
+    if below:  # a contour only where some of the map is below C*
+        ratio.contour(surface.x, surface.y, shown, levels=[1.0], colors="cyan", linewidths=0.8)
     if complete:
         figure.colorbar(shade, ax=ratio, label="P / C* on the true surface")
-        title = f"Coverage: least {least:.3f} C* (cyan: P = C*)"
+        title = f"Coverage: least {least:.3f} C*" + (" (cyan: P = C*)" if below else "")
     else:
         figure.colorbar(shade, ax=ratio, label="credited P / C* (the full model's is not less)")
         checked = np.isfinite(coverage)
@@ -107,7 +110,7 @@ def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_d
     separation.set(
         xlabel="time, s",
         ylabel="least pairwise distance, m",
-        title=f"Separation: least {least:.2f} m",
+        title=f"Separation: least {least:.2f} m" if np.any(finite) else "Separation: one vehicle",
     )
     separation.grid(True, alpha=0.3)
     _snapshots([axes[k] for k in panels], surface, history, c_star, top)
@@ -124,7 +127,7 @@ def _snapshots(axes, surface, history, c_star, top):
             history.snapshots[k].reshape(surface.shape) / c_star, origin="lower",
             extent=surface.bounds, cmap="magma", vmin=0.0, vmax=top, aspect="equal",
         )  # fmt: skip
-        ax.set(title=f"t = {history.snapshot_time[k]:.0f} s", xticks=[], yticks=[])
+        ax.set(title=f"t = {history.snapshot_time[k]:.1f} s", xticks=[], yticks=[])
     axes[0].set_ylabel(f"credited P / C* (0 to {top:.2g})")
     for ax in axes[len(chosen) :]:
         ax.set_axis_off()
@@ -156,12 +159,20 @@ def plot_planar_products(path, surface, gridded, mosaic, elevation):
     grid_x, grid_y = np.meshgrid(gridded.x, gridded.y)
     difference = gridded.z - elevation(grid_x, grid_y)
     limit = float(np.nanpercentile(np.abs(difference), 99)) if np.any(gridded.count) else 1.0
+    colours = matplotlib.colormaps["RdBu_r"].with_extremes(bad="0.55")  # grey: no sounding
     image = error.imshow(
-        difference, origin="lower", aspect="equal", cmap="RdBu_r", vmin=-limit, vmax=limit,
+        difference, origin="lower", aspect="equal", cmap=colours, vmin=-limit, vmax=limit,
         extent=(gridded.x[0], gridded.x[-1], gridded.y[0], gridded.y[-1]),
     )  # fmt: skip
-    figure.colorbar(image, ax=error, label="gridded z* - true z_b, m")
-    error.set_title(f"depth error (RMSE {gridded.rmse(elevation):.3f} m)")
+    largest = float(np.nanmax(np.abs(difference))) if np.any(gridded.count) else 0.0
+    figure.colorbar(
+        image, ax=error, extend="both" if largest > limit else "neither",
+        label="gridded z* - true z_b, m",
+    )  # fmt: skip
+    error.set_title(
+        f"depth error (RMSE {gridded.rmse(elevation):.3f} m, largest {largest:.2f} m)\n"
+        f"grey: no sounding ({100 * np.mean(gridded.count == 0):.1f} % of cells)"
+    )
     depth.set_title("bathymetry mosaic")
     backscatter.set_title("backscatter mosaic")
     for axis in axes:

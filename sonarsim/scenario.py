@@ -175,6 +175,9 @@ def parse_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False
             f"unknown key {unknown[0]!r}: a scenario has the tables {', '.join(TABLES)} "
             "and an optional name"
         )
+    from .scenario_planar import check_seabed_kind  # the kind first: it decides the keys
+
+    check_seabed_kind(raw, line_only=True)
     scenario_name = raw.get("name", name)
     if not isinstance(scenario_name, str) or not scenario_name.strip():
         raise ScenarioError(f"name = {scenario_name!r}: must be a non-empty string")

@@ -15,11 +15,14 @@ from pathlib import Path
 
 import numpy as np
 
+from dyncov.errors import InputError
+
 from .array import LineArray
-from .errors import ScenarioError, SonarsimInputError
+from .errors import ScenarioError
 from .scenario_planar_tables import (
     MAX_SURFACE_POINTS,
     PLANAR_TABLES,
+    SEABED_KINDS,
     PlanarControlConfig,
     PlanarFleetConfig,
     PlanarImagingConfig,
@@ -30,7 +33,11 @@ from .scenario_planar_tables import (
 from .scenario_schema import check_value, field_default, real_rule, validate_table
 
 MAX_PLANAR_STEPS = 1e7
+MAX_PINGS = 1_000_000
+MAX_MOSAIC_PIXELS = 100_000_000  # swath_products.SwathMosaic's
 DEPLOYMENT_TRIES = 100_000
+SHAPE_KEYS = {"slope": "v", "gradient": "slope", "height": "seamount", "width": "seamount"}
+"""The [seabed] keys of one analytic shape each."""
 
 
 @dataclass(frozen=True)
@@ -115,6 +122,15 @@ def _seabed_checks(raw, base_dir):
         for name in ("variable", "positive_down"):
             if name in raw:
                 raise ScenarioError(f"seabed.{name}: only with seabed.file (a bathymetry grid)")
+        shape = raw.get("shape", field_default(SurfaceSeabedConfig, "shape"))
+        for name, owner in SHAPE_KEYS.items():
+            if name in raw and shape != owner:
+                takes = [k for k, o in SHAPE_KEYS.items() if o == shape]
+                raise ScenarioError(
+                    f'seabed.{name}: only for shape = "{owner}" (shape {shape!r} takes '
+                    + (", ".join(takes) if takes else "no shape key")
+                    + ", with elevation and origin)"
+                )
 
     def pair(positive=False):
         def check(dotted, value, known):
@@ -155,7 +171,7 @@ def _surface(seabed, known):
                 known["seabed.file_path"], variable=seabed.variable,
                 positive_down=seabed.positive_down,
             )  # fmt: skip
-        except SonarsimInputError as exc:
+        except InputError as exc:  # sonarsim's and dyncov's (the grid itself)
             raise ScenarioError(f"seabed.file = {seabed.file!r}: {exc}") from None
         if surface.size > MAX_SURFACE_POINTS:
             raise ScenarioError(
@@ -278,10 +294,51 @@ def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text=""):
             f"simulation.time_step, more than {MAX_PLANAR_STEPS:.0e}"
         )
     imaging = validate_table("imaging", PlanarImagingConfig, tables["imaging"], known)
+    _check_imaging(imaging, surface, fleet, simulation)
     return PlanarScenario(
         scenario_name, seabed, fleet, sensor, control, simulation, imaging, surface,
         georeference, text,
     )  # fmt: skip
+
+
+def _check_imaging(imaging, surface, fleet, simulation):
+    """The products' grids and the number of pings, before anything runs."""
+    x_min, x_max, y_min, y_max = surface.bounds
+    for name, spacing, limit in (("cell", imaging.cell, MAX_SURFACE_POINTS),
+                                 ("mosaic_resolution", imaging.mosaic_resolution,
+                                  MAX_MOSAIC_PIXELS)):  # fmt: skip
+        count = (math.floor((x_max - x_min) / spacing) + 1) * (
+            math.floor((y_max - y_min) / spacing) + 1
+        )
+        if count > limit:
+            raise ScenarioError(
+                f"imaging.{name} = {spacing!r}: {count:,} cells on the surface, more than {limit:,}"
+            )
+    if imaging.ping_interval < simulation.time_step:
+        raise ScenarioError(
+            f"imaging.ping_interval = {imaging.ping_interval!r}: must be >= simulation.time_step "
+            f"= {simulation.time_step!r} s (pings are made at recorded steps)"
+        )
+    pings = fleet.n_vehicles * simulation.duration / imaging.ping_interval
+    if pings > MAX_PINGS:
+        raise ScenarioError(
+            f"imaging.ping_interval = {imaging.ping_interval!r}: up to {pings:,.0f} pings over "
+            f"simulation.duration, more than {MAX_PINGS:,}"
+        )
+
+
+def check_seabed_kind(raw, *, line_only=False):
+    """Refuse a seabed.kind that is neither "line" nor "surface" (``line_only``: nor "surface"),
+    before any other key: the kind decides which keys a file may hold."""
+    seabed = raw.get("seabed", {})
+    kind = seabed.get("kind", "line") if isinstance(seabed, dict) else "line"
+    if kind not in SEABED_KINDS:
+        raise ScenarioError(f"seabed.kind = {kind!r}: must be one of {', '.join(SEABED_KINDS)}")
+    if line_only and kind == "surface":
+        raise ScenarioError(
+            'seabed.kind = "surface": a planar survey, which this loader of line scenarios does '
+            "not take; sonarsim run reads it (sonarsim.load_any_scenario)"
+        )
 
 
 def is_planar(raw):
@@ -303,6 +360,10 @@ def load_any_scenario(path=None):
         raw = tomllib.loads(text)
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return load_scenario(path)  # its messages
+    try:
+        check_seabed_kind(raw)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path.name}: {exc}") from None
     if not is_planar(raw):
         return load_scenario(path)
     try:

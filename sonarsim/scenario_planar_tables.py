@@ -45,15 +45,18 @@ class SurfaceSeabedConfig:
         (0.0, 0.0), kind="custom", unit="m", type_text="[x, y]", rule="two finite numbers",
         doc="(x0, y0): the V's axis, the slope's reference, the seamount's top",
     )  # fmt: skip
-    slope: float = key(0.3, kind="real", doc="v: dz/dx either side of the axis")
+    slope: float = key(0.3, kind="real", rule="a finite number; v only",
+                       doc="v: dz/dx either side of the axis")  # fmt: skip
     gradient: tuple = key(
-        (0.05, 0.0), kind="custom", type_text="[g_x, g_y]", rule="two finite numbers",
+        (0.05, 0.0), kind="custom", type_text="[g_x, g_y]", rule="two finite numbers; slope only",
         doc="slope: dz/dx and dz/dy",
     )  # fmt: skip
-    height: float = key(4.0, kind="real", unit="m", doc="seamount: its height h")
+    height: float = key(4.0, kind="real", unit="m", rule="a finite number; seamount only",
+                        doc="seamount: its height h")  # fmt: skip
     width: float = key(
-        3.0, kind="real", unit="m", low=0.0, low_open=True, doc="seamount: its width w"
-    )
+        3.0, kind="real", unit="m", low=0.0, low_open=True, rule="> 0; seamount only",
+        doc="seamount: its width w",
+    )  # fmt: skip
     size: tuple = key(
         (20.0, 20.0), kind="custom", unit="m", type_text="[length x, length y]",
         rule="two numbers > 0; not with seabed.file",
@@ -106,7 +109,8 @@ class PlanarFleetConfig:
         None, kind="custom", unit="m", type_text="list of [x, y]",
         default_text="uniform random on the surface, d_min apart, from the seed",
         rule="one pair per vehicle, inside the surface grown by margin, d_min apart",
-        doc="the vehicles' starting positions",
+        doc="the vehicles' starting positions, in the surface's local frame (a file's: "
+        "(0, 0) at its south-west pixel centre)",
     )  # fmt: skip
 
 
@@ -174,14 +178,19 @@ class PlanarImagingConfig:
         doc="baseband, beam: eq. 2 beams (fast); signal, iq: element signals",
     )  # fmt: skip
     ping_interval: float = key(
-        2.0, kind="real", unit="s", low=0.0, low_open=True, doc="each vehicle pings every ..."
-    )
+        2.0, kind="real", unit="s", low=0.0, low_open=True,
+        rule=">= simulation.time_step; at most 1,000,000 pings over simulation.duration",
+        doc="each vehicle pings every ...",
+    )  # fmt: skip
     cell: float = key(
-        0.5, kind="real", unit="m", low=0.0, low_open=True, doc="cells of the gridded bathymetry"
-    )
+        0.5, kind="real", unit="m", low=0.0, low_open=True,
+        rule=f"> 0; at most {MAX_SURFACE_POINTS:,} cells on the surface",
+        doc="cells of the gridded bathymetry",
+    )  # fmt: skip
     mosaic_resolution: float = key(
-        0.25, kind="real", unit="m", low=0.0, low_open=True, doc="mosaic pixels"
-    )
+        0.25, kind="real", unit="m", low=0.0, low_open=True,
+        rule="> 0; at most 100,000,000 pixels on the surface", doc="mosaic pixels",
+    )  # fmt: skip
 
 
 PLANAR_TABLES = {

@@ -94,15 +94,10 @@ def _seabed_checks(raw, base_dir):
         return value
 
     def kind(dotted, value, known):
-        if value is None or value == "line":
-            return "line"
-        if value == "surface":
-            raise ScenarioError(
-                f'{dotted} = "surface": a planar survey, which this loader of line scenarios '
-                "does not take; sonarsim run reads it (sonarsim.load_any_scenario)"
-            )
-        meta = SeabedConfig.__dataclass_fields__["kind"].metadata
-        return check_value(dotted, value, meta, known)
+        from .scenario_planar import check_seabed_kind
+
+        check_seabed_kind({"seabed": {} if value is None else {"kind": value}}, line_only=True)
+        return "line"
 
     return {"kind": kind, "points": points, "file": file, "center": center, "length": length}
 

@@ -4,12 +4,17 @@
 /                     attrs: format = "sonarsim-planar-run", layout_version, sonarsim_version,
                       strategy, time_to_cover (s, NaN if never), time_lower_bound (s),
                       true_min_coverage (min P / C* from the recorded tracks), c_star,
-                      collision_distance (m), min_separation (m), created, and any extra
-                      attributes given (numbers or strings)
+                      collision_distance (m: d_min, the scenario's fleet.min_separation),
+                      min_separation (m: the least pairwise distance observed), created, and
+                      any extra attributes given (run_planar_survey's: time_step (s),
+                      depth_rmse (m), n_pings, seed, true_coverage_points, scenario)
 /x (x), /y (y)        m, the seabed grid;  /seabed_z (y, x) m
 /time (time)          s;  /vehicle (vehicle);  /axis (axis) 0 = x, 1 = y
 /error (time);  /separation (time) m;  /positions (time, vehicle, axis) m
-/headings (time, vehicle) rad;  /coverage (y, x) P at the end
+/headings (time, vehicle) rad: psi during step k (from time[k] to time[k+1]) is the direction
+                      of the velocity of step k - 1 (the heading is state, updated after
+                      each step; row 0 is the initial heading)
+/coverage (y, x)      P at the end
 /coverage_snapshots (snapshot_time, y, x), /snapshot_time (snapshot_time) s
 products, when given:
 /true_coverage (y, x) P of the full sensor model from the recorded tracks, when given

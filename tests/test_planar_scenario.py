@@ -219,3 +219,44 @@ def test_the_sampled_check_holds_the_least_credited_points_and_the_full_values(r
     # the window drops sidelobe products only: the full model is never below the credit
     assert np.all(every.coverage >= history.coverage * (1 - 1e-12))
     assert sample.least(300.0) >= every.least(300.0)
+
+
+@pytest.mark.parametrize(
+    ("seabed", "rest", "named"),
+    [
+        ('shape = "slope"\nslope = 0.3', "", 'seabed.slope: only for shape = "v"'),
+        ('shape = "v"\nheight = 3.0', "", 'seabed.height: only for shape = "seamount"'),
+        ('shape = "flat"\ngradient = [0.1, 0.0]', "", "shape 'flat' takes no shape key"),
+        (
+            "",
+            "[imaging]\ncell = 1e-5",
+            "imaging.cell = 1e-05: 4,000,000,000,000 cells on the surface, more than 4,000,000",
+        ),
+        ("", "[imaging]\nmosaic_resolution = 1e-4", "imaging.mosaic_resolution = 0.0001"),
+        ("", "[imaging]\nping_interval = 1e-6", "imaging.ping_interval = 1e-06: must be >= "),
+        (
+            "",
+            "[simulation]\nduration = 1e6\n[imaging]\nping_interval = 1.0",
+            "up to 2,000,000 pings",
+        ),
+    ],
+)
+def test_keys_of_another_shape_and_oversized_products_are_refused_before_the_run(
+    tmp_path, seabed, rest, named
+):
+    with pytest.raises(ScenarioError, match=named.replace("[", r"\[").replace("]", r"\]")):
+        planar(tmp_path, seabed, rest=rest)
+
+
+def test_the_seabed_kind_is_checked_before_the_keys_it_decides(tmp_path):
+    path = write(tmp_path, '[seabed]\nkind = "Surface"\ncell = 0.5\n')
+    with pytest.raises(
+        ScenarioError, match="seabed.kind = 'Surface': must be one of line, surface"
+    ):
+        load_any_scenario(path)
+    with pytest.raises(ScenarioError, match="a planar survey, which this loader"):
+        parse_scenario('[seabed]\nkind = "surface"\ncell = 0.5')
+    one_pixel = tmp_path / "dot.tif"
+    write_bathymetry_geotiff(one_pixel, 500_000.0, 4_100_000.0, np.full((1, 1), 20.0))
+    with pytest.raises(ScenarioError, match="seabed.file = 'dot.tif': "):
+        planar(tmp_path, 'file = "dot.tif"')
