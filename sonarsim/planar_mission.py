@@ -71,7 +71,7 @@ class PlanarSurvey:
 
 def run_planar_survey(
     surface, initial_positions, output, *, line_height, c_star=6000.0, max_speed=2.0,
-    time_step=0.1, duration=1e6, collision_distance=2.0, margin=3.0, strategy="lanes",
+    time_step=0.1, duration=7200.0, collision_distance=2.0, margin=3.0, strategy="lanes",
     receive=None, transmit=None, swath_deg=60.0, ping_interval=2.0, cell=0.5,
     mosaic_resolution=0.25, ping_config=None, georeference=None, seed=0, lower_bound=False,
     scenario_text=None, check_budget=FULL_CHECK_RATES, progress=True, overwrite=False,
@@ -85,7 +85,8 @@ def run_planar_survey(
     initial_positions : ndarray (N, 2), m
     output : folder for run.h5, mosaic.tif, survey.png and products.png
     line_height : float, m, the vehicles' plane (above every seabed point)
-    c_star, max_speed (m/s), time_step (s), duration (s, the time limit), collision_distance
+    c_star, max_speed (m/s), time_step (s), duration (s, the time limit; the
+        coverage snapshots are spread over it), collision_distance
         (m), margin (m): the mission
     strategy : "lanes" (the feedback lane law, dyncov.lanes) or "lawnmower" (the planned
         boustrophedon, dyncov.lanes.PlannedLawnmower)
