@@ -20,6 +20,7 @@ from dyncov import ControllerConfig, Domain
 from .array import LineArray
 from .errors import ScenarioError
 from .scenario_rules import validate_tables
+from .scenario_schema import split_tables
 from .scenario_tables import (
     RENAMED_KEYS,
     TABLES,
@@ -169,36 +170,21 @@ def parse_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"not valid TOML: {exc}") from None
-    unknown = sorted(set(raw) - set(TABLES) - {"name"})
-    if unknown:
-        raise ScenarioError(
-            f"unknown key {unknown[0]!r}: a scenario has the tables {', '.join(TABLES)} "
-            "and an optional name"
-        )
     from .scenario_planar import check_seabed_kind  # the kind first: it decides the keys
 
     check_seabed_kind(raw, line_only=True)
-    scenario_name = raw.get("name", name)
-    if not isinstance(scenario_name, str) or not scenario_name.strip():
-        raise ScenarioError(f"name = {scenario_name!r}: must be a non-empty string")
-    tables = {}
-    for table, config in TABLES.items():
-        section = raw.get(table, {})
-        if not isinstance(section, dict):
-            raise ScenarioError(f"{table} = {section!r}: must be a table [{table}]")
-        if accept_renamed:
-            section = _renamed(table, section)
-        allowed = [f.name for f in dataclasses.fields(config)]
-        extra = sorted(set(section) - set(allowed))
-        renamed = [k for k in extra if f"{table}.{k}" in RENAMED_KEYS]
-        if renamed:
-            old = f"{table}.{renamed[0]}"
-            raise ScenarioError(f"{old} is now called {RENAMED_KEYS[old]} (in degrees)")
-        if extra:
-            raise ScenarioError(
-                f"unknown key {table}.{extra[0]}: [{table}] accepts {', '.join(allowed)}"
-            )
-        tables[table] = section
+
+    def renamed(table, section):
+        section = _renamed(table, section) if accept_renamed else section
+        old = [f"{table}.{k}" for k in sorted(section) if f"{table}.{k}" in RENAMED_KEYS]
+        if old:
+            raise ScenarioError(f"{old[0]} is now called {RENAMED_KEYS[old[0]]} (in degrees)")
+        return section
+
+    scenario_name, tables = split_tables(
+        raw, TABLES, name, what="a scenario", accepts=lambda table: f"[{table}]",
+        section_hook=renamed,
+    )  # fmt: skip
     return Scenario(name=scenario_name, **validate_tables(tables, base_dir=base_dir))
 
 

@@ -30,7 +30,13 @@ from .scenario_planar_tables import (
     PlanarSimulationConfig,
     SurfaceSeabedConfig,
 )
-from .scenario_schema import check_value, field_default, real_rule, validate_table
+from .scenario_schema import (
+    check_value,
+    field_default,
+    real_rule,
+    split_tables,
+    validate_table,
+)
 
 MAX_PLANAR_STEPS = 1e7
 MAX_PINGS = 1_000_000
@@ -252,28 +258,10 @@ def _fleet_checks(surface):
 def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text=""):
     """Validate the TOML tables ``raw`` (a dict, seabed.kind = "surface") into a
     PlanarScenario; raise ScenarioError naming what is wrong."""
-    unknown = sorted(set(raw) - set(PLANAR_TABLES) - {"name"})
-    if unknown:
-        raise ScenarioError(
-            f"unknown key {unknown[0]!r}: a planar scenario has the tables "
-            f"{', '.join(PLANAR_TABLES)} and an optional name"
-        )
-    scenario_name = raw.get("name", name)
-    if not isinstance(scenario_name, str) or not scenario_name.strip():
-        raise ScenarioError(f"name = {scenario_name!r}: must be a non-empty string")
-    tables = {}
-    for table, config in PLANAR_TABLES.items():
-        section = raw.get(table, {})
-        if not isinstance(section, dict):
-            raise ScenarioError(f"{table} = {section!r}: must be a table [{table}]")
-        allowed = list(config.__dataclass_fields__)
-        extra = sorted(set(section) - set(allowed))
-        if extra:
-            raise ScenarioError(
-                f"unknown key {table}.{extra[0]}: [{table}] of a planar scenario (seabed.kind = "
-                f'"surface") accepts {", ".join(allowed)}'
-            )
-        tables[table] = section
+    scenario_name, tables = split_tables(
+        raw, PLANAR_TABLES, name, what="a planar scenario",
+        accepts=lambda table: f'[{table}] of a planar scenario (seabed.kind = "surface")',
+    )  # fmt: skip
     known = {}
     seabed = validate_table(
         "seabed", SurfaceSeabedConfig, tables["seabed"], known,

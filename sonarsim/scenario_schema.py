@@ -138,6 +138,50 @@ def check_value(dotted, value, meta, known):
     return value
 
 
+def split_tables(raw, tables, default_name, *, what, accepts, section_hook=None):
+    """The scenario's name and its raw tables (dicts) from TOML ``raw``, refusing unknown
+    tables and keys with a message naming them.
+
+    Parameters
+    ----------
+    raw : dict, the parsed TOML
+    tables : dict, table name -> config dataclass
+    default_name : str, the name when the file gives none
+    what : str, the kind of file in the messages ("a scenario", "a planar scenario")
+    accepts : callable(table) -> str, how a message names a table ("[seabed]")
+    section_hook : callable(table, section) -> section or None, applied to each table before
+        its keys are checked (e.g. to read or refuse renamed keys)
+
+    Returns
+    -------
+    (str, dict table name -> dict)
+    """
+    unknown = sorted(set(raw) - set(tables) - {"name"})
+    if unknown:
+        raise ScenarioError(
+            f"unknown key {unknown[0]!r}: {what} has the tables {', '.join(tables)} "
+            "and an optional name"
+        )
+    name = raw.get("name", default_name)
+    if not isinstance(name, str) or not name.strip():
+        raise ScenarioError(f"name = {name!r}: must be a non-empty string")
+    sections = {}
+    for table, config in tables.items():
+        section = raw.get(table, {})
+        if not isinstance(section, dict):
+            raise ScenarioError(f"{table} = {section!r}: must be a table [{table}]")
+        if section_hook is not None:
+            section = section_hook(table, section)
+        allowed = [f.name for f in dataclasses.fields(config)]
+        extra = sorted(set(section) - set(allowed))
+        if extra:
+            raise ScenarioError(
+                f"unknown key {table}.{extra[0]}: {accepts(table)} accepts {', '.join(allowed)}"
+            )
+        sections[table] = section
+    return name, sections
+
+
 def validate_table(table, config_class, raw, known, custom=None):
     """Validate one scenario table into ``config_class``.
 
