@@ -194,3 +194,35 @@ def test_the_progress_bar_fills_toward_e_zero_in_a_terminal(tmp_path, small_scen
     shown = [float(v) for v in re.findall(r"e = (\d\.\d{4})", text)]
     assert shown and shown[-1] < shown[0]  # e falls as the bar fills
     assert re.search(r"t = \d+/\d+ s", text)
+
+
+def test_an_interrupt_inside_an_extension_module_import_is_the_same_one_line(monkeypatch, capsys):
+    """A Ctrl-C while a compiled module initialises reaches Python as ImportError("...")
+    caused by the KeyboardInterrupt (seen with SciPy under load): exit 130, one line."""
+    import builtins
+
+    import sonarsim_launcher
+
+    real_import = builtins.__import__
+
+    def interrupted(name, *args, **kwargs):
+        if name == "sonarsim.cli":
+            try:
+                raise KeyboardInterrupt
+            except KeyboardInterrupt as interrupt:
+                raise ImportError("initialization failed") from interrupt
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", interrupted)
+    assert sonarsim_launcher.main(["run"]) == 130
+    assert capsys.readouterr().err.strip() == sonarsim_launcher.INTERRUPTED
+    monkeypatch.setattr(builtins, "__import__", real_import)
+
+    def broken(name, *args, **kwargs):
+        if name == "sonarsim.cli":
+            raise ImportError("a real missing dependency")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", broken)
+    with pytest.raises(ImportError, match="a real missing dependency"):
+        sonarsim_launcher.main(["run"])
