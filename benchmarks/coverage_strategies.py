@@ -43,6 +43,9 @@ def main(argv=None):
     import sonarsim
 
     paper = sonarsim.load_scenario()
+    efficient = sonarsim.load_scenario(
+        sonarsim.scenario.PAPER_SCENARIO.parent / "paper_efficient.toml"
+    )
     report = {"seeds": args.seeds, "fleets": {}}
     for n in args.fleets:
         base = paper.replace(
@@ -57,7 +60,11 @@ def main(argv=None):
         if not args.skip_paper:
             variants["paper (7)+(8)"] = (base, "controller")
             variants["fleet-aware"] = (control(target_selection="fleet_aware"), "controller")
-        variants["front law"] = (control(law="front"), "controller")
+        # the shipped paper_efficient.toml: the front law with its coverage margin
+        variants["front law"] = (
+            control(law="front", coverage_margin=efficient.control.coverage_margin),
+            "controller",
+        )
         table = {name: [] for name in variants}
         separation = {name: [] for name in variants}
         limit = None

@@ -82,6 +82,7 @@ class PassDose:
     Attributes
     ----------
     positions : ndarray, shape (J,), m
+    point_x : ndarray, shape (M,), m, the domain points
     rate : ndarray, shape (J, M), float32, S(q_j, x_k) in P per s
     ahead : ndarray, shape (J, M), R_+(q_j, x_k) in P m/s
     total : ndarray, shape (M,), D(x_k) in P m/s
@@ -91,6 +92,7 @@ class PassDose:
         if not (np.isfinite(spacing) and spacing > 0):
             raise DyncovInputError(f"spacing = {spacing!r}: must be > 0 m")
         self.positions = line_grid(line_start, line_end, spacing)
+        self.point_x = np.asarray(domain.x, dtype=np.float64)
         self.step = float(self.positions[1] - self.positions[0])
         rate = rate_table(sensor, domain.x, domain.z, self.positions)
         self.ahead = self._to_line_end(rate)
@@ -149,12 +151,12 @@ class PassDose:
         (the dose of a crossing at speed v is this / v)."""
         return self._span(self.ahead, start, end, slice(None))
 
-    def lobe_maxima(self, values):
-        """For every grid position q_j, the largest of ``values`` (one per domain point) over
-        the main lobe of S(q_j, .) (dyncov.front_geometry.main_lobe)."""
+    def main_lobes(self):
+        """(J, 2) int: the first and last domain index of the main lobe of S(q_j, .) for every
+        grid position (dyncov.front_geometry.main_lobe), computed once."""
         if self._lobes is None:
             self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
-        return np.array([values[first : last + 1].max() for first, last in self._lobes])
+        return self._lobes
 
     def rate_at(self, q):
         """S(q, x) for every domain point at the grid position nearest q, float32."""

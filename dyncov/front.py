@@ -8,14 +8,13 @@ sectors and legs below are recomputed from them).
    B_+(q, x) = integral from q to line_end of S(q', x) / v_p(q') dq'. A pass at the pace over
    the positions a..b gives x the dose B(a..b; x) = |B_+(a, x) - B_+(b, x)|; a pass at
    v_p / alpha gives alpha times that. B_full(x) = B(line_start..line_end; x).
-2. Sectors. Point x needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*). A sweep
-   at q goes at the pace times the largest need-to-pass ratio d / B_full over the open points
-   of its main lobe (step 4), so sweeping position q costs
-   tau(q) = max(max_{x in lobe(q)} d(x) / B_full(x) / v_p(q), 1 / u_max) s per metre. The
+2. Sectors. Point x needs d(x) = C*(1 + margin) - P(x) while it is open (P < C*). Sweeping
+   position q in direction s costs tau_s(q) s per metre, the time density of a lone sweep of
+   step 4's speed rule over the whole line from d, simulated (dyncov.front_plan). The
    line is cut into contiguous sectors, one per vehicle in the order of their positions, each
-   with a sweep direction, so that the latest finishing time max_i t_i is least,
-   t_i = (distance from q_i to its sweep's start) / u_max + integral of tau over the sector's
-   open points + seam costs (dyncov.sectors: neighbours sweeping opposite ways cannot both
+   with a sweep direction s_i, so that the latest finishing time max_i t_i is least,
+   t_i = (distance from q_i to its sweep's start) / u_max + integral of tau_{s_i} over the
+   sector's open points + seam costs (dyncov.sectors: neighbours sweeping opposite ways cannot both
    visit their seam, min_separation apart, and are charged for it; a dynamic programme over
    the directions inside a bisection on the time, refined so that slack ground goes to the
    vehicle that finishes it soonest). The cut is made twice, the second time with d less the
@@ -43,7 +42,8 @@ sectors and legs below are recomputed from them).
    the least speed at which what is still to come in this pass (at the pace times alpha)
    meets each point's need, with the partners' planned dose predicted: plan_j is the sweep
    j is on (q_j..e_j at its alpha_j) or, while it crosses, the sweep that follows (its open
-   ground at alpha = 1). The points: the sector's open points in the main lobe (the
+   ground at the mean alpha the cut's density tau charges there, mean of tau_s v_p over it).
+   The points: the sector's open points in the main lobe (the
    contiguous run of falling rate around the rate's maximum: sensor-agnostic) or within
    LEAD_SPAN beyond its leading edge, whose dose comes mostly from this pass
    (B(a..e; x) >= B_full(x) / 2) and not nearly all already (B(q..e; x) >= NEGLIGIBLE B_full);
@@ -57,6 +57,7 @@ import numpy as np
 
 from .dose import PassDose, one_pass_speed
 from .front_geometry import keep_apart, main_lobe, open_ground
+from .front_plan import sweep_time_density
 from .sectors import partition
 from .supervisor import NO_TARGET, Mode
 
@@ -67,11 +68,12 @@ LEAD_SPAN = 0.05
 """m beyond the main lobe's leading edge where the entering points' need is read."""
 REACHED = 1e-6
 """m: a leg has ended when its end is this close."""
-SCALE_CAP = 1.2
+SCALE_CAP = 1.1
 """A point that this pass could only finish at more than SCALE_CAP times the pace's dwell is
-left for a later pass (1.2 against 1.5 before: N = 1 and 2 unchanged, N = 4 worst seed 1.08 ->
-1.06x, N = 8 median 1.096 -> 1.090x, worst 1.18 -> 1.14x the LP limit; 1.0 and 1.1 were
-worse at N = 8, 1.3 gave 1.089 / 1.149)."""
+left for a later pass; the cut's simulated sweeps (dyncov.front_plan) leave it too. With them,
+N = 8 seeds 0-4 (margin 0.005): 1.1 gave a median of 14.50 s, 1.15 14.57 s, 1.2 14.58 s,
+1.5 14.63 s, 1.08 14.62 s; 1.05 and below leave so much for later passes that the cut is
+wrong by a second (15.9-18.0 s). Before the simulated sweeps, 1.2 was best (1.0 / 1.1 worse)."""
 NEGLIGIBLE = 0.02
 """A point whose dose still to come in this pass is below this fraction of B_full does not set
 the speed (its ratio would be noise)."""
@@ -116,6 +118,7 @@ class FrontController:
         self.makespan = float("nan")  # s, the latest finishing time the last cut predicted
         self.sector = np.zeros((n_vehicles, 2), dtype=np.int64)
         self.preferred = np.zeros(n_vehicles, dtype=np.int64)  # the last cut's sweep direction
+        self.cut_scale = np.ones(domain.x.shape[0])  # the last cut's expected sweep scale
         self._version = object()
         self._dose = None
         self._steps_to_partition = 0
@@ -174,10 +177,17 @@ class FrontController:
         alive = np.flatnonzero(self.active)
         expected = need
         for _ in range(2):
-            # a sweep at q goes at the pace over the largest need-to-pass ratio in its lobe
-            ratio = np.where(is_open, expected / dose.paced_total, 0.0)
-            dwell = dose.lobe_maxima(ratio) / dose.pace_speed
-            density = np.maximum(np.interp(x, dose.positions, dwell), 1.0 / self.speed)
+            # what sweeping costs per metre, in each direction (dyncov.front_plan)
+            on_grid = sweep_time_density(
+                dose,
+                expected,
+                is_open,
+                self.speed,
+                lead_span=LEAD_SPAN,
+                negligible=NEGLIGIBLE,
+                scale_cap=SCALE_CAP,
+            )
+            density = np.array([np.interp(x, dose.positions, row) for row in on_grid])
             order, ends, directions, self.makespan = partition(
                 positions[alive],
                 x,
@@ -196,6 +206,8 @@ class FrontController:
                     goal = x[own[0]] if directions[k] > 0 else x[own[-1]]
                     crossing += dose.between(positions[vehicle], goal) / self.speed
             expected = need - crossing
+        # the dwell scale the cut expects a sweep to go at, for the crossings' predictions
+        self.cut_scale = density.mean(axis=0) * np.interp(x, dose.positions, dose.pace_speed)
 
     def _vehicle_command(self, i, positions, dose, need, is_open):
         x = self.domain.x
@@ -227,8 +239,9 @@ class FrontController:
         if self.transit[i]:
             self.modes[i] = Mode.TRANSIT
             self.scale[i] = 0.0
-            # what it will give on the sweep back across its open ground
-            self.plan_from[i], self.plan_to[i], self.plan_scale[i] = lo, hi, 1.0
+            # what it will give on the sweep across its open ground, at the cut's scale
+            self.plan_from[i], self.plan_to[i] = lo, hi
+            self.plan_scale[i] = float(np.mean(self.cut_scale[open_index]))
             return s * min(self.speed, distance / self.config.time_step)
         self.modes[i] = Mode.SWEEP
         speed = self._front_speed(i, positions, s, end, dose, need, mine)

@@ -5,14 +5,16 @@ dyncov.front, and the lawnmower, dyncov.baselines).
 A vehicle at q that owns the sector [x_a, x_b] and sweeps it in direction d = +1 (from its
 first open point lo to its last hi) or d = -1 (from hi to lo) finishes at
 
-    t = |q - start_d| / speed + integral of the time density over [lo, hi] + seam costs,
+    t = |q - start_d| / speed + integral of the time density tau_d over [lo, hi] + seam costs,
+
+where the density may differ with the direction (a sweep's cost at the line's ends does).
 
 start_{+1} = lo, start_{-1} = hi. Two neighbours that sweep in opposite directions meet at
 their common seam, both at its start (d = -1 then +1: they start back to back) or both at its
 end (+1 then -1): held ``separation`` apart, they leave the positions within separation / 2 of
 the seam unvisited, so each is charged the time of sweeping separation / 2 at its own open
-end of the seam, separation / 2 * density(lo or hi). Neighbours sweeping the same way pass the
-seam one after the other and are charged nothing.
+end of the seam, separation / 2 * density(lo or hi) (the larger of the two directions').
+Neighbours sweeping the same way pass the seam one after the other and are charged nothing.
 
 The cut and the directions that minimise max t over the vehicles are found by bisection on a
 trial time T: for T, a dynamic programme over the vehicles from the left, with state (the
@@ -62,7 +64,8 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
     ----------
     positions : ndarray, shape (N,), m
     x : ndarray, shape (M,), m, increasing
-    time_density : ndarray, shape (M,), s per m of sweep, >= 1 / speed
+    time_density : ndarray, shape (M,) or (2, M), s per m of sweep, >= 1 / speed: one for both
+        directions, or rows for sweeps in direction +1 and -1
     is_open : ndarray, shape (M,), bool, the points that still need work
     speed : float, m/s, the transit speed
     separation : float, m, the gap neighbours are held to (0: no seam cost)
@@ -80,10 +83,14 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
     m = x.shape[0]
     n = order.shape[0]
     gaps = np.diff(x)
-    cum_time = np.concatenate(
-        ([0.0], np.cumsum(0.5 * (time_density[:-1] + time_density[1:]) * gaps))
-    )
-    seam_cost = 0.5 * separation * time_density
+    densities = np.atleast_2d(time_density)
+    if densities.shape[0] == 1:
+        densities = np.vstack((densities, densities))
+    cum_times = {
+        d: np.concatenate(([0.0], np.cumsum(0.5 * (row[:-1] + row[1:]) * gaps)))
+        for d, row in zip(DIRECTIONS, densities, strict=True)
+    }
+    seam_cost = 0.5 * separation * densities.max(axis=0)
     index = np.arange(m)
     prev_open = np.maximum.accumulate(np.where(is_open, index, -1))
     following = np.where(is_open, index, m)
@@ -100,7 +107,14 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
         key = (start, k, direction)
         if key not in costs:
             costs[key] = sector_costs(
-                start, positions[order[k]], x, cum_time, next_open, prev_open, speed, direction
+                start,
+                positions[order[k]],
+                x,
+                cum_times[direction],
+                next_open,
+                prev_open,
+                speed,
+                direction,
             )
         cost = costs[key] + left_cost
         if right_turn:  # the seam cost varies with the seam: the last sector that fits
@@ -141,8 +155,8 @@ def partition(positions, x, time_density, is_open, speed, *, separation=0.0, ref
         return max(best.values(), key=lambda value: value[0])
 
     high = 0.0
-    for k in range(n):  # one vehicle doing everything is always feasible
-        cost = sector_costs(0, positions[order[k]], x, cum_time, next_open, prev_open, speed, 1)
+    for k in range(n):  # one vehicle sweeping everything in direction +1 is always feasible
+        cost = sector_costs(0, positions[order[k]], x, cum_times[1], next_open, prev_open, speed, 1)
         high = max(high, cost[-1])
     high += 1e-9 + 2.0 * float(np.max(seam_cost))
     vehicles = np.arange(n)

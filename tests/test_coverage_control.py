@@ -145,7 +145,7 @@ def test_shipped_efficient_scenario_is_the_paper_with_the_front_law():
     assert efficient.control.law == "front"
     assert efficient.seabed == base.seabed and efficient.sensor == base.sensor
     assert efficient.fleet == base.fleet and efficient.control.c_star == base.control.c_star
-    assert math.isclose(efficient.control.coverage_margin, 0.01)
+    assert math.isclose(efficient.control.coverage_margin, 0.005)
 
 
 def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsys):
@@ -239,8 +239,8 @@ def test_pass_dose_table_matches_an_independent_quadrature():
     assert np.median(dose.paced_total[domain.weights > 0]) == pytest.approx(6000.0, rel=1e-3)
 
 
-def test_lobe_maxima_span_the_first_nulls_of_the_geometry():
-    """PassDose.lobe_maxima of x itself is the far edge of each position's main lobe: on the
+def test_main_lobes_span_the_first_nulls_of_the_geometry():
+    """PassDose.main_lobes ends each position's main lobe at its far first null: on the
     V's right flank (z_b = 2.5 x, line at 30 m) the point seen at the first null,
     (x - q) = tan(beta_null) (30 - 2.5 x), sin(beta_null) = lambda / (Ns d)."""
     from dyncov.dose import PassDose
@@ -249,7 +249,7 @@ def test_lobe_maxima_span_the_first_nulls_of_the_geometry():
     domain, sensor = scenario.domain(), scenario.coverage_sensor()
     config = scenario.controller_config()
     dose = PassDose(domain, sensor, config.line_start, config.line_end)
-    far_edge = dose.lobe_maxima(domain.x)
+    far_edge = domain.x[dose.main_lobes()[:, 1]]
     slope = np.tan(np.arcsin(WAVELENGTH / (NS * SPACING)))
     for q in np.random.default_rng(5).uniform(1.0, 8.0, 6):
         j = int(np.argmin(np.abs(dose.positions - q)))
@@ -260,11 +260,11 @@ def test_lobe_maxima_span_the_first_nulls_of_the_geometry():
 
 @pytest.mark.parametrize(("n_vehicles", "seed"), [(4, 2), (8, 0)])
 def test_front_law_is_near_the_dwell_time_limit(n_vehicles, seed):
-    """N = 4 (seed 2) measured 1.046x and N = 8 (seed 0) 1.065x the LP limit; the law must stay
-    within 1.07x / 1.1x, cover the true seabed (recomputed) and keep the vehicles apart."""
+    """N = 4 (seed 2) measured 1.040x and N = 8 (seed 0) 1.054x the LP limit; the law must stay
+    within 1.06x / 1.08x, cover the true seabed (recomputed) and keep the vehicles apart."""
     result = sonarsim.run_mission(paper(n_vehicles, law="front"), seed=seed)
     assert result.time_to_cover is not None
-    bound = 1.07 if n_vehicles == 4 else 1.1
+    bound = 1.06 if n_vehicles == 4 else 1.08
     assert result.time_to_cover <= bound * result.time_lower_bound
     assert recomputed_coverage(result).min() >= 6000.0
     assert result.min_separation >= 0.1
