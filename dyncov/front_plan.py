@@ -13,8 +13,9 @@ needs, d_0(x) = need(x), and at each grid position q_j in turn takes
 the speed rule of the law's step 4 with no partners: W_j is the open points of q_j's main lobe
 and of ``lead_span`` beyond its leading edge whose dose still to come in the pass,
 B_+(q_j; x) = B(q_j..line_end; x) or B_-(q_j; x) = B(line_start..q_j; x), is at least
-``negligible`` B_full(x). At the pass's last position nothing more is to come, and the sweep
-keeps its last alpha there (the pace's dwell is longest at the line's ends). The density is
+``negligible`` B_full(x). At the pass's last position nothing more is to come, and a sweep
+that was answering points keeps its last alpha there (the pace's dwell is longest at the
+line's ends). The density is
 1 / v_j, s per m, at least 1 / max_speed.
 
 Why simulate rather than charge each position the largest need-to-pass ratio in its lobe (the

@@ -12,7 +12,10 @@ def finishing_times(positions, x, density, is_open, speed, separation, ends, dir
     """Each vehicle's finishing time (vehicles from left to right), written from the module
     docstring: transit to the sweep's start, the sweep's time over the open points, and
     separation / 2 of sweep at its own open end of every seam whose two vehicles sweep
-    opposite ways."""
+    opposite ways. ``density`` (M,) serves both directions; (2, M) has a row for sweeps in
+    +1 and one for -1, and a seam is charged the larger of the two."""
+    rows = np.atleast_2d(density)
+    seam_density = rows.max(axis=0)
     starts = [0] + [e + 1 for e in ends[:-1]]
     times = []
     for k, (a, b) in enumerate(zip(starts, ends, strict=True)):
@@ -22,12 +25,13 @@ def finishing_times(positions, x, density, is_open, speed, separation, ends, dir
             continue
         lo, hi = own[0], own[-1]
         start = x[lo] if directions[k] > 0 else x[hi]
-        work = np.trapezoid(density[lo : hi + 1], x[lo : hi + 1]) if hi > lo else 0.0
+        own_density = rows[0 if directions[k] > 0 or rows.shape[0] == 1 else 1]
+        work = np.trapezoid(own_density[lo : hi + 1], x[lo : hi + 1]) if hi > lo else 0.0
         t = abs(positions[k] - start) / speed + work
         if k > 0 and directions[k - 1] != directions[k]:
-            t += 0.5 * separation * density[lo]
+            t += 0.5 * separation * seam_density[lo]
         if k < len(ends) - 1 and directions[k + 1] != directions[k]:
-            t += 0.5 * separation * density[hi]
+            t += 0.5 * separation * seam_density[hi]
         times.append(t)
     return times
 
@@ -45,12 +49,14 @@ def brute_force(positions, x, density, is_open, speed, separation):
     return best
 
 
+@pytest.mark.parametrize("per_direction", [False, True])
 @pytest.mark.parametrize("seed", range(6))
-def test_partition_matches_brute_force_over_cuts_and_directions(seed):
-    rng = np.random.default_rng(seed)
+def test_partition_matches_brute_force_over_cuts_and_directions(seed, per_direction):
+    rng = np.random.default_rng(seed + (100 if per_direction else 0))
     m, n, speed, separation = 24, 3, 2.0, rng.uniform(0.0, 0.6)
     x = np.sort(rng.uniform(0.0, 6.0, m))
-    density = rng.uniform(1.0 / speed, 3.0, m)  # s/m, at least the transit's
+    # s/m, at least the transit's; with per_direction, sweeps in +1 and -1 cost differently
+    density = rng.uniform(1.0 / speed, 3.0, (2, m) if per_direction else m)
     is_open = rng.random(m) > 0.15
     is_open[[0, -1]] = True
     positions = np.sort(rng.uniform(0.0, 6.0, n))

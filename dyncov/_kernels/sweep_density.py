@@ -33,6 +33,7 @@ def sweep_density(
     n_positions, n_points = paced_ahead.shape
     remaining = need.copy()
     previous = -1
+    previous_answered = False  # whether the previous position had points to answer
     for step in range(n_positions):
         j = step if direction > 0 else n_positions - 1 - step
         scale = 0.0
@@ -48,7 +49,8 @@ def sweep_density(
             ratio = remaining[k] / coming
             if ratio <= scale_cap and ratio > scale:
                 scale = ratio
-        if step == n_positions - 1 and previous >= 0:
+        answered = scale > 0.0
+        if step == n_positions - 1 and previous_answered:
             # the pass ends here, nothing more is to come: it goes on at the last scale
             scale = out_density[previous] * pace_speed[previous]
         if scale <= 0.0:
@@ -65,3 +67,4 @@ def sweep_density(
             for k in range(n_points):
                 remaining[k] -= alpha * (paced_ahead[low, k] - paced_ahead[high, k])
         previous = j
+        previous_answered = answered
