@@ -42,7 +42,7 @@ sectors and legs below are recomputed from them).
    the least speed at which what is still to come in this pass (at the pace times alpha)
    meets each point's need, with the partners' planned dose predicted: plan_j is the sweep
    j is on (q_j..e_j at its alpha_j) or, while it crosses, the sweep that follows (its open
-   ground at the mean alpha the cut's density tau charges there, mean of tau_s v_p over it).
+   ground at the scale the cut charged there: the mean over it of v_p (tau_+ + tau_-) / 2).
    The points: the sector's open points in the main lobe (the
    contiguous run of falling rate around the rate's maximum: sensor-agnostic) or within
    LEAD_SPAN beyond its leading edge, whose dose comes mostly from this pass
