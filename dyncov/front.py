@@ -71,9 +71,10 @@ REACHED = 1e-6
 SCALE_CAP = 1.1
 """A point that this pass could only finish at more than SCALE_CAP times the pace's dwell is
 left for a later pass; the cut's simulated sweeps (dyncov.front_plan) leave it too. With them,
-N = 8 seeds 0-4 (margin 0.005): 1.1 gave a median of 14.50 s, 1.15 14.57 s, 1.2 14.58 s,
+N = 8 seeds 0-4, margin 0.01: 1.1 gave a median of 14.54 s, 1.15 14.57 s, 1.2 14.58 s,
 1.5 14.63 s, 1.08 14.62 s; 1.05 and below leave so much for later passes that the cut is
-wrong by a second (15.9-18.0 s). Before the simulated sweeps, 1.2 was best (1.0 / 1.1 worse)."""
+wrong by a second (15.9-18.0 s); margin 0.005 with 1.1 (paper_efficient.toml): 14.50 s.
+Before the simulated sweeps, 1.2 was best (1.0 / 1.1 worse)."""
 NEGLIGIBLE = 0.02
 """A point whose dose still to come in this pass is below this fraction of B_full does not set
 the speed (its ratio would be noise)."""
