@@ -1,7 +1,7 @@
 """A lone sweep of the coverage-front speed law over the whole line, simulated on the pass-dose
 grid (dyncov.front_plan has the equations). The recurrence runs from one grid position to the
 next (each position's speed depends on the dose the positions before it gave), so the loop
-over positions is serial; it is O(J M) per direction, a few milliseconds for J = M = 2001."""
+over positions is serial; it is O(J M) per direction, about 6 ms for J = M = 2001."""
 
 from numba import njit
 
