@@ -325,7 +325,7 @@ def _run_into(args, scenario, folder):
         covered_front = (
             f"{comparison.time_to_cover:.2f} s" if comparison.time_to_cover is not None else "never"
         )
-        print(f'the same with control.law = "front": covered at {covered_front}')
+        print(f"the same with the front law (as paper_efficient.toml): covered at {covered_front}")
     print(f"run file: {run_path}")
     for path in figures:
         print(f"figure:   {path}")
