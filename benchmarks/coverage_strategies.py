@@ -41,11 +41,9 @@ def main(argv=None):
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     import sonarsim
+    from sonarsim.scenario import with_shipped_front_law
 
     paper = sonarsim.load_scenario()
-    efficient = sonarsim.load_scenario(
-        sonarsim.scenario.PAPER_SCENARIO.parent / "paper_efficient.toml"
-    )
     report = {"seeds": args.seeds, "fleets": {}}
     for n in args.fleets:
         base = paper.replace(
@@ -60,11 +58,7 @@ def main(argv=None):
         if not args.skip_paper:
             variants["paper (7)+(8)"] = (base, "controller")
             variants["fleet-aware"] = (control(target_selection="fleet_aware"), "controller")
-        # the shipped paper_efficient.toml: the front law with its coverage margin
-        variants["front law"] = (
-            control(law="front", coverage_margin=efficient.control.coverage_margin),
-            "controller",
-        )
+        variants["front law"] = (with_shipped_front_law(base), "controller")
         table = {name: [] for name in variants}
         separation = {name: [] for name in variants}
         limit = None

@@ -11,7 +11,7 @@ from dyncov.errors import InputError
 
 from .errors import SonarsimInputError
 from .mission import STRATEGIES, run_mission
-from .scenario import PAPER_SCENARIO, load_scenario
+from .scenario import PAPER_SCENARIO, with_shipped_front_law
 from .scenario_planar import PlanarScenario, load_any_scenario
 
 RUN_FILE = "mission.h5"
@@ -271,20 +271,9 @@ def _run_into(args, scenario, folder):
         and not scenario.imaging.enabled
     ):
         # the main command's comparison: the same scenario and seed under the front law
-        import dataclasses
-
         from .plotting import plot_error_comparison
 
-        # the front law as data/scenarios/paper_efficient.toml ships it (its margin)
-        efficient = load_scenario(PAPER_SCENARIO.parent / "paper_efficient.toml").control
-        front = scenario.replace(
-            control=dataclasses.replace(
-                scenario.control,
-                law=efficient.law,
-                coverage_margin=efficient.coverage_margin,
-                min_separation=efficient.min_separation,
-            )
-        )
+        front = with_shipped_front_law(scenario)
         comparison = run_mission(front, seed=args.seed)
         figures.append(
             plot_error_comparison(

@@ -35,6 +35,7 @@ from .seabed_shapes import SEABED_SHAPES
 from .sensor import BeamPatternSensor
 
 PAPER_SCENARIO = Path(__file__).parent / "scenarios" / "paper.toml"
+EFFICIENT_SCENARIO = PAPER_SCENARIO.parent / "paper_efficient.toml"
 __all__ = [
     "PAPER_SCENARIO",
     "SEABED_SHAPES",
@@ -221,3 +222,18 @@ def load_scenario(path=None):
         raise ScenarioError(f"{path.name}: not valid TOML: {exc}") from None
     except ScenarioError as exc:
         raise ScenarioError(f"{path.name}: {exc}") from None
+
+
+def with_shipped_front_law(scenario):
+    """``scenario`` steered by the coverage-front law as EFFICIENT_SCENARIO
+    (paper_efficient.toml) ships it: its law, coverage margin and min_separation; every other
+    key is kept."""
+    shipped = load_scenario(EFFICIENT_SCENARIO).control
+    return scenario.replace(
+        control=dataclasses.replace(
+            scenario.control,
+            law=shipped.law,
+            coverage_margin=shipped.coverage_margin,
+            min_separation=shipped.min_separation,
+        )
+    )

@@ -138,9 +138,7 @@ def test_bad_control_keys_are_named(text, key):
 
 
 def test_shipped_efficient_scenario_is_the_paper_with_the_front_law():
-    efficient = sonarsim.load_scenario(
-        sonarsim.scenario.PAPER_SCENARIO.parent / "paper_efficient.toml"
-    )
+    efficient = sonarsim.load_scenario(sonarsim.scenario.EFFICIENT_SCENARIO)
     base = sonarsim.load_scenario()
     assert efficient.control.law == "front"
     assert efficient.seabed == base.seabed and efficient.sensor == base.sensor
