@@ -72,4 +72,4 @@ def sweep_time_density(dose, need, is_open, max_speed, *, lead_span, negligible,
             float(scale_cap),
             density[row],
         )
-    return np.maximum(density, 1.0 / max_speed)
+    return density  # at least 1 / max_speed: the kernel's speeds are capped at max_speed
