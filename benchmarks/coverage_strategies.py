@@ -1,8 +1,8 @@
 """time_to_cover of every strategy on the paper's scenario for N = 1, 2, 4, 8 vehicles, against
-the dwell-time limit T_LP (dyncov.dose) computed in the same run.
+the dwell-time limit T_LP (dyncov.dose.line) computed in the same run.
 
 Strategies: the depth-matched lawnmower (planned), the paper's laws (7)+(8) with the nearest
-target, the fleet-aware target selection, and the coverage-front law (dyncov.front). Each cell
+target, the fleet-aware target selection, and the coverage-front law (dyncov.laws.front). Each cell
 is time_to_cover and its ratio to T_LP; "min sep" is the least gap between vehicles after 10 s.
 
     python -m benchmarks.coverage_strategies [--fleets 1,2,4,8] [--seeds 0-4] [--skip-paper]

@@ -33,7 +33,7 @@ import json, time
 t0 = time.perf_counter()
 import numpy as np
 import sonarsim
-from sonarsim.baseband import delay_and_sum_iq, demodulate
+from sonarsim.acoustics.baseband import delay_and_sum_iq, demodulate
 imported = time.perf_counter() - t0
 rng = np.random.default_rng(0)
 array = sonarsim.LineArray()

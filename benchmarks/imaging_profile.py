@@ -45,9 +45,9 @@ VEHICLE_Z = 30.0
 def soundings_of_one_pass(seabed, *, mode, noise, step, angles_deg, rng, extent):
     """{detector: (x*, z*)} from pings every ``step`` m over x in [-10, 10] m."""
     import sonarsim
-    from sonarsim.detection import DETECTORS, detect
-    from sonarsim.imaging import PingConfig, analytic_halves
-    from sonarsim.seabed import seabed_scatterers
+    from sonarsim.acoustics.detection import DETECTORS, detect
+    from sonarsim.ping.chain import PingConfig, analytic_halves
+    from sonarsim.seabed.scatterers import seabed_scatterers
 
     array = sonarsim.LineArray()
     scatterers = seabed_scatterers((-extent, extent), seabed, spacing=array.wavelength / 2, rng=rng)
@@ -78,7 +78,7 @@ def soundings_of_one_pass(seabed, *, mode, noise, step, angles_deg, rng, extent)
 
 
 def score(x, z, seabed):
-    from sonarsim.profile import grid_profile
+    from sonarsim.products.profile import grid_profile
 
     profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
     valid = np.isfinite(x)

@@ -49,11 +49,11 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
     import sonarsim
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import echo_rms
-    from sonarsim.imaging import PingConfig, half_beams
-    from sonarsim.ping_elements import element_signals
-    from sonarsim.seabed import seabed_scatterers
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import echo_rms
+    from sonarsim.ping.chain import PingConfig, half_beams
+    from sonarsim.ping.elements import element_signals
+    from sonarsim.seabed.scatterers import seabed_scatterers
 
     array = sonarsim.LineArray()
     rng = np.random.default_rng(args.seed)

@@ -115,7 +115,7 @@ def pymust_peer(array, ours_das, ours_synthesis, peer_root, repeats, log):
     except PeerError as error:
         log(f"peer pymust skipped: {error}")
         return {"error": str(error)}
-    from sonarsim.detection import envelope_peaks
+    from sonarsim.acoustics.detection import envelope_peaks
 
     beams = ours_das(np.ascontiguousarray(out["rf"].T))
     _, index, value = envelope_peaks(

@@ -1,4 +1,4 @@
-"""Planar surveys imaged end to end (sonarsim.planar_mission.run_planar_survey): the lane law
+"""Planar surveys imaged end to end (sonarsim.missions.plane.run_planar_survey): the lane law
 covers a 20 m x 20 m surface (0.25 m cells; vehicles at z = 30 m; C* = 1500; two vehicles),
 then every vehicle pings every 2 s along its recorded track; the soundings are gridded on
 0.5 m cells and mosaicked at 0.25 m. Per scenario: time to cover, the full model's least
@@ -24,7 +24,7 @@ INITIAL = [[-7.0, -6.0], [6.0, 7.0]]
 
 
 def surface_of(shape):
-    from sonarsim.seabed_surface import analytic_surface
+    from sonarsim.seabed.surfaces import analytic_surface
 
     axis = np.arange(-SIZE / 2, SIZE / 2 + 1e-9, 0.25)
     parameters = {
@@ -41,8 +41,8 @@ def main(argv=None):
     parser.add_argument("--modes", default="baseband")
     parser.add_argument("--output", type=Path, default=ROOT / "docs" / "planar")
     args = parser.parse_args(argv)
-    from sonarsim.planar_imaging import gate_for
-    from sonarsim.planar_mission import run_planar_survey
+    from sonarsim.missions.plane import run_planar_survey
+    from sonarsim.ping.strip import gate_for
 
     for shape in args.shapes.split(","):
         surface = surface_of(shape)

@@ -26,8 +26,8 @@ SIDES = (41, 81, 161, 321)
 
 def step_time(n, side, repeats, rng):
     from dyncov import CoverageAccumulator
-    from sonarsim.planar_sensor import MillsCrossSensor
-    from sonarsim.seabed_surface import analytic_surface
+    from sonarsim.coverage.mills_cross import MillsCrossSensor
+    from sonarsim.seabed.surfaces import analytic_surface
 
     axis = (np.arange(side) - side // 2) * 0.25
     surface = analytic_surface("seamount", axis, axis, elevation=5.0, height=8.0, width=5.0)

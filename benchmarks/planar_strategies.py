@@ -1,5 +1,6 @@
-"""time_to_cover on the plane: the lane law (dyncov.lanes) and the planned lawnmower against the
-planar dwell-time limit T_LP (dyncov.plane_bound) computed in the same run.
+"""time_to_cover on the plane: the lane law (dyncov.laws.lanes) and the planned lawnmower
+against the
+planar dwell-time limit T_LP (dyncov.dose.plane) computed in the same run.
 
 A square survey of side L (0.25 m cells) on the vehicles' plane z = 30 m over a seabed 25 m
 below (flat), the paper's V extruded along y (slope 0.3, 25 m deep at its axis, 25 - 0.3 L/2
@@ -31,7 +32,7 @@ CELL = 0.25
 
 
 def survey(shape, size):
-    from sonarsim.seabed_surface import analytic_surface
+    from sonarsim.seabed.surfaces import analytic_surface
 
     axis = np.arange(-size / 2, size / 2 + 1e-9, CELL)
     parameters = {
@@ -54,10 +55,9 @@ def deployment(n, size, seed, distance=2.0):
 
 def run_one(surface, sensor, config, initial, strategy):
     import dyncov
-    from dyncov.lanes import simulate_planar_lawnmower
     from dyncov.motion import PlaneWorkspace
 
-    simulate = dyncov.simulate_coverage if strategy == "lane law" else simulate_planar_lawnmower
+    simulate = dyncov.simulate_coverage if strategy == "lane law" else dyncov.simulate_lawnmower
     started = time.perf_counter()
     history = simulate(surface, sensor, config, initial, workspace=PlaneWorkspace(margin=MARGIN))
     wall = time.perf_counter() - started
@@ -81,8 +81,8 @@ def main(argv=None):
     parser.add_argument("--json", type=Path)
     args = parser.parse_args(argv)
     import dyncov
-    from dyncov.plane_bound import planar_dwell_time_limit
-    from sonarsim.planar_sensor import MillsCrossSensor
+    from dyncov.dose.plane import planar_dwell_time_limit
+    from sonarsim.coverage.mills_cross import MillsCrossSensor
 
     sensor = MillsCrossSensor(line_height=HEIGHT)
     config = dyncov.ControllerConfig(duration=20000.0, time_step=0.02, law="lanes")

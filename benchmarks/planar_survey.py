@@ -10,7 +10,7 @@ full model too) with footprints, dt = 0.2 s (0.4 m per step at u_max, against a 
 lobe). Checks per run, outside the controller: the full model's coverage from the recorded
 tracks (MillsCrossSensor.track_coverage) at the 1000 points the controller saw least covered
 and 4000 random points, and the least pairwise distance. The bound is
-dyncov.plane_bound.planar_dose_bound on the full model (a feasible dual of the dwell LP:
+dyncov.dose.plane.planar_dose_bound on the full model (a feasible dual of the dwell LP:
 points every 0.5 m, which samples the main lobes finely enough that the sum does not
 alias, positions every 2 m, 8 headings, 3 re-weighting rounds).
 
@@ -55,7 +55,7 @@ def _cached_bounds(path):
 
 
 def survey(shape):
-    from sonarsim.seabed_surface import analytic_surface
+    from sonarsim.seabed.surfaces import analytic_surface
 
     axis = np.arange(-SIZE / 2, SIZE / 2 + 1e-9, CELL)
     parameters = {"v": {"slope": 0.1}, "seamount": {"height": 8.0, "width": SIZE / 6}}[shape]
@@ -64,11 +64,10 @@ def survey(shape):
 
 def run_one(surface, sensor, config, initial, strategy, seed):
     import dyncov
-    from dyncov.lanes import simulate_planar_lawnmower
     from dyncov.motion import PlaneWorkspace
-    from sonarsim.planar_check import check_coverage
+    from sonarsim.coverage.check import check_coverage
 
-    simulate = dyncov.simulate_coverage if strategy == "lane law" else simulate_planar_lawnmower
+    simulate = dyncov.simulate_coverage if strategy == "lane law" else dyncov.simulate_lawnmower
     started = time.perf_counter()
     history = simulate(
         surface,
@@ -104,8 +103,8 @@ def main(argv=None):
     parser.add_argument("--json", type=Path, help="append one JSON line per run")
     args = parser.parse_args(argv)
     import dyncov
-    from dyncov.plane_bound import planar_dose_bound
-    from sonarsim.planar_sensor import MillsCrossSensor
+    from dyncov.dose.plane import planar_dose_bound
+    from sonarsim.coverage.mills_cross import MillsCrossSensor
 
     sensor = MillsCrossSensor(line_height=HEIGHT, window_nulls=1)
     config = dyncov.ControllerConfig(duration=40000.0, time_step=TIME_STEP, law="lanes")

@@ -62,7 +62,7 @@ AGREEMENT_RANGES = np.array([19.0, 19.6, 20.3, 20.9])
 
 def agreement_signals(array):
     """Noise-free element signals (40, 20,000) of the four agreement scatterers."""
-    from sonarsim.echoes import synthesize_echoes
+    from sonarsim.acoustics.echoes import synthesize_echoes
 
     angle = np.radians(AGREEMENT_ANGLES_DEG)
     return synthesize_echoes(

@@ -31,7 +31,7 @@ SERIES = {
 
 
 def das_time(n_beams, n_samples, n_elements, rng, repeats):
-    from sonarsim.beamforming import delay_and_sum
+    from sonarsim.acoustics.beamforming import delay_and_sum
 
     signals = rng.standard_normal((n_elements, n_samples))
     element_x = (np.arange(n_elements) - (n_elements - 1) / 2) * 1.5e-3
@@ -50,7 +50,7 @@ def das_time(n_beams, n_samples, n_elements, rng, repeats):
 
 def synthesis_time(count, rng, repeats):
     import sonarsim
-    from sonarsim.echoes import synthesize_echoes
+    from sonarsim.acoustics.echoes import synthesize_echoes
 
     x, z, c = problems.random_scatterers(count, rng)
     return median_time(

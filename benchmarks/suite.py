@@ -90,7 +90,7 @@ class Table:
 
 def das_section(table, floor, array, rng, repeats, quick, results):
     from sonarsim import testing as reference
-    from sonarsim.beamforming import delay_and_sum, plane_wave_delays
+    from sonarsim.acoustics.beamforming import delay_and_sum, plane_wave_delays
 
     angles = problems.das_angles()
     # the four-scatterer record (noise-free: the peers' outputs are compared on it)
@@ -145,8 +145,8 @@ def das_section(table, floor, array, rng, repeats, quick, results):
 
 
 def envelope_section(table, floor, array, signals, repeats, results):
-    from sonarsim.beamforming import delay_and_sum
-    from sonarsim.detection import envelope, envelope_peaks
+    from sonarsim.acoustics.beamforming import delay_and_sum
+    from sonarsim.acoustics.detection import envelope, envelope_peaks
 
     beams = delay_and_sum(
         signals,
@@ -167,7 +167,7 @@ def envelope_section(table, floor, array, signals, repeats, results):
 
 
 def synthesis_section(table, floor, array, rng, repeats, quick, results):
-    from sonarsim.pulse import ToneBurst
+    from sonarsim.acoustics.pulse import ToneBurst
 
     pulse = ToneBurst()
     for count in (1_000, 100_000):
@@ -178,7 +178,7 @@ def synthesis_section(table, floor, array, rng, repeats, quick, results):
 
 def synthesis_case(table, floor, array, pulse, scatterers, repeats, twin, results):
     from sonarsim import testing as reference
-    from sonarsim.echoes import synthesize_echoes
+    from sonarsim.acoustics.echoes import synthesize_echoes
 
     x, z, c = scatterers
     count = x.size

@@ -9,9 +9,9 @@ from benchmarks._timing import median_time
 
 def peer_section(table, array, signals, beams, peer_root, repeats, results):
     from benchmarks import peer_checks
-    from sonarsim.beamforming import delay_and_sum
-    from sonarsim.detection import envelope_peaks
-    from sonarsim.echoes import synthesize_echoes
+    from sonarsim.acoustics.beamforming import delay_and_sum
+    from sonarsim.acoustics.detection import envelope_peaks
+    from sonarsim.acoustics.echoes import synthesize_echoes
 
     _, index, value = envelope_peaks(
         beams,

@@ -13,7 +13,7 @@ def linear_das_seconds(array, rng, repeats):
     """Seconds of the yardstick: a plain Numba linear-interpolation delay-and-sum of the
     reference problem (181 beams x 40 elements x 20,000 samples at 5 MHz, float64)."""
     from benchmarks._linear_das import linear_das
-    from sonarsim.beamforming import plane_wave_delays
+    from sonarsim.acoustics.beamforming import plane_wave_delays
 
     signals = rng.standard_normal((array.n_elements, problems.N_SAMPLES))
     angles = problems.das_angles()
@@ -26,9 +26,9 @@ def _iq_stages(scatterers, array, rng, config):
     """Seconds of each stage of one mode-"iq" ping: baseband synthesis, the two half-array
     IQ delay-and-sums (the iq pipeline less its synthesis), and detection (the rest of
     ``ping``)."""
-    from sonarsim.imaging import ping
-    from sonarsim.ping_elements import echo_gate, element_baseband_signals, element_half_beams
-    from sonarsim.ping_inputs import ping_acquisition
+    from sonarsim.ping.chain import ping
+    from sonarsim.ping.elements import echo_gate, element_baseband_signals, element_half_beams
+    from sonarsim.ping.scene import ping_acquisition
 
     acquisition = ping_acquisition(config, array)
     common = dict(config=config, acquisition=acquisition, rng=rng)
@@ -52,8 +52,8 @@ def _iq_stages(scatterers, array, rng, config):
 def ping_section(table, array, rng, quick, results):
     """Whole paper pings (the V at 30 m, 37,697 scatterers, 91 beams, 2-35 m gate) per mode
     and detector, against the real-time yardstick (``linear_das_seconds``, same process)."""
-    from sonarsim.imaging import PingConfig, ping
-    from sonarsim.seabed import seabed_scatterers
+    from sonarsim.ping.chain import PingConfig, ping
+    from sonarsim.seabed.scatterers import seabed_scatterers
 
     yardstick = linear_das_seconds(array, rng, 3 if quick else 7)
     table.add(
@@ -105,13 +105,13 @@ def processing_section(table, floor, array, rng, repeats, results):
     """After echo synthesis: RF (DAS + fused envelope/peak) against complex baseband
     (demodulation + phase-corrected DAS + |b| and its maximum), on the same element signals
     of one gated paper ping."""
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
-    from sonarsim.beamforming import delay_and_sum
-    from sonarsim.detection import envelope_peaks
-    from sonarsim.imaging import PingConfig
-    from sonarsim.ping_elements import echo_gate, element_signals
-    from sonarsim.seabed import seabed_scatterers
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.baseband import delay_and_sum_iq, demodulate, lowpass_taps
+    from sonarsim.acoustics.beamforming import delay_and_sum
+    from sonarsim.acoustics.detection import envelope_peaks
+    from sonarsim.ping.chain import PingConfig
+    from sonarsim.ping.elements import echo_gate, element_signals
+    from sonarsim.seabed.scatterers import seabed_scatterers
 
     scatterers = seabed_scatterers(
         (-10.5, 10.5), lambda x: 2.5 * np.abs(x), spacing=array.wavelength / 2, rng=rng

@@ -3,48 +3,24 @@
 Sensor-agnostic: a sensor model gives each vehicle's coverage rate on the domain points and
 its derivative with respect to the vehicle's position (see :class:`dyncov.SensorModel`, and
 :class:`dyncov.PlanarSensorModel` for vehicles on the plane over a dyncov.SurfaceDomain).
+The laws are a table (``dyncov.laws``), the limits and doses of a mission ``dyncov.dose``,
+the naive twins of the kernels ``dyncov.testing``.
 """
 
-from .baselines import coverage_time_lower_bound, delivery_rate, simulate_lawnmower
-from .config import ControllerConfig
-from .coverage import CoverageAccumulator, StepIntegrals
-from .domain import Domain, trapezoid_weights
-from .errors import DyncovInputError, InputError
-from .fleet import CoverageHistory, SwitchingController, run_fleet, simulate_coverage
-from .laws import nominal_control, perturbation_control, saturate
-from .motion import PlaneWorkspace
-from .plane_bound import planar_dwell_time_limit
-from .sensor import PlanarSensorModel, SensorModel
-from .supervisor import Mode, Supervisor
-from .surface import SurfaceDomain
-from .testing import normalised_error, penalty, penalty_derivative
+import lazy_loader as _lazy
 
-__all__ = [
-    "ControllerConfig",
-    "CoverageAccumulator",
-    "CoverageHistory",
-    "Domain",
-    "DyncovInputError",
-    "InputError",
-    "Mode",
-    "PlanarSensorModel",
-    "PlaneWorkspace",
-    "SensorModel",
-    "StepIntegrals",
-    "Supervisor",
-    "SurfaceDomain",
-    "SwitchingController",
-    "coverage_time_lower_bound",
-    "delivery_rate",
-    "nominal_control",
-    "normalised_error",
-    "penalty",
-    "penalty_derivative",
-    "perturbation_control",
-    "planar_dwell_time_limit",
-    "run_fleet",
-    "saturate",
-    "simulate_coverage",
-    "simulate_lawnmower",
-    "trapezoid_weights",
-]
+__getattr__, __dir__, __all__ = _lazy.attach(
+    __name__,
+    submodules=["dose", "laws", "testing"],
+    submod_attrs={
+        "config": ["ControllerConfig"],
+        "coverage": ["CoverageAccumulator", "Footprints", "StepIntegrals"],
+        "domain": ["Domain", "trapezoid_weights"],
+        "errors": ["DyncovInputError", "InputError"],
+        "fleet": ["CoverageHistory", "run_fleet", "simulate_coverage", "simulate_lawnmower"],
+        "modes": ["NO_TARGET", "Mode"],
+        "motion": ["PlaneWorkspace"],
+        "sensor": ["PlanarSensorModel", "SensorModel"],
+        "surface": ["SurfaceDomain"],
+    },
+)

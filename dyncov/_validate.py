@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from .errors import DyncovInputError
+from dyncov.errors import DyncovInputError
 
 
 def finite_vector(values, name, *, length=None):

@@ -3,13 +3,10 @@
 import math
 from dataclasses import dataclass
 
-from .errors import DyncovInputError
+from dyncov.errors import DyncovInputError
+from dyncov.laws.table import LAWS
 
 TARGET_SELECTIONS = ("nearest", "fleet_aware")
-LINE_LAWS = ("paper", "front")
-"""The laws for vehicles on a line (the paper's case; every scenario file so far)."""
-LAWS = LINE_LAWS + ("lanes",)
-"""Every law: "lanes" runs on the plane only."""
 
 
 def _require(condition, name, value, rule):
@@ -56,8 +53,8 @@ class ControllerConfig:
         The vehicles' line is the segment [line_start, line_end]; positions are kept on it.
     law : {"paper", "front", "lanes"}
         "paper": laws (7) and (8) switched by the supervisor, as in the paper. "front": this
-        project's coverage-front law (dyncov.front), not the paper's, on a line. "lanes": the
-        front law carried to the plane (dyncov.lanes), on a SurfaceDomain only.
+        project's coverage-front law (dyncov.laws.front), not the paper's, on a line. "lanes": the
+        front law carried to the plane (dyncov.laws.lanes), on a SurfaceDomain only.
     coverage_margin : float, >= 0
         "front" aims at C* (1 + coverage_margin) while a point is open (a point counts as
         done at C*): the margin absorbs discretisation and a wrong seabed estimate.

@@ -4,9 +4,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._kernels.coverage_step import coverage_step as _coverage_step_kernel
-from ._kernels.coverage_step_footprints import footprint_coverage_step
-from .errors import DyncovInputError
+from dyncov._kernels.coverage_step import coverage_step as _coverage_step_kernel
+from dyncov._kernels.coverage_step_footprints import footprint_coverage_step
+from dyncov.errors import DyncovInputError
 
 BLOCK_SIZE = 512
 """Domain points per block of the parallel step; fixed so results do not depend on threads."""

@@ -4,8 +4,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validate import finite_vector
-from .errors import DyncovInputError
+from dyncov._validate import finite_vector
+from dyncov.errors import DyncovInputError
 
 
 def trapezoid_weights(x):

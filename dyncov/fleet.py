@@ -4,13 +4,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .coverage import CoverageAccumulator
-from .errors import DyncovInputError
-from .laws import nominal_control, perturbation_control, saturate
-from .motion import LineMotion, PlaneMotion, PlaneWorkspace
-from .recredit import DwellRecord
-from .supervisor import NO_TARGET, Mode, Supervisor
-from .surface import SurfaceDomain
+from dyncov.coverage import CoverageAccumulator
+from dyncov.errors import DyncovInputError
+from dyncov.laws.table import LAW_TABLE, LAWNMOWERS, laws_for
+from dyncov.modes import Mode
+from dyncov.motion import LineMotion, PlaneMotion, PlaneWorkspace, saturate
+from dyncov.recredit import DwellRecord
+from dyncov.surface import SurfaceDomain
 
 PROGRESS_EVERY = 200
 """Steps between progress callbacks."""
@@ -55,49 +55,6 @@ class CoverageHistory:
     separation: np.ndarray | None = None
 
 
-class SwitchingController:
-    """The paper's controller: nominal law (7), perturbation law (8), switched by Supervisor.
-
-    Parameters
-    ----------
-    n_vehicles : int
-    config : ControllerConfig
-    domain_x : ndarray, shape (n_points,) on a line, (n_points, 2) on the plane, m
-    """
-
-    def __init__(self, n_vehicles, config, domain_x):
-        self.config = config
-        self.domain_x = domain_x
-        self.supervisor = Supervisor(n_vehicles, config)
-
-    @property
-    def modes(self):
-        return self.supervisor.modes
-
-    @property
-    def targets(self):
-        return self.supervisor.targets
-
-    def command(self, positions, integrals, coverage):
-        """Velocity commands (m/s, before saturation) from the step's integrals."""
-        nominal = nominal_control(integrals.gradient, self.config.nominal_gain)
-        targets = self.supervisor.update(
-            positions, nominal, integrals.open_in_footprint, coverage, self.domain_x
-        )
-        has_target = targets != NO_TARGET
-        command = nominal.copy()
-        if np.any(has_target):
-            command[has_target] = perturbation_control(
-                positions[has_target],
-                self.domain_x[targets[has_target]],
-                self.config.perturbation_gain,
-            )
-        return command
-
-    def stop(self):
-        self.supervisor.stop()
-
-
 def simulate_coverage(
     domain,
     sensor,
@@ -108,9 +65,10 @@ def simulate_coverage(
     progress=None,
     workspace=None,
 ):
-    """Run a coverage controller on ``domain`` until e = 0: the paper's switching controller
-    of §4 (``config.law = "paper"``), the coverage-front law (``"front"``, dyncov.front, on a
-    line) or the lane law (``"lanes"``, dyncov.lanes, on the plane).
+    """Run the coverage controller of ``config.law`` on ``domain`` until e = 0: the paper's
+    switching controller of §4 (``"paper"``), the coverage-front law (``"front"``,
+    dyncov.laws.front, on a line) or the lane law (``"lanes"``, dyncov.laws.lanes, on the
+    plane); dyncov.laws.table lists them.
 
     On a line (``domain`` a dyncov.Domain) as in the paper; on the plane (a
     dyncov.SurfaceDomain, MODEL.md §6) with the paper's laws generalised: law (7) takes the
@@ -132,41 +90,24 @@ def simulate_coverage(
     -------
     CoverageHistory
     """
-    return simulate_with(
-        _law_controller,
-        domain,
-        sensor,
-        config,
-        initial_positions,
-        snapshot_interval=snapshot_interval,
-        progress=progress,
-        workspace=workspace,
-    )
+    law = LAW_TABLE[config.law]
+
+    def build(motion, domain, sensor, config):
+        if motion.kind not in law.kinds:
+            elsewhere = ", ".join(laws_for(motion.kind))
+            raise DyncovInputError(
+                f"law = {law.name!r} runs on the {' and the '.join(law.kinds)}; on the "
+                f"{motion.kind} use one of {elsewhere}"
+            )
+        return law.build(motion, domain, sensor, config)
+
+    return _simulate(
+        build, domain, sensor, config, initial_positions,
+        snapshot_interval=snapshot_interval, progress=progress, workspace=workspace,
+    )  # fmt: skip
 
 
-def _law_controller(motion, domain, sensor, config):
-    """The controller of ``config.law`` for this motion."""
-    n_vehicles = motion.initial_positions.shape[0]
-    if config.law == "front":
-        if motion.n_coordinates != 1:
-            raise DyncovInputError('law = "front" runs on a line; on the plane use "lanes"')
-        from .front import FrontController
-
-        return FrontController(n_vehicles, config, domain, sensor)
-    if config.law == "lanes":
-        if motion.n_coordinates != 2:
-            raise DyncovInputError('law = "lanes" runs on the plane; on a line use "front"')
-        from .lanes import LaneController
-
-        return LaneController(
-            n_vehicles, config, domain, sensor, motion.workspace.collision_distance, motion.bounds
-        )
-    points = domain.x if motion.n_coordinates == 1 else domain.xy
-    return SwitchingController(n_vehicles, config, points)
-
-
-def simulate_with(
-    make_controller,
+def simulate_lawnmower(
     domain,
     sensor,
     config,
@@ -176,6 +117,28 @@ def simulate_with(
     progress=None,
     workspace=None,
 ):
+    """Run the planned lawnmower of ``domain``'s kind through the same loop as the controllers:
+    on a line the depth-matched sweep of sectors, on the plane the planned boustrophedon
+    (dyncov.laws.lawnmower). Arguments as :func:`simulate_coverage`.
+
+    Returns
+    -------
+    CoverageHistory, with modes LAWNMOWER (then STOPPED once e = 0).
+    """
+
+    def build(motion, domain, sensor, config):
+        return LAWNMOWERS[motion.kind](motion, domain, sensor, config)
+
+    return _simulate(
+        build, domain, sensor, config, initial_positions,
+        snapshot_interval=snapshot_interval, progress=progress, workspace=workspace,
+    )  # fmt: skip
+
+
+def _simulate(
+    make_controller, domain, sensor, config, initial_positions, *, snapshot_interval,
+    progress, workspace,
+):  # fmt: skip
     """run_fleet with the motion of ``domain`` and ``make_controller(motion, domain, sensor,
     config)``; other arguments as in :func:`simulate_coverage`."""
     motion = make_motion(domain, config, initial_positions, workspace)

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import finite_vector
-from .collision import min_separation, pairwise_distances, safe_step
-from .errors import DyncovInputError
+from dyncov._validate import finite_vector
+from dyncov.collision import min_separation, pairwise_distances, safe_step
+from dyncov.errors import DyncovInputError
 
 
 def check_line_positions(initial_positions, config):
@@ -38,6 +38,7 @@ class LineMotion:
     """The paper's kinematics: q_i on a segment of the line, |u_i| <= u_max."""
 
     n_coordinates = 1
+    kind = "line"
 
     def __init__(self, config, initial_positions):
         self.config = config
@@ -107,6 +108,7 @@ class PlaneMotion:
     """Planar kinematics: q_i in R^2, ||u_i|| <= u_max, headings from velocities, d_min kept."""
 
     n_coordinates = 2
+    kind = "plane"
 
     def __init__(self, config, initial_positions, domain, workspace):
         self.config = config
@@ -178,3 +180,21 @@ class PlaneMotion:
         moving = np.hypot(applied[:, 0], applied[:, 1]) > 0
         self.heading[moving] = np.arctan2(applied[moving, 1], applied[moving, 0])
         return stepped, applied
+
+
+def saturate(control, max_speed):
+    """Limit each command to |u_i| <= max_speed (m/s); None leaves it unsaturated.
+
+    On a line (shape (n_vehicles,)) each command is clipped; on the plane (shape
+    (n_vehicles, 2)) a command faster than max_speed is scaled down along its own direction.
+    Either way u_i keeps its direction, so the descent argument of the nominal law holds
+    (u_i . g_i keeps its sign).
+    """
+    control = np.asarray(control, dtype=np.float64)
+    if max_speed is None:
+        return control
+    if control.ndim == 1:
+        return np.clip(control, -max_speed, max_speed)
+    speed = np.hypot(control[:, 0], control[:, 1])
+    scale = np.where(speed > max_speed, max_speed / np.maximum(speed, 1e-300), 1.0)
+    return control * scale[:, None]

@@ -14,7 +14,7 @@ credited as at its actual position to second order in the grid step).
 
 import numpy as np
 
-from .dose import line_grid, rate_table
+from dyncov.dose.line import line_grid, rate_table
 
 SPACING = 0.01
 """m, the grid of the dwell record."""

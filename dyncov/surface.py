@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .domain import trapezoid_weights
-from .errors import DyncovInputError
+from dyncov.domain import trapezoid_weights
+from dyncov.errors import DyncovInputError
 
 
 def _axis(name, values):

@@ -5,32 +5,32 @@ Kernels are compiled by Numba on first use and cached on disk.
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .acquisition import Acquisition
-from .array import LineArray, beam_pattern, beam_pattern_derivative
-from .beamforming import delay_and_sum
-from .detection import Triplets, detect, envelope, envelope_peaks
-from .echoes import synthesize_echoes
-from .errors import ScenarioError, SonarsimInputError
-from .gpu import gpu_status
-from .imaging import Ping, PingConfig, ping
-from .mission import MissionResult, run_mission
-from .profile import Profile, grid_profile
-from .pulse import ToneBurst
-from .scenario import Scenario, load_scenario, parse_scenario
-from .seabed import seabed_scatterers
-from .sensor import BeamPatternSensor
+from sonarsim.acoustics.acquisition import Acquisition
+from sonarsim.acoustics.array import LineArray, beam_pattern, beam_pattern_derivative
+from sonarsim.acoustics.beamforming import delay_and_sum
+from sonarsim.acoustics.detection import Triplets, detect, envelope, envelope_peaks
+from sonarsim.acoustics.echoes import synthesize_echoes
+from sonarsim.acoustics.gpu import gpu_status
+from sonarsim.acoustics.pulse import ToneBurst
+from sonarsim.coverage.beam_pattern import BeamPatternSensor
+from sonarsim.errors import ScenarioError, SonarsimInputError
+from sonarsim.missions.line import MissionResult, run_mission
+from sonarsim.ping.chain import Ping, PingConfig, ping
+from sonarsim.products.profile import Profile, grid_profile
+from sonarsim.scenario.line import Scenario
+from sonarsim.scenario.load import load_scenario, parse_scenario
+from sonarsim.seabed.scatterers import seabed_scatterers
 
 _LAZY = {
-    "RunFileError": "storage",
-    "open_run": "storage",
-    "read_run": "storage",
-    "write_run": "storage",
-    "read_index": "sweep_index",
-    "open_sweep": "sweep_index",
-    "run_sweep": "sweep",
-    "load_any_scenario": "scenario_planar",
-    "PlanarScenario": "scenario_planar",
-    "run_planar_survey": "planar_mission",
+    "RunFileError": "sonarsim.io.line",
+    "open_run": "sonarsim.io.line",
+    "read_run": "sonarsim.io.line",
+    "write_run": "sonarsim.io.line",
+    "read_index": "sonarsim.io.sweep_index",
+    "open_sweep": "sonarsim.io.sweep_index",
+    "run_sweep": "sonarsim.sweep",
+    "PlanarScenario": "sonarsim.scenario.plane",
+    "run_planar_survey": "sonarsim.missions.plane",
 }
 
 
@@ -40,7 +40,7 @@ def __getattr__(name):
     if name in _LAZY:
         from importlib import import_module
 
-        return getattr(import_module(f".{_LAZY[name]}", __name__), name)
+        return getattr(import_module(_LAZY[name]), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -75,7 +75,6 @@ __all__ = [
     "beam_pattern",
     "beam_pattern_derivative",
     "load_scenario",
-    "load_any_scenario",
     "PlanarScenario",
     "run_planar_survey",
     "open_run",

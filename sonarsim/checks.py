@@ -10,7 +10,7 @@ import numbers
 
 import numpy as np
 
-from .errors import SonarsimInputError
+from sonarsim.errors import SonarsimInputError
 
 
 def is_real(value):

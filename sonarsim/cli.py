@@ -8,11 +8,11 @@ from pathlib import Path
 import numpy as np
 
 from dyncov.errors import InputError
-
-from .errors import SonarsimInputError
-from .mission import STRATEGIES, run_mission
-from .scenario import PAPER_SCENARIO, with_shipped_front_law
-from .scenario_planar import PlanarScenario, load_any_scenario
+from sonarsim.errors import SonarsimInputError
+from sonarsim.missions.line import STRATEGIES, run_mission
+from sonarsim.scenario.load import load_scenario
+from sonarsim.scenario.plane import PlanarScenario
+from sonarsim.scenario.shipped import PAPER_SCENARIO, with_shipped_front_law
 
 RUN_FILE = "mission.h5"
 PLANAR_RUN_FILE = "run.h5"
@@ -31,7 +31,7 @@ def _seed(text):
 
 
 def _parser():
-    from . import __version__
+    from sonarsim._version import __version__
 
     parser = argparse.ArgumentParser(
         prog="sonarsim", description="Sonar imaging and coverage missions of AUV fleets."
@@ -130,9 +130,9 @@ def _bench(args):
 
 
 def _keys(args):
-    from .scenario_planar_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
-    from .scenario_schema import reference_markdown, reference_text
-    from .scenario_tables import TABLE_DOCS, TABLES
+    from sonarsim.scenario.line_tables import TABLE_DOCS, TABLES
+    from sonarsim.scenario.plane_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
+    from sonarsim.scenario.schema import reference_markdown, reference_text
 
     if args.markdown:
         print(reference_markdown(TABLES, TABLE_DOCS, PLANAR_TABLES, PLANAR_TABLE_DOCS))
@@ -142,7 +142,7 @@ def _keys(args):
 
 
 def _sweep(args):
-    from .sweep import read_index, run_sweep
+    from sonarsim.sweep import read_index, run_sweep
 
     if args.workers is not None and args.workers < 1:
         raise SonarsimInputError(f"--workers = {args.workers}: must be >= 1")
@@ -188,7 +188,7 @@ def _remove_if_empty(made):
 
 
 def _run(args):
-    scenario = load_any_scenario(args.scenario)
+    scenario = load_scenario(args.scenario)
     planar = isinstance(scenario, PlanarScenario)
     folder, made = _prepare_output(
         args.out, args.overwrite, PLANAR_RUN_FILE if planar else RUN_FILE
@@ -201,7 +201,7 @@ def _run(args):
 
 
 def _run_planar_into(args, scenario, folder):
-    from .planar_mission import run_planar_survey
+    from sonarsim.missions.plane import run_planar_survey
 
     strategy = "lanes" if args.strategy == "controller" else "lawnmower"
     survey = run_planar_survey(
@@ -259,8 +259,8 @@ def _run_into(args, scenario, folder):
             bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
 
         result = run_mission(scenario, seed=args.seed, strategy=args.strategy, progress=progress)
-    from .plotting import write_mission_figures
-    from .storage import write_run
+    from sonarsim.io.line import write_run
+    from sonarsim.plots.line import write_mission_figures
 
     run_path = write_run(folder / RUN_FILE, result, overwrite=args.overwrite)
     figures = write_mission_figures(folder, result)
@@ -271,7 +271,7 @@ def _run_into(args, scenario, folder):
         and not scenario.imaging.enabled
     ):
         # the main command's comparison: the same scenario and seed under the front law
-        from .plotting import plot_error_comparison
+        from sonarsim.plots.line import plot_error_comparison
 
         front = with_shipped_front_law(scenario)
         comparison = run_mission(front, seed=args.seed)

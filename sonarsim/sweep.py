@@ -33,10 +33,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SonarsimInputError
-from .mission import STRATEGIES
-from .scenario import PAPER_SCENARIO, TABLES, ScenarioError, load_scenario, parse_scenario
-from .sweep_index import open_sweep, read_index, write_index
+from sonarsim.errors import ScenarioError, SonarsimInputError
+from sonarsim.io.sweep_index import open_sweep, read_index, write_index
+from sonarsim.missions.line import STRATEGIES
+from sonarsim.scenario.line import Scenario, parse_line_scenario
+from sonarsim.scenario.line_tables import TABLES
+from sonarsim.scenario.load import load_scenario
+from sonarsim.scenario.shipped import shipped_scenario_path
 
 SPEC_KEYS = ("name", "base", "seeds", "strategy", "grid", "set")
 __all__ = ["open_sweep", "read_index", "run_sweep", "load_sweep_spec", "SweepSpecError"]
@@ -75,10 +78,13 @@ class SweepSpec:
 
 
 def _base_scenario(base, spec_dir):
-    shipped = PAPER_SCENARIO.parent / f"{base}.toml"
-    if "/" not in base and not base.endswith(".toml") and shipped.is_file():
-        return load_scenario(shipped)
-    return load_scenario(spec_dir / base)
+    scenario = load_scenario(shipped_scenario_path(base) or spec_dir / base)
+    if not isinstance(scenario, Scenario):
+        raise ScenarioError(
+            f'base = {base!r} is a planar survey (seabed.kind = "surface"): sweeps take line '
+            "scenarios only so far"
+        )
+    return scenario
 
 
 def _scenario_keys():
@@ -175,11 +181,11 @@ def run_one(scenario_toml, seed, strategy, path):
     uses one Numba thread: the parallelism is across Dask workers."""
     import numba
 
-    from .mission import run_mission
-    from .storage import write_run
+    from sonarsim.io.line import write_run
+    from sonarsim.missions.line import run_mission
 
     numba.set_num_threads(1)
-    result = run_mission(parse_scenario(scenario_toml), seed=seed, strategy=strategy)
+    result = run_mission(parse_line_scenario(scenario_toml), seed=seed, strategy=strategy)
     write_run(path, result)
     return _summary(result)
 
@@ -208,11 +214,11 @@ def verify_run(path, run):
     ------
     RunFileError
     """
-    from .storage import RunFileError, read_run
+    from sonarsim.io.line import RunFileError, read_run
 
     result = read_run(path)
     if (
-        result.scenario.to_toml() != parse_scenario(run.scenario_toml).to_toml()
+        result.scenario.to_toml() != parse_line_scenario(run.scenario_toml).to_toml()
         or result.seed != run.seed
         or result.strategy != run.strategy
     ):
@@ -248,7 +254,7 @@ def run_sweep(spec_path, out, *, scheduler=None, n_workers=None, progress=True):
     """
     spec = load_sweep_spec(spec_path)
     folder = _prepare_folder(out)
-    from .storage import RunFileError
+    from sonarsim.io.line import RunFileError
 
     summaries = {}
     pending = []

@@ -6,7 +6,7 @@ import pytest
 
 import sonarsim
 from sonarsim import LineArray, SonarsimInputError
-from sonarsim.baseband import delay_and_sum_iq, demodulate
+from sonarsim.acoustics.baseband import delay_and_sum_iq, demodulate
 
 
 @pytest.fixture
@@ -76,7 +76,7 @@ def test_a_ping_knows_its_medium():
 
 
 def test_an_acquisition_carries_the_medium_and_the_pulse(signals):
-    from sonarsim.acquisition import Acquisition
+    from sonarsim.acoustics.acquisition import Acquisition
 
     c, r = 1480.0, 9.0
     acquisition = Acquisition(
@@ -116,7 +116,7 @@ def test_an_acquisition_carries_the_medium_and_the_pulse(signals):
 
 
 def test_a_ping_takes_an_acquisition_that_agrees_with_its_config():
-    from sonarsim.acquisition import Acquisition
+    from sonarsim.acoustics.acquisition import Acquisition
 
     c = 1530.0
     config = sonarsim.PingConfig(mode="signal", noise_level=0.0, angles_deg=(-5, 5, 5))
@@ -146,21 +146,19 @@ def test_delay_and_sum_writes_into_a_given_buffer_and_refuses_a_wrong_one(signal
             sonarsim.delay_and_sum(signals, sample_rate=5e6, array=array, angles=angles, out=bad)
 
 
-def test_workspace_buffers_come_zeroed_and_are_per_thread():
+def test_ping_buffers_come_zeroed_and_are_per_thread():
     import threading
 
-    from sonarsim import workspace
+    from sonarsim.ping import buffers
 
-    first = workspace.zeroed("test buffer", (4, 50))
+    first = buffers.zeroed("test buffer", (4, 50))
     first[:] = np.random.default_rng(3).normal(size=first.shape)
-    again = workspace.zeroed("test buffer", (2, 30))  # smaller: the same memory, zeroed
+    again = buffers.zeroed("test buffer", (2, 30))  # smaller: the same memory, zeroed
     assert np.shares_memory(first, again) and not np.any(again) and again.shape == (2, 30)
     other = {}
-    thread = threading.Thread(
-        target=lambda: other.update(b=workspace.zeroed("test buffer", (2, 30)))
-    )
+    thread = threading.Thread(target=lambda: other.update(b=buffers.zeroed("test buffer", (2, 30))))
     thread.start()
     thread.join()
     assert not np.shares_memory(other["b"], again)
-    bigger = workspace.zeroed("test buffer", (10, 50))
+    bigger = buffers.zeroed("test buffer", (10, 50))
     assert bigger.shape == (10, 50) and not np.any(bigger)

@@ -8,9 +8,9 @@ import pytest
 
 import sonarsim
 from sonarsim import testing as reference
-from sonarsim.baseband import delay_and_sum_iq, demodulate, lowpass_taps
-from sonarsim.beamforming import plane_wave_delays
-from sonarsim.echoes import synthesize_echoes
+from sonarsim.acoustics.baseband import delay_and_sum_iq, demodulate, lowpass_taps
+from sonarsim.acoustics.beamforming import plane_wave_delays
+from sonarsim.acoustics.echoes import synthesize_echoes
 
 
 @pytest.mark.kernel
@@ -218,7 +218,7 @@ def test_iq_path_gives_the_rf_triplets(rng):
 
 
 def test_iq_ping_mode_matches_signal_mode_on_a_slope(right_slope):
-    from sonarsim.imaging import PingConfig, ping
+    from sonarsim.ping.chain import PingConfig, ping
 
     ranges = {}
     for mode in ("signal", "iq"):
@@ -240,8 +240,8 @@ def test_iq_ping_mode_matches_signal_mode_on_a_slope(right_slope):
 def test_baseband_synthesis_of_one_scatterer_is_the_closed_form(rng):
     """e~(t) = a C e^{-i omega tau} g(t - tau) for one scatterer, on every element: the delay,
     the 1 / (r_tx r_rx) spreading, the absorption and the carrier phase, written here."""
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import synthesize_echoes_baseband
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition(absorption_db_per_m=0.2)
     c, f0 = acquisition.sound_speed, acquisition.pulse.frequency
@@ -270,8 +270,8 @@ def test_baseband_synthesis_is_rf_synthesis_demodulated(rng):
     """On a patch of seabed: direct baseband synthesis = RF synthesis followed by the reference
     demodulator, within the demodulator's own error (its FIR passes the pulse's band with
     ripple; checked against the demodulated RF on the same samples)."""
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import synthesize_echoes_baseband
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition()
     x, z, refl = sonarsim.seabed_scatterers((-0.6, 0.6), lambda x: 0.4 * x, spacing=3e-3, rng=rng)
@@ -296,8 +296,8 @@ def test_baseband_synthesis_is_rf_synthesis_demodulated(rng):
 
 
 def test_baseband_synthesis_noise_has_the_rf_in_band_density(rng):
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import echo_rms, synthesize_echoes_baseband
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import echo_rms, synthesize_echoes_baseband
 
     x, z, refl = sonarsim.seabed_scatterers((-0.5, 0.5), lambda x: 0 * x, spacing=3e-3, rng=rng)
     common = dict(vehicle_x=0.0, vehicle_z=10.0, acquisition=Acquisition(), sample_rate=5e5,

@@ -144,7 +144,7 @@ def test_sensors_refuse_mismatched_arguments_before_the_kernel_reads_them(rng):
     """3 z values for 5 points, or an output of the wrong shape, is a clear error for every
     SensorModel (the kernel would otherwise read or write past the arrays: under
     NUMBA_BOUNDSCHECK=1 this test also proves no kernel was reached)."""
-    from sonarsim.imaging_sensor import ImagingSensor
+    from sonarsim.coverage.imaging import ImagingSensor
 
     vehicle_x = rng.uniform(-5, 5, 2)
     point_x = np.sort(rng.uniform(-10, 10, 5))

@@ -7,8 +7,8 @@ import numpy as np
 
 import sonarsim
 from sonarsim import LineArray
-from sonarsim.imaging_sensor import ImagingSensor
-from sonarsim.profile import depth_uncertainty, grid_profile
+from sonarsim.coverage.imaging import ImagingSensor
+from sonarsim.products.profile import depth_uncertainty, grid_profile
 
 
 def test_depth_uncertainty_from_spread_gaps_and_floor():

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 import sonarsim
-from dyncov import Mode, coverage_time_lower_bound
-from dyncov.dose import dwell_time_limit
+from dyncov import Mode
+from dyncov.dose import coverage_time_lower_bound
+from dyncov.dose.line import dwell_time_limit
 from sonarsim.cli import main
 
 WAVELENGTH = 1500.0 / 500e3
@@ -212,9 +213,9 @@ def test_nominal_law_magnitude_matches_an_independent_quadrature():
 
 
 def test_pass_dose_table_matches_an_independent_quadrature():
-    """B(a..b; x) of dyncov.dose (the dose a pass at the pace gives x between positions a and b)
-    against BP^2 / v_p integrated here on a fine grid of its own."""
-    from dyncov.dose import PassDose, one_pass_speed
+    """B(a..b; x) of dyncov.dose.line (the dose a pass at the pace gives x between positions a
+    and b) against BP^2 / v_p integrated here on a fine grid of its own."""
+    from dyncov.dose.line import PassDose, one_pass_speed
 
     scenario = sonarsim.load_scenario()
     domain, sensor = scenario.domain(), scenario.coverage_sensor()
@@ -241,7 +242,7 @@ def test_main_lobes_span_the_first_nulls_of_the_geometry():
     """PassDose.main_lobes ends each position's main lobe at its far first null: on the
     V's right flank (z_b = 2.5 x, line at 30 m) the point seen at the first null,
     (x - q) = tan(beta_null) (30 - 2.5 x), sin(beta_null) = lambda / (Ns d)."""
-    from dyncov.dose import PassDose
+    from dyncov.dose.line import PassDose
 
     scenario = sonarsim.load_scenario()
     domain, sensor = scenario.domain(), scenario.coverage_sensor()
@@ -269,7 +270,7 @@ def test_front_law_is_near_the_dwell_time_limit(n_vehicles, seed):
 
 
 def test_separation_is_measured_among_the_vehicles_still_running():
-    from sonarsim.mission import minimum_separation
+    from sonarsim.missions.line import minimum_separation
 
     rng = np.random.default_rng(3)
     steps = 2000

@@ -3,19 +3,10 @@
 import numpy as np
 import pytest
 
-from dyncov import (
-    ControllerConfig,
-    Domain,
-    DyncovInputError,
-    Mode,
-    Supervisor,
-    normalised_error,
-    penalty,
-    penalty_derivative,
-    perturbation_control,
-    saturate,
-    trapezoid_weights,
-)
+from dyncov import ControllerConfig, Domain, DyncovInputError, Mode, trapezoid_weights
+from dyncov.laws import Supervisor, perturbation_control
+from dyncov.motion import saturate
+from dyncov.testing import normalised_error, penalty, penalty_derivative
 
 
 def test_trapezoid_weights_integrate_linear_functions_exactly(rng):

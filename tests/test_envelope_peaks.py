@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sonarsim import testing as reference
-from sonarsim.detection import envelope, envelope_filter, envelope_peaks
+from sonarsim.acoustics.detection import envelope, envelope_filter, envelope_peaks
 from sonarsim.errors import SonarsimInputError
 
 pytestmark = pytest.mark.kernel
@@ -88,7 +88,7 @@ def test_analytic_signal_of_gated_bursts_in_a_prime_length_window(rng):
     """Gaussian tone bursts g(t) cos(w t + p) in a window of prime length (20,011 samples),
     zero outside a gate: b + i H b is g(t) e^{i (w t + p)} (the closed form, exact to
     e^{-(w sigma)^2 / 2} ~ 1e-29 here), and zero outside the transformed span."""
-    from sonarsim.detection import ANALYTIC_MARGIN, analytic_signal
+    from sonarsim.acoustics.detection import ANALYTIC_MARGIN, analytic_signal
 
     fs, f0, sigma, n = 5e6, 500e3, 3.7e-6, 20_011
     t = np.arange(n) / fs
@@ -111,7 +111,7 @@ def test_a_beam_of_noise_alone_has_no_echo_and_an_echo_above_it_has(rng):
     """Complex Gaussian noise: its envelope is Rayleigh, median s sqrt(2 ln 2), largest of N
     samples near s sqrt(2 ln N) (closed forms written here). No beam of noise alone passes the
     6 dB margin; an echo 3 times the largest noise sample does, gated or not."""
-    from sonarsim.detection import echo_above_noise
+    from sonarsim.acoustics.detection import echo_above_noise
 
     n, beams, s = 20_000, 40, rng.uniform(0.5, 2.0)
     noise = np.abs(rng.normal(0, s, (beams, n)) + 1j * rng.normal(0, s, (beams, n)))

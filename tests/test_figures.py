@@ -8,9 +8,14 @@ import pytest
 
 import sonarsim
 from sonarsim import ScenarioError, parse_scenario
-from sonarsim.plotting import draw_controls, draw_deployment, draw_positions, write_mission_figures
-from sonarsim.plotting_style import FAMILY_ABOVE, figure_and_axes, vehicle_colours
-from sonarsim.scenario_tables import MAX_VEHICLES
+from sonarsim.plots.line import (
+    draw_controls,
+    draw_deployment,
+    draw_positions,
+    write_mission_figures,
+)
+from sonarsim.plots.style import FAMILY_ABOVE, figure_and_axes, vehicle_colours
+from sonarsim.scenario.line_tables import MAX_VEHICLES
 
 
 def short_paper(n_vehicles, **control):

@@ -1,4 +1,4 @@
-"""dyncov.front_plan: the cut's time density, a lone sweep of the front law's speed rule.
+"""dyncov.laws.front_plan: the cut's time density, a lone sweep of the front law's speed rule.
 
 Checked from outside the kernel: the dose a pass at the returned speeds delivers, summed from
 the raw rate table S(q, x) (not the paced tables the kernel reads), covers every point's need;
@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import sonarsim
-from dyncov.dose import PassDose, one_pass_speed
-from dyncov.front import LEAD_SPAN, NEGLIGIBLE, PACE_ITERATIONS, SCALE_CAP
-from dyncov.front_plan import sweep_time_density
+from dyncov.dose.line import PassDose, one_pass_speed
+from dyncov.laws.front import LEAD_SPAN, NEGLIGIBLE, PACE_ITERATIONS, SCALE_CAP
+from dyncov.laws.front_plan import sweep_time_density
 
 MAX_SPEED = 2.0
 

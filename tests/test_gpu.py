@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 SIMULATED = """
 import numpy as np, sys
-from sonarsim.beamforming import delay_and_sum
+from sonarsim.acoustics.beamforming import delay_and_sum
 seed = int(sys.argv[1])
 rng = np.random.default_rng(seed)
 signals = rng.normal(size=(6, 150))

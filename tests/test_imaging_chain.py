@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.detection import detect, envelope_filter
-from sonarsim.imaging import PingConfig, analytic_halves, half_beams, ping
-from sonarsim.profile import grid_profile
-from sonarsim.range_image import ImageGrid, Mosaic, scan_convert, to_png
-from sonarsim.seabed import seabed_scatterers
+from sonarsim.acoustics.detection import detect, envelope_filter
+from sonarsim.ping.chain import PingConfig, analytic_halves, half_beams, ping
+from sonarsim.products.profile import grid_profile
+from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert, to_png
+from sonarsim.seabed.scatterers import seabed_scatterers
 
 ARRAY = sonarsim.LineArray()
 
@@ -335,7 +335,7 @@ max_range = 18.0
     np.testing.assert_array_equal(back.imaging.mosaic, imaging.mosaic)
     np.testing.assert_array_equal(back.imaging.sounding_z, imaging.sounding_z)
     assert back.imaging.profile_rmse == imaging.profile_rmse
-    from sonarsim.plotting import write_mission_figures
+    from sonarsim.plots.line import write_mission_figures
 
     names = {p.name for p in write_mission_figures(tmp_path, result)}
     assert {"fig8_profile.png", "mosaic.png"} <= names

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.imaging import PingConfig, half_beams
-from sonarsim.seabed import seabed_scatterers
+from sonarsim.ping.chain import PingConfig, half_beams
+from sonarsim.seabed.scatterers import seabed_scatterers
 
 ARRAY = sonarsim.LineArray()
 VEHICLE_Z = 10.0
@@ -248,7 +248,7 @@ def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
 def test_mosaic_of_a_constant_envelope_is_that_constant_up_to_the_fan_border(rng):
     """The border band of a fan is weighted once: a constant envelope c gives a mosaic equal to
     c wherever any ping reached, not c x weight (the border was weighted twice before)."""
-    from sonarsim.range_image import ImageGrid, Mosaic, scan_convert
+    from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert
 
     level = rng.uniform(0.5, 2.0)
     angles = np.radians(np.arange(-30.0, 30.5, 2.0))
@@ -283,7 +283,7 @@ def test_one_pass_over_the_v_profiles_its_apex_within_5_cm(rng):
         x, z = sonarsim.ping(scatterers, q, 30.0, config=config, array=ARRAY, rng=rng).soundings()
         xs.append(x)
         zs.append(z)
-    from sonarsim.profile import grid_profile
+    from sonarsim.products.profile import grid_profile
 
     profile = grid_profile(np.concatenate(xs), np.concatenate(zs), edges=np.linspace(-10, 10, 81))
     assert profile.rmse(lambda x: 2.5 * np.abs(x)) <= 0.05
@@ -296,8 +296,8 @@ def test_phase_zero_crossing_kernel_matches_its_twin(rng):
     """The kernel walks out from each peak; the twin computes the phase over every sample:
     the same indices and residuals, on a real noisy ping and on random records."""
     from sonarsim import testing as reference
-    from sonarsim.detection_timing import zero_crossing_indices
-    from sonarsim.imaging import analytic_halves
+    from sonarsim.acoustics.detection_timing import zero_crossing_indices
+    from sonarsim.ping.chain import analytic_halves
 
     scatterers = sonarsim.seabed_scatterers(
         (-4.0, 4.0), lambda x: 2.5 * np.abs(x), spacing=0.005, rng=rng

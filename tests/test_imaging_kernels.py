@@ -7,10 +7,10 @@ import pytest
 
 import sonarsim
 from sonarsim import testing as reference
-from sonarsim.beamforming import delay_and_sum, plane_wave_delays
-from sonarsim.detection import envelope
-from sonarsim.echoes import synthesize_echoes
-from sonarsim.pulse import ToneBurst
+from sonarsim.acoustics.beamforming import delay_and_sum, plane_wave_delays
+from sonarsim.acoustics.detection import envelope
+from sonarsim.acoustics.echoes import synthesize_echoes
+from sonarsim.acoustics.pulse import ToneBurst
 
 pytestmark = pytest.mark.kernel
 
@@ -238,7 +238,7 @@ def test_delay_and_sum_rejects_bad_input(kwargs, fragment):
 
 @pytest.mark.parametrize("mode", ["beam", "baseband"])
 def test_eq2_beam_kernels_match_direct_evaluation(rng, mode):
-    from sonarsim.imaging import PingConfig, half_beams
+    from sonarsim.ping.chain import PingConfig, half_beams
 
     array = sonarsim.LineArray()
     n_scatterers = 30
@@ -312,9 +312,9 @@ def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypa
     """The host picks the element groups of the polyphase kernels (8/4 RF, 4/2 baseband, by
     its vector registers); a run on another CPU uses the other layout. A noisy ping's
     envelopes and triplets must agree within 1e-12 relative either way."""
-    import sonarsim.baseband as baseband_module
-    import sonarsim.beamforming as beamforming_module
-    from sonarsim.seabed import seabed_scatterers
+    import sonarsim.acoustics.baseband as baseband_module
+    import sonarsim.acoustics.beamforming as beamforming_module
+    from sonarsim.seabed.scatterers import seabed_scatterers
 
     scatterers = seabed_scatterers((-2.0, 2.0), lambda x: 0.4 * x + 1.0, spacing=1.5e-3, rng=rng)
     config = sonarsim.PingConfig(
@@ -336,8 +336,8 @@ def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypa
 
 
 def test_baseband_synthesis_matches_its_twin(rng):
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import synthesize_echoes_baseband
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
     acquisition = Acquisition(
@@ -438,8 +438,8 @@ def test_vector_array_factor_is_eq3_sin_ratio_with_its_limits(rng):
 
 def test_echo_synthesis_refuses_absorption_outside_its_exact_range():
     """RF and baseband: both kernels take the receive leg's absorption in pulse_start."""
-    from sonarsim.acquisition import Acquisition
-    from sonarsim.echoes import synthesize_echoes_baseband
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition(
         array=sonarsim.LineArray(n_elements=400, spacing=0.01), absorption_db_per_m=5.0

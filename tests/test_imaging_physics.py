@@ -6,13 +6,13 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.absorption import francois_garrison
-from sonarsim.acquisition import Acquisition
-from sonarsim.beamforming import delay_and_sum
-from sonarsim.detection import detect, envelope
-from sonarsim.echoes import echo_rms, synthesize_echoes
-from sonarsim.pulse import ToneBurst
-from sonarsim.seabed import seabed_scatterers
+from sonarsim.acoustics.absorption import francois_garrison
+from sonarsim.acoustics.acquisition import Acquisition
+from sonarsim.acoustics.beamforming import delay_and_sum
+from sonarsim.acoustics.detection import detect, envelope
+from sonarsim.acoustics.echoes import echo_rms, synthesize_echoes
+from sonarsim.acoustics.pulse import ToneBurst
+from sonarsim.seabed.scatterers import seabed_scatterers
 
 ARRAY = sonarsim.LineArray()
 FS = 5e6

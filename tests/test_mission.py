@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import sonarsim
-from dyncov import Mode, delivery_rate
+from dyncov import Mode
+from dyncov.dose import delivery_rate
 
 pytestmark = pytest.mark.slow
 
@@ -79,7 +80,8 @@ def test_delivered_coverage_is_conserved(paper):
 
 def test_nominal_law_moves_towards_the_uncovered_side(paper):
     """One vehicle over a flat seabed, covered on the left only: u > 0; symmetric: u = 0."""
-    from dyncov import CoverageAccumulator, nominal_control
+    from dyncov import CoverageAccumulator
+    from dyncov.laws import nominal_control
 
     flat = paper.replace(seabed=dataclasses.replace(paper.seabed, shape="flat", elevation=5.0))
     domain = flat.domain()

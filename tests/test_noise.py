@@ -7,8 +7,8 @@ import pytest
 from scipy import stats
 
 import sonarsim
-from sonarsim import noise
-from sonarsim.noise import NOISE_CHUNK, add_gaussian_noise
+from sonarsim.acoustics import noise
+from sonarsim.acoustics.noise import NOISE_CHUNK, add_gaussian_noise
 
 
 def test_real_noise_is_white_gaussian_with_the_given_sigma(rng):

@@ -9,8 +9,8 @@ import pytest
 
 import sonarsim
 from dyncov.errors import InputError
-from sonarsim.planar_sensor import MillsCrossSensor, headings_from_track
-from sonarsim.seabed_surface import analytic_surface, strip
+from sonarsim.coverage.mills_cross import MillsCrossSensor, headings_from_track
+from sonarsim.seabed.surfaces import analytic_surface, strip
 
 NS = 40
 SPACING = 1.5e-3

@@ -12,8 +12,8 @@ import dyncov
 from dyncov.collision import safe_step
 from dyncov.errors import DyncovInputError
 from dyncov.motion import PlaneWorkspace
-from sonarsim.planar_sensor import MillsCrossSensor
-from sonarsim.seabed_surface import analytic_surface, strip
+from sonarsim.coverage.mills_cross import MillsCrossSensor
+from sonarsim.seabed.surfaces import analytic_surface, strip
 
 NS = 40
 SPACING = 1.5e-3

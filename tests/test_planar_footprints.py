@@ -9,12 +9,12 @@ import pytest
 
 import dyncov
 from dyncov.coverage import CoverageAccumulator, Footprints
+from dyncov.dose.plane import planar_dose_bound, planar_dwell_time_limit
 from dyncov.errors import DyncovInputError
 from dyncov.motion import PlaneWorkspace
-from dyncov.plane_bound import planar_dose_bound, planar_dwell_time_limit
+from sonarsim.coverage.mills_cross import MillsCrossSensor
 from sonarsim.errors import SonarsimInputError
-from sonarsim.planar_sensor import MillsCrossSensor
-from sonarsim.seabed_surface import analytic_surface
+from sonarsim.seabed.surfaces import analytic_surface
 
 HEIGHT = 30.0
 NS = 40

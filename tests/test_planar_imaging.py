@@ -10,20 +10,20 @@ import pytest
 import rasterio
 import xarray as xr
 
-from sonarsim.array import LineArray
+from sonarsim.acoustics.array import LineArray
 from sonarsim.errors import SonarsimInputError
-from sonarsim.geodata import Georeference, read_bathymetry, write_geotiff
-from sonarsim.imaging import PingConfig
-from sonarsim.planar_imaging import (
+from sonarsim.io.plane import PlanarRunFileError, read_planar_run
+from sonarsim.ping.chain import PingConfig
+from sonarsim.ping.strip import (
     PlanarPing,
     elevation_on,
     gate_for,
     planar_ping,
     strip_scatterers,
 )
-from sonarsim.seabed_surface import analytic_surface
-from sonarsim.storage_planar import PlanarRunFileError, read_planar_run
-from sonarsim.swath_products import SwathMosaic, grid_soundings
+from sonarsim.products.swath import SwathMosaic, grid_soundings
+from sonarsim.seabed.bathymetry import Georeference, read_bathymetry, write_geotiff
+from sonarsim.seabed.surfaces import analytic_surface
 
 HEIGHT = 30.0
 
@@ -187,7 +187,7 @@ def test_a_small_survey_end_to_end(tmp_path):
     """The lane law on a small seamount, imaged: covered on the full model, soundings in
     nearly every depth cell, the gridded depth within 0.2 m RMS of the surface, and the run
     file, GeoTIFF and figures written and readable."""
-    from sonarsim.planar_mission import run_planar_survey
+    from sonarsim.missions.plane import run_planar_survey
 
     axis = np.arange(-6.0, 6.0 + 1e-9, 0.25)
     surface = analytic_surface("seamount", axis, axis, elevation=5.0, height=3.0, width=2.0)

@@ -1,5 +1,5 @@
-"""The plane's efficient law (dyncov.lanes), its planned baseline and its bound (the planar
-LP of dyncov.plane_bound): against quadratures written here, against each other, and against
+"""The plane's efficient law (dyncov.laws.lanes), its planned baseline and its bound (the planar
+LP of dyncov.dose.plane): against quadratures written here, against each other, and against
 the coverage recomputed from the recorded tracks."""
 
 import math
@@ -8,13 +8,12 @@ import numpy as np
 import pytest
 
 import dyncov
+from dyncov.dose.lanes import LaneDose
+from dyncov.dose.plane import planar_dwell_time_limit
 from dyncov.errors import DyncovInputError
-from dyncov.lane_dose import LaneDose
-from dyncov.lanes import simulate_planar_lawnmower
 from dyncov.motion import PlaneWorkspace
-from dyncov.plane_bound import planar_dwell_time_limit
-from sonarsim.planar_sensor import MillsCrossSensor
-from sonarsim.seabed_surface import analytic_surface
+from sonarsim.coverage.mills_cross import MillsCrossSensor
+from sonarsim.seabed.surfaces import analytic_surface
 
 NS = 40
 SPACING = 1.5e-3
@@ -81,7 +80,7 @@ def small_survey():
     initial = np.array([[-3.5, -3.0], [3.0, 2.5]])
     workspace = PlaneWorkspace(margin=2.0)
     lanes = dyncov.simulate_coverage(surface, sensor, config, initial, workspace=workspace)
-    mower = simulate_planar_lawnmower(surface, sensor, config, initial, workspace=workspace)
+    mower = dyncov.simulate_lawnmower(surface, sensor, config, initial, workspace=workspace)
     limit = planar_dwell_time_limit(
         surface,
         sensor,
@@ -150,7 +149,7 @@ def test_the_planar_figure_says_what_the_run_did(small_survey, tmp_path):
     from matplotlib.image import imread
 
     from sonarsim.errors import SonarsimInputError
-    from sonarsim.plotting_planar import plot_planar_mission
+    from sonarsim.plots.plane import plot_planar_mission
 
     surface, sensor, config, lanes, _, _ = small_survey
     dose = sensor.track_coverage(

@@ -12,10 +12,9 @@ from affine import Affine
 
 from sonarsim.cli import main
 from sonarsim.errors import ScenarioError
-from sonarsim.scenario import parse_scenario
-from sonarsim.scenario_planar import PlanarScenario, load_any_scenario
+from sonarsim.scenario import PlanarScenario, load_scenario, parse_line_scenario, parse_scenario
 
-SHIPPED = "sonarsim/scenarios/plane_seamount.toml"
+SHIPPED = "sonarsim/scenario/shipped/plane_seamount.toml"
 
 
 def write(folder, text, name="survey.toml"):
@@ -26,11 +25,11 @@ def write(folder, text, name="survey.toml"):
 
 def planar(folder, seabed="", fleet="", rest=""):
     text = f'name = "t"\n[seabed]\nkind = "surface"\n{seabed}\n[fleet]\n{fleet}\n{rest}\n'
-    return load_any_scenario(write(folder, text))
+    return load_scenario(write(folder, text))
 
 
 def test_the_shipped_seamount_is_its_closed_form():
-    scenario = load_any_scenario(SHIPPED)
+    scenario = load_scenario(SHIPPED)
     assert isinstance(scenario, PlanarScenario)
     surface = scenario.surface
     assert surface.shape == (81, 81)  # 20 m at 0.25 m, both ends included
@@ -96,8 +95,9 @@ def test_tables_the_plane_lacks_and_the_line_loader_refuse_planar_files(tmp_path
         planar(tmp_path, rest="[control]\nnominal_gain = 0.05")
     with pytest.raises(ScenarioError, match=r"simulation.duration = 1000000000.0: 1e\+10 steps"):
         planar(tmp_path, rest="[simulation]\nduration = 1e9")
-    with pytest.raises(ScenarioError, match="load_any_scenario"):
-        parse_scenario('[seabed]\nkind = "surface"')
+    with pytest.raises(ScenarioError, match="a planar survey, where a line scenario is needed"):
+        parse_line_scenario('[seabed]\nkind = "surface"')
+    assert isinstance(parse_scenario('[seabed]\nkind = "surface"'), PlanarScenario)
     # a line scenario with the kind written is the line scenario
     assert parse_scenario('[seabed]\nkind = "line"') == parse_scenario("")
 
@@ -196,9 +196,9 @@ def test_sonarsim_run_lawnmower_on_the_plane_keeps_d_min_and_covers_the_true_sur
 def test_the_sampled_check_holds_the_least_credited_points_and_the_full_values(rng):
     import dyncov
     from dyncov.motion import PlaneWorkspace
-    from sonarsim.planar_check import CHECK_LOWEST, check_coverage
-    from sonarsim.planar_sensor import MillsCrossSensor
-    from sonarsim.seabed_surface import analytic_surface
+    from sonarsim.coverage.check import CHECK_LOWEST, check_coverage
+    from sonarsim.coverage.mills_cross import MillsCrossSensor
+    from sonarsim.seabed.surfaces import analytic_surface
 
     axis = np.arange(-20.0, 20.001, 0.25)  # 25,921 points: more than the sample
     surface = analytic_surface("v", axis, axis, elevation=5.0, slope=0.1)
@@ -253,9 +253,11 @@ def test_the_seabed_kind_is_checked_before_the_keys_it_decides(tmp_path):
     with pytest.raises(
         ScenarioError, match="seabed.kind = 'Surface': must be one of line, surface"
     ):
-        load_any_scenario(path)
-    with pytest.raises(ScenarioError, match="a planar survey, which this loader"):
-        parse_scenario('[seabed]\nkind = "surface"\ncell = 0.5')
+        load_scenario(path)
+    with pytest.raises(ScenarioError, match="a planar survey, where a line scenario is needed"):
+        parse_line_scenario('[seabed]\nkind = "surface"\ncell = 0.5')
+    with pytest.raises(ScenarioError, match="seabed.kind = 'Surface': must be one of"):
+        parse_scenario('[seabed]\nkind = "Surface"\ncell = 0.5')
     one_pixel = tmp_path / "dot.tif"
     write_bathymetry_geotiff(one_pixel, 500_000.0, 4_100_000.0, np.full((1, 1), 20.0))
     with pytest.raises(ScenarioError, match="seabed.file = 'dot.tif': "):

@@ -6,8 +6,8 @@ import re
 import numpy as np
 import pytest
 
+from sonarsim.coverage.mills_cross import MillsCrossSensor
 from sonarsim.errors import SonarsimInputError
-from sonarsim.planar_sensor import MillsCrossSensor
 
 NS = 40
 SPACING = 1.5e-3

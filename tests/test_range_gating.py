@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim.acquisition import Acquisition
+from sonarsim.acoustics.acquisition import Acquisition
 from sonarsim.errors import ScenarioError
-from sonarsim.imaging import PingConfig, ping
-from sonarsim.ping_elements import GATE_MARGIN, echo_gate, element_signals
+from sonarsim.ping.chain import PingConfig, ping
+from sonarsim.ping.elements import GATE_MARGIN, echo_gate, element_signals
 
 ARRAY = sonarsim.LineArray()
 
@@ -88,9 +88,9 @@ def test_scatterers_that_cannot_reach_the_gate_are_dropped_exactly(rng, mode):
     """A 120 m seabed under a vehicle at 30 m with a 10-25 m gate: the scatterers farther than
     the gate (or nearer) are dropped before synthesis, and the beams equal those of the full
     set (noise-free, every mode)."""
-    from sonarsim.imaging import half_beams
-    from sonarsim.ping_inputs import ping_acquisition, reachable_scatterers
-    from sonarsim.ping_modes import MODE_TABLE
+    from sonarsim.ping.chain import half_beams
+    from sonarsim.ping.modes import MODE_TABLE
+    from sonarsim.ping.scene import ping_acquisition, reachable_scatterers
 
     scatterers = sonarsim.seabed_scatterers(
         (-60.0, 60.0), lambda x: 12.0 + 0.05 * x, spacing=0.01, rng=rng

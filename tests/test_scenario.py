@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import sonarsim
 from sonarsim import ScenarioError, load_scenario, parse_scenario
-from sonarsim.scenario import TABLES
+from sonarsim.scenario.line_tables import TABLES
 
 
 def test_paper_scenario_holds_the_papers_numbers(paper):
@@ -195,9 +195,9 @@ def test_fuzzed_text_loads_or_raises_scenario_error(text):
 def test_the_shipped_reference_is_in_sync_with_the_code():
     from pathlib import Path
 
-    from sonarsim.scenario_planar_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
-    from sonarsim.scenario_schema import reference_markdown
-    from sonarsim.scenario_tables import TABLE_DOCS
+    from sonarsim.scenario.line_tables import TABLE_DOCS
+    from sonarsim.scenario.plane_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
+    from sonarsim.scenario.schema import reference_markdown
 
     shipped = Path(__file__).parent.parent / "docs" / "scenario_keys.md"
     expected = reference_markdown(TABLES, TABLE_DOCS, PLANAR_TABLES, PLANAR_TABLE_DOCS) + "\n"

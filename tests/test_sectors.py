@@ -1,11 +1,11 @@
-"""dyncov.sectors: the least-makespan cut and its sweep directions, against brute force."""
+"""dyncov.laws.sectors: the least-makespan cut and its sweep directions, against brute force."""
 
 import itertools
 
 import numpy as np
 import pytest
 
-from dyncov.sectors import partition
+from dyncov.laws.sectors import partition
 
 
 def finishing_times(positions, x, density, is_open, speed, separation, ends, directions):

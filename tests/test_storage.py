@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim import RunFileError, read_run, storage, write_run
+from sonarsim import RunFileError, read_run, write_run
+from sonarsim.io import line as line_run_file
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +45,7 @@ def test_file_has_units_and_dimension_scales(tmp_path, small_result):
         assert handle["coverage_snapshots"].dims[1][0].name == "/x"
         assert handle["scenario"].attrs["control.c_star"] == 6000.0
         assert "c_star = 6000.0" in handle["scenario"].attrs["toml"]
-        # what the numbers depend on beyond scenario and seed (sonarsim.provenance)
+        # what the numbers depend on beyond scenario and seed (sonarsim.io.provenance)
         from sonarsim._kernels.das_polyphase import GROUP
 
         assert f"das_polyphase_group={GROUP};" in handle.attrs["kernel_layout"]
@@ -70,7 +71,7 @@ def test_interrupted_write_leaves_no_file(tmp_path, small_result, monkeypatch):
         handle.create_dataset("time", data=result.time)
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(storage, "_write", broken)
+    monkeypatch.setattr(line_run_file, "_write", broken)
     with pytest.raises(KeyboardInterrupt):
         write_run(path, small_result, overwrite=True)
     assert path.read_bytes() == b"previous run"  # the old file survives

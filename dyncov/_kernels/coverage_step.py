@@ -18,7 +18,7 @@ block order. Results therefore do not depend on the thread count.
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from dyncov._kernels._jit import JIT_OPTIONS
 
 
 @njit(parallel=True, **JIT_OPTIONS)

@@ -14,7 +14,7 @@ footprint keeps its P exactly.
 
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from dyncov._kernels._jit import JIT_OPTIONS
 
 
 @njit(parallel=True, **JIT_OPTIONS)

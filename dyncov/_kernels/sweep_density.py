@@ -1,11 +1,11 @@
 """A lone sweep of the coverage-front speed law over the whole line, simulated on the pass-dose
-grid (dyncov.front_plan has the equations). The recurrence runs from one grid position to the
+grid (dyncov.laws.front_plan has the equations). The recurrence runs from one grid position to the
 next (each position's speed depends on the dose the positions before it gave), so the loop
 over positions is serial; it is O(J M) per direction, about 6 ms for J = M = 2001."""
 
 from numba import njit
 
-from ._jit import JIT_OPTIONS
+from dyncov._kernels._jit import JIT_OPTIONS
 
 
 @njit(**JIT_OPTIONS)
@@ -29,7 +29,7 @@ def sweep_density(
     end; paced_total (M,): the whole pass; pace_speed (J,): v_p, m/s; window_first /
     window_last (J,): the points position j's speed answers for (main lobe and lead, inclusive
     index bounds); is_open (M,) bool; need (M,): the dose each point still needs; direction
-    +1 or -1; max_speed m/s; negligible, scale_cap: see dyncov.front."""
+    +1 or -1; max_speed m/s; negligible, scale_cap: see dyncov.laws.front."""
     n_positions, n_points = paced_ahead.shape
     remaining = need.copy()
     previous = -1

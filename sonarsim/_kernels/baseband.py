@@ -14,8 +14,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS, STREAMING_JIT_OPTIONS
-from .das import lagrange_coefficients
+from sonarsim._kernels._jit import JIT_OPTIONS, STREAMING_JIT_OPTIONS
+from sonarsim._kernels.das import lagrange_coefficients
 
 DEMODULATION_CHUNK = 1024  # output samples accumulated in L1 per pass over the taps
 

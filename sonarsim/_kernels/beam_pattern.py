@@ -11,7 +11,7 @@ import math
 
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from sonarsim._kernels._jit import JIT_OPTIONS
 
 SERIES_BAND = 1e-4
 

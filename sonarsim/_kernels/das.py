@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from sonarsim._kernels._jit import JIT_OPTIONS
 
 
 @njit(**JIT_OPTIONS)

@@ -26,9 +26,9 @@ output at the block's end.
 import numpy as np
 from numba import njit, prange
 
-from ._jit import STREAMING_JIT_OPTIONS as _OPTIONS
-from ._jit import WIDE_VECTOR_REGISTERS
-from .das_polyphase import _fill_bank, _tables, phase_coefficients
+from sonarsim._kernels._jit import STREAMING_JIT_OPTIONS as _OPTIONS
+from sonarsim._kernels._jit import WIDE_VECTOR_REGISTERS
+from sonarsim._kernels.das_polyphase import _fill_bank, _tables, phase_coefficients
 
 # elements per pass over a block's outputs: 4 (16 weights) where numba targets AVX-512's 32
 # vector registers; with AVX2's 16, 2 is 1.45x faster than 4 on the suite's ping (AMD EPYC, Zen 1)

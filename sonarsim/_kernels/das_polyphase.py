@@ -21,9 +21,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import STREAMING_JIT_OPTIONS as _OPTIONS
-from ._jit import WIDE_VECTOR_REGISTERS
-from .das import lagrange_coefficients
+from sonarsim._kernels._jit import STREAMING_JIT_OPTIONS as _OPTIONS
+from sonarsim._kernels._jit import WIDE_VECTOR_REGISTERS
+from sonarsim._kernels.das import lagrange_coefficients
 
 # elements accumulated per pass over a block's outputs: 8 where numba targets AVX-512 (32
 # vector registers; the layout tuned on such a machine); with AVX2's 16 registers the 16

@@ -2,7 +2,7 @@
 
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
+from sonarsim._kernels._jit import JIT_OPTIONS
 
 
 @njit(parallel=True, **JIT_OPTIONS)

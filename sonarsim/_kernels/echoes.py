@@ -20,9 +20,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
-from .beam_pattern import array_factor
-from .vector_math import bounded_exp, carrier_phasor, near_exp
+from sonarsim._kernels._jit import JIT_OPTIONS
+from sonarsim._kernels.beam_pattern import array_factor
+from sonarsim._kernels.vector_math import bounded_exp, carrier_phasor, near_exp
 
 SCATTERER_CHUNK = 256
 """Scatterers per vectorised pass of the element-signal kernels (their per-chunk arrays stay

@@ -11,8 +11,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
-from .echoes import (
+from sonarsim._kernels._jit import JIT_OPTIONS
+from sonarsim._kernels.echoes import (
     SCATTERER_CHUNK,
     chunk_buffers,
     element_pulses,
@@ -20,7 +20,7 @@ from .echoes import (
     transmit_legs,
     window_width,
 )
-from .vector_math import carrier_phasor, vector_array_factor
+from sonarsim._kernels.vector_math import carrier_phasor, vector_array_factor
 
 
 @njit(parallel=True, **JIT_OPTIONS)

@@ -15,8 +15,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import STREAMING_JIT_OPTIONS
-from .baseband import DEMODULATION_CHUNK, _split_phases, filtered_chunk
+from sonarsim._kernels._jit import STREAMING_JIT_OPTIONS
+from sonarsim._kernels.baseband import DEMODULATION_CHUNK, _split_phases, filtered_chunk
 
 
 @njit(**STREAMING_JIT_OPTIONS)

@@ -21,8 +21,8 @@ from typing import NamedTuple
 
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
-from .beam_pattern import array_factor
+from sonarsim._kernels._jit import JIT_OPTIONS
+from sonarsim._kernels.beam_pattern import array_factor
 
 
 class Arrays(NamedTuple):

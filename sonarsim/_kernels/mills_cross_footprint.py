@@ -20,8 +20,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ._jit import JIT_OPTIONS
-from .mills_cross import in_window, pair_rate
+from sonarsim._kernels._jit import JIT_OPTIONS
+from sonarsim._kernels.mills_cross import in_window, pair_rate
 
 FAR = 1e30
 """Half size of a band whose directions reach the horizon (no finite rectangle holds it)."""

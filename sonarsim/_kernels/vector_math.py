@@ -20,8 +20,8 @@ import math
 
 from numba import njit
 
-from ._jit import JIT_OPTIONS
-from .beam_pattern import SERIES_BAND, axis_series
+from sonarsim._kernels._jit import JIT_OPTIONS
+from sonarsim._kernels.beam_pattern import SERIES_BAND, axis_series
 
 EXP_LOWEST = -40.0
 """The least argument bounded_exp is exact for."""

@@ -1,0 +1,261 @@
+"""What a vehicle can deliver: the rate table S(q, x) on a grid of line positions, the dose of
+one pass, and the dwell-time limit of a fleet (a linear programme).
+
+Pass dose. A vehicle moving over the line at speed v(q) gives point x the dose
+integral S(q, x) / v(q) dq. At a constant speed v a whole pass gives D(x) / v with
+D(x) = integral over the line of S(q, x) dq (units of P times m/s), and what is still to come
+when the vehicle is at q, moving in direction s = +-1, is R_s(q, x) / v with
+R_+(q, x) = integral from q to line_end, R_-(q, x) = D(x) - R_+(q, x).
+
+Dwell-time limit. Let tau_j >= 0 be the total time any vehicle spends at grid position q_j.
+Every point needs sum_j tau_j S(q_j, x) >= C*; a fleet of N vehicles spends N seconds of dwell
+per second, so no mission of N vehicles finishes before
+
+    T_LP = min { sum_j tau_j : S^T tau >= C*, tau >= 0 } / N,
+
+travel ignored (scipy.optimize.linprog, HiGHS). The programme is solved on a grid of positions
+(default line length / 400, at least 1 cm) against every k-th domain point (so at most about
+800 constraints): fewer constraints can only lower the optimum, and on the paper's scenario
+the 5 cm position grid is within 0.05 % of the 1 cm one (110.51 s vs 110.47 s for N = 1).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linprog
+
+from dyncov.errors import DyncovInputError
+from dyncov.laws.front_geometry import main_lobe
+
+CHUNK = 256
+"""Vehicle positions evaluated per sensor call (bounds memory)."""
+
+
+def rate_chunks(sensor, point_x, point_z, positions):
+    """Yield (slice, S) for chunks of CHUNK positions; S = S(q_j, x_k), shape (chunk, M)."""
+    positions = np.ascontiguousarray(positions, dtype=np.float64)
+    point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+    point_z = np.ascontiguousarray(point_z, dtype=np.float64)
+    for start in range(0, positions.shape[0], CHUNK):
+        chunk = positions[start : start + CHUNK]
+        rate = np.empty((chunk.shape[0], point_x.shape[0]))
+        gradient = np.empty_like(rate)
+        sensor.evaluate(chunk, point_x, point_z, out_rate=rate, out_rate_gradient=gradient)
+        yield slice(start, start + chunk.shape[0]), rate
+
+
+def rate_table(sensor, point_x, point_z, positions):
+    """S(q_j, x_k) for every position and point, shape (n_positions, n_points), float64.
+
+    A sensor model that has ``rate_table(point_x, point_z, positions)`` (one that keeps its
+    table, e.g. sonarsim's EstimateModel) is asked for it; its table may be read-only."""
+    own_table = getattr(sensor, "rate_table", None)
+    if own_table is not None:
+        return own_table(point_x, point_z, positions)
+    return tabulate_rates(sensor, point_x, point_z, positions)
+
+
+def tabulate_rates(sensor, point_x, point_z, positions):
+    """rate_table evaluated by ``sensor.evaluate``, CHUNK positions at a time."""
+    table = np.empty((np.shape(positions)[0], np.shape(point_x)[0]))
+    for part, rate in rate_chunks(sensor, point_x, point_z, positions):
+        table[part] = rate
+    return table
+
+
+def line_grid(line_start, line_end, spacing):
+    """Equally spaced positions from line_start to line_end (both included), m."""
+    count = max(2, int(np.ceil((line_end - line_start) / spacing - 1e-9)) + 1)
+    return np.linspace(line_start, line_end, count)
+
+
+class PassDose:
+    """S, D and R_+ of the module docstring on a grid of line positions.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+    sensor : dyncov.SensorModel
+    line_start, line_end : float, m
+    spacing : float, m, grid step of the positions (default 1 cm)
+
+    Attributes
+    ----------
+    positions : ndarray, shape (J,), m
+    point_x : ndarray, shape (M,), m, the domain points
+    rate : ndarray, shape (J, M), float32, S(q_j, x_k) in P per s
+    ahead : ndarray, shape (J, M), R_+(q_j, x_k) in P m/s
+    total : ndarray, shape (M,), D(x_k) in P m/s
+    """
+
+    def __init__(self, domain, sensor, line_start, line_end, *, spacing=0.01):
+        if not (np.isfinite(spacing) and spacing > 0):
+            raise DyncovInputError(f"spacing = {spacing!r}: must be > 0 m")
+        self.positions = line_grid(line_start, line_end, spacing)
+        self.point_x = np.asarray(domain.x, dtype=np.float64)
+        self.step = float(self.positions[1] - self.positions[0])
+        rate = rate_table(sensor, domain.x, domain.z, self.positions)
+        self.ahead = self._to_line_end(rate)
+        self.total = self.ahead[0].copy()
+        self.rate = rate.astype(np.float32)
+        self._lobes = None  # (J, 2) first and last index of each position's main lobe
+
+    def _to_line_end(self, integrand):
+        """Trapezoid integral over q from q_j to the line's end of ``integrand`` (J, M) on the
+        grid positions, accumulated from the end."""
+        segment = 0.5 * self.step * (integrand[:-1] + integrand[1:])
+        ahead = np.zeros_like(integrand)
+        # row by row: the same sums as np.cumsum over axis 0, about 7x faster on (2001, 2001)
+        for j in range(segment.shape[0] - 1, -1, -1):
+            np.add(ahead[j + 1], segment[j], out=ahead[j])
+        return ahead
+
+    def _span(self, table, start, end, columns):
+        """|table(start) - table(end)| at ``columns``, the rows interpolated linearly in q: the
+        integral from ``start`` to ``end`` for a table of integrals to the line's end."""
+        a, fa = self._row(start)
+        b, fb = self._row(end)
+        at_start = (1.0 - fa) * table[a, columns] + fa * table[a + 1, columns]
+        at_end = (1.0 - fb) * table[b, columns] + fb * table[b + 1, columns]
+        return np.abs(at_start - at_end)
+
+    def _row(self, q):
+        j = (q - self.positions[0]) / self.step
+        j = min(max(j, 0.0), self.positions.shape[0] - 1.0)
+        low = min(int(j), self.positions.shape[0] - 2)
+        return low, j - low
+
+    def pace(self, speed, c_star, needed):
+        """Adopt the pace v_p(q_j) = ``speed`` (m/s, on ``positions``), rescaled so that one whole
+        pass at it gives the median needed point C*, and tabulate B_+(q_j, x_k), the dose a
+        pass at that pace gives x_k from q_j to the line's end (P)."""
+        dwell = 1.0 / np.asarray(speed, dtype=np.float64)
+        ahead = self._to_line_end(self.rate.astype(np.float64) * dwell[:, None])
+        factor = c_star / float(np.median(ahead[0][needed]))
+        self.pace_speed = np.asarray(speed, dtype=np.float64) / factor
+        self.paced_ahead = (ahead * factor).astype(np.float32)
+        self.paced_total = self.paced_ahead[0].astype(np.float64)
+
+    def pace_at(self, q):
+        """v_p(q), m/s (q a float or an array), with 1 / v_p interpolated linearly between the
+        grid positions, so that crossing a cell at the pace takes the time the tables'
+        trapezoid rule gives it."""
+        return 1.0 / np.interp(q, self.positions, 1.0 / self.pace_speed)
+
+    def paced_between(self, start, end, columns):
+        """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P."""
+        return self._span(self.paced_ahead, start, end, columns)
+
+    def between(self, start, end):
+        """Integral of S(q, x) over q from ``start`` to ``end`` for every domain point, P m/s
+        (the dose of a crossing at speed v is this / v)."""
+        return self._span(self.ahead, start, end, slice(None))
+
+    def main_lobes(self):
+        """(J, 2) int: the first and last domain index of the main lobe of S(q_j, .) for every
+        grid position (dyncov.laws.front_geometry.main_lobe), computed once."""
+        if self._lobes is None:
+            self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
+        return self._lobes
+
+    def rate_at(self, q):
+        """S(q, x) for every domain point at the grid position nearest q, float32."""
+        low, frac = self._row(q)
+        return self.rate[low + (1 if frac >= 0.5 else 0)]
+
+
+@dataclass(frozen=True)
+class DwellLimit:
+    """The dwell-time limit of the module docstring.
+
+    Attributes
+    ----------
+    time : float, s, T_LP for ``n_vehicles``
+    total_dwell : float, s, the optimum of the programme (T_LP for one vehicle)
+    n_vehicles : int
+    positions, dwell : ndarray, shape (J,), m and s: the optimal dwell times on the grid
+    """
+
+    time: float
+    total_dwell: float
+    n_vehicles: int
+    positions: np.ndarray
+    dwell: np.ndarray
+
+
+def dwell_time_limit(
+    domain, sensor, config, n_vehicles, *, position_spacing=None, max_constraints=800
+):
+    """T_LP, the least time in which ``n_vehicles`` can deliver C* to every point of ``domain``.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+    sensor : dyncov.SensorModel
+    config : dyncov.ControllerConfig (c_star, line_start, line_end)
+    n_vehicles : int, >= 1
+    position_spacing : float, m, grid of the dwell positions (default line length / 400,
+        at least 0.01 m)
+    max_constraints : int, the points are subsampled to at most about this many
+
+    Returns
+    -------
+    DwellLimit
+    """
+    if isinstance(n_vehicles, bool) or not isinstance(n_vehicles, (int, np.integer)):
+        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
+    if n_vehicles < 1:
+        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be >= 1")
+    length = config.line_end - config.line_start
+    spacing = position_spacing or max(0.01, length / 400)
+    positions = line_grid(config.line_start, config.line_end, spacing)
+    needed = np.flatnonzero(domain.weights > 0)
+    stride = max(1, int(np.ceil(needed.shape[0] / max_constraints)))
+    rows = needed[::stride]
+    if rows[-1] != needed[-1]:
+        rows = np.append(rows, needed[-1])
+    table = rate_table(sensor, domain.x[rows], domain.z[rows], positions)
+    solution = linprog(
+        np.ones(positions.shape[0]),
+        A_ub=-table.T,
+        b_ub=-np.full(rows.shape[0], config.c_star),
+        bounds=(0, None),
+        method="highs",
+    )
+    if solution.status != 0:
+        raise DyncovInputError(
+            f"the dwell-time programme has no solution ({solution.message}): some point "
+            "receives no coverage from any position on the line"
+        )
+    total = float(solution.fun)
+    return DwellLimit(
+        time=total / int(n_vehicles),
+        total_dwell=total,
+        n_vehicles=int(n_vehicles),
+        positions=positions,
+        dwell=np.asarray(solution.x),
+    )
+
+
+def one_pass_speed(domain, sensor, config, *, dose=None, iterations=8):
+    """(q, v(q)), m and m/s: the speed profile at which one pass over the whole line gives
+    every point at least C*. From v = D(q) / C*, v(q) is multiplied by P(q) / C* (P by
+    quadrature on the grid) ``iterations`` times, then scaled so that min P = C*; capped at
+    config.max_speed. Used by the lawnmower (as its plan) and the front law (as its pace on
+    fresh ground)."""
+    dose = dose or PassDose(domain, sensor, config.line_start, config.line_end)
+    rate = dose.rate.astype(np.float64)
+    weights = np.full(dose.positions.shape[0], dose.step)
+    weights[[0, -1]] *= 0.5
+    needed = domain.weights > 0
+    speed = np.maximum(np.interp(dose.positions, domain.x, dose.total) / config.c_star, 1e-9)
+    limit = config.max_speed if config.max_speed is not None else np.inf
+    for _ in range(iterations):
+        coverage = (weights / speed) @ rate
+        speed = np.minimum(
+            speed * np.interp(dose.positions, domain.x, coverage) / config.c_star, limit
+        )
+    coverage = (weights / speed) @ rate
+    # 0.1 % margin for the difference between the quadrature and the Euler steps
+    speed = np.minimum(speed * 0.999 * float(np.min(coverage[needed])) / config.c_star, limit)
+    return dose.positions, speed

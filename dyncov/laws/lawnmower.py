@@ -1,0 +1,164 @@
+"""The planned lawnmowers, the baselines of the feedback laws, on the line and on the plane.
+
+On the line (depth-matched, planned at t = 0): the line is cut into contiguous sectors by the
+same least-makespan partition as the coverage-front law (dyncov.laws.front: equal work,
+transit from the initial positions included, sweep directions chosen with the cut); each
+vehicle transits at full speed to its sweep's start and sweeps the sector once to the other
+end at the planned speed v(q), the speed profile at which a single pass over the whole line
+gives every point at least C*: starting from v = D(q) / C* (D the dose of one pass per unit
+inverse speed, dyncov.dose.line), v(q) is corrected by P(q) / C* a few times and finally
+scaled so that min P = C* (by quadrature on the grid).
+
+On the plane: the planned boustrophedon on the lane law's lanes and blocks (PlannedLawnmower),
+each lane swept at a speed fixed in advance.
+"""
+
+import numpy as np
+
+from dyncov.dose.line import one_pass_speed
+from dyncov.laws.lanes import LaneController
+from dyncov.laws.sectors import partition
+from dyncov.modes import NO_TARGET, Mode
+from dyncov.motion import check_line_positions
+
+DEFAULT_TRANSIT_SPEED = 2.0
+"""m/s, used for transit when the configuration is unsaturated."""
+PROFILE_ITERATIONS = 50
+"""Iterations of dyncov.dose.line.one_pass_speed for the lawnmower's plan: 8 left the profile
+8 % above C* everywhere (it is scaled to the worst point); 50 measured 1.04 / 1.05 / 1.04 / 1.09x
+the LP limit for N = 1 / 2 / 4 / 8 (seeds 0-4, median); 100-200 gave outliers (1.28-1.42x)."""
+
+
+class LawnmowerController:
+    """Transit to the sector start at full speed, then sweep at the planned speed v(q).
+
+    Parameters
+    ----------
+    starts, ends : ndarray, shape (n_vehicles,), m, each vehicle's sweep from start to end
+    profile_x, profile_speed : ndarray, shape (J,), m and m/s: v(q) on a grid
+    transit_speed : float, m/s
+    dt : float, s
+    """
+
+    def __init__(self, starts, ends, profile_x, profile_speed, transit_speed, dt):
+        self.starts = starts
+        self.ends = ends
+        self.profile_x = profile_x
+        self.profile_speed = profile_speed
+        self.transit_speed = transit_speed
+        self.dt = dt
+        n = starts.shape[0]
+        self.modes = np.full(n, Mode.LAWNMOWER, dtype=np.int8)
+        self.targets = np.full(n, NO_TARGET, dtype=np.int64)
+        self.sweeping = np.zeros(n, dtype=bool)
+        self.active = np.ones(n, dtype=bool)
+
+    def fail(self, vehicle):
+        self.active[vehicle] = False
+
+    def command(self, positions, integrals, coverage):
+        gap = self.starts - positions
+        self.sweeping |= np.abs(gap) < 1e-9
+        transit = np.clip(gap / self.dt, -self.transit_speed, self.transit_speed)
+        remaining = self.ends - positions
+        # 1 / v interpolated linearly: a cell is crossed in the time the plan gives it
+        speed = 1.0 / np.interp(positions, self.profile_x, 1.0 / self.profile_speed)
+        sweep = np.where(
+            np.abs(remaining) <= speed * self.dt, remaining / self.dt, np.sign(remaining) * speed
+        )
+        return np.where(self.active, np.where(self.sweeping, sweep, transit), 0.0)
+
+    def stop(self):
+        self.modes[:] = Mode.STOPPED
+
+
+def plan_lawnmower(domain, sensor, config, initial_positions):
+    """Sectors and sweep directions of the depth-matched lawnmower, and its speed profile.
+
+    Returns
+    -------
+    starts, ends : ndarray, shape (n_vehicles,), m (in the order of ``initial_positions``)
+    profile_x, profile_speed : ndarray, shape (J,), m and m/s
+    """
+    positions = check_line_positions(initial_positions, config)
+    profile_x, profile_speed = one_pass_speed(domain, sensor, config, iterations=PROFILE_ITERATIONS)
+    transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
+    density = 1.0 / np.interp(domain.x, profile_x, profile_speed)  # s per m of sweep
+    is_open = domain.weights > 0
+    order, ends_index, directions, _ = partition(positions, domain.x, density, is_open, transit)
+    starts_index = np.concatenate(([0], ends_index[:-1] + 1))
+    starts = np.empty(positions.shape[0])
+    ends = np.empty(positions.shape[0])
+    for k, vehicle in enumerate(order):
+        if ends_index[k] < starts_index[k]:  # no sector: stay put
+            starts[vehicle] = ends[vehicle] = positions[vehicle]
+            continue
+        a, b = domain.x[starts_index[k]], domain.x[ends_index[k]]
+        starts[vehicle], ends[vehicle] = (a, b) if directions[k] > 0 else (b, a)
+    return starts, ends, profile_x, profile_speed
+
+
+class PlannedLawnmower(LaneController):
+    """The planned boustrophedon baseline on the lane law's lanes and blocks: each lane is
+    swept across the whole workspace, [x_min, x_max] (a survey line runs past the area), at a
+    speed fixed in advance per column so that every point receives C*(1 + margin) if every
+    lane is swept once at its planned speed,
+
+        v_l(x) = min(u_max, min over lane l's strip points p in column x of
+                     sum_m [C(x_p - x_min, a_pm, H_p) - C(x_p - x_max, a_pm, H_p)]
+                     / (C* (1 + margin))),
+
+    (depth-matched: faster where the beam is wide; slower near the ends, where a pass is cut
+    short), with no feedback from P; a lane left with open points (a neighbour swept at
+    another speed) is swept again at its planned speed, as a survey re-runs a line with gaps."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        target = self.config.c_star * (1.0 + self.config.coverage_margin)
+        x_min, x_max = self.bounds[:2]
+        x = self.domain.x[None, :]
+        self.planned_speed = []
+        for rows, points in zip(self.lane_rows, self.lane_points, strict=True):
+            depth = self.depth[points]
+            total = np.zeros(points.shape)
+            for y_m in self.lane_y:
+                across = self.domain.y[rows][:, None] - y_m
+                total += self.dose.cumulative(x - x_min, across, depth) - self.dose.cumulative(
+                    x - x_max, across, depth
+                )
+            self.planned_speed.append(np.minimum(self.config.max_speed, total.min(axis=0) / target))
+
+    def _take_lane(self, i, positions, lane_open, is_open):
+        super()._take_lane(i, positions, lane_open, is_open)
+        if self.lane[i] != NO_TARGET:  # the whole line, from one side of the workspace
+            x_min, x_max = self.bounds[:2]
+            forward = self.direction[i] > 0
+            self.start[i], self.end[i] = (x_min, x_max) if forward else (x_max, x_min)
+
+    def _lane_command(self, i, q, need, lane_open, lane_open_all):
+        command = super()._lane_command(i, q, need, lane_open, lane_open_all)
+        if self.modes[i] == Mode.SWEEP:
+            self.modes[i] = Mode.LAWNMOWER
+        return command
+
+    def _front_speed(self, i, q, need, lane_open, lane_open_all):
+        column = int(np.clip(np.searchsorted(self.domain.x, q[0]), 0, self.domain.x.size - 1))
+        return float(self.planned_speed[self.lane[i]][column])
+
+
+def line_lawnmower(motion, domain, sensor, config):
+    """The depth-matched lawnmower of a line mission, planned from ``motion``'s initial
+    positions (a LawnmowerController)."""
+    starts, ends, profile_x, profile_speed = plan_lawnmower(
+        domain, sensor, config, motion.initial_positions
+    )
+    transit = config.max_speed if config.max_speed is not None else DEFAULT_TRANSIT_SPEED
+    return LawnmowerController(starts, ends, profile_x, profile_speed, transit, config.time_step)
+
+
+def planar_lawnmower(motion, domain, sensor, config):
+    """The planned boustrophedon of a planar mission on the lane law's lanes and blocks (a
+    PlannedLawnmower)."""
+    n_vehicles = motion.initial_positions.shape[0]
+    distance = motion.workspace.collision_distance
+    return PlannedLawnmower(n_vehicles, config, domain, sensor, distance, motion.bounds)

@@ -1,0 +1,111 @@
+"""What a ping is acquired with: the receiving array, the medium and the transmitted pulse.
+
+One object carries them, so synthesis, beamforming, detection and the ping read the sound
+speed, the absorption and the pulse from one place (the array's sound speed is the medium's:
+``LineArray`` holds it because the beam pattern of eq. 3 needs it).
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sonarsim._kernels.echoes import Recording
+from sonarsim.acoustics.absorption import francois_garrison
+from sonarsim.acoustics.array import LineArray
+from sonarsim.acoustics.pulse import ToneBurst
+from sonarsim.checks import nonnegative_real
+from sonarsim.errors import SonarsimInputError
+
+
+@dataclass(frozen=True)
+class Acquisition:
+    """The array in its medium, and the pulse it transmits.
+
+    Parameters
+    ----------
+    array : LineArray (default: the paper's 40 elements, 1.5 mm, 500 kHz, 1500 m/s); its
+        sound speed is the medium's, m/s
+    pulse : ToneBurst (default: a tone burst at the array's frequency, 100 kHz bandwidth)
+    absorption_db_per_m : float, dB/m, or None (default): Francois-Garrison at the pulse's
+        carrier (10 degC, 35 ppt, pH 8, surface); 0 disables absorption. Always a float once
+        built.
+    """
+
+    array: LineArray = None
+    pulse: ToneBurst = None
+    absorption_db_per_m: float = None
+
+    def __post_init__(self):
+        array = LineArray() if self.array is None else self.array
+        if not isinstance(array, LineArray):
+            raise SonarsimInputError(f"array = {array!r}: must be a sonarsim.LineArray")
+        pulse = ToneBurst(frequency=array.frequency) if self.pulse is None else self.pulse
+        if not isinstance(pulse, ToneBurst):
+            raise SonarsimInputError(f"pulse = {pulse!r}: must be a sonarsim.ToneBurst")
+        absorption = self.absorption_db_per_m
+        if absorption is None:
+            absorption = float(francois_garrison(pulse.frequency))
+        else:
+            nonnegative_real("absorption_db_per_m", absorption, " (dB/m), or None")
+        object.__setattr__(self, "array", array)
+        object.__setattr__(self, "pulse", pulse)
+        object.__setattr__(self, "absorption_db_per_m", float(absorption))
+
+    @classmethod
+    def for_ping(cls, config, array=None):
+        """The acquisition of a ping processed with ``config`` (a PingConfig: its pulse
+        bandwidth and absorption) by ``array``; the pulse's carrier is the array's frequency."""
+        array = LineArray() if array is None else array
+        return cls(
+            array=array,
+            pulse=ToneBurst(frequency=array.frequency, bandwidth=config.bandwidth),
+            absorption_db_per_m=config.absorption_db_per_m,
+        )
+
+    # What a beamformer or a detector needs (the same names as LineArray and Elements).
+    @property
+    def sound_speed(self):
+        """c of the medium, m/s."""
+        return self.array.sound_speed
+
+    @property
+    def frequency(self):
+        """The array's (and by default the pulse's) frequency, Hz."""
+        return self.array.frequency
+
+    @property
+    def element_x(self):
+        """Element positions along the array, m, shape (n_elements,)."""
+        return self.array.element_x
+
+    @property
+    def n_elements(self):
+        return self.array.n_elements
+
+    def subarray(self, part):
+        """The elements ``part`` of the array, in this medium (an acoustics.array.Elements)."""
+        return self.array.subarray(part)
+
+    def time_varying_gain(self, times):
+        """g(t) = r^2 10^(alpha 2 r / 20), r = c t / 2: undoes two-way spherical spreading and
+        absorption for a monostatic echo arriving at ``times`` (s)."""
+        r = 0.5 * self.sound_speed * np.asarray(times, dtype=np.float64)
+        return r * r * 10.0 ** (self.absorption_db_per_m * 2.0 * r / 20.0)
+
+    def recording(self, start_time, sample_rate):
+        """The echo kernels' Recording: medium, pulse, and the record's start (s) and rate (Hz)."""
+        if not (math.isfinite(start_time) and math.isfinite(sample_rate) and sample_rate > 0):
+            raise SonarsimInputError(
+                f"start_time, sample_rate = {start_time!r}, {sample_rate!r}: need finite values "
+                "and sample_rate > 0 (s, Hz)"
+            )
+        return Recording(
+            sound_speed=float(self.sound_speed),
+            absorption_db_per_m=self.absorption_db_per_m,
+            omega=2 * math.pi * self.pulse.frequency,
+            sigma=float(self.pulse.sigma),
+            half_span=float(self.pulse.half_span),
+            start_time=float(start_time),
+            sample_rate=float(sample_rate),
+        )

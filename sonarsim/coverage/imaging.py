@@ -1,0 +1,313 @@
+"""Imaging in the loop: a coverage sensor that knows the seabed only from its own soundings.
+
+``ImagingSensor`` implements dyncov.SensorModel. Every ``ping_every`` evaluations (steps) each
+vehicle pings the true seabed (signal, beam or baseband level, see sonarsim.ping.chain); the
+triplets' soundings are gridded into a profile (median per cell), and the seabed elevation
+the controller works with is that profile, interpolated onto the domain's x (the prior
+elevation where no sounding has arrived yet). Coverage is then credited as BP^2 on the
+*estimated* seabed: where the triplets say the seabed is, weighted by the beam pattern. The
+true seabed (the domain's z passed in by dyncov) is never used for coverage.
+
+Crediting is conservative (``depth_margin``): each point is credited the least rate over its
+plausible depths z_est +- delta (the least of the two ends), with delta from the profile's
+soundings (``profile.depth_uncertainty``: the cell's spread, its median's distance from the
+line at a kink, at least ``depth_margin``). A pass delivers a dose about proportional to the
+range, so an estimate delta too deep or too shallow over-credits by ~delta / range; the lesser
+of the two ends cannot, where the truth lies within delta.
+"""
+
+import math
+
+import numpy as np
+
+from sonarsim._kernels.beam_pattern import (
+    beam_coverage_rate,
+    least_beam_coverage_rate,
+    least_coverage_rate_table,
+)
+from sonarsim.coverage.beam_pattern import checked_sensor_arguments
+from sonarsim.errors import SonarsimInputError
+from sonarsim.ping.chain import ping
+from sonarsim.products.profile import DEPTH_MARGIN, depth_uncertainty, grid_profile
+from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert
+from sonarsim.seabed.scatterers import seabed_scatterers
+
+
+class ImagingSensor:
+    """Beam-pattern coverage on a seabed estimated from the fleet's own pings.
+
+    Parameters
+    ----------
+    scatterers : (x, z, reflectivity), the true seabed (the world the sonar sees)
+    array : LineArray
+    ping_config : PingConfig
+    line_height : float, m
+    ping_every : int, steps between pings
+    cell_edges : ndarray, m, the profile's cells
+    prior_elevation : float, m, the seabed the controller assumes before any sounding
+    rng : numpy.random.Generator (sensor noise)
+    mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
+    store_envelopes : bool, keep every ping's beam envelopes (float32; large)
+    steering_angle : float, rad, theta of the coverage beam (as BeamPatternSensor)
+    depth_margin : float or None, m: the least depth uncertainty credited against (None:
+        credit on the estimate alone, not conservatively)
+
+    Attributes
+    ----------
+    estimate_version : int, incremented at every round of pings (the estimate changed)
+    """
+
+    def __init__(
+        self,
+        scatterers,
+        *,
+        array,
+        ping_config,
+        line_height,
+        ping_every,
+        cell_edges,
+        prior_elevation,
+        rng,
+        mosaic_grid=None,
+        local_grid=None,
+        store_envelopes=False,
+        steering_angle=0.0,
+        depth_margin=DEPTH_MARGIN,
+    ):
+        self.scatterers = scatterers
+        self.steering_angle = float(steering_angle)
+        self.estimate_version = 0
+        self.array = array
+        self.ping_config = ping_config
+        self.line_height = float(line_height)
+        self.ping_every = int(ping_every)
+        self.cell_edges = np.asarray(cell_edges, dtype=np.float64)
+        self.prior_elevation = float(prior_elevation)
+        self.rng = rng
+        self.peak_rate = float(array.n_elements) ** 2
+        self.mosaic = Mosaic(mosaic_grid) if mosaic_grid is not None else None
+        self.local_grid = local_grid
+        self.calls = 0
+        self.sounding_x, self.sounding_z = [], []
+        self.ping_range, self.ping_strength = [], []
+        self.envelopes = [] if store_envelopes else None
+        self.envelope_ranges = None
+        self.ping_step, self.ping_vehicle, self.ping_position = [], [], []
+        self.estimate = None
+        self._model = None
+        self.depth_margin = None if depth_margin is None else float(depth_margin)
+
+    def _ping_all(self, vehicle_x, point_x):
+        for i, q in enumerate(vehicle_x):
+            result = ping(
+                self.scatterers,
+                float(q),
+                self.line_height,
+                config=self.ping_config,
+                array=self.array,
+                rng=self.rng,
+            )
+            x, z = result.soundings()
+            self.ping_range.append(np.where(result.triplets.valid, result.triplets.range, np.nan))
+            self.ping_strength.append(result.triplets.strength)
+            if self.envelopes is not None:
+                self.envelopes.append(result.envelopes.astype(np.float32))
+                self.envelope_ranges = result.ranges()
+            self.sounding_x.append(x)
+            self.sounding_z.append(z)
+            self.ping_step.append(self.calls)
+            self.ping_vehicle.append(i)
+            self.ping_position.append(float(q))
+            if self.mosaic is not None:
+                image, weight = scan_convert(
+                    result.envelopes,
+                    angles=self.ping_config.angles,
+                    ranges=result.ranges(),
+                    grid=self.local_grid,
+                )
+                self.mosaic.add(
+                    image,
+                    weight,
+                    local_grid=self.local_grid,
+                    vehicle_x=float(q),
+                    vehicle_z=self.line_height,
+                )
+        self.estimate = grid_profile(
+            np.concatenate(self.sounding_x), np.concatenate(self.sounding_z), edges=self.cell_edges
+        )
+        bound = None
+        if self.depth_margin is not None:
+            bound = depth_uncertainty(self.estimate, point_x, floor=self.depth_margin)
+        self._set_estimate(self.estimate.elevation_at(point_x, self.prior_elevation), bound)
+        self.estimate_version += 1
+
+    def _set_estimate(self, z, depth_bound):
+        """The seabed rates are credited on: ``z`` (m, on the domain's points) and, with
+        conservative crediting, the ends of its plausible band z +- ``depth_bound`` (m), set
+        once per estimate as a new EstimateModel. None of it may reach the vehicles' line (a
+        wild sounding must not break BP^2)."""
+        ceiling = self.line_height - 0.5
+        estimated_z = np.minimum(z, ceiling)
+        band = None
+        if depth_bound is not None:
+            band = (
+                np.minimum(estimated_z - depth_bound, ceiling),
+                np.minimum(estimated_z + depth_bound, ceiling),
+            )
+        self._model = EstimateModel(self, estimated_z, band)
+
+    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is checked, then
+        not used)."""
+        vehicle_x, point_x, _ = checked_sensor_arguments(
+            vehicle_x, point_x, point_z, out_rate, out_rate_gradient
+        )
+        if self.calls % self.ping_every == 0:
+            self._ping_all(vehicle_x, point_x)
+        self.calls += 1
+        self._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
+
+    def coverage_model(self):
+        """The EstimateModel of the current estimate: a side-effect-free SensorModel (no
+        pings, no counting) that a controller may query for planning, e.g. dyncov.laws.front's
+        pass-dose table; the same object until the estimate changes."""
+        return self._model
+
+    def _rates_on_estimate(self, vehicle_x, point_x, out_rate, out_rate_gradient):
+        """The rates on the estimate; the arguments were checked (checked_sensor_arguments)."""
+        if self._model is None:
+            raise SonarsimInputError("the imaging sensor has no estimate before its first ping")
+        self._model.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
+
+    def soundings(self):
+        """All soundings so far, (x*, z*) in m, NaN for invalid detections."""
+        if not self.sounding_x:
+            return np.empty(0), np.empty(0)
+        return np.concatenate(self.sounding_x), np.concatenate(self.sounding_z)
+
+
+def vehicle_frame_grid(ping_config, resolution):
+    """The vehicle-frame ImageGrid that holds a ping's whole fan, m."""
+    reach = ping_config.max_range
+    half_angle = max(abs(a) for a in ping_config.angles_deg[:2])
+    half_width = reach * math.sin(math.radians(half_angle)) + resolution
+    return ImageGrid.covering(
+        (-half_width, half_width),
+        (-reach - resolution, -ping_config.min_range * math.cos(math.radians(half_angle))),
+        resolution,
+    )
+
+
+class EstimateModel:
+    """BP^2 rates on one seabed estimate of an ImagingSensor, without pinging.
+
+    ``estimated_z`` (m, on the domain's points) and, with conservative crediting, ``band``
+    = (deeper, shallower), the ends of its plausible depths; each point is then credited the
+    lesser of the two ends' rates. ``rate_table`` keeps its last table: the fleet loop's
+    re-crediting and the front law's pass-dose table ask for the same one per estimate.
+    """
+
+    def __init__(self, sensor, estimated_z, band):
+        self.peak_rate = sensor.peak_rate
+        self.estimated_z = estimated_z
+        self.band = band
+        self._line_height = sensor.line_height
+        self._pattern = (
+            math.sin(sensor.steering_angle),
+            sensor.array.half_phase,
+            sensor.array.n_elements,
+        )
+        self._table = None
+
+    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
+        """dyncov.SensorModel.evaluate on this estimate (``point_z`` is checked, not used)."""
+        vehicle_x, point_x, _ = checked_sensor_arguments(
+            vehicle_x, point_x, point_z, out_rate, out_rate_gradient
+        )
+        self.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
+
+    def rate_table(self, point_x, point_z, positions):
+        """dyncov.dose.line.rate_table on this estimate (the rates of ``evaluate``, without
+        gradients, in one kernel pass), read-only, computed once per grid."""
+        if self._table is not None:
+            last_x, last_positions, table = self._table
+            if np.array_equal(last_x, point_x) and np.array_equal(last_positions, positions):
+                return table
+        point_x = np.ascontiguousarray(point_x, dtype=np.float64)
+        positions = np.ascontiguousarray(positions, dtype=np.float64)
+        self._check_points(point_x)
+        deeper, shallower = self.band or (self.estimated_z, self.estimated_z)
+        table = np.empty((positions.shape[0], point_x.shape[0]))
+        least_coverage_rate_table(
+            positions, self._line_height, point_x, deeper, shallower, *self._pattern, table
+        )
+        table.setflags(write=False)
+        self._table = (point_x.copy(), positions.copy(), table)
+        return table
+
+    def _check_points(self, point_x):
+        if point_x.shape != self.estimated_z.shape:
+            raise SonarsimInputError(
+                f"point_x has shape {point_x.shape}; the estimate is on "
+                f"{self.estimated_z.shape} points"
+            )
+
+    def rates(self, vehicle_x, point_x, out_rate, out_rate_gradient):
+        """The rates; the arguments were checked (checked_sensor_arguments)."""
+        self._check_points(point_x)
+        heights = np.full(vehicle_x.shape[0], self._line_height)
+        if self.band is None:
+            beam_coverage_rate(
+                vehicle_x, heights, point_x, self.estimated_z, *self._pattern,
+                out_rate, out_rate_gradient,
+            )  # fmt: skip
+            return
+        # the least rate over the plausible depths [z - delta, z + delta]: for a vehicle at a
+        # given offset the arrival angle is monotonic in z, and BP^2 is unimodal over the main
+        # lobe, so the least lies at one of the two ends
+        deeper, shallower = self.band
+        least_beam_coverage_rate(
+            vehicle_x, heights, point_x, deeper, shallower, *self._pattern,
+            out_rate, out_rate_gradient,
+        )  # fmt: skip
+
+
+def build_imaging_sensor(scenario, *, seed):
+    """The ImagingSensor of a scenario with [imaging] enabled; the speckle is drawn from
+    ``seed`` (a stream apart from the initial positions')."""
+    imaging = scenario.imaging
+    array = scenario.line_array()
+    rng = np.random.default_rng([seed, 1])
+    seabed = scenario.seabed
+    scatterers = seabed_scatterers(
+        (seabed.x_start - 0.5, seabed.x_end + 0.5),
+        scenario.seabed.elevation_at,
+        spacing=imaging.scatterer_spacing,
+        rng=rng,
+    )
+    config = imaging.ping_config()
+    n_cells = max(1, int(round(seabed.length / imaging.cell_size)))
+    z_low = float(np.min(seabed.elevation_at(np.linspace(seabed.x_start, seabed.x_end, 1001))))
+    mosaic_grid = ImageGrid.covering(
+        (scenario.fleet.line_start - 2.0, scenario.fleet.line_end + 2.0),
+        (
+            min(z_low, scenario.fleet.line_height - imaging.max_range) - 1.0,
+            scenario.fleet.line_height,
+        ),
+        imaging.mosaic_resolution,
+    )
+    return ImagingSensor(
+        scatterers,
+        array=array,
+        ping_config=config,
+        line_height=scenario.fleet.line_height,
+        ping_every=max(1, int(round(imaging.ping_interval / scenario.simulation.time_step))),
+        cell_edges=np.linspace(seabed.x_start, seabed.x_end, n_cells + 1),
+        prior_elevation=imaging.prior_elevation,
+        rng=rng,
+        mosaic_grid=mosaic_grid,
+        local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
+        store_envelopes=imaging.store_envelopes,
+        steering_angle=math.radians(scenario.sensor.steering_angle_deg),
+        depth_margin=imaging.depth_margin if imaging.conservative_credit else None,
+    )

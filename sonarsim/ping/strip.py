@@ -1,0 +1,233 @@
+"""Imaging on the plane (MODEL.md §6): one Mills-cross ping over the insonified strip, by the
+1-D chain, its soundings placed in (x*, y*, z*) by the vehicle's position and heading.
+
+The receive array lies across track, along a = (-sin psi, cos psi), centred at q on z = z_line.
+A scatterer at p has along-array coordinate s = (p - q) . a and lies at distance
+r = sqrt(o^2 + (z_line - z_p)^2) from the array's axis (o = (p - q) . h along track). An element
+at e a on the axis is at distance sqrt((s - e)^2 + r^2) from it, so the 40 element signals are
+exactly those of a scatterer at (s, z_line - r) in the vertical plane of the 1-D chain (a line
+array is blind to rotation about its axis). The strip is therefore imaged by the 1-D ping
+(``sonarsim.ping.chain.ping``, any mode: signal-level element signals and delay-and-sum, or
+eq. 2) on these equivalent scatterers, each weighted by the projector's one-way amplitude
+BP_tx(alpha) / N_tx, sin alpha = o / |p - q|. A sounding (x*, z*) of that plane is placed where
+a multibeam places it, in the transmit plane o = 0: (q + x* a, z*).
+
+Scatterers (MODEL.md §6): at c / (2 B) / SCATTERERS_PER_CELL across track (1.5 mm: five per
+range cell, the 1-D chain's density) over the swath the range gate can reach, each at a random
+along-track offset inside the transmit beam's first null alpha_1 at the depth H_q under the
+vehicle, |o| <= tan(alpha_1) sqrt(s^2 + H_q^2) (uniform), on the
+surface (bilinear in its grid); complex Gaussian reflectivity with E|C|^2 = the area each
+stands for, so echo levels do not depend on the sampling.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import RegularGridInterpolator
+
+from sonarsim.acoustics.array import LineArray
+from sonarsim.errors import SonarsimInputError
+from sonarsim.ping.chain import PingConfig, ping
+
+SCATTERERS_PER_CELL = 5
+"""Scatterers per range-resolution cell c / (2 B) across track."""
+
+
+@dataclass(frozen=True)
+class PlanarPing:
+    """One ping on the plane.
+
+    Attributes
+    ----------
+    position : ndarray, shape (2,), m; heading : float, rad
+    soundings : ndarray, shape (A, 3), m, (x*, y*, z*) per beam (NaN where not detected)
+    strength : ndarray, shape (A,), s*, the beams' envelope maxima (backscatter)
+    angle : ndarray, shape (A,), rad, the steering angles across track
+    """
+
+    position: np.ndarray
+    heading: float
+    soundings: np.ndarray
+    strength: np.ndarray
+    angle: np.ndarray
+
+
+def elevation_on(surface, *, beyond="edge"):
+    """z_b(x, y) of a SurfaceDomain, bilinear in its grid.
+
+    ``beyond``: what lies outside the grid. "edge": the seabed goes on at its edge values
+    (each point takes the value of the nearest grid point on the edge, as
+    cv2.BORDER_REPLICATE), so beams that reach past the surveyed area see seabed there, as
+    they would at sea; "nothing": NaN (no seabed, no scatterers: a cliff into the void at the
+    edge, whose cut footprints bias the soundings of beams that straddle it)."""
+    if surface.is_strip:
+        raise SonarsimInputError("a strip has no second axis to image across; use a surface")
+    if beyond not in ("edge", "nothing"):
+        raise SonarsimInputError(f"beyond = {beyond!r}: must be 'edge' or 'nothing'")
+    interpolate = RegularGridInterpolator(
+        (surface.y, surface.x), surface.z, bounds_error=False, fill_value=np.nan
+    )
+    x_range, y_range = (surface.x[0], surface.x[-1]), (surface.y[0], surface.y[-1])
+
+    def elevation(x, y):
+        if beyond == "edge":
+            x, y = np.clip(x, *x_range), np.clip(y, *y_range)
+        return interpolate(np.column_stack((np.ravel(y), np.ravel(x)))).reshape(np.shape(x))
+
+    return elevation
+
+
+def strip_scatterers(
+    elevation, position, heading, line_height, *, config, receive, transmit, rng
+):  # fmt: skip
+    """The insonified strip's scatterers, as the 1-D chain's equivalent ones.
+
+    Parameters
+    ----------
+    elevation : callable (x, y) -> z, m (NaN off the surface: those scatterers are dropped),
+        or a dyncov.SurfaceDomain
+    position : (2,) m; heading : float, rad; line_height : float, m
+    config : PingConfig (bandwidth: the across-track spacing; max_range: the swath reached)
+    receive, transmit : LineArray (the across-track receiver, the along-track projector)
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    (s, z_equivalent, reflectivity) for ``sonarsim.ping.chain.ping`` with the vehicle at
+    (0, line_height); and the scatterers' (x, y, z), shape (K, 3), m
+    """
+    elevation = elevation if callable(elevation) else elevation_on(elevation)
+    qx, qy = (float(v) for v in position)
+    c, s_ = math.cos(heading), math.sin(heading)
+    spacing = receive.sound_speed / (2.0 * config.bandwidth) / SCATTERERS_PER_CELL
+    reach = config.max_range
+    across = np.arange(-reach, reach + 0.5 * spacing, spacing)
+    first_null = transmit.wavelength / (transmit.n_elements * transmit.spacing)  # sin alpha_1
+    tan_null = math.tan(math.asin(min(1.0, first_null)))
+    depth_under = line_height - elevation(np.array([qx]), np.array([qy]))[0]
+    depth_under = reach if not np.isfinite(depth_under) else depth_under
+    half_along = tan_null * np.sqrt(across**2 + depth_under**2)
+    along = half_along * rng.uniform(-1.0, 1.0, across.shape[0])
+    x = qx + across * -s_ + along * c
+    y = qy + across * c + along * s_
+    z = elevation(x, y)
+    keep = np.isfinite(z) & (z < line_height)
+    across, along, x, y, z, half_along = (v[keep] for v in (across, along, x, y, z, half_along))
+    height = line_height - z
+    radial = np.hypot(along, height)
+    keep = np.hypot(across, radial) <= reach
+    across, along, x, y, z, radial, half_along = (
+        v[keep] for v in (across, along, x, y, z, radial, half_along)
+    )
+    rho = np.hypot(across, radial)
+    pattern, _ = transmit.pattern(np.arcsin(along / rho))
+    # E|C|^2 = 2 (area / 2): the area each stands for, spacing x the strip's width 2 half_along
+    amplitude = pattern / transmit.n_elements * np.sqrt(spacing * half_along)
+    speckle = rng.standard_normal(x.shape[0]) + 1j * rng.standard_normal(x.shape[0])
+    equivalent = (across, line_height - radial, amplitude * speckle)
+    return equivalent, np.column_stack((x, y, z))
+
+
+def gate_for(surface, line_height, *, mode="signal", margin=1.15, **settings):
+    """A PingConfig whose range gate reaches the deepest point of ``surface`` at the edge of
+    the fan (max_range = margin H_max / cos(max |angle|)): echoes cut by the gate's end would
+    give false soundings there. ``settings``: other PingConfig fields."""
+    fan = PingConfig(mode=mode, **settings)
+    deepest = line_height - float(np.min(surface.z))
+    if not deepest > 0:
+        raise SonarsimInputError(f"the surface must lie below the vehicles' plane {line_height} m")
+    edge = max(abs(a) for a in fan.angles_deg[:2])
+    return PingConfig(
+        mode=mode, max_range=margin * deepest / math.cos(math.radians(edge)), **settings
+    )
+
+
+def planar_ping(
+    surface, position, heading, line_height, *, config=None, receive=None, transmit=None,
+    rng, allow_miss=False,
+):  # fmt: skip
+    """Simulate and process one ping of a Mills-cross vehicle over a SurfaceDomain.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain (or a callable (x, y) -> z, m)
+    position : (2,) m; heading : float, rad; line_height : float, m (above the seabed)
+    config : PingConfig (default: mode "signal", the paper's peak detector, the range gate
+        reaching the deepest point at the fan's edge: ``gate_for``)
+    receive, transmit : LineArray (default: the paper's 40 elements at lambda/2 each)
+    rng : numpy.random.Generator (speckle and noise)
+    allow_miss : bool, True: a ping whose strip misses the surface (a vehicle beyond its
+        edge, heading along it) has no soundings; False: it raises
+
+    Returns
+    -------
+    PlanarPing
+    """
+    receive = LineArray() if receive is None else receive
+    transmit = LineArray() if transmit is None else transmit
+    position = np.asarray(position, dtype=np.float64)
+    if position.shape != (2,) or not np.all(np.isfinite(position)):
+        raise SonarsimInputError(f"position must be two finite numbers (m), got {position!r}")
+    if not (math.isfinite(heading) and math.isfinite(line_height)):
+        raise SonarsimInputError("heading and line_height must be finite")
+    elevation = surface if callable(surface) else elevation_on(surface)
+    if config is None:
+        if callable(surface):
+            raise SonarsimInputError("config: needed when the surface is a function")
+        config = gate_for(surface, line_height)
+    equivalent, _ = strip_scatterers(
+        elevation, position, heading, line_height, config=config, receive=receive,
+        transmit=transmit, rng=rng,
+    )  # fmt: skip
+    if equivalent[0].size == 0:
+        if allow_miss:
+            nothing = np.empty(0)
+            return PlanarPing(position.copy(), float(heading), np.empty((0, 3)), nothing, nothing)
+        raise SonarsimInputError(
+            f"no seabed within the range gate ({config.max_range} m) of the ping at {position}"
+        )
+    result = ping(equivalent, 0.0, line_height, config=config, array=receive, rng=rng)
+    across, z = result.soundings()
+    a = np.array([-math.sin(heading), math.cos(heading)])
+    soundings = np.column_stack((position + across[:, None] * a, z))
+    return PlanarPing(
+        position.copy(), float(heading), soundings, result.triplets.strength.copy(),
+        result.triplets.angle.copy(),
+    )  # fmt: skip
+
+
+def survey_pings(surface, tracks, headings, line_height, *, every, config=None, receive=None,
+                 transmit=None, rng, beyond="edge", progress=None):  # fmt: skip
+    """Ping each vehicle every ``every`` steps of recorded tracks (K, N, 2) with headings
+    (K, N); ``config``, ``receive``, ``transmit`` as planar_ping's, ``beyond`` as
+    elevation_on's. Returns the list of PlanarPing, step by step, vehicle by vehicle (no
+    soundings where a strip misses the seabed)."""
+    tracks = np.asarray(tracks, dtype=np.float64)
+    headings = np.asarray(headings, dtype=np.float64)
+    if tracks.ndim != 3 or tracks.shape[2] != 2 or headings.shape != tracks.shape[:2]:
+        raise SonarsimInputError("tracks must be (K, N, 2) and headings (K, N)")
+    if not (isinstance(every, (int, np.integer)) and every >= 1):
+        raise SonarsimInputError(f"every = {every!r}: must be an integer >= 1 (steps)")
+    elevation = elevation_on(surface, beyond=beyond)
+    config = gate_for(surface, line_height) if config is None else config
+    pings = []
+    steps = range(0, tracks.shape[0], every)
+    for count, k in enumerate(steps):
+        for i in range(tracks.shape[1]):
+            pings.append(
+                planar_ping(
+                    elevation,
+                    tracks[k, i],
+                    float(headings[k, i]),
+                    line_height,
+                    config=config,
+                    receive=receive,
+                    transmit=transmit,
+                    rng=rng,
+                    allow_miss=True,
+                )  # fmt: skip
+            )
+        if progress is not None:
+            progress(count + 1, len(steps))
+    return pings

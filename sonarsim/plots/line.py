@@ -1,0 +1,291 @@
+"""The paper's figures (matplotlib, Agg canvas: no display and no global backend change)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.collections import PolyCollection
+
+from dyncov import Mode
+from sonarsim.acoustics.array import LineArray
+from sonarsim.plots.style import (
+    FAMILY_ABOVE,
+    figure_and_axes,
+    save,
+    series_colour,
+    single_panel,
+    vehicle_colours,
+    vehicle_traces,
+)
+
+OVERLAP_BELOW = 1e-3
+"""m: vehicles closer than this after the start-up overlap on a figure's scale."""
+
+
+def _overlap_note(ax, result):
+    """Say so on the figure when the fleet has collapsed (traces drawn over one another)."""
+    gap = result.min_separation
+    if np.isfinite(gap) and gap < OVERLAP_BELOW:
+        n_vehicles = result.positions.shape[1]
+        if n_vehicles == 2:
+            what = "the vehicles are"
+            why = "the fleet has collapsed into one vehicle; drawn widest first"
+        else:
+            what = "two of the vehicles are"
+            why = "drawn widest first" if n_vehicles <= FAMILY_ABOVE else "one line seen"
+        ax.text(
+            0.5, 0.97,
+            f"{what} {gap * 1e3:.3g} mm apart after 10 s: their traces lie on one "
+            f"another\n({why})",
+            transform=ax.transAxes, ha="center", va="top", fontsize=7,
+            bbox=dict(facecolor="lightyellow", edgecolor="tab:red", lw=0.6),
+        )  # fmt: skip
+
+
+def _collapse_widths(result):
+    """Widest first, so that vehicles on one another stay visible as nested lines."""
+    n_vehicles = result.positions.shape[1]
+    if n_vehicles > FAMILY_ABOVE or not (result.min_separation < OVERLAP_BELOW):
+        return 0.8
+    return np.linspace(3.5, 0.8, n_vehicles)
+
+
+def draw_beam_pattern(ax, array):
+    beta = np.radians(np.linspace(-90.0, 90.0, 7201))
+    value = array.pattern(beta)[0]
+    level = 20.0 * np.log10(np.maximum(np.abs(value) / array.n_elements, 1e-6))
+    ax.plot(np.degrees(beta), level, color="k", lw=1.0)
+    null = math.degrees(math.asin(min(1.0, array.wavelength / (array.n_elements * array.spacing))))
+    for sign in (-1, 1):
+        ax.axvline(sign * null, color="tab:red", lw=0.7, ls=":")
+    outside = np.abs(np.degrees(beta)) > null
+    sidelobe = float(level[outside].max())
+    ax.axhline(-3.0, color="tab:blue", lw=0.7, ls="--", label="-3 dB")
+    ax.axhline(
+        sidelobe, color="tab:gray", lw=0.7, ls="--", label=f"highest sidelobe {sidelobe:.2f} dB"
+    )
+    ax.set(xlim=(-90, 90), ylim=(-60, 3), xlabel="arrival angle β (deg)", ylabel="|BP| / Ns (dB)")
+    ax.set_title(
+        f"Beam pattern, Ns = {array.n_elements}, d = {array.spacing * 1e3:g} mm, "
+        f"f = {array.frequency / 1e3:g} kHz (first null ±{null:.3f}°)",
+        fontsize=9,
+    )
+    ax.legend(loc="upper right", fontsize=8)
+
+
+def plot_beam_pattern(path, array=None):
+    """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
+    return single_panel(path, draw_beam_pattern, array or LineArray())
+
+
+def draw_deployment(ax, result):
+    scenario = result.scenario
+    x, z = result.domain_x, result.domain_z
+    line = scenario.fleet.line_height
+    ax.fill_between(x, z, z.min() - 1.0, color="tan", alpha=0.5, lw=0)
+    ax.plot(x, z, color="saddlebrown", lw=1.5, label="seabed (domain D)")
+    ax.plot(
+        [scenario.fleet.line_start, scenario.fleet.line_end],
+        [line, line],
+        color="k",
+        lw=0.8,
+        label="vehicles' line",
+    )
+    array = scenario.line_array()
+    half_width = math.asin(0.443 * array.wavelength / (array.n_elements * array.spacing))
+    start = result.positions[0]
+    depth = line - np.interp(start, x, z)
+    reach = depth * math.tan(5 * half_width)
+    colours = vehicle_colours(start.shape[0])
+    wedges = [
+        [(q, line), (q - r, line - d), (q + r, line - d)]
+        for q, r, d in zip(start, reach, depth, strict=True)
+    ]
+    ax.add_collection(PolyCollection(wedges, facecolors=colours, alpha=0.25, linewidths=0))
+    if start.shape[0] > FAMILY_ABOVE:
+        ax.scatter(start, np.full_like(start, line), c=colours, marker="v", s=30, zorder=3,
+                   label=f"{start.shape[0]} vehicles (colour: index)")  # fmt: skip
+    else:
+        for i, q in enumerate(start):
+            ax.plot(q, line, marker="v", ms=10, color=colours[i], ls="", label=f"vehicle {i + 1}")
+    ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
+    ax.set_title("Initial deployment (beam wedge drawn 5× the -3 dB half-width)", fontsize=9)
+    ax.legend(loc="best", fontsize=7)
+
+
+def plot_deployment(path, result):
+    """Fig. 4: seabed, vehicles' line and the initial positions."""
+    return single_panel(path, draw_deployment, result)
+
+
+def draw_controls(ax, result):
+    vehicle_traces(ax, result.time, result.controls, widths=_collapse_widths(result), label="u")
+    ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
+    ax.set_title("Control effort", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7)
+
+
+def draw_positions(ax, result):
+    vehicle_traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
+    title = "Positions"
+    perturbing = np.any(result.modes == Mode.PERTURBATION)
+    if result.positions.shape[1] <= FAMILY_ABOVE and perturbing:
+        colours = vehicle_colours(result.positions.shape[1])
+        for i in range(result.positions.shape[1]):
+            q = result.positions[:, i]
+            perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
+            ax.plot(result.time, perturbed, color=colours[i], lw=2.5, alpha=0.35)
+        title = "Positions (thick: perturbation law (8))"
+    ax.set(xlabel="time (s)", ylabel="position q_i (m)")
+    ax.set_title(title, fontsize=9)
+    _overlap_note(ax, result)
+
+
+def plot_controls(path, result):
+    """Fig. 5: control effort u_i(t), with the positions and modes beneath."""
+    figure, (top, bottom) = figure_and_axes(height=5.5, nrows=2, sharex=True)
+    draw_controls(top, result)
+    draw_positions(bottom, result)
+    return save(figure, path)
+
+
+def draw_error(ax, result):
+    ax.plot(result.time, result.error, color="k", lw=1.0, label="e(t)")
+    if result.time_to_cover is not None:
+        ax.axvline(
+            result.time_to_cover,
+            color="tab:green",
+            ls="--",
+            lw=0.8,
+            label=f"e = 0 at {result.time_to_cover:.1f} s",
+        )
+    ax.axvline(
+        result.time_lower_bound,
+        color="tab:red",
+        ls=":",
+        lw=0.8,
+        label=f"dwell-time limit (LP) {result.time_lower_bound:.1f} s",
+    )
+    if np.isfinite(result.energy_bound):
+        ax.axvline(
+            result.energy_bound,
+            color="tab:purple",
+            ls="-.",
+            lw=0.8,
+            label=f"energy bound {result.energy_bound:.1f} s",
+        )
+    ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05))
+    ax.set_title("Coverage error", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def plot_error(path, result):
+    """Fig. 6: the normalised error e(t)."""
+    return single_panel(path, draw_error, result)
+
+
+def snapshot_indices(snapshot_time, count=5):
+    """Indices of ``count`` snapshots spread evenly over the run (first and last included)."""
+    wanted = np.linspace(snapshot_time[0], snapshot_time[-1], count)
+    return np.unique(np.searchsorted(snapshot_time, wanted).clip(0, len(snapshot_time) - 1))
+
+
+COVERAGE_FLOOR = 1e-3
+"""P / C* below this is drawn at it on Fig. 7's log axis (P = 0 before the first pass)."""
+
+
+def draw_coverage(ax, result):
+    """P / C* on a log axis (so that P >= C* everywhere is visible at a glance), the snapshots
+    in a sequential map from early (light) to late (dark), the final least P / C* marked."""
+    picks = snapshot_indices(result.snapshot_time)
+    colours = colormaps["viridis_r"](np.linspace(0.15, 1.0, len(picks)))
+    for colour, k in zip(colours, picks, strict=True):
+        ax.plot(
+            result.domain_x,
+            np.maximum(result.snapshots[k] / result.c_star, COVERAGE_FLOOR),
+            color=colour,
+            lw=1.0,
+            label=f"t = {result.snapshot_time[k]:.4g} s",
+        )
+    ax.axhline(1.0, color="tab:red", ls="--", lw=0.8, label="C*")
+    final = result.true_coverage / result.c_star
+    if result.imaging is not None:  # the snapshots are what the controller credited
+        ax.plot(result.domain_x, np.maximum(final, COVERAGE_FLOOR), color="k", ls=":", lw=1.0,
+                label="on the true seabed, at the end")  # fmt: skip
+    least = int(np.argmin(final))
+    ax.plot(
+        result.domain_x[least],
+        max(final[least], COVERAGE_FLOOR),
+        "o",
+        ms=5,
+        mfc="none",
+        color="tab:red",
+        label=f"least at the end{' (true seabed)' if result.imaging is not None else ''}: "
+        f"{final[least]:.3f} C* (x = {result.domain_x[least]:.2f} m)",
+    )
+    ax.set_yscale("log")
+    ax.set(xlabel="x (m)", ylabel=f"P / C* (log; below {COVERAGE_FLOOR:g} drawn at it)")
+    ax.set_title("Effective coverage at several times", fontsize=9)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.06), fontsize=7)
+
+
+def plot_coverage(path, result):
+    """Fig. 7: P(x, t) at several times, against C*."""
+    return single_panel(path, draw_coverage, result)
+
+
+def plot_summary(path, result):
+    """Deployment, error, controls and coverage of one run on one page."""
+    figure, axes = figure_and_axes(width=11.0, height=7.5, nrows=2, ncols=2)
+    draw_deployment(axes[0, 0], result)
+    draw_error(axes[0, 1], result)
+    draw_positions(axes[1, 0], result)
+    draw_coverage(axes[1, 1], result)
+    return save(figure, path)
+
+
+def plot_error_comparison(path, results):
+    """e(t) of several strategies on one scenario against their common dwell-time limit.
+
+    Parameters
+    ----------
+    results : dict, label -> MissionResult (same scenario and fleet size)
+    """
+    figure, ax = figure_and_axes()
+    limit = None
+    for i, (label, result) in enumerate(results.items()):
+        done = (
+            f"e = 0 at {result.time_to_cover:.1f} s"
+            if result.time_to_cover is not None
+            else "not covered"
+        )
+        ax.plot(result.time, result.error, color=series_colour(i), lw=1.0, label=f"{label}: {done}")
+        limit = result.time_lower_bound
+    ax.axvline(limit, color="tab:red", ls=":", lw=0.8, label=f"dwell-time limit (LP) {limit:.1f} s")
+    ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05), xscale="log")
+    ax.set_title("Coverage error: the paper's laws and the coverage-front law", fontsize=9)
+    ax.legend(loc="lower left", fontsize=7)
+    return save(figure, path)
+
+
+def write_mission_figures(folder, result):
+    """Figs. 3-7 (and Fig. 8 and the mosaic with imaging in the loop) and a summary, as PNG
+    files in ``folder``; return their paths."""
+    from sonarsim.plots.imaging import plot_mosaic, plot_profile
+
+    folder = Path(folder)
+    imaging = []
+    if result.imaging is not None:
+        imaging = [
+            plot_profile(folder / "fig8_profile.png", result),
+            plot_mosaic(folder / "mosaic.png", result),
+        ]
+    return imaging + [
+        plot_beam_pattern(folder / "fig3_beam_pattern.png", result.scenario.line_array()),
+        plot_deployment(folder / "fig4_deployment.png", result),
+        plot_controls(folder / "fig5_control_effort.png", result),
+        plot_error(folder / "fig6_error.png", result),
+        plot_coverage(folder / "fig7_coverage.png", result),
+        plot_summary(folder / "summary.png", result),
+    ]

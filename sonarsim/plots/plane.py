@@ -1,0 +1,183 @@
+"""The figure of a mission on the plane: the seabed with the vehicles' tracks, the coverage on
+the true surface (P / C*), the error e(t), the least distance between two vehicles and the
+credited coverage over time."""
+
+import matplotlib
+import numpy as np
+
+from sonarsim.errors import SonarsimInputError
+from sonarsim.plots.style import figure_and_axes, mosaic_figure, save, vehicle_colours
+
+TRACK_VERTICES = 4000
+"""At most this many vertices per drawn track."""
+SNAPSHOT_PANELS = 4
+"""Panels of the credited coverage over time."""
+
+
+def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_distance=None,
+                        time_lower_bound=None):  # fmt: skip
+    """Write the figure of a planar mission to ``path`` (PNG) and return the path: the seabed
+    and tracks, P / C* on the true surface, e(t), the least separation, and a row of the
+    controller's credited P / C* at four times (its snapshots).
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain, the true surface
+    history : dyncov.CoverageHistory of a planar run (positions (T, N, 2), separation (T,))
+    coverage : ndarray, shape (M,), the coverage on the true surface (e.g. recomputed from the
+        tracks with MillsCrossSensor.track_coverage), units of P; NaN at points not checked
+        (planar_check's sample: the credited map is drawn then)
+    c_star : float, > 0, the required coverage C*
+    collision_distance : float or None, m, d_min drawn on the separation panel
+    time_lower_bound : float or None, s, a lower bound on the time to cover, drawn on e(t)
+    """
+    if history.separation is None or np.ndim(history.positions) != 3:
+        raise SonarsimInputError("plot_planar_mission needs a planar run (positions (T, N, 2))")
+    coverage = np.asarray(coverage, dtype=np.float64)
+    if coverage.shape != (surface.size,):
+        raise SonarsimInputError(
+            f"coverage has shape {coverage.shape}; the surface has {surface.size} points"
+        )
+    panels = [f"s{k}" for k in range(SNAPSHOT_PANELS)]
+    half = SNAPSHOT_PANELS // 2
+    figure, axes = mosaic_figure(
+        [["seabed"] * half + ["ratio"] * half, ["error"] * half + ["separation"] * half, panels],
+        width=10.0, height=10.5,
+    )  # fmt: skip
+    extent = surface.bounds
+    seabed, ratio, error, separation = (axes[k] for k in ("seabed", "ratio", "error", "separation"))
+
+    image = seabed.imshow(surface.z, origin="lower", extent=extent, cmap="viridis", aspect="equal")
+    figure.colorbar(image, ax=seabed, label="seabed elevation z_b, m")
+    stride = max(1, history.positions.shape[0] // TRACK_VERTICES)
+    colours = vehicle_colours(history.positions.shape[1])
+    for i, colour in enumerate(colours):
+        track = history.positions[::stride, i]
+        seabed.plot(track[:, 0], track[:, 1], color=colour, lw=0.7)
+        seabed.plot(*history.positions[0, i], "o", color=colour, ms=4)
+        seabed.plot(*history.positions[-1, i], "s", color=colour, ms=4)
+    seabed.set(xlabel="x, m", ylabel="y, m", title="Seabed and tracks (o start, s end)")
+
+    complete = bool(np.all(np.isfinite(coverage)))
+    # the full model's map where every point was checked; else the credited map (which the
+    # full model is never below), and the least of the checked points
+    shown = (coverage if complete else history.coverage).reshape(surface.shape) / c_star
+    least = float(np.nanmin(coverage) / c_star)
+    top = max(1.5, float(np.quantile(shown, 0.99)))
+    shade = ratio.imshow(
+        shown, origin="lower", extent=extent, cmap="magma", vmin=0.0, vmax=top, aspect="equal"
+    )
+    below = bool(np.nanmin(shown) < 1.0)
+    if below:  # a contour only where some of the map is below C*
+        ratio.contour(surface.x, surface.y, shown, levels=[1.0], colors="cyan", linewidths=0.8)
+    if complete:
+        figure.colorbar(shade, ax=ratio, label="P / C* on the true surface")
+        title = f"Coverage: least {least:.3f} C*" + (" (cyan: P = C*)" if below else "")
+    else:
+        figure.colorbar(shade, ax=ratio, label="credited P / C* (the full model's is not less)")
+        checked = np.isfinite(coverage)
+        title = (
+            f"Credited coverage\n(full model at {np.count_nonzero(checked):,} points: "
+            f"least {least:.3f} C*)"
+        )
+    ratio.set(xlabel="x, m", ylabel="y, m", title=title)
+
+    positive = history.error > 0
+    error.semilogy(history.time[positive], history.error[positive], color="k", lw=1.0)
+    if history.time_to_cover is not None:
+        error.axvline(history.time_to_cover, color="0.5", ls="--", lw=0.8, label="e = 0")
+    if time_lower_bound is not None and np.isfinite(time_lower_bound):
+        error.axvline(time_lower_bound, color="tab:blue", ls=":", lw=1.0, label="lower bound")
+        error.legend(loc="lower left")
+    error.set(
+        xlabel="time, s",
+        ylabel="e(t)",
+        title="Coverage error"
+        + (
+            f" (e = 0 at {history.time_to_cover:.1f} s)"
+            if history.time_to_cover is not None
+            else " (not covered)"
+        ),
+    )
+    error.grid(True, which="both", alpha=0.3)
+
+    finite = np.isfinite(history.separation)
+    separation.plot(history.time[finite], history.separation[finite], color="k", lw=0.8)
+    if collision_distance:
+        separation.axhline(collision_distance, color="r", ls="--", lw=0.8, label="d_min")
+        separation.legend()
+    least = float(np.min(history.separation[finite])) if np.any(finite) else float("nan")
+    separation.set(
+        xlabel="time, s",
+        ylabel="least pairwise distance, m",
+        title=f"Separation: least {least:.2f} m" if np.any(finite) else "Separation: one vehicle",
+    )
+    separation.grid(True, alpha=0.3)
+    _snapshots([axes[k] for k in panels], surface, history, c_star, top)
+    return save(figure, path)
+
+
+def _snapshots(axes, surface, history, c_star, top):
+    """The controller's credited P / C* at evenly spread snapshot times up to the end, on the
+    colour scale 0 to ``top`` of the coverage panel."""
+    count = history.snapshot_time.size
+    chosen = np.unique(np.linspace(0, count - 1, len(axes) + 1).round().astype(int))[-len(axes) :]
+    for ax, k in zip(axes, chosen, strict=False):
+        ax.imshow(
+            history.snapshots[k].reshape(surface.shape) / c_star, origin="lower",
+            extent=surface.bounds, cmap="magma", vmin=0.0, vmax=top, aspect="equal",
+        )  # fmt: skip
+        ax.set(title=f"t = {history.snapshot_time[k]:.1f} s", xticks=[], yticks=[])
+    axes[0].set_ylabel(f"credited P / C* (0 to {top:.2g})")
+    for ax in axes[len(chosen) :]:
+        ax.set_axis_off()
+
+
+def plot_planar_products(path, surface, gridded, mosaic, elevation):
+    """Write the survey's products to ``path`` (PNG): the elevation (bathymetry) and
+    backscatter mosaics and the gridded estimate's error against the true surface (m), each
+    in plan view.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain, the true surface (its rectangle frames the panels)
+    gridded : swath_products.GriddedDepth; mosaic : swath_products.SwathMosaic
+    elevation : callable (x, y) -> z, m, the true surface
+    """
+    figure, axes = figure_and_axes(width=15.0, height=4.8, nrows=1, ncols=3)
+    depth, backscatter, error = axes
+    extent = surface.bounds
+    for axis, name, label, cmap in (
+        (depth, "elevation", "mosaic elevation z*, m (z up)", "viridis"),
+        (backscatter, "backscatter", "mosaic backscatter 20 log10 s*, dB", "gray"),
+    ):
+        image = axis.imshow(
+            mosaic.image(name), origin="lower", aspect="equal", cmap=cmap,
+            extent=(mosaic.x[0], mosaic.x[-1], mosaic.y[0], mosaic.y[-1]),
+        )  # fmt: skip
+        figure.colorbar(image, ax=axis, label=label)
+    grid_x, grid_y = np.meshgrid(gridded.x, gridded.y)
+    difference = gridded.z - elevation(grid_x, grid_y)
+    limit = float(np.nanpercentile(np.abs(difference), 99)) if np.any(gridded.count) else 1.0
+    colours = matplotlib.colormaps["RdBu_r"].with_extremes(bad="0.55")  # grey: no sounding
+    image = error.imshow(
+        difference, origin="lower", aspect="equal", cmap=colours, vmin=-limit, vmax=limit,
+        extent=(gridded.x[0], gridded.x[-1], gridded.y[0], gridded.y[-1]),
+    )  # fmt: skip
+    largest = float(np.nanmax(np.abs(difference))) if np.any(gridded.count) else 0.0
+    figure.colorbar(
+        image, ax=error, extend="both" if largest > limit else "neither",
+        label="gridded z* - true z_b, m",
+    )  # fmt: skip
+    error.set_title(
+        f"depth error (RMSE {gridded.rmse(elevation):.3f} m, largest {largest:.2f} m)\n"
+        f"grey: no sounding ({100 * np.mean(gridded.count == 0):.1f} % of cells)"
+    )
+    depth.set_title("bathymetry mosaic")
+    backscatter.set_title("backscatter mosaic")
+    for axis in axes:
+        axis.set_xlim(extent[0], extent[1])
+        axis.set_ylim(extent[2], extent[3])
+        axis.set_xlabel("x, m")
+        axis.set_ylabel("y, m")
+    return save(figure, path)

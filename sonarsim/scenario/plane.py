@@ -1,0 +1,310 @@
+"""Planar scenarios: TOML files with ``[seabed] kind = "surface"``, validated when loaded and run
+by ``sonarsim run`` like the 1-D ones.
+
+The tables and every key's default, unit and rule are in scenario_planar_tables; the reference
+is the "The plane" part of docs/scenario_keys.md (``sonarsim keys``). This module holds the
+checks that need more than one key (the surface before the fleet's plane, the fleet's
+positions against the surface and d_min) and what a scenario builds: the SurfaceDomain, the
+deployment and the arguments of run_planar_survey.
+"""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from dyncov.errors import InputError
+from sonarsim.acoustics.array import LineArray
+from sonarsim.errors import ScenarioError
+from sonarsim.ping.strip import gate_for
+from sonarsim.scenario.plane_tables import (
+    MAX_SURFACE_POINTS,
+    PLANAR_TABLES,
+    PlanarControlConfig,
+    PlanarFleetConfig,
+    PlanarImagingConfig,
+    PlanarSensorConfig,
+    PlanarSimulationConfig,
+    SurfaceSeabedConfig,
+)
+from sonarsim.scenario.schema import (
+    check_value,
+    field_default,
+    real_rule,
+    split_tables,
+    validate_table,
+)
+from sonarsim.seabed.bathymetry import read_bathymetry
+from sonarsim.seabed.surfaces import analytic_surface
+
+MAX_PLANAR_STEPS = 1e7
+MAX_PINGS = 1_000_000
+MAX_MOSAIC_PIXELS = 100_000_000  # swath_products.SwathMosaic's
+DEPLOYMENT_TRIES = 100_000
+SHAPE_KEYS = {"slope": "v", "gradient": "slope", "height": "seamount", "width": "seamount"}
+"""The [seabed] keys of one analytic shape each."""
+
+
+@dataclass(frozen=True)
+class PlanarScenario:
+    """A validated planar survey; build it with sonarsim.load_scenario or parse_scenario.
+    ``surface`` is the SurfaceDomain the scenario describes, ``georeference`` the file's
+    placement (None for an analytic shape), ``text`` the TOML it was read from."""
+
+    name: str
+    seabed: SurfaceSeabedConfig
+    fleet: PlanarFleetConfig
+    sensor: PlanarSensorConfig
+    control: PlanarControlConfig
+    simulation: PlanarSimulationConfig
+    imaging: PlanarImagingConfig
+    surface: object
+    georeference: object
+    text: str
+
+    def arrays(self):
+        """The Mills cross's receive and transmit LineArray (the same elements)."""
+        s = self.sensor
+        array = LineArray(s.n_elements, s.spacing, s.frequency, s.sound_speed)
+        return array, array
+
+    def initial_positions(self, seed):
+        """(N, 2) m: the scenario's, or uniform on the surface, d_min apart, from ``seed``."""
+        if self.fleet.initial_positions is not None:
+            return np.array(self.fleet.initial_positions, dtype=np.float64)
+        x_min, x_max, y_min, y_max = self.surface.bounds
+        rng = np.random.default_rng(seed)
+        positions = []
+        for _ in range(DEPLOYMENT_TRIES):
+            candidate = rng.uniform((x_min, y_min), (x_max, y_max))
+            if all(np.hypot(*(candidate - p)) >= self.fleet.min_separation for p in positions):
+                positions.append(candidate)
+                if len(positions) == self.fleet.n_vehicles:
+                    return np.array(positions)
+        raise ScenarioError(
+            f"fleet.n_vehicles = {self.fleet.n_vehicles}: no random deployment "
+            f"{self.fleet.min_separation:g} m apart fits the surface; give fewer vehicles or "
+            "fleet.initial_positions"
+        )
+
+    def survey_arguments(self, seed):
+        """Keyword arguments of planar_mission.run_planar_survey (with the output folder)."""
+        receive, transmit = self.arrays()
+        return dict(
+            surface=self.surface, initial_positions=self.initial_positions(seed),
+            line_height=self.fleet.line_height, c_star=self.control.c_star,
+            max_speed=self.control.max_speed, time_step=self.simulation.time_step,
+            duration=self.simulation.duration, collision_distance=self.fleet.min_separation,
+            margin=self.fleet.margin, receive=receive, transmit=transmit,
+            swath_deg=self.sensor.swath_deg, ping_interval=self.imaging.ping_interval,
+            cell=self.imaging.cell, mosaic_resolution=self.imaging.mosaic_resolution,
+            ping_config=gate_for(self.surface, self.fleet.line_height, mode=self.imaging.mode),
+            georeference=self.georeference, seed=seed,
+            lower_bound=self.simulation.lower_bound, scenario_text=self.text,
+        )  # fmt: skip
+
+
+def _pair(dotted, value, *, positive=False):
+    if not (isinstance(value, (list, tuple)) and len(value) == 2):
+        raise ScenarioError(f"{dotted} = {value!r}: must be a pair [a, b] of numbers")
+    rule = real_rule(low=0.0, low_open=True) if positive else real_rule()
+    return tuple(check_value(f"{dotted}[{i}]", v, rule, {}) for i, v in enumerate(value))
+
+
+def _seabed_checks(raw, base_dir):
+    from_file = raw.get("file") is not None
+    grid_keys = ("shape", "size", "center", "cell", "origin", "elevation", "slope", "gradient",
+                 "height", "width")  # fmt: skip
+    if from_file:
+        given = [k for k in grid_keys if k in raw]
+        if given:
+            raise ScenarioError(
+                f"seabed.{given[0]}: not with seabed.file (the file's grid is the surface)"
+            )
+    else:
+        for name in ("variable", "positive_down"):
+            if name in raw:
+                raise ScenarioError(f"seabed.{name}: only with seabed.file (a bathymetry grid)")
+        shape = raw.get("shape", field_default(SurfaceSeabedConfig, "shape"))
+        for name, owner in SHAPE_KEYS.items():
+            if name in raw and shape != owner:
+                takes = [k for k, o in SHAPE_KEYS.items() if o == shape]
+                raise ScenarioError(
+                    f'seabed.{name}: only for shape = "{owner}" (shape {shape!r} takes '
+                    + (", ".join(takes) if takes else "no shape key")
+                    + ", with elevation and origin)"
+                )
+
+    def pair(positive=False):
+        def check(dotted, value, known):
+            name = dotted.partition(".")[2]
+            default = field_default(SurfaceSeabedConfig, name)
+            return _pair(dotted, default if value is None else value, positive=positive)
+
+        return check
+
+    def file(dotted, value, known):
+        if value is None:
+            return None
+        if not isinstance(value, str) or not value.strip():
+            raise ScenarioError(f"{dotted} = {value!r}: must be a file path (a string)")
+        path = Path(value)
+        if not path.is_absolute() and base_dir is not None:
+            path = Path(base_dir) / path
+        known["seabed.file_path"] = path
+        return value
+
+    def variable(dotted, value, known):
+        if value is not None and not (isinstance(value, str) and value.strip()):
+            raise ScenarioError(f"{dotted} = {value!r}: must be a variable name (a string)")
+        return value
+
+    return {"origin": pair(), "gradient": pair(), "size": pair(positive=True),
+            "center": pair(), "file": file, "variable": variable}  # fmt: skip
+
+
+def _surface(seabed, known):
+    """The SurfaceDomain and Georeference of a validated [seabed] table."""
+    if seabed.file is not None:
+        try:
+            surface, georeference = read_bathymetry(
+                known["seabed.file_path"], variable=seabed.variable,
+                positive_down=seabed.positive_down,
+            )  # fmt: skip
+        except InputError as exc:  # sonarsim's and dyncov's (the grid itself)
+            raise ScenarioError(f"seabed.file = {seabed.file!r}: {exc}") from None
+        if surface.size > MAX_SURFACE_POINTS:
+            raise ScenarioError(
+                f"seabed.file = {seabed.file!r}: {surface.shape[1]} x {surface.shape[0]} grid "
+                f"points, more than {MAX_SURFACE_POINTS:,}; crop or coarsen the grid"
+            )
+        return surface, georeference
+    axes = []
+    for i, name in enumerate("xy"):
+        count = int(math.floor(seabed.size[i] / seabed.cell + 1e-9)) + 1
+        if count < 2:
+            raise ScenarioError(
+                f"seabed.cell = {seabed.cell!r}: larger than seabed.size's {name} length "
+                f"{seabed.size[i]:g} m"
+            )
+        half = 0.5 * (count - 1) * seabed.cell
+        axes.append(seabed.center[i] + np.linspace(-half, half, count))
+    if axes[0].size * axes[1].size > MAX_SURFACE_POINTS:
+        raise ScenarioError(
+            f"seabed.cell = {seabed.cell!r}: {axes[0].size} x {axes[1].size} grid points, more "
+            f"than {MAX_SURFACE_POINTS:,}"
+        )
+    parameters = {"flat": {}, "slope": {"gradient": seabed.gradient}, "v": {"slope": seabed.slope},
+                  "seamount": {"height": seabed.height, "width": seabed.width}}  # fmt: skip
+    surface = analytic_surface(
+        seabed.shape, axes[0], axes[1], elevation=seabed.elevation, origin=seabed.origin,
+        **parameters[seabed.shape],
+    )  # fmt: skip
+    return surface, None
+
+
+def _fleet_checks(surface):
+    def line_height(dotted, value, known):
+        height = check_value(
+            dotted,
+            field_default(PlanarFleetConfig, "line_height") if value is None else value,
+            real_rule(),
+            known,
+        )
+        highest = float(np.max(surface.z))
+        if highest >= height:
+            raise ScenarioError(
+                f"{dotted} = {height!r}: the seabed rises to z = {highest:g} m; the vehicles' "
+                "plane must lie above every seabed point"
+            )
+        return height
+
+    def initial_positions(dotted, value, known):
+        if value is None:
+            return None
+        n = known["fleet.n_vehicles"]
+        if not isinstance(value, (list, tuple)) or len(value) != n:
+            raise ScenarioError(
+                f"{dotted} = {value!r}: must be a list of {n} pairs [x, y] (m), one per vehicle"
+            )
+        positions = np.array([_pair(f"{dotted}[{i}]", p) for i, p in enumerate(value)])
+        x_min, x_max, y_min, y_max = surface.bounds
+        grow = known["fleet.margin"]
+        for i, (x, y) in enumerate(positions):
+            if not (x_min - grow <= x <= x_max + grow and y_min - grow <= y <= y_max + grow):
+                raise ScenarioError(
+                    f"{dotted}[{i}] = [{x:g}, {y:g}]: outside the surface [{x_min:g}, {x_max:g}] "
+                    f"x [{y_min:g}, {y_max:g}] m grown by fleet.margin = {grow:g} m"
+                )
+        gaps = np.hypot(*(positions[:, None, :] - positions[None, :, :]).transpose(2, 0, 1))
+        gaps[np.diag_indices(n)] = np.inf
+        if n > 1 and gaps.min() < known["fleet.min_separation"]:
+            i, j = np.unravel_index(np.argmin(gaps), gaps.shape)
+            raise ScenarioError(
+                f"{dotted}: vehicles {i} and {j} start {gaps[i, j]:.3g} m apart, closer than "
+                f"fleet.min_separation = {known['fleet.min_separation']:g} m"
+            )
+        return tuple(tuple(p) for p in positions.tolist())
+
+    return {"line_height": line_height, "initial_positions": initial_positions}
+
+
+def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text=""):
+    """Validate the TOML tables ``raw`` (a dict, seabed.kind = "surface") into a
+    PlanarScenario; raise ScenarioError naming what is wrong."""
+    scenario_name, tables = split_tables(
+        raw, PLANAR_TABLES, name, what="a planar scenario",
+        accepts=lambda table: f'[{table}] of a planar scenario (seabed.kind = "surface")',
+    )  # fmt: skip
+    known = {}
+    seabed = validate_table(
+        "seabed", SurfaceSeabedConfig, tables["seabed"], known,
+        _seabed_checks(tables["seabed"], base_dir),
+    )  # fmt: skip
+    surface, georeference = _surface(seabed, known)
+    fleet = validate_table(
+        "fleet", PlanarFleetConfig, tables["fleet"], known,
+        _fleet_checks(surface),
+    )  # fmt: skip
+    sensor = validate_table("sensor", PlanarSensorConfig, tables["sensor"], known)
+    control = validate_table("control", PlanarControlConfig, tables["control"], known)
+    simulation = validate_table("simulation", PlanarSimulationConfig, tables["simulation"], known)
+    steps = simulation.duration / simulation.time_step
+    if steps > MAX_PLANAR_STEPS:
+        raise ScenarioError(
+            f"simulation.duration = {simulation.duration!r}: {steps:.3g} steps of "
+            f"simulation.time_step, more than {MAX_PLANAR_STEPS:.0e}"
+        )
+    imaging = validate_table("imaging", PlanarImagingConfig, tables["imaging"], known)
+    _check_imaging(imaging, surface, fleet, simulation)
+    return PlanarScenario(
+        scenario_name, seabed, fleet, sensor, control, simulation, imaging, surface,
+        georeference, text,
+    )  # fmt: skip
+
+
+def _check_imaging(imaging, surface, fleet, simulation):
+    """The products' grids and the number of pings, before anything runs."""
+    x_min, x_max, y_min, y_max = surface.bounds
+    for name, spacing, limit in (("cell", imaging.cell, MAX_SURFACE_POINTS),
+                                 ("mosaic_resolution", imaging.mosaic_resolution,
+                                  MAX_MOSAIC_PIXELS)):  # fmt: skip
+        count = (math.floor((x_max - x_min) / spacing) + 1) * (
+            math.floor((y_max - y_min) / spacing) + 1
+        )
+        if count > limit:
+            raise ScenarioError(
+                f"imaging.{name} = {spacing!r}: {count:,} cells on the surface, more than {limit:,}"
+            )
+    if imaging.ping_interval < simulation.time_step:
+        raise ScenarioError(
+            f"imaging.ping_interval = {imaging.ping_interval!r}: must be >= simulation.time_step "
+            f"= {simulation.time_step!r} s (pings are made at recorded steps)"
+        )
+    pings = fleet.n_vehicles * simulation.duration / imaging.ping_interval
+    if pings > MAX_PINGS:
+        raise ScenarioError(
+            f"imaging.ping_interval = {imaging.ping_interval!r}: up to {pings:,.0f} pings over "
+            f"simulation.duration, more than {MAX_PINGS:,}"
+        )

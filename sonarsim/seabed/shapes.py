@@ -1,0 +1,139 @@
+"""Seabed curves z_b(x) of a scenario, and profiles read from a table or a file.
+
+Shapes (x0 = ``origin``, z0 = ``elevation``):
+
+- ``v``:       z = z0 + slope |x - x0|              (paper §5: a V valley, slope 2.5; a ridge
+                                                    has a negative slope)
+- ``flat``:    z = z0
+- ``slope``:   z = z0 + slope (x - x0)              (one-sided: an incline)
+- ``step``:    z = z0 for x < x0, z0 + step_height for x >= x0
+- ``sine``:    z = z0 + amplitude sin(2 pi (x - x0) / wavelength)
+- ``profile``: straight lines between given (x, z) points, from the scenario's ``points``
+  table or from a file: CSV (two columns x, z in m, comma or white space, one header line
+  allowed), NPY (an array of shape (n, 2)) or netCDF (one 1-D variable over one coordinate;
+  a variable named ``z`` or ``elevation`` is preferred).
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from sonarsim.errors import ScenarioError
+
+SEABED_SHAPES = ("v", "flat", "slope", "step", "sine", "profile")
+PROFILE_SUFFIXES = (".csv", ".txt", ".npy", ".nc", ".nc4", ".cdf")
+
+
+def elevation(seabed, x):
+    """z_b(x) of a validated SeabedConfig, m; x in m, any shape."""
+    x = np.asarray(x, dtype=np.float64)
+    s = seabed
+    if s.shape == "v":
+        return s.elevation + s.slope * np.abs(x - s.origin)
+    if s.shape == "slope":
+        return s.elevation + s.slope * (x - s.origin)
+    if s.shape == "step":
+        return np.where(x >= s.origin, s.elevation + s.step_height, s.elevation)
+    if s.shape == "sine":
+        return s.elevation + s.amplitude * np.sin(2.0 * np.pi * (x - s.origin) / s.wavelength)
+    if s.shape == "profile":
+        points = np.asarray(s.points, dtype=np.float64)
+        return np.interp(x, points[:, 0], points[:, 1])
+    return np.full_like(x, s.elevation)
+
+
+def checked_points(dotted, value):
+    """A profile's points as a tuple of (x, z) pairs, or ScenarioError naming ``dotted``."""
+    rule = "must be a list of at least 2 [x, z] pairs (m), finite, x strictly increasing"
+    try:
+        points = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ScenarioError(f"{dotted} = {_short(value)}: {rule}") from None
+    if points.ndim != 2 or points.shape[1] != 2 or points.shape[0] < 2:
+        raise ScenarioError(f"{dotted} = {_short(value)}: {rule}")
+    bad = np.flatnonzero(~np.isfinite(points).all(axis=1))
+    if bad.size:
+        raise ScenarioError(f"{dotted}[{bad[0]}] = {points[bad[0]].tolist()}: not finite; {rule}")
+    steps = np.diff(points[:, 0])
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0]) + 1
+        raise ScenarioError(
+            f"{dotted}[{i}] = {points[i].tolist()}: x must be strictly increasing "
+            f"(the point before has x = {points[i - 1, 0]:g} m)"
+        )
+    if points.shape[0] > 10_000_000:
+        raise ScenarioError(f"{dotted}: {points.shape[0]} points; at most 10,000,000")
+    return tuple(map(tuple, points.tolist()))
+
+
+def _short(value):
+    """A one-line description of ``value`` for an error message (an array by its shape)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
+    text = " ".join(repr(value).split())
+    return text if len(text) < 80 else text[:77] + "..."
+
+
+def read_profile_file(dotted, path):
+    """The (n, 2) points of a profile file (CSV, NPY or netCDF), or ScenarioError."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in PROFILE_SUFFIXES:
+        raise ScenarioError(
+            f"{dotted} = {str(path)!r}: unknown kind of file; give a "
+            f"{', '.join(PROFILE_SUFFIXES)} file"
+        )
+    try:
+        exists = path.is_file()
+    except (OSError, ValueError):  # a name the file system cannot hold (a NUL byte, too long)
+        exists = False
+    if not exists:
+        raise ScenarioError(f"{dotted} = {str(path)!r}: no such file")
+    try:
+        if suffix in (".csv", ".txt"):
+            return _read_csv(path)
+        if suffix == ".npy":
+            return np.load(path, allow_pickle=False)
+        return _read_netcdf(dotted, path)
+    except ScenarioError:
+        raise
+    except (OSError, ValueError) as exc:
+        raise ScenarioError(f"{dotted} = {str(path)!r}: cannot read it: {exc}") from None
+
+
+def _read_csv(path):
+    rows = []
+    first = True
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        fields = line.replace(",", " ").split()
+        try:
+            values = [float(f) for f in fields]
+        except ValueError:
+            if first:  # one header line
+                first = False
+                continue
+            raise ValueError(f"line {number} is not two numbers: {line!r}") from None
+        first = False
+        if len(values) != 2:
+            raise ValueError(f"line {number} has {len(values)} columns, not 2 (x, z)")
+        rows.append(values)
+    return np.array(rows, dtype=np.float64).reshape(-1, 2)
+
+
+def _read_netcdf(dotted, path):
+    import xarray as xr
+
+    with xr.open_dataset(path) as data:
+        names = [name for name, var in data.data_vars.items() if var.ndim == 1]
+        preferred = [name for name in ("z", "elevation") if name in names]
+        if not preferred and len(names) != 1:
+            raise ScenarioError(
+                f"{dotted} = {str(path)!r}: holds the 1-D variables {names or 'none'}; "
+                "name the elevation variable z or elevation"
+            )
+        variable = data[(preferred or names)[0]]
+        x = variable[variable.dims[0]].values
+        return np.column_stack([np.asarray(x, dtype=np.float64), variable.values])

@@ -1,0 +1,58 @@
+"""Seabed surfaces z_b(x, y) for the plane (MODEL.md §6): analytic shapes, and the 1-D seabed
+as a strip. Each is a dyncov.surface.SurfaceDomain (the grid, its area weights, the error e).
+
+Analytic shapes (x0, y0 = ``origin``, z0 = ``elevation``):
+
+- ``flat``:     z = z0
+- ``slope``:    z = z0 + g_x (x - x0) + g_y (y - y0)
+- ``v``:        z = z0 + g |x - x0|                    (the paper's V extruded along y)
+- ``seamount``: z = z0 + h exp(-((x - x0)^2 + (y - y0)^2) / (2 w^2))
+"""
+
+import numpy as np
+
+from dyncov.surface import SurfaceDomain
+from sonarsim.errors import SonarsimInputError
+
+SURFACE_SHAPES = ("flat", "slope", "v", "seamount")
+
+
+def _axis(name, values):
+    axis = np.ascontiguousarray(values, dtype=np.float64)
+    if axis.ndim != 1 or axis.shape[0] < 1 or not np.all(np.isfinite(axis)):
+        raise SonarsimInputError(f"{name} must be a 1-D array of finite values (m)")
+    return axis
+
+
+def strip(x, z, *, y=0.0, density=None):
+    """The 1-D seabed z(x) as a strip of the plane at ``y`` (m)."""
+    x = np.asarray(x, dtype=np.float64)
+    density = None if density is None else np.asarray(density, dtype=np.float64)[None, :]
+    return SurfaceDomain(x, np.array([y]), np.asarray(z, dtype=np.float64)[None, :], density)
+
+
+def analytic_surface(shape, x, y, *, elevation=0.0, origin=(0.0, 0.0), **parameters):
+    """A SurfaceDomain of one of SURFACE_SHAPES on the axes x, y (m); parameters: ``slope``
+    (g, for v), ``gradient`` ((g_x, g_y), for slope), ``height`` and ``width`` (h, w, m, for
+    seamount)."""
+    x, y = _axis("x", x), _axis("y", y)
+    if shape not in SURFACE_SHAPES:
+        raise SonarsimInputError(f"shape = {shape!r}: must be one of {', '.join(SURFACE_SHAPES)}")
+    allowed = {"flat": (), "slope": ("gradient",), "v": ("slope",), "seamount": ("height", "width")}
+    unknown = sorted(set(parameters) - set(allowed[shape]))
+    if unknown:
+        raise SonarsimInputError(f"shape {shape!r} takes no parameter {', '.join(unknown)}")
+    grid_x, grid_y = np.meshgrid(x - origin[0], y - origin[1])
+    if shape == "flat":
+        z = np.zeros_like(grid_x)
+    elif shape == "slope":
+        gx, gy = parameters.get("gradient", (0.0, 0.0))
+        z = gx * grid_x + gy * grid_y
+    elif shape == "v":
+        z = parameters.get("slope", 2.5) * np.abs(grid_x)
+    else:
+        width = parameters.get("width", 10.0)
+        if not (np.isfinite(width) and width > 0):
+            raise SonarsimInputError(f"width = {width!r}: must be > 0 m")
+        z = parameters.get("height", 10.0) * np.exp(-(grid_x**2 + grid_y**2) / (2 * width**2))
+    return SurfaceDomain(x, y, elevation + z)

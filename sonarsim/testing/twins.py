@@ -1,0 +1,285 @@
+"""Naive NumPy twins of sonarsim's kernels, written from the equations, not from the kernels.
+
+Importable from ``sonarsim.testing`` (as ``numpy.testing``): the tests compare every kernel with
+its twin on fresh random inputs, and the benchmarks time the twins beside the kernels. They are
+slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in dyncov.testing.
+"""
+
+import numpy as np
+
+from sonarsim.acoustics.detection_timing import ECHO_FLOOR, PHASE_LIMIT
+
+
+def array_factor(psi, n_elements):
+    """sin(n psi)/sin(psi) as the element sum: sum_l cos((n - 1 - 2l) psi), and d/dpsi.
+
+    No 0/0 anywhere: this is the form the closed expression of eq. 3 comes from.
+    """
+    psi = np.asarray(psi, dtype=np.float64)
+    orders = (n_elements - 1 - 2 * np.arange(n_elements)).astype(np.float64)
+    phase = psi[..., None] * orders
+    return np.cos(phase).sum(axis=-1), -(orders * np.sin(phase)).sum(axis=-1)
+
+
+def beam_pattern(beta, theta, *, n_elements, spacing, frequency, sound_speed):
+    """BP(beta) and dBP/dbeta of eq. 3 from the element sum."""
+    half_phase = np.pi * frequency * spacing / sound_speed
+    psi = half_phase * (np.sin(beta) - np.sin(theta))
+    value, dpsi = array_factor(psi, n_elements)
+    return value, dpsi * half_phase * np.cos(beta)
+
+
+def beam_coverage_rate(vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements):
+    """S_ij = BP^2(beta_ij), beta_ij = arctan((x_j - x_i)/(z_i - z_j)), and dS_ij/dx_i."""
+    dx = point_x[None, :] - vehicle_x[:, None]
+    dz = vehicle_z[:, None] - point_z[None, :]
+    beta = np.arctan2(dx, dz)
+    psi = half_phase * (np.sin(beta) - sin_theta)
+    value, dvalue_dpsi = array_factor(psi, n_elements)
+    dbeta_dx = -dz / (dx**2 + dz**2)
+    return value**2, 2 * value * dvalue_dpsi * half_phase * np.cos(beta) * dbeta_dx
+
+
+def beam_coverage_rate_closed_form(
+    vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements
+):
+    """The same S_ij and dS_ij/dx_i from eq. 3's closed form, vectorised NumPy (the fair
+    baseline for speed: the element sum above does Ns times more work)."""
+    dx = point_x[None, :] - vehicle_x[:, None]
+    dz = vehicle_z[:, None] - point_z[None, :]
+    r2 = dx * dx + dz * dz
+    r = np.sqrt(r2)
+    psi = half_phase * (dx / r - sin_theta)
+    s, c = np.sin(psi), np.cos(psi)
+    sn, cn = np.sin(n_elements * psi), np.cos(n_elements * psi)
+    axis = np.abs(s) < 1e-12
+    s = np.where(axis, 1.0, s)
+    value = np.where(axis, n_elements, sn / s)
+    dvalue = np.where(axis, 0.0, (n_elements * cn * s - sn * c) / (s * s))
+    dpsi_dx = -half_phase * (dz / r) * dz / r2
+    return value * value, 2.0 * value * dvalue * dpsi_dx
+
+
+def analytic_echoes(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """sum_m a_m C_m s~(t - tau_m) on every element, by direct evaluation of the analytic
+    pulse s~(u) = exp(-u^2 / 2 sigma^2 + i 2 pi f0 u) (zero beyond +-half_span) at every
+    sample: shape (n_elements, n_samples), complex."""
+    t = start_time + np.arange(n_samples) / sample_rate
+    out = np.zeros((element_x.shape[0], n_samples), dtype=complex)
+    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
+    for l, ex in enumerate(element_x):
+        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
+        tau = (r_tx + r_rx) / sound_speed
+        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        u = t[None, :] - tau[:, None]
+        pulse = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
+        pulse = np.where(np.abs(u) <= half_span, pulse, 0.0)
+        out[l] = ((amplitude * reflectivity)[:, None] * pulse).sum(axis=0)
+    return out
+
+
+def synthesize(*args, **kwargs):
+    """Element signals at RF: the real part of ``analytic_echoes`` (same arguments)."""
+    return analytic_echoes(*args, **kwargs).real
+
+
+def synthesize_baseband(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """Complex-baseband element signals: ``analytic_echoes`` demodulated at the carrier
+    (times e^{-i omega t}), a C e^{-i omega tau} g(t - tau)."""
+    echoes = analytic_echoes(
+        element_x, element_z, source_x, source_z, scatterer_x, scatterer_z, reflectivity,
+        sound_speed, absorption_db_per_m, frequency, sigma, half_span, start_time,
+        sample_rate, n_samples,
+    )  # fmt: skip
+    t = start_time + np.arange(n_samples) / sample_rate
+    return echoes * np.exp(-2j * np.pi * frequency * t)[None, :]
+
+
+def synthesize_windowed(
+    element_x,
+    element_z,
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    sound_speed,
+    absorption_db_per_m,
+    frequency,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+):
+    """The same element signals, NumPy-vectorised over each scatterer's pulse window only
+    (np.add.at): the fair NumPy baseline for speed."""
+    out = np.zeros((element_x.shape[0], n_samples))
+    width = int(np.ceil(2 * half_span * sample_rate)) + 2
+    offsets = np.arange(width)
+    r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
+    for l, ex in enumerate(element_x):
+        r_rx = np.hypot(scatterer_x - ex, scatterer_z - element_z)
+        tau = (r_tx + r_rx) / sound_speed
+        amplitude = 10 ** (-absorption_db_per_m * (r_tx + r_rx) / 20) / (r_tx * r_rx)
+        first = np.ceil((tau - half_span - start_time) * sample_rate).astype(np.int64)
+        index = first[:, None] + offsets[None, :]
+        u = start_time + index / sample_rate - tau[:, None]
+        pulse = np.exp(-0.5 * (u / sigma) ** 2 + 2j * np.pi * frequency * u)
+        keep = (np.abs(u) <= half_span) & (index >= 0) & (index < n_samples)
+        values = np.real((amplitude * reflectivity)[:, None] * pulse)
+        np.add.at(out[l], index[keep], values[keep])
+    return out
+
+
+def eq2_beams(
+    source_x,
+    source_z,
+    scatterer_x,
+    scatterer_z,
+    reflectivity,
+    angles,
+    *,
+    n_elements,
+    spacing,
+    frequency,
+    sound_speed,
+    centre_offset,
+    absorption_db_per_m,
+    sigma,
+    half_span,
+    start_time,
+    sample_rate,
+    n_samples,
+    baseband=False,
+):
+    """Paper eq. 2 by direct evaluation: RF beams Re{sum_m A_m C_m AF e^{i 2 psi off}
+    s~(t - tau_m)}, or their complex baseband (the analytic pulse times e^{-i omega t})."""
+    t = start_time + np.arange(n_samples) / sample_rate
+    dx, dz = scatterer_x - source_x, scatterer_z - source_z
+    r = np.hypot(dx, dz)
+    tau = 2 * r / sound_speed
+    omega = 2 * np.pi * frequency
+    out = np.zeros((len(angles), n_samples), dtype=complex if baseband else float)
+    for a, angle in enumerate(angles):
+        psi = np.pi * frequency * spacing / sound_speed * (dx / r - np.sin(angle))
+        pattern = array_factor(psi, n_elements)[0]
+        weight = (
+            reflectivity
+            * pattern
+            * np.exp(2j * psi * centre_offset)
+            * 10 ** (-absorption_db_per_m * 2 * r / 20)
+            / r**2
+        )
+        u = t[None, :] - tau[:, None]
+        envelope = np.where(np.abs(u) <= half_span, np.exp(-0.5 * (u / sigma) ** 2), 0.0)
+        if baseband:
+            out[a] = (weight[:, None] * envelope * np.exp(-1j * omega * tau)[:, None]).sum(0)
+        else:
+            out[a] = np.real(weight[:, None] * envelope * np.exp(1j * omega * u)).sum(0)
+    return out
+
+
+def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
+    """Twin of sonarsim.acoustics.detection_timing.zero_crossing_indices: the smoothed phase
+    over every sample (scipy's moving mean), then the span, fit and refusals of
+    ``zero_crossing_index``."""
+    from scipy.ndimage import uniform_filter1d
+
+    cross = halves[1] * np.conj(halves[0])
+    if smoothing > 1:
+        cross = uniform_filter1d(cross.real, smoothing, axis=-1) + 1j * uniform_filter1d(
+            cross.imag, smoothing, axis=-1
+        )
+    phase = np.angle(cross)
+    index = np.full(envelopes.shape[0], np.nan)
+    residual = np.full(envelopes.shape[0], np.nan)
+    for a, peak in enumerate(peaks):
+        if envelopes[a, peak] > 0:
+            index[a], residual[a] = zero_crossing_index(phase[a], envelopes[a], peak, max_gap)
+    return index, residual
+
+
+def zero_crossing_index(phase, row, peak, max_gap=1):
+    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad), over
+    the whole record ``phase``, ``row`` (envelope) of one beam.
+
+    The span is the echo's main lobe: the samples around the envelope peak up to the first
+    sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
+    envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
+    ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
+    echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
+    Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
+    envelope^2, and t* is its zero. The index is NaN (the triplet is invalid) where the peak
+    itself is outside the main lobe, fewer than 3 samples are fitted, the zero falls outside
+    the span; the residual is NaN where no line was fitted. (The residual is reported, not
+    used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
+    are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
+    the gridding (``Profile.nodes``) handles that.)
+    """
+    faint = row < ECHO_FLOOR * row[peak]
+    wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
+    if wild[peak] or faint[peak]:
+        return np.nan, np.nan
+    ends = wild.copy()
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], faint.astype(np.int8), [0]))))
+    for start, stop in zip(edges[0::2], edges[1::2], strict=True):  # runs of faint samples
+        if stop - start > max_gap:
+            ends[start:stop] = True
+    breaks = np.flatnonzero(ends)
+    position = np.searchsorted(breaks, peak)
+    low = breaks[position - 1] + 1 if position > 0 else 0
+    high = breaks[position] if position < breaks.size else row.shape[0]
+    use = ~faint[low:high]
+    if np.count_nonzero(use) < 3:
+        return np.nan, np.nan
+    n = np.arange(low, high, dtype=np.float64)[use]
+    fitted = phase[low:high][use]
+    weight = row[low:high][use] ** 2
+    total = np.sum(weight)
+    n_mean = np.sum(weight * n) / total
+    phase_mean = np.sum(weight * fitted) / total
+    spread = np.sum(weight * (n - n_mean) ** 2)
+    if spread <= 0:
+        return np.nan, np.nan
+    slope = np.sum(weight * (n - n_mean) * (fitted - phase_mean)) / spread
+    residual = fitted - phase_mean - slope * (n - n_mean)
+    residual_rms = float(np.sqrt(np.sum(weight * residual**2) / total))
+    if slope == 0:
+        return np.nan, residual_rms
+    zero = n_mean - phase_mean / slope
+    if not (low <= zero <= high - 1):
+        return np.nan, residual_rms
+    return float(zero), residual_rms
