@@ -63,7 +63,8 @@ def main(argv=None):
     start = time.perf_counter()
     import numba
 
-    from sonarsim import BeamPatternSensor, LineArray
+    from sonarsim.acoustics import LineArray
+    from sonarsim.coverage import BeamPatternSensor
 
     import_time = time.perf_counter() - start
     repeats = 3 if args.quick else 7

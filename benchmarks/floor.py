@@ -33,20 +33,23 @@ import json, time
 t0 = time.perf_counter()
 import numpy as np
 import sonarsim
-from sonarsim.acoustics.baseband import delay_and_sum_iq, demodulate
+from sonarsim.acoustics import (
+    LineArray, beam_pattern, delay_and_sum, delay_and_sum_iq, demodulate, envelope_peaks,
+    synthesize_echoes,
+)
 imported = time.perf_counter() - t0
 rng = np.random.default_rng(0)
-array = sonarsim.LineArray()
+array = LineArray()
 signals = rng.normal(size=(40, 2000))
 das = dict(sample_rate=5e6, array=array, angles=[0.0, 0.1])
 calls = {
-    "beam pattern": lambda: sonarsim.beam_pattern(np.linspace(-1, 1, 11)),
-    "DAS polyphase": lambda: sonarsim.delay_and_sum(signals, **das),
-    "DAS Lagrange": lambda: sonarsim.delay_and_sum(signals, interpolation="lagrange", **das),
-    "echo synthesis": lambda: sonarsim.synthesize_echoes(
+    "beam pattern": lambda: beam_pattern(np.linspace(-1, 1, 11)),
+    "DAS polyphase": lambda: delay_and_sum(signals, **das),
+    "DAS Lagrange": lambda: delay_and_sum(signals, interpolation="lagrange", **das),
+    "echo synthesis": lambda: synthesize_echoes(
         np.array([0.1]), np.array([-2.0]), np.array([1.0 + 0j]), vehicle_x=0.0,
         vehicle_z=0.0, n_samples=2000, start_time=2 * 1.5 / 1500, noise_level=0.0),
-    "envelope/peak": lambda: sonarsim.envelope_peaks(signals, sample_rate=5e6, carrier=5e5),
+    "envelope/peak": lambda: envelope_peaks(signals, sample_rate=5e6, carrier=5e5),
     "baseband": lambda: delay_and_sum_iq(
         demodulate(signals, sample_rate=5e6, carrier=5e5), sample_rate=5e5,
         array=array, angles=[0.0]),
@@ -123,11 +126,11 @@ def print_start_times(starts):
 
 
 def main(argv=None):
-    import sonarsim
+    from sonarsim.acoustics import LineArray, delay_and_sum
 
     flops = matmul_flops()
     bandwidth = copy_bandwidth()
-    array = sonarsim.LineArray()
+    array = LineArray()
     angles = np.radians(np.linspace(-45, 45, 181))
     signals = np.random.default_rng(2).normal(size=(40, 20_000))
     terms = angles.size * 40 * 20_000
@@ -143,7 +146,7 @@ def main(argv=None):
     for dtype in (np.float64, np.float32):
         data = signals.astype(dtype)
         seconds = median_time(
-            lambda data=data: sonarsim.delay_and_sum(
+            lambda data=data: delay_and_sum(
                 data,
                 sample_rate=5e6,
                 array=array,

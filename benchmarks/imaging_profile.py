@@ -49,7 +49,7 @@ def soundings_of_one_pass(seabed, *, mode, noise, step, angles_deg, rng, extent)
     from sonarsim.ping.chain import PingConfig, analytic_halves
     from sonarsim.seabed.scatterers import seabed_scatterers
 
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     scatterers = seabed_scatterers((-extent, extent), seabed, spacing=array.wavelength / 2, rng=rng)
     config = PingConfig(mode=mode, noise_level=noise, angles_deg=angles_deg, detector="phase")
     soundings = {d: ([], []) for d in DETECTORS}

@@ -55,7 +55,7 @@ def main(argv=None):
     from sonarsim.ping.elements import element_signals
     from sonarsim.seabed.scatterers import seabed_scatterers
 
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     rng = np.random.default_rng(args.seed)
     scatterers = seabed_scatterers((-4.0, 4.0), lambda x: 0.3 * x, spacing=1.5e-3, rng=rng)
     x, z, reflectivity = scatterers

@@ -60,7 +60,7 @@ def synthesis_time(count, rng, repeats):
             c,
             vehicle_x=0.0,
             vehicle_z=0.0,
-            array=sonarsim.LineArray(),
+            array=sonarsim.acoustics.LineArray(),
             sample_rate=problems.SAMPLE_RATE,
             start_time=problems.record_start(),
             n_samples=problems.N_SAMPLES,

@@ -250,7 +250,7 @@ def main(argv=None, prog="python -m benchmarks"):
 
     repeats = 3 if args.quick else 7
     rng = np.random.default_rng(2026)
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     floor = {
         "matmul_flops": matmul_flops(),
         "copy_bytes_per_s": copy_bandwidth(),
@@ -286,7 +286,7 @@ def main(argv=None, prog="python -m benchmarks"):
     coverage_section(table, array, rng, repeats, results)
     if args.peers:
         peer_section(table, array, signals, beams, args.peer_envs, 3, results)
-    gpu = sonarsim.gpu_status()
+    gpu = sonarsim.acoustics.gpu_status()
     results["gpu"] = gpu
     print(f"GPU delay-and-sum: {gpu}")
     if args.quick and not args.no_start:

@@ -226,7 +226,7 @@ def processing_section(table, floor, array, rng, repeats, results):
 
 def coverage_section(table, array, rng, repeats, results):
     from benchmarks.bench_coverage_step import measure_case
-    from sonarsim import BeamPatternSensor
+    from sonarsim.coverage import BeamPatternSensor
 
     sensor = BeamPatternSensor(array, line_height=30.0)
     for n_vehicles, n_points in ((2, 2_001), (64, 200_000)):

@@ -1,88 +1,44 @@
 """sonarsim: signal-level sonar simulation and the coverage missions of AUV fleets.
 
-Kernels are compiled by Numba on first use and cached on disk.
+The workflow names are here: load a scenario, run its mission, write and open run files, run
+and open sweeps, or do all of ``sonarsim run`` at once (``run``). The building blocks are in
+the subpackages: ``acoustics`` (array, pulse, echoes, beamforming, detection), ``seabed``,
+``ping``, ``products``, ``coverage`` (the sensor models), ``scenario``, ``missions``, ``io``,
+``plots`` and ``testing`` (the kernels' NumPy twins). Every module loads on first use; kernels
+are compiled by Numba on first call and cached on disk.
 """
 
-from importlib.metadata import PackageNotFoundError, version
+import lazy_loader as _lazy
 
-from sonarsim.acoustics.acquisition import Acquisition
-from sonarsim.acoustics.array import LineArray, beam_pattern, beam_pattern_derivative
-from sonarsim.acoustics.beamforming import delay_and_sum
-from sonarsim.acoustics.detection import Triplets, detect, envelope, envelope_peaks
-from sonarsim.acoustics.echoes import synthesize_echoes
-from sonarsim.acoustics.gpu import gpu_status
-from sonarsim.acoustics.pulse import ToneBurst
-from sonarsim.coverage.beam_pattern import BeamPatternSensor
-from sonarsim.errors import ScenarioError, SonarsimInputError
-from sonarsim.missions.line import MissionResult, run_mission
-from sonarsim.ping.chain import Ping, PingConfig, ping
-from sonarsim.products.profile import Profile, grid_profile
-from sonarsim.scenario.line import Scenario
-from sonarsim.scenario.load import load_scenario, parse_scenario
-from sonarsim.seabed.scatterers import seabed_scatterers
+from sonarsim._version import __version__ as __version__
 
-_LAZY = {
-    "RunFileError": "sonarsim.io.line",
-    "open_run": "sonarsim.io.line",
-    "read_run": "sonarsim.io.line",
-    "write_run": "sonarsim.io.line",
-    "read_index": "sonarsim.io.sweep_index",
-    "open_sweep": "sonarsim.io.sweep_index",
-    "run_sweep": "sonarsim.sweep",
-    "PlanarScenario": "sonarsim.scenario.plane",
-    "run_planar_survey": "sonarsim.missions.plane",
-}
-
-
-def __getattr__(name):
-    """Import the HDF5 module (h5py) only when a run file is read or written, and the plane's
-    modules only when a planar scenario or survey is used."""
-    if name in _LAZY:
-        from importlib import import_module
-
-        return getattr(import_module(_LAZY[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-try:
-    __version__ = version("sonarsim")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
-
-__all__ = [
-    "Acquisition",
-    "BeamPatternSensor",
-    "LineArray",
-    "MissionResult",
-    "Ping",
-    "PingConfig",
-    "Profile",
-    "ToneBurst",
-    "Triplets",
-    "delay_and_sum",
-    "detect",
-    "envelope",
-    "envelope_peaks",
-    "gpu_status",
-    "grid_profile",
-    "ping",
-    "seabed_scatterers",
-    "synthesize_echoes",
-    "RunFileError",
-    "Scenario",
-    "ScenarioError",
-    "SonarsimInputError",
-    "beam_pattern",
-    "beam_pattern_derivative",
-    "load_scenario",
-    "PlanarScenario",
-    "run_planar_survey",
-    "open_run",
-    "open_sweep",
-    "read_index",
-    "run_sweep",
-    "parse_scenario",
-    "read_run",
-    "run_mission",
-    "write_run",
-]
+__getattr__, __dir__, __all__ = _lazy.attach(
+    __name__,
+    submodules=[
+        "acoustics",
+        "coverage",
+        "errors",
+        "io",
+        "missions",
+        "ping",
+        "plots",
+        "products",
+        "scenario",
+        "seabed",
+        "sweep",
+        "testing",
+        "workflow",
+    ],
+    submod_attrs={
+        "errors": ["RunFileError", "ScenarioError", "SonarsimInputError", "SweepSpecError"],
+        "io.runfile": ["open_run", "write_run"],
+        "io.sweep_index": ["open_sweep", "read_index"],
+        "missions.result": ["LineMissionResult", "MissionResult", "PlanarMissionResult"],
+        "missions.run": ["run_mission"],
+        "scenario.line": ["Scenario"],
+        "scenario.load": ["load_scenario", "parse_scenario"],
+        "scenario.plane": ["PlanarScenario"],
+        "sweep": ["run_sweep"],
+        "workflow": ["RunReport", "run"],
+    },
+)

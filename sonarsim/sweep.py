@@ -31,22 +31,20 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
+from tqdm.auto import tqdm
 
-from sonarsim.errors import ScenarioError, SonarsimInputError
-from sonarsim.io.sweep_index import open_sweep, read_index, write_index
-from sonarsim.missions.line import STRATEGIES
+from sonarsim.errors import RunFileError, ScenarioError, SweepSpecError
+from sonarsim.io.runfile import open_run, write_run
+from sonarsim.io.sweep_index import write_index
+from sonarsim.missions.run import STRATEGIES, run_mission
 from sonarsim.scenario.line import Scenario, parse_line_scenario
 from sonarsim.scenario.line_tables import TABLES
 from sonarsim.scenario.load import load_scenario
 from sonarsim.scenario.shipped import shipped_scenario_path
 
 SPEC_KEYS = ("name", "base", "seeds", "strategy", "grid", "set")
-__all__ = ["open_sweep", "read_index", "run_sweep", "load_sweep_spec", "SweepSpecError"]
-
-
-class SweepSpecError(SonarsimInputError):
-    """A sweep spec is invalid; the message names the key."""
 
 
 @dataclass(frozen=True)
@@ -179,11 +177,6 @@ def load_sweep_spec(path):
 def run_one(scenario_toml, seed, strategy, path):
     """Run one mission and write it (a Dask task: module-level and picklable). The mission
     uses one Numba thread: the parallelism is across Dask workers."""
-    import numba
-
-    from sonarsim.io.line import write_run
-    from sonarsim.missions.line import run_mission
-
     numba.set_num_threads(1)
     result = run_mission(parse_line_scenario(scenario_toml), seed=seed, strategy=strategy)
     write_run(path, result)
@@ -214,9 +207,7 @@ def verify_run(path, run):
     ------
     RunFileError
     """
-    from sonarsim.io.line import RunFileError, read_run
-
-    result = read_run(path)
+    result = open_run(path)
     if (
         result.scenario.to_toml() != parse_line_scenario(run.scenario_toml).to_toml()
         or result.seed != run.seed
@@ -254,8 +245,6 @@ def run_sweep(spec_path, out, *, scheduler=None, n_workers=None, progress=True):
     """
     spec = load_sweep_spec(spec_path)
     folder = _prepare_folder(out)
-    from sonarsim.io.line import RunFileError
-
     summaries = {}
     pending = []
     for run in spec.runs:
@@ -275,8 +264,8 @@ def run_sweep(spec_path, out, *, scheduler=None, n_workers=None, progress=True):
 
 
 def _compute(pending, folder, scheduler, n_workers, progress):
+    # deferred: import cost (dask.distributed, about 1 s), paid by sweeps only
     from dask.distributed import Client, LocalCluster, as_completed
-    from tqdm import tqdm
 
     if scheduler is None:
         workers = n_workers or os.cpu_count() or 1

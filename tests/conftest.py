@@ -47,6 +47,6 @@ def small_scenario_file(tmp_path):
 @pytest.fixture(scope="session")
 def right_slope():
     """Scatterers on the V's right slope only, 2 <= x <= 8 m."""
-    return sonarsim.seabed_scatterers(
+    return sonarsim.seabed.seabed_scatterers(
         (2.0, 8.0), lambda x: 2.5 * np.abs(x), spacing=1.5e-3, rng=np.random.default_rng(7)
     )

@@ -103,7 +103,7 @@ def test_baseband_polyphase_is_close_to_the_band_limited_delay(rng):
     """A band-limited complex envelope (Gaussian, 100 kHz bandwidth at 500 kHz) delayed by
     random fractions: polyphase and 4-point Lagrange beams against the exact delayed envelope
     (closed form), the polyphase one at least as close."""
-    fs, sigma = 5e5, sonarsim.ToneBurst().sigma  # 3.75 us: 1.9 samples
+    fs, sigma = 5e5, sonarsim.acoustics.ToneBurst().sigma  # 3.75 us: 1.9 samples
     t = np.arange(400) / fs
     element_x = (np.arange(8) - 3.5) * 1.5e-3
     angle = rng.uniform(-0.8, 0.8)
@@ -163,9 +163,9 @@ def test_tone_demodulates_to_its_amplitude_and_phase(rng):
 
 
 def test_iq_path_gives_the_rf_triplets(rng):
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     angles = np.radians(np.arange(-45, 46, 1.0))
-    resolution = sonarsim.ToneBurst().range_resolution(1500.0)
+    resolution = sonarsim.acoustics.ToneBurst().range_resolution(1500.0)
     for _ in range(3):
         r, angle = rng.uniform(6, 25), math.radians(rng.uniform(-40, 40))
         start = 2 * (r - 1.0) / 1500.0
@@ -188,13 +188,13 @@ def test_iq_path_gives_the_rf_triplets(rng):
             array=array,
             angles=angles,
         )
-        rf_beams = sonarsim.delay_and_sum(
+        rf_beams = sonarsim.acoustics.delay_and_sum(
             signals,
             sample_rate=5e6,
             array=array,
             angles=angles,
         )
-        iq_t = sonarsim.detect(
+        iq_t = sonarsim.acoustics.detect(
             None,
             envelopes=np.abs(iq_beams),
             angles=angles,
@@ -203,7 +203,7 @@ def test_iq_path_gives_the_rf_triplets(rng):
             start_time=start,
             detector="centroid",
         )
-        rf_t = sonarsim.detect(
+        rf_t = sonarsim.acoustics.detect(
             rf_beams,
             angles=angles,
             sample_rate=5e6,
@@ -274,7 +274,9 @@ def test_baseband_synthesis_is_rf_synthesis_demodulated(rng):
     from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition()
-    x, z, refl = sonarsim.seabed_scatterers((-0.6, 0.6), lambda x: 0.4 * x, spacing=3e-3, rng=rng)
+    x, z, refl = sonarsim.seabed.seabed_scatterers(
+        (-0.6, 0.6), lambda x: 0.4 * x, spacing=3e-3, rng=rng
+    )
     fs, decimation = 5e6, 10
     start, n_rf = 2 * 16.5 / 1500.0, 20_000  # 16.5 m to 19.5 m: the echo (18-18.3 m) inside
     common = dict(vehicle_x=0.1, vehicle_z=18.0, acquisition=acquisition, tvg=True,
@@ -299,7 +301,9 @@ def test_baseband_synthesis_noise_has_the_rf_in_band_density(rng):
     from sonarsim.acoustics.acquisition import Acquisition
     from sonarsim.acoustics.echoes import echo_rms, synthesize_echoes_baseband
 
-    x, z, refl = sonarsim.seabed_scatterers((-0.5, 0.5), lambda x: 0 * x, spacing=3e-3, rng=rng)
+    x, z, refl = sonarsim.seabed.seabed_scatterers(
+        (-0.5, 0.5), lambda x: 0 * x, spacing=3e-3, rng=rng
+    )
     common = dict(vehicle_x=0.0, vehicle_z=10.0, acquisition=Acquisition(), sample_rate=5e5,
                   start_time=2 * 8.0 / 1500.0, n_samples=3000)  # fmt: skip
     clean = synthesize_echoes_baseband(x, z, refl, noise_level=0.0, **common)

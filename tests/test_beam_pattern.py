@@ -7,8 +7,9 @@ import pytest
 from scipy.optimize import brentq, minimize_scalar
 
 import sonarsim
-from sonarsim import LineArray, SonarsimInputError, beam_pattern, beam_pattern_derivative
+from sonarsim import SonarsimInputError
 from sonarsim import testing as reference
+from sonarsim.acoustics import LineArray, beam_pattern, beam_pattern_derivative
 
 NS = 40
 
@@ -136,7 +137,7 @@ def test_nan_angle_is_rejected():
 
 
 def test_public_names():
-    assert sonarsim.beam_pattern is beam_pattern
+    assert sonarsim.acoustics.beam_pattern is beam_pattern
 
 
 @pytest.mark.kernel
@@ -149,11 +150,11 @@ def test_sensors_refuse_mismatched_arguments_before_the_kernel_reads_them(rng):
     vehicle_x = rng.uniform(-5, 5, 2)
     point_x = np.sort(rng.uniform(-10, 10, 5))
     point_z = rng.uniform(0, 2, 5)
-    beam_sensor = sonarsim.BeamPatternSensor(LineArray(), line_height=30.0)
+    beam_sensor = sonarsim.coverage.BeamPatternSensor(LineArray(), line_height=30.0)
     imaging = ImagingSensor(
         (point_x, point_z, np.ones(5)),
         array=LineArray(),
-        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        ping_config=sonarsim.ping.PingConfig(mode="baseband", detector="phase"),
         line_height=30.0,
         ping_every=1,
         cell_edges=np.linspace(-10, 10, 5),

@@ -6,6 +6,7 @@ import pytest
 
 from benchmarks import peer_checks, problems
 from benchmarks.peers.runner import PEERS, PeerError, pins
+from benchmarks.suite import main as suite_main
 from sonarsim.cli import main
 
 
@@ -80,11 +81,17 @@ def test_every_peer_is_pinned_in_an_optional_extra():
         pins("nothing")
 
 
-def test_bench_command_rejects_unknown_options(capsys):
+def test_the_suite_rejects_unknown_options_and_the_package_has_no_bench_command(capsys):
+    """The suite is source-only (python -m benchmarks); the installed command does not reach
+    into the checkout for it."""
     with pytest.raises(SystemExit) as stop:
-        main(["bench", "--no-such-option"])
+        suite_main(["--no-such-option"])
     assert stop.value.code == 2
-    assert "sonarsim bench" in capsys.readouterr().err
+    assert "python -m benchmarks" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["bench"])
+    assert stop.value.code == 2
+    assert "invalid choice: 'bench'" in capsys.readouterr().err
 
 
 def test_the_real_time_yardstick_is_a_linear_interpolation_das(rng):

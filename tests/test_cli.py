@@ -26,7 +26,7 @@ def test_run_writes_figures_and_run_file(tmp_path, small_scenario_file, capsys):
     for name in names:
         if name.endswith(".png"):
             assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    result = sonarsim.read_run(out / "mission.h5")
+    result = sonarsim.open_run(out / "mission.h5")
     assert result.scenario.name == "small"
     assert "small, seed 0, controller" in capsys.readouterr().out
 
@@ -106,7 +106,7 @@ def test_a_refused_or_interrupted_run_leaves_no_folder_behind(
     def interrupted_mission(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(sonarsim.cli, "run_mission", interrupted_mission)
+    monkeypatch.setattr(sonarsim.workflow, "run_mission", interrupted_mission)
     assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 130
     assert "no partial run file" in capsys.readouterr().err
     assert not (tmp_path / "new").exists()

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 import sonarsim
-from sonarsim import LineArray
+from sonarsim.acoustics import LineArray
 from sonarsim.coverage.imaging import ImagingSensor
 from sonarsim.products.profile import depth_uncertainty, grid_profile
 
@@ -40,7 +40,7 @@ def _sensor_with_estimate(point_x, estimate_z, delta, array, line_height, rng):
     sensor = ImagingSensor(
         (point_x, estimate_z, np.ones(point_x.size)),
         array=array,
-        ping_config=sonarsim.PingConfig(mode="baseband", detector="phase"),
+        ping_config=sonarsim.ping.PingConfig(mode="baseband", detector="phase"),
         line_height=line_height,
         ping_every=1,
         cell_edges=np.linspace(point_x[0], point_x[-1], 41),
@@ -65,7 +65,7 @@ def test_credited_rate_is_the_least_over_the_plausible_depths():
     sensor.coverage_model().evaluate(
         vehicle_x, point_x, estimate_z, out_rate=rate, out_rate_gradient=gradient
     )
-    beam = sonarsim.BeamPatternSensor(array, line_height=30.0)
+    beam = sonarsim.coverage.BeamPatternSensor(array, line_height=30.0)
     ends = []
     for z in (estimate_z - delta, estimate_z + delta, estimate_z):
         r, g = np.empty_like(rate), np.empty_like(rate)

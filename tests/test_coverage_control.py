@@ -182,7 +182,8 @@ def test_nominal_law_magnitude_matches_an_independent_quadrature():
     dbeta/dq written here and the integral by a fine trapezoid rule; the vehicle sits off
     centre so that the integral is not zero by symmetry. The 1/2 of (7) and k_i matter."""
     from dyncov import ControllerConfig, Domain, simulate_coverage
-    from sonarsim import BeamPatternSensor, LineArray
+    from sonarsim.acoustics import LineArray
+    from sonarsim.coverage import BeamPatternSensor
 
     rng = np.random.default_rng(7)
     depth = rng.uniform(18.0, 28.0)  # m below the line z = 30

@@ -8,12 +8,7 @@ import pytest
 
 import sonarsim
 from sonarsim import ScenarioError, parse_scenario
-from sonarsim.plots.line import (
-    draw_controls,
-    draw_deployment,
-    draw_positions,
-    write_mission_figures,
-)
+from sonarsim.plots import draw_controls, draw_deployment, draw_positions, write_figures
 from sonarsim.plots.style import FAMILY_ABOVE, figure_and_axes, vehicle_colours
 from sonarsim.scenario.line_tables import MAX_VEHICLES
 
@@ -37,7 +32,7 @@ def test_a_fleet_above_the_limit_is_refused():
 def test_the_largest_fleet_is_drawn_as_one_family(tmp_path):
     result = sonarsim.run_mission(short_paper(MAX_VEHICLES), seed=3)
     assert result.positions.shape[1] == MAX_VEHICLES
-    paths = write_mission_figures(tmp_path, result)
+    paths = write_figures(tmp_path, result)
     assert all(path.stat().st_size > 5000 for path in paths)
     for draw in (draw_deployment, draw_controls, draw_positions):
         figure, ax = figure_and_axes()

@@ -48,11 +48,13 @@ def test_cuda_kernel_matches_the_cpu_lagrange_kernel_in_the_simulator(rng, tmp_p
     assert done.stdout.startswith("ok")
 
 
-@pytest.mark.skipif(sonarsim.gpu_status().startswith("available"), reason="a GPU is present here")
+@pytest.mark.skipif(
+    sonarsim.acoustics.gpu_status().startswith("available"), reason="a GPU is present here"
+)
 def test_gpu_request_without_a_gpu_is_a_clear_error(rng):
-    assert sonarsim.gpu_status().startswith("not available")
+    assert sonarsim.acoustics.gpu_status().startswith("not available")
     with pytest.raises(SonarsimInputError, match="device='gpu'"):
-        sonarsim.delay_and_sum(
+        sonarsim.acoustics.delay_and_sum(
             rng.normal(size=(4, 50)),
             sample_rate=5e6,
             element_x=np.arange(4) * 1.5e-3,
@@ -64,7 +66,7 @@ def test_gpu_request_without_a_gpu_is_a_clear_error(rng):
 
 def test_gpu_path_refuses_near_field_focus(rng):
     with pytest.raises(SonarsimInputError, match="plane waves only"):
-        sonarsim.delay_and_sum(
+        sonarsim.acoustics.delay_and_sum(
             rng.normal(size=(4, 50)),
             sample_rate=5e6,
             element_x=np.arange(4) * 1.5e-3,

@@ -12,7 +12,7 @@ from sonarsim.products.profile import grid_profile
 from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert, to_png
 from sonarsim.seabed.scatterers import seabed_scatterers
 
-ARRAY = sonarsim.LineArray()
+ARRAY = sonarsim.acoustics.LineArray()
 
 
 def v_seabed(x):
@@ -114,7 +114,7 @@ def test_noisy_ping_needs_rng_and_odd_arrays_only_refuse_the_phase_detector(righ
             5.0,
             30.0,
             config=PingConfig(mode="baseband", detector="phase", noise_level=0.0),
-            array=sonarsim.LineArray(n_elements=41),
+            array=sonarsim.acoustics.LineArray(n_elements=41),
         )
     with pytest.raises(sonarsim.SonarsimInputError, match="detector='phase' needs"):
         detect(
@@ -134,7 +134,7 @@ def test_an_odd_array_images_a_point_with_the_amplitude_detectors(mode, rng):
     range r and angle phi from geometry: the strongest beam is the nearest 1-deg beam, its
     range within the 7.5 mm resolution, for the peak and centroid detectors in every mode;
     with noise the half-beams carry sigma_e sqrt(20) and sigma_e sqrt(21)."""
-    array = sonarsim.LineArray(n_elements=41)
+    array = sonarsim.acoustics.LineArray(n_elements=41)
     r, phi = rng.uniform(8.0, 14.0), math.radians(rng.integers(-20, 21) + rng.uniform(-0.3, 0.3))
     point = (
         np.array([r * math.sin(phi)]),
@@ -331,13 +331,13 @@ max_range = 18.0
     assert np.sqrt(np.mean(error**2)) < 0.1
     assert np.isfinite(imaging.mosaic).mean() > 0.3
     path = sonarsim.write_run(tmp_path / "loop.h5", result)
-    back = sonarsim.read_run(path)
+    back = sonarsim.open_run(path)
     np.testing.assert_array_equal(back.imaging.mosaic, imaging.mosaic)
     np.testing.assert_array_equal(back.imaging.sounding_z, imaging.sounding_z)
     assert back.imaging.profile_rmse == imaging.profile_rmse
-    from sonarsim.plots.line import write_mission_figures
+    from sonarsim.plots import write_figures
 
-    names = {p.name for p in write_mission_figures(tmp_path, result)}
+    names = {p.name for p in write_figures(tmp_path, result)}
     assert {"fig8_profile.png", "mosaic.png"} <= names
 
 
@@ -374,7 +374,7 @@ store_envelopes = true
         np.testing.assert_array_equal(ds["ping_range"].values, result.imaging.ping_range)
         assert ds["envelopes"].dims == ("ping", "beam", "range")
         assert ds["range"].attrs["units"] == "m"
-    back = sonarsim.read_run(path).imaging
+    back = sonarsim.open_run(path).imaging
     for name in (
         "ping_range",
         "ping_strength",

@@ -17,7 +17,7 @@ import sonarsim
 from sonarsim.ping.chain import PingConfig, half_beams
 from sonarsim.seabed.scatterers import seabed_scatterers
 
-ARRAY = sonarsim.LineArray()
+ARRAY = sonarsim.acoustics.LineArray()
 VEHICLE_Z = 10.0
 BAND = 50e3  # Hz either side of the carrier: well inside the pulse's -6 dB band (100 kHz)
 
@@ -55,7 +55,7 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
     # its echo (first to last non-zero sample), as MODEL.md defines it
     clean_signal = _config("signal", 0.0)
     start, n = clean_signal.window(ARRAY)
-    elements = sonarsim.synthesize_echoes(
+    elements = sonarsim.acoustics.synthesize_echoes(
         x,
         z,
         reflectivity,
@@ -142,7 +142,7 @@ def test_every_mode_refuses_scatterers_at_or_above_the_array(mode, rng):
             mode=mode, detector=detector, noise_level=0.0, min_range=2.0, max_range=15.0
         )
         with pytest.raises(sonarsim.SonarsimInputError, match="below the array"):
-            sonarsim.ping((x, z, reflectivity), 0.0, VEHICLE_Z, config=config, array=ARRAY)
+            sonarsim.ping.ping((x, z, reflectivity), 0.0, VEHICLE_Z, config=config, array=ARRAY)
 
 
 def test_ping_config_refuses_a_negative_or_nan_noise_level():
@@ -153,16 +153,16 @@ def test_ping_config_refuses_a_negative_or_nan_noise_level():
 
 
 def test_config_classes_take_numpy_scalars_and_name_a_bad_value():
-    array = sonarsim.LineArray(n_elements=np.int64(40), spacing=np.float32(1.5e-3))
+    array = sonarsim.acoustics.LineArray(n_elements=np.int64(40), spacing=np.float32(1.5e-3))
     assert array.n_elements == 40 and array.spacing == pytest.approx(1.5e-3)
-    pulse = sonarsim.ToneBurst(frequency=np.float64(500e3), bandwidth=np.int64(100_000))
+    pulse = sonarsim.acoustics.ToneBurst(frequency=np.float64(500e3), bandwidth=np.int64(100_000))
     assert pulse.bandwidth == 100_000
     config = PingConfig(sample_rate=np.int64(4_000_000), angles_deg=(np.float32(-30), 30, 2))
     assert config.angles.shape == (31,)
     bad_values = [
-        (sonarsim.LineArray, "n_elements", True),
-        (sonarsim.LineArray, "spacing", np.float64("nan")),
-        (sonarsim.ToneBurst, "bandwidth", -1.0),
+        (sonarsim.acoustics.LineArray, "n_elements", True),
+        (sonarsim.acoustics.LineArray, "spacing", np.float64("nan")),
+        (sonarsim.acoustics.ToneBurst, "bandwidth", -1.0),
         (PingConfig, "sample_rate", 0),
         (PingConfig, "bandwidth", float("inf")),
         (PingConfig, "baseband_rate", "5e5"),
@@ -179,7 +179,7 @@ def test_config_classes_take_numpy_scalars_and_name_a_bad_value():
 def test_detect_names_a_bad_sample_rate_sound_speed_or_start_time(rng):
     envelopes = rng.random((3, 200))
     good = dict(angles=np.zeros(3), sample_rate=1e6, sound_speed=1500.0, start_time=0.0)
-    assert sonarsim.detect(None, envelopes=envelopes, **good).valid.all()
+    assert sonarsim.acoustics.detect(None, envelopes=envelopes, **good).valid.all()
     for key, value in (
         ("sample_rate", 0.0),
         ("sample_rate", float("nan")),
@@ -187,7 +187,7 @@ def test_detect_names_a_bad_sample_rate_sound_speed_or_start_time(rng):
         ("start_time", float("inf")),
     ):
         with pytest.raises(sonarsim.SonarsimInputError, match=key):
-            sonarsim.detect(None, envelopes=envelopes, **(good | {key: value}))
+            sonarsim.acoustics.detect(None, envelopes=envelopes, **(good | {key: value}))
 
 
 def _phase_detection(envelope, phase, rate, c):
@@ -195,7 +195,7 @@ def _phase_detection(envelope, phase, rate, c):
     phase difference (right x conj(left) = (envelope / 2)^2 e^{i phase})."""
     left = 0.5 * envelope * np.exp(-0.5j * phase)
     right = 0.5 * envelope * np.exp(0.5j * phase)
-    return sonarsim.detect(
+    return sonarsim.acoustics.detect(
         None,
         envelopes=envelope[None, :],
         angles=np.zeros(1),
@@ -280,7 +280,9 @@ def test_one_pass_over_the_v_profiles_its_apex_within_5_cm(rng):
     config = PingConfig(mode="baseband", detector="phase", noise_level=0.5)
     xs, zs = [], []
     for q in np.arange(-10.0, 10.0 + 1e-9, 0.5):
-        x, z = sonarsim.ping(scatterers, q, 30.0, config=config, array=ARRAY, rng=rng).soundings()
+        x, z = sonarsim.ping.ping(
+            scatterers, q, 30.0, config=config, array=ARRAY, rng=rng
+        ).soundings()
         xs.append(x)
         zs.append(z)
     from sonarsim.products.profile import grid_profile
@@ -299,7 +301,7 @@ def test_phase_zero_crossing_kernel_matches_its_twin(rng):
     from sonarsim.acoustics.detection_timing import zero_crossing_indices
     from sonarsim.ping.chain import analytic_halves
 
-    scatterers = sonarsim.seabed_scatterers(
+    scatterers = sonarsim.seabed.seabed_scatterers(
         (-4.0, 4.0), lambda x: 2.5 * np.abs(x), spacing=0.005, rng=rng
     )
     config = PingConfig(mode="baseband", detector="phase", angles_deg=(-40, 40, 4))

@@ -18,7 +18,7 @@ pytestmark = pytest.mark.kernel
 def test_synthesis_matches_direct_evaluation(rng):
     """At a random RF rate from just above the pulse's Nyquist rate, with echoes inside the
     record and echoes cut by its first and its last sample."""
-    array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
+    array = sonarsim.acoustics.LineArray(n_elements=int(rng.integers(4, 12)))
     pulse = ToneBurst(bandwidth=rng.uniform(50e3, 200e3))
     fs = rng.uniform(1.02, 5.0) * 2 * (pulse.frequency + pulse.bandwidth)
     start, n = 2 * 1.9 / 1500, int(140e-6 * fs)
@@ -178,7 +178,7 @@ def test_weights_scale_the_sum(rng):
 
 def test_focused_beam_of_a_near_point_peaks_at_its_range(rng):
     """Near-field focusing aligns a scatterer at 0.5 m, well inside the Fraunhofer distance."""
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     fs, c = 5e6, 1500.0
     angle = math.radians(rng.uniform(-20, 20))
     r = 0.5
@@ -240,7 +240,7 @@ def test_delay_and_sum_rejects_bad_input(kwargs, fragment):
 def test_eq2_beam_kernels_match_direct_evaluation(rng, mode):
     from sonarsim.ping.chain import PingConfig, half_beams
 
-    array = sonarsim.LineArray()
+    array = sonarsim.acoustics.LineArray()
     n_scatterers = 30
     sx = rng.uniform(-0.5, 0.5, n_scatterers)
     sz = rng.uniform(-1.98, -1.92, n_scatterers)
@@ -317,7 +317,7 @@ def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypa
     from sonarsim.seabed.scatterers import seabed_scatterers
 
     scatterers = seabed_scatterers((-2.0, 2.0), lambda x: 0.4 * x + 1.0, spacing=1.5e-3, rng=rng)
-    config = sonarsim.PingConfig(
+    config = sonarsim.ping.PingConfig(
         mode=mode, detector="centroid", angles_deg=(-10, 10, 2), min_range=10, max_range=25
     )
     pings = []
@@ -325,7 +325,7 @@ def test_a_ping_is_the_same_with_either_element_group_layout(mode, rng, monkeypa
         monkeypatch.setattr(beamforming_module, "POLYPHASE_GROUP", rf_group)
         monkeypatch.setattr(baseband_module, "BASEBAND_GROUP", baseband_group)
         pings.append(
-            sonarsim.ping(scatterers, 0.3, 20.0, config=config, rng=np.random.default_rng(7))
+            sonarsim.ping.ping(scatterers, 0.3, 20.0, config=config, rng=np.random.default_rng(7))
         )
     first, second = pings
     scale = np.abs(first.envelopes).max()
@@ -339,7 +339,7 @@ def test_baseband_synthesis_matches_its_twin(rng):
     from sonarsim.acoustics.acquisition import Acquisition
     from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
-    array = sonarsim.LineArray(n_elements=int(rng.integers(4, 12)))
+    array = sonarsim.acoustics.LineArray(n_elements=int(rng.integers(4, 12)))
     acquisition = Acquisition(
         array=array,
         pulse=ToneBurst(bandwidth=rng.uniform(50e3, 200e3)),
@@ -442,7 +442,7 @@ def test_echo_synthesis_refuses_absorption_outside_its_exact_range():
     from sonarsim.acoustics.echoes import synthesize_echoes_baseband
 
     acquisition = Acquisition(
-        array=sonarsim.LineArray(n_elements=400, spacing=0.01), absorption_db_per_m=5.0
+        array=sonarsim.acoustics.LineArray(n_elements=400, spacing=0.01), absorption_db_per_m=5.0
     )  # 2 m either side of the source at 5 dB/m: 10 dB between the legs
     for synthesis in (synthesize_echoes_baseband, synthesize_echoes):
         with pytest.raises(sonarsim.SonarsimInputError, match="absorption 5 dB/m"):

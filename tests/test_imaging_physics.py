@@ -14,7 +14,7 @@ from sonarsim.acoustics.echoes import echo_rms, synthesize_echoes
 from sonarsim.acoustics.pulse import ToneBurst
 from sonarsim.seabed.scatterers import seabed_scatterers
 
-ARRAY = sonarsim.LineArray()
+ARRAY = sonarsim.acoustics.LineArray()
 FS = 5e6
 C = 1500.0
 
@@ -51,7 +51,7 @@ def test_narrowband_plane_wave_reproduces_eq3_within_0_1_db(rng):
         angles=angles,
     )
     amplitude = np.sqrt(2 * np.mean(beams[:, 400:2600] ** 2, axis=1))  # steady state
-    expected = np.abs(sonarsim.beam_pattern(angles, phi))  # BP is even in sin b - sin t
+    expected = np.abs(sonarsim.acoustics.beam_pattern(angles, phi))  # BP is even in sin b - sin t
     level = 20 * np.log10(amplitude / ARRAY.n_elements)
     expected_level = 20 * np.log10(expected / ARRAY.n_elements)
     above = expected_level > -30
@@ -73,7 +73,7 @@ def test_linear_interpolation_is_not_enough():
         interpolation="lagrange",
     )
     amplitude = np.sqrt(2 * np.mean(beams[:, 400:2600] ** 2, axis=1))
-    expected = np.abs(sonarsim.beam_pattern(angles, phi))
+    expected = np.abs(sonarsim.acoustics.beam_pattern(angles, phi))
     error = np.abs(20 * np.log10(amplitude / expected))
     assert np.max(error[expected > ARRAY.n_elements * 10 ** (-30 / 20)]) > 1.0
 
@@ -173,7 +173,7 @@ def test_time_varying_gain_equalises_ranges():
         signals, _ = single_scatterer(r, 0.0, tvg=True)
         levels.append(envelope(signals[20]).max())
     np.testing.assert_allclose(levels, levels[0], rtol=5e-3)
-    medium = Acquisition(array=sonarsim.LineArray(sound_speed=C), absorption_db_per_m=0.0)
+    medium = Acquisition(array=sonarsim.acoustics.LineArray(sound_speed=C), absorption_db_per_m=0.0)
     assert medium.time_varying_gain(np.array([2 * 10.0 / C]))[0] == pytest.approx(100.0)
 
 

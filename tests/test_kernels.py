@@ -13,8 +13,10 @@ import pytest
 from dyncov import CoverageAccumulator, DyncovInputError
 from dyncov import testing as coverage_reference
 from dyncov.coverage import BLOCK_SIZE
-from sonarsim import BeamPatternSensor, LineArray, SonarsimInputError
+from sonarsim import SonarsimInputError
 from sonarsim import testing as reference
+from sonarsim.acoustics import LineArray
+from sonarsim.coverage import BeamPatternSensor
 
 pytestmark = pytest.mark.kernel
 

@@ -12,7 +12,7 @@ import xarray as xr
 
 from sonarsim.acoustics.array import LineArray
 from sonarsim.errors import SonarsimInputError
-from sonarsim.io.plane import PlanarRunFileError, read_planar_run
+from sonarsim.io.geotiff import write_geotiff
 from sonarsim.ping.chain import PingConfig
 from sonarsim.ping.strip import (
     PlanarPing,
@@ -22,7 +22,7 @@ from sonarsim.ping.strip import (
     strip_scatterers,
 )
 from sonarsim.products.swath import SwathMosaic, grid_soundings
-from sonarsim.seabed.bathymetry import Georeference, read_bathymetry, write_geotiff
+from sonarsim.seabed.bathymetry import Georeference, read_bathymetry
 from sonarsim.seabed.surfaces import analytic_surface
 
 HEIGHT = 30.0
@@ -182,46 +182,80 @@ def test_bathymetry_files_that_are_not_grids_are_refused(tmp_path):
         read_bathymetry(tmp_path / "geo.nc")
 
 
+SMALL_SURVEY = """
+name = "knoll"
+[seabed]
+kind = "surface"
+shape = "seamount"
+size = [12.0, 12.0]
+cell = 0.25
+elevation = 5.0
+height = 3.0
+width = 2.0
+[fleet]
+line_height = 30.0
+initial_positions = [[-4.0, -3.0], [3.0, 4.0]]
+[control]
+c_star = 600.0
+[simulation]
+lower_bound = false
+[imaging]
+ping_interval = 0.5
+cell = 1.0
+"""
+
+
 @pytest.mark.slow
 def test_a_small_survey_end_to_end(tmp_path):
     """The lane law on a small seamount, imaged: covered on the full model, soundings in
     nearly every depth cell, the gridded depth within 0.2 m RMS of the surface, and the run
-    file, GeoTIFF and figures written and readable."""
-    from sonarsim.missions.plane import run_planar_survey
+    file (read back whole), GeoTIFF and figures written and readable."""
+    import sonarsim
 
+    scenario = sonarsim.parse_scenario(SMALL_SURVEY)
+    report = sonarsim.run(scenario, tmp_path, progress=False)
+    result, paths = report.result, report.paths
     axis = np.arange(-6.0, 6.0 + 1e-9, 0.25)
-    surface = analytic_surface("seamount", axis, axis, elevation=5.0, height=3.0, width=2.0)
-    result = run_planar_survey(
-        surface, [[-4.0, -3.0], [3.0, 4.0]], tmp_path, line_height=HEIGHT, c_star=600.0,
-        ping_interval=0.5, cell=1.0, progress=False,
-    )  # fmt: skip
-    assert result.history.time_to_cover is not None
+    assert isinstance(result, sonarsim.PlanarMissionResult) and result.strategy == "controller"
+    assert result.time_to_cover is not None and result.covered_on_true_seabed
     assert result.true_min_coverage >= 1.0
     assert result.cells_filled > 0.95
     assert result.depth_rmse < 0.2
-    data = xr.open_dataset(result.paths["run"], engine="h5netcdf")
+    data = xr.open_dataset(paths["run"], engine="h5netcdf")
     assert data.sizes["x"] == axis.size and data.sizes["vehicle"] == 2
     assert float(data["true_coverage"].min()) / 600.0 == pytest.approx(result.true_min_coverage)
     assert float(data["elevation_estimate"].count()) > 0.95 * data["elevation_estimate"].size
-    assert float(data.attrs["time_to_cover"]) == pytest.approx(result.history.time_to_cover)
-    np.testing.assert_allclose(data["seabed_z"].values, surface.z)
+    assert float(data.attrs["time_to_cover"]) == pytest.approx(result.time_to_cover)
+    assert data.attrs["law"] == "lanes" and data.attrs["kernel_layout"]  # provenance
+    np.testing.assert_allclose(data["seabed_z"].values, scenario.surface.z)
     data.close()
-    with rasterio.open(result.paths["geotiff"]) as dataset:
+    back = sonarsim.open_run(paths["run"])  # the same result, read back from the file alone
+    assert isinstance(back, sonarsim.PlanarMissionResult) and back.scenario == scenario
+    for name in ("time", "positions", "headings", "controls", "modes", "coverage", "snapshots"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(result, name))
+    np.testing.assert_array_equal(back.true_coverage, result.true_coverage)
+    np.testing.assert_array_equal(back.gridded.z, result.gridded.z)
+    np.testing.assert_array_equal(back.mosaic.elevation, result.mosaic.elevation)
+    assert (back.n_pings, back.depth_rmse, back.seed) == (result.n_pings, result.depth_rmse, 0)
+    assert back.true_min_coverage == result.true_min_coverage
+    with rasterio.open(paths["geotiff"]) as dataset:
         assert dataset.count == 2 and dataset.transform.a == 0.25
-    for name in ("figure", "products"):
-        assert result.paths[name].stat().st_size > 10_000
-    with pytest.raises(SonarsimInputError, match="exist"):
-        run_planar_survey(surface, [[-4.0, -3.0]], tmp_path, line_height=HEIGHT, progress=False)
+    for figure in paths["figures"]:
+        assert figure.stat().st_size > 10_000
+    with pytest.raises(SonarsimInputError, match="exists"):
+        sonarsim.run(scenario, tmp_path, progress=False)
 
 
-def test_planar_run_files_are_checked(tmp_path):
+def test_files_that_are_not_run_files_are_refused(tmp_path):
+    import sonarsim
+
     with h5py.File(tmp_path / "other.h5", "w") as handle:
         handle.attrs["format"] = "something else"
-    with pytest.raises(PlanarRunFileError, match="not a planar run"):
-        read_planar_run(tmp_path / "other.h5")
+    with pytest.raises(sonarsim.RunFileError, match="not a sonarsim run file"):
+        sonarsim.open_run(tmp_path / "other.h5")
     (tmp_path / "text.h5").write_text("hello")
-    with pytest.raises(PlanarRunFileError, match="not an HDF5"):
-        read_planar_run(tmp_path / "text.h5")
+    with pytest.raises(sonarsim.RunFileError, match="not an HDF5"):
+        sonarsim.open_run(tmp_path / "text.h5")
 
 
 def test_bad_ping_input_is_refused(rng):

@@ -12,14 +12,14 @@ from sonarsim.errors import ScenarioError
 from sonarsim.ping.chain import PingConfig, ping
 from sonarsim.ping.elements import GATE_MARGIN, echo_gate, element_signals
 
-ARRAY = sonarsim.LineArray()
+ARRAY = sonarsim.acoustics.LineArray()
 
 
 def patch_of_seabed(rng):
     """Scatterers on a random 1.5 m patch of a random slope below a vehicle at 30 m."""
     x0 = rng.uniform(-8, 6.5)
     slope = rng.uniform(-2.5, 2.5)
-    return sonarsim.seabed_scatterers(
+    return sonarsim.seabed.seabed_scatterers(
         (x0, x0 + 1.5), lambda x: 5.0 + slope * x, spacing=1.5e-3, rng=rng
     )
 
@@ -92,7 +92,7 @@ def test_scatterers_that_cannot_reach_the_gate_are_dropped_exactly(rng, mode):
     from sonarsim.ping.modes import MODE_TABLE
     from sonarsim.ping.scene import ping_acquisition, reachable_scatterers
 
-    scatterers = sonarsim.seabed_scatterers(
+    scatterers = sonarsim.seabed.seabed_scatterers(
         (-60.0, 60.0), lambda x: 12.0 + 0.05 * x, spacing=0.01, rng=rng
     )
     config = PingConfig(mode=mode, noise_level=0.0, min_range=10.0, max_range=25.0,

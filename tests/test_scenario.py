@@ -195,12 +195,11 @@ def test_fuzzed_text_loads_or_raises_scenario_error(text):
 def test_the_shipped_reference_is_in_sync_with_the_code():
     from pathlib import Path
 
-    from sonarsim.scenario.line_tables import TABLE_DOCS
-    from sonarsim.scenario.plane_tables import PLANAR_TABLE_DOCS, PLANAR_TABLES
-    from sonarsim.scenario.schema import reference_markdown
+    from sonarsim.scenario import keys_reference
+    from sonarsim.scenario.plane_tables import PLANAR_TABLES
 
     shipped = Path(__file__).parent.parent / "docs" / "scenario_keys.md"
-    expected = reference_markdown(TABLES, TABLE_DOCS, PLANAR_TABLES, PLANAR_TABLE_DOCS) + "\n"
+    expected = keys_reference(markdown=True) + "\n"
     assert shipped.read_text(encoding="utf-8") == expected, "run: sonarsim keys --markdown"
     for table, config in [*TABLES.items(), *PLANAR_TABLES.items()]:
         for field in config.__dataclass_fields__.values():
@@ -285,7 +284,8 @@ def test_scenario_defaults_are_the_library_classes():
     import dataclasses
 
     from dyncov import ControllerConfig
-    from sonarsim import LineArray, PingConfig
+    from sonarsim.acoustics import LineArray
+    from sonarsim.ping import PingConfig
 
     library = {
         "sensor": LineArray,

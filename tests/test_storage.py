@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import sonarsim
-from sonarsim import RunFileError, read_run, write_run
+from sonarsim import RunFileError, open_run, write_run
 from sonarsim.io import line as line_run_file
 
 
@@ -20,7 +20,7 @@ def small_result():
 
 def test_round_trip_every_field(tmp_path, small_result):
     path = write_run(tmp_path / "run.h5", small_result)
-    back = read_run(path)
+    back = open_run(path)
     pairs = [(small_result, back, f.name) for f in dataclasses.fields(small_result)]
     history = (small_result.history, back.history)
     pairs += [(*history, f.name) for f in dataclasses.fields(small_result.history)]
@@ -60,7 +60,7 @@ def test_existing_file_is_not_overwritten_silently(tmp_path, small_result):
         write_run(path, small_result)
     assert path.read_bytes() == b"precious"
     write_run(path, small_result, overwrite=True)
-    assert read_run(path).seed == 0
+    assert open_run(path).seed == 0
 
 
 def test_interrupted_write_leaves_no_file(tmp_path, small_result, monkeypatch):
@@ -82,29 +82,29 @@ def test_not_ours_unknown_version_truncated(tmp_path, small_result):
     text = tmp_path / "notes.h5"
     text.write_text("not hdf5 at all")
     with pytest.raises(RunFileError, match="not an HDF5 file"):
-        read_run(text)
+        open_run(text)
     foreign = tmp_path / "foreign.h5"
     with h5py.File(foreign, "w") as handle:
         handle["data"] = np.arange(3)
     with pytest.raises(RunFileError, match="not a sonarsim run"):
-        read_run(foreign)
+        open_run(foreign)
     future = write_run(tmp_path / "future.h5", small_result)
     with h5py.File(future, "r+") as handle:
         handle.attrs["layout_version"] = 99
     with pytest.raises(RunFileError, match="layout version 99"):
-        read_run(future)
+        open_run(future)
     good = write_run(tmp_path / "good.h5", small_result)
     truncated = tmp_path / "truncated.h5"
     truncated.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
     with pytest.raises(RunFileError):
-        read_run(truncated)
+        open_run(truncated)
     missing = write_run(tmp_path / "missing.h5", small_result)
     with h5py.File(missing, "r+") as handle:
         del handle["coverage"]
     with pytest.raises(RunFileError, match="missing coverage"):
-        read_run(missing)
+        open_run(missing)
     with pytest.raises(RunFileError, match="no such file"):
-        read_run(tmp_path / "nothing.h5")
+        open_run(tmp_path / "nothing.h5")
 
 
 def test_xarray_opens_a_run_with_named_dimensions_and_units(tmp_path, small_result):
@@ -121,8 +121,14 @@ def test_xarray_opens_a_run_with_named_dimensions_and_units(tmp_path, small_resu
         assert ds.attrs["format"] == "sonarsim-run"
 
 
-def test_open_run_is_read_run():
-    assert sonarsim.open_run is sonarsim.read_run
+def test_one_reader_and_one_error_family_for_both_kinds():
+    """open_run reads either kind by the file's format; every refusal is a RunFileError."""
+    from sonarsim.io.header import FORMATS
+    from sonarsim.io.runfile import RUN_FILE_KINDS
+
+    assert {kind for kind, _ in FORMATS.values()} == set(RUN_FILE_KINDS) == {"line", "plane"}
+    assert issubclass(RunFileError, sonarsim.SonarsimInputError)
+    assert not hasattr(sonarsim, "read_run")
 
 
 def test_a_run_file_of_an_earlier_version_reads_with_renamed_keys(tmp_path, small_result):
@@ -133,5 +139,5 @@ def test_a_run_file_of_an_earlier_version_reads_with_renamed_keys(tmp_path, smal
         text = str(handle["scenario"].attrs["toml"])
         assert "steering_angle_deg = 0.0" in text
         handle["scenario"].attrs["toml"] = text.replace("steering_angle_deg", "steering_angle")
-    back = read_run(path)
+    back = open_run(path)
     assert back.scenario == small_result.scenario

@@ -11,7 +11,8 @@ import h5py
 import pytest
 
 import sonarsim
-from sonarsim.sweep import SweepSpecError, load_sweep_spec, read_index, run_sweep
+from sonarsim import SweepSpecError, read_index
+from sonarsim.sweep import load_sweep_spec, run_sweep
 
 pytestmark = pytest.mark.slow
 
@@ -49,7 +50,7 @@ def test_sweep_of_12_runs_on_the_local_cluster(tmp_path):
     with h5py.File(index, "r") as handle:
         first = next(iter(handle["runs"]))
         assert handle["runs"][first].attrs["format"] == "sonarsim-run"  # external link resolves
-    runs = {p.name: sonarsim.read_run(p) for p in finished_runs(tmp_path / "out")}
+    runs = {p.name: sonarsim.open_run(p) for p in finished_runs(tmp_path / "out")}
     for name, n_vehicles, seed in zip(
         table["file"], table["fleet.n_vehicles"], table["seed"], strict=True
     ):
@@ -126,7 +127,7 @@ def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
     before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
     assert 3 <= len(before) < 12, "the kill should land half-way"
     for path in before:
-        sonarsim.read_run(out / path)  # every file left under a final name is complete
+        sonarsim.open_run(out / path)  # every file left under a final name is complete
     index = run_sweep(spec, out, n_workers=2, progress=False)
     after = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
     assert len(after) == 12
@@ -136,7 +137,7 @@ def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
     table = read_index(index)
     assert len(table["file"]) == 12
     for path in finished_runs(out):
-        sonarsim.read_run(path)
+        sonarsim.open_run(path)
 
 
 def test_a_foreign_file_under_a_run_name_is_never_overwritten(tmp_path):

@@ -25,7 +25,6 @@ import numpy as np
 from scipy.optimize import linprog
 
 from dyncov.errors import DyncovInputError
-from dyncov.laws.front_geometry import main_lobe
 
 CHUNK = 256
 """Vehicle positions evaluated per sensor call (bounds memory)."""
@@ -67,6 +66,18 @@ def line_grid(line_start, line_end, spacing):
     """Equally spaced positions from line_start to line_end (both included), m."""
     count = max(2, int(np.ceil((line_end - line_start) / spacing - 1e-9)) + 1)
     return np.linspace(line_start, line_end, count)
+
+
+def main_lobe(rate):
+    """(first, axis, last): axis = argmax(rate), the beam's axis on the domain, and the first
+    and last index of the contiguous run around it where the rate falls away from the maximum
+    on both sides (up to the first local minimum: the first nulls)."""
+    peak = int(np.argmax(rate))
+    left = np.flatnonzero(np.diff(rate[: peak + 1]) <= 0)
+    first = int(left[-1]) + 1 if left.size else 0
+    right = np.flatnonzero(np.diff(rate[peak:]) >= 0)
+    last = peak + int(right[0]) if right.size else rate.shape[0] - 1
+    return first, peak, last
 
 
 class PassDose:
@@ -153,7 +164,7 @@ class PassDose:
 
     def main_lobes(self):
         """(J, 2) int: the first and last domain index of the main lobe of S(q_j, .) for every
-        grid position (dyncov.laws.front_geometry.main_lobe), computed once."""
+        grid position (main_lobe), computed once."""
         if self._lobes is None:
             self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
         return self._lobes

@@ -55,8 +55,8 @@ sectors and legs below are recomputed from them).
 
 import numpy as np
 
-from dyncov.dose.line import PassDose, one_pass_speed
-from dyncov.laws.front_geometry import keep_apart, main_lobe, open_ground
+from dyncov.dose.line import PassDose, main_lobe, one_pass_speed
+from dyncov.laws.front_geometry import keep_apart, open_ground
 from dyncov.laws.front_plan import sweep_time_density
 from dyncov.laws.sectors import partition
 from dyncov.modes import NO_TARGET, Mode

@@ -1,19 +1,8 @@
-"""What the coverage-front law (dyncov.laws.front) reads off the line: the main lobe of a rate
-profile, a sector's open ground, and the clip that keeps neighbours apart."""
+"""What the coverage-front law (dyncov.laws.front) reads off the line: a sector's open ground,
+and the clip that keeps neighbours apart (the main lobe of a rate profile is
+dyncov.dose.line.main_lobe)."""
 
 import numpy as np
-
-
-def main_lobe(rate):
-    """(first, axis, last): axis = argmax(rate), the beam's axis on the domain, and the first
-    and last index of the contiguous run around it where the rate falls away from the maximum
-    on both sides (up to the first local minimum: the first nulls)."""
-    peak = int(np.argmax(rate))
-    left = np.flatnonzero(np.diff(rate[: peak + 1]) <= 0)
-    first = int(left[-1]) + 1 if left.size else 0
-    right = np.flatnonzero(np.diff(rate[peak:]) >= 0)
-    last = peak + int(right[0]) if right.size else rate.shape[0] - 1
-    return first, peak, last
 
 
 def open_ground(is_open, sector):

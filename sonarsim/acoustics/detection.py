@@ -1,6 +1,6 @@
 """Bottom detection on beam signals: envelope, peak, triplets (theta, R*, s*), seabed points.
 
-Two detectors (paper §3.2 and beyond):
+Three detectors (paper §3.2 and beyond), rows of one table (DETECTOR_TABLE):
 - "peak" (the paper's): t* = time of the envelope's maximum, s* = the maximum;
 - "centroid": t* = the energy centroid of envelope^2 over the contiguous samples around the
   peak where the envelope is above half of it (-6 dB). On an oblique beam the echo is
@@ -29,9 +29,6 @@ from sonarsim.acoustics.baseband import carrier_mixer
 from sonarsim.acoustics.detection_timing import centroid_index, zero_crossing_indices
 from sonarsim.checks import integer_at_least, is_real, positive_real
 from sonarsim.errors import SonarsimInputError
-
-DETECTORS = ("peak", "centroid", "phase")
-
 
 ANALYTIC_MARGIN = 256
 """Samples of zeros kept on each side of the signal's span by ``analytic_signal``: the
@@ -263,21 +260,10 @@ def detect(
         )
     peak = np.argmax(env, axis=1)
     strength = env[np.arange(env.shape[0]), peak]
-    if detector == "peak":
-        index = peak.astype(np.float64)
-    else:
-        residual = None
-        if detector == "phase":
-            if halves is None:
-                raise SonarsimInputError("detector='phase' needs the half-array beams (halves)")
-            index, residual = zero_crossing_indices(
-                halves, env, peak, phase_smoothing, max(2, 2 * phase_smoothing)
-            )
-        else:
-            index = np.array(
-                [centroid_index(env[a], peak[a]) if strength[a] > 0 else np.nan
-                 for a in range(env.shape[0])]
-            )  # fmt: skip
+    chosen = DETECTOR_TABLE[detector]
+    if chosen.split_aperture and halves is None:
+        raise SonarsimInputError(f"detector={detector!r} needs the half-array beams (halves)")
+    index, residual = chosen.timing(env, peak, strength, halves, phase_smoothing)
     valid = (strength > 0) & np.isfinite(index)
     if noisy:
         valid &= echo_above_noise(strength, env)
@@ -287,5 +273,78 @@ def detect(
         range=0.5 * sound_speed * t_star,
         strength=strength,
         valid=valid,
-        phase_residual=residual if detector == "phase" else None,
+        phase_residual=residual,
     )
+
+
+def _peak_time(env, peak, strength, halves, phase_smoothing):
+    return peak.astype(np.float64), None
+
+
+def _centroid_time(env, peak, strength, halves, phase_smoothing):
+    index = np.array(
+        [centroid_index(env[a], peak[a]) if strength[a] > 0 else np.nan
+         for a in range(env.shape[0])]
+    )  # fmt: skip
+    return index, None
+
+
+def _phase_time(env, peak, strength, halves, phase_smoothing):
+    return zero_crossing_indices(halves, env, peak, phase_smoothing, max(2, 2 * phase_smoothing))
+
+
+@dataclass(frozen=True)
+class Detector:
+    """One row of the table of detectors.
+
+    Attributes
+    ----------
+    name : str
+        The detector's name (``PingConfig.detector``, ``[imaging] detector``).
+    summary : str
+        One line for people.
+    split_aperture : bool
+        It needs the left- and right-half beams (``detect``'s ``halves``).
+    fused_peak : bool
+        It reads nothing but the envelope's maximum, so a ping mode's fused envelope/peak
+        kernel can serve it (``PingMode.fast_peak``).
+    refusal : str
+        Why a beam may give no triplet besides the noise test (for figure legends), or "".
+    timing : callable
+        ``timing(envelopes, peak, strength, halves, phase_smoothing)`` -> (sub-sample index
+        of t* per beam, NaN where the detector refuses; the fit residual per beam or None).
+    """
+
+    name: str
+    summary: str
+    split_aperture: bool
+    fused_peak: bool
+    refusal: str
+    timing: object
+
+
+DETECTOR_TABLE = {
+    detector.name: detector
+    for detector in (
+        Detector("peak", "the envelope's maximum (the paper's)", False, True, "", _peak_time),
+        Detector(
+            "centroid",
+            "the energy centroid of the envelope above -6 dB",
+            False,
+            False,
+            "",
+            _centroid_time,
+        ),  # fmt: skip
+        Detector(
+            "phase",
+            "the split-aperture zero crossing of the half-array phase difference",
+            True,
+            False,
+            "no phase zero in the main lobe",
+            _phase_time,
+        ),  # fmt: skip
+    )
+}
+"""Every detector by name; see the module docstring. Nothing else in sonarsim switches on a
+detector's name."""
+DETECTORS = tuple(DETECTOR_TABLE)

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from sonarsim._kernels.das import lagrange_coefficients
 from sonarsim.errors import SonarsimInputError
 
 THREADS = (128, 2)  # samples x beams per block
@@ -18,7 +19,7 @@ THREADS = (128, 2)  # samples x beams per block
 def gpu_status():
     """'available: <name>' or 'not available: <reason>'."""
     try:
-        from numba import cuda
+        from numba import cuda  # deferred: numba.cuda loads the CUDA stack (or fails) on import
 
         if not cuda.is_available():
             return "not available: no CUDA driver or device"
@@ -30,8 +31,6 @@ def gpu_status():
 def _coefficients(delays, weights, n_taps):
     """(base (A, L) int64, coefficients (A, L, K)): tap-0 sample offset and weighted Lagrange
     weights of every (beam, element)."""
-    from sonarsim._kernels.das import lagrange_coefficients
-
     shift = np.floor(delays)
     base = shift.astype(np.int64) - (n_taps // 2 - 1)
     coefficients = np.empty(delays.shape + (n_taps,))
@@ -44,10 +43,11 @@ def delay_and_sum_gpu(signals, delays, weights, n_taps):
     """Beams (A, N) of signals (L, N) with plane-wave delays (A, L) in samples, on the GPU.
 
     Simulated (and slow) under NUMBA_ENABLE_CUDASIM=1."""
-    from numba import cuda
+    from numba import cuda  # deferred: numba.cuda, as in gpu_status
 
     if not cuda.is_available():
         raise SonarsimInputError(f"device='gpu': {gpu_status()}; use device='cpu'")
+    # deferred with numba.cuda: the kernel module compiles for CUDA when it is imported
     from sonarsim._kernels.das_cuda import delay_and_sum_plane_cuda
 
     base, coefficients = _coefficients(delays, weights, n_taps)

@@ -1,8 +1,11 @@
-"""The /imaging group of a run file (see storage for the whole layout): soundings, pings and
-their triplets, the gridded profile, the true coverage, the mosaic and, optionally, the
-beam envelopes."""
+"""The /imaging group of a line run file (see sonarsim.io.line for the whole layout):
+soundings, pings and their triplets, the gridded profile, the true coverage, the mosaic and,
+optionally, the beam envelopes."""
 
 import numpy as np
+
+from sonarsim.missions.imaging import ImagingOutcome
+from sonarsim.products.profile import Profile
 
 # name in /imaging -> (attribute path on ImagingOutcome, dimensions, units)
 IMAGING_VARIABLES = {
@@ -79,9 +82,6 @@ def write_imaging(handle, outcome):
 
 def read_imaging(group):
     """The ImagingOutcome stored in the group /imaging of a run file."""
-    from sonarsim.missions.imaging import ImagingOutcome
-    from sonarsim.products.profile import Profile
-
     data = {name: group[name][()] for name in IMAGING_VARIABLES}
     profile = Profile(
         edges=data["profile_edges"],

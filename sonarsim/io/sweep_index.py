@@ -4,7 +4,10 @@ to the run files) and ``open_sweep``, every run of a sweep as one xarray data se
 import os
 from pathlib import Path
 
+import h5py
 import numpy as np
+
+from sonarsim.errors import RunFileError
 
 INDEX_FILE = "index.h5"
 SUMMARY_UNITS = {
@@ -30,8 +33,6 @@ dimension (a dimension scale of run ids), so xarray opens it as a data set."""
 def write_index(folder, spec, summaries):
     """index.h5: the table of parameters and outcomes over a ``run`` dimension, and external
     links to the runs (/runs/<id>)."""
-    import h5py
-
     index = folder / INDEX_FILE
     temporary = folder / f".{INDEX_FILE}.{os.getpid()}.part"
     runs = spec.runs
@@ -81,9 +82,6 @@ def read_index(path):
 
 def _read_index(path):
     """(the table as read_index gives it, the sweep's name), from one read of the file."""
-    import h5py
-
-    from sonarsim.io.line import RunFileError
 
     path = Path(path)
     if path.is_dir():  # a sweep's folder, as open_sweep takes
@@ -125,9 +123,7 @@ def open_sweep(folder):
         fleet size are aligned on their coordinates and padded with NaN (an outer join), so
         ``ds.error.sel(run=...)`` is one run and ``ds.time_to_cover`` compares them all.
     """
-    import xarray as xr
-
-    from sonarsim.io.line import RunFileError
+    import xarray as xr  # deferred: import cost (xarray, about 0.5 s)
 
     folder = Path(folder)
     index_path = folder / INDEX_FILE

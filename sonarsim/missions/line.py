@@ -1,148 +1,50 @@
-"""The paper's mission: scenario -> beam-pattern sensor -> dyncov controller -> result."""
+"""The paper's mission on a line: scenario -> beam-pattern (or imaging) sensor -> dyncov
+controller -> LineMissionResult."""
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
-from dyncov import CoverageHistory, simulate_coverage, simulate_lawnmower
+from dyncov import simulate_coverage, simulate_lawnmower
 from dyncov.dose import coverage_time_lower_bound
 from dyncov.dose.line import dwell_time_limit
-from sonarsim.errors import SonarsimInputError
-from sonarsim.scenario.line import Scenario
+from sonarsim.coverage.imaging import build_imaging_sensor
+from sonarsim.missions.imaging import imaging_outcome
+from sonarsim.missions.result import LineMissionResult
 
-STRATEGIES = ("controller", "lawnmower")
-
-
-HISTORY_FIELDS = (
-    "time",
-    "error",
-    "positions",
-    "controls",
-    "modes",
-    "targets",
-    "coverage",
-    "snapshot_time",
-    "snapshots",
-    "time_to_cover",
-)
+SIMULATORS = {"controller": simulate_coverage, "lawnmower": simulate_lawnmower}
+"""Strategy -> the dyncov simulation that runs it."""
 
 
-@dataclass(frozen=True)
-class MissionResult:
-    """The outcome of :func:`run_mission`.
-
-    Attributes
-    ----------
-    scenario : Scenario (C* is ``scenario.control.c_star``, also read as ``c_star``)
-    seed : int
-    strategy : str, "controller" (paper §4) or "lawnmower" (baseline)
-    history : dyncov.CoverageHistory, the simulated mission; its fields are read through this
-        object too: time (T,) s; error (T,) normalised e(t), e(0) = 1; positions, controls
-        (T, N) m, m/s; modes (T, N) int8 dyncov.Mode (0 nominal, 1 perturbation, 2 stopped,
-        3 lawnmower); targets (T, N) int domain index or -1; coverage (M,) P at time[-1];
-        snapshot_time (S,) s and snapshots (S, M); time_to_cover s or None (first e = 0)
-    domain_x, domain_z : ndarray, shape (M,), m: the seabed points
-    time_lower_bound : float, s: the dwell-time limit T_LP (dyncov.dose.line): no controller of the
-        surviving vehicles covers D sooner, travel ignored
-    wall_time : float, s: how long the simulation took
-    imaging : ImagingOutcome or None: soundings, profile and mosaic when [imaging] is enabled
-    energy_bound : float, s: the looser bound C* l / (N max R) (dyncov.laws.lawnmower)
-    min_separation : float, m: least gap between two vehicles after the first 10 s (NaN for
-        one vehicle)
-    """
-
-    scenario: Scenario
-    seed: int
-    strategy: str
-    history: CoverageHistory
-    domain_x: np.ndarray
-    domain_z: np.ndarray
-    time_lower_bound: float
-    wall_time: float
-    imaging: "ImagingOutcome | None" = None  # noqa: F821 (sonarsim.missions.imaging, imported lazily)
-    energy_bound: float = float("nan")
-    min_separation: float = float("nan")
-
-    def __getattr__(self, name):
-        if name in HISTORY_FIELDS:  # one copy of the series: the CoverageHistory's
-            return getattr(self.history, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
-    @property
-    def c_star(self):
-        """C*, the required coverage (the scenario's control.c_star: stored once)."""
-        return self.scenario.control.c_star
-
-    @property
-    def true_coverage(self):
-        """P on the true seabed at time[-1], shape (M,): with imaging in the loop recomputed
-        from the recorded positions with the beam pattern on the true seabed (the controller
-        only knew its estimate); otherwise the controller's own P, which is on the true seabed."""
-        return self.imaging.true_coverage if self.imaging is not None else self.coverage
-
-    @property
-    def true_min_coverage(self):
-        """min over the seabed of the true P, as a fraction of C*."""
-        needed = self.scenario.domain().weights > 0
-        return float(np.min(self.true_coverage[needed]) / self.c_star)
-
-    @property
-    def covered_on_true_seabed(self):
-        """The verdict checked against the truth: e reached 0 and the true P >= C* everywhere."""
-        return self.time_to_cover is not None and self.true_min_coverage >= 1.0 - 1e-9
-
-
-def run_mission(scenario, *, seed=0, strategy="controller", progress=None):
-    """Simulate a coverage mission.
-
-    Parameters
-    ----------
-    scenario : Scenario
-    seed : int, draws the initial positions when the scenario does not fix them
-    strategy : {"controller", "lawnmower"}
-    progress : callable(time_s, error) or None
+def run_line_mission(scenario, *, seed, strategy, progress):
+    """Simulate a line scenario (arguments checked by sonarsim.missions.run_mission).
 
     Returns
     -------
-    MissionResult
+    LineMissionResult
     """
-    if not isinstance(scenario, Scenario):
-        raise SonarsimInputError(
-            f"scenario must be a Scenario (see load_scenario), got {type(scenario).__name__}"
-        )
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise SonarsimInputError(f"seed = {seed!r}: must be an integer >= 0")
-    if strategy not in STRATEGIES:
-        raise SonarsimInputError(f"strategy = {strategy!r}: must be one of {', '.join(STRATEGIES)}")
     domain = scenario.domain()
     imaging = scenario.imaging.enabled and strategy == "controller"
-    sensor = None
-    if imaging:  # OpenCV and the imaging chain load only for missions that image
-        from sonarsim.coverage.imaging import build_imaging_sensor
-        from sonarsim.missions.imaging import imaging_outcome
-
-        sensor = build_imaging_sensor(scenario, seed=int(seed))
+    sensor = build_imaging_sensor(scenario, seed=seed) if imaging else None
     config = scenario.controller_config()
-    initial = scenario.initial_positions(int(seed))
-    simulate = simulate_coverage if strategy == "controller" else simulate_lawnmower
+    initial = scenario.initial_positions(seed)
     started = time.perf_counter()
     beam_sensor = scenario.coverage_sensor()
-    history = simulate(
+    history = SIMULATORS[strategy](
         domain,
         sensor or beam_sensor,
         config,
         initial,
         snapshot_interval=scenario.simulation.snapshot_interval,
-        progress=progress,
+        progress=progress.coverage,
     )
     wall_time = time.perf_counter() - started
     survivors = initial.shape[0] - len(config.failures)
     limit = dwell_time_limit(domain, beam_sensor, config, max(survivors, 1))
     energy_bound, _, _ = coverage_time_lower_bound(domain, beam_sensor, config, max(survivors, 1))
-    return MissionResult(
+    return LineMissionResult(
         scenario=scenario,
-        seed=int(seed),
+        seed=seed,
         strategy=strategy,
         history=history,
         domain_x=np.array(domain.x),

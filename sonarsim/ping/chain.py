@@ -19,7 +19,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from sonarsim.acoustics.baseband import demodulate
-from sonarsim.acoustics.detection import DETECTORS, Triplets, detect, envelope_decimation
+from sonarsim.acoustics.detection import (
+    DETECTOR_TABLE,
+    DETECTORS,
+    Triplets,
+    detect,
+    envelope_decimation,
+)
 from sonarsim.acoustics.echoes import sample_times
 from sonarsim.acoustics.pulse import ToneBurst
 from sonarsim.checks import integer_at_least, is_real, nonnegative_real, positive_real
@@ -220,7 +226,7 @@ def _in_window(gated, offset, length):
 def _scene_half_beams(scatterers, vehicle_x, vehicle_z, config, acquisition, rng):
     """The mode's (left, right, offset) half beams of a scene already prepared by
     ``ping_scene`` (see PingMode.half_beams)."""
-    if acquisition.n_elements % 2 and config.detector == "phase":
+    if acquisition.n_elements % 2 and DETECTOR_TABLE[config.detector].split_aperture:
         raise SonarsimInputError(
             f"n_elements = {acquisition.n_elements}: the split-aperture (phase) detector needs "
             "an even number of elements (the amplitude detectors take any)"
@@ -299,7 +305,7 @@ def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None)
         scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
     fast_peak = MODE_TABLE[config.mode].fast_peak
-    if fast_peak is not None and config.detector == "peak":
+    if fast_peak is not None and DETECTOR_TABLE[config.detector].fused_peak:
         triplets, envelopes, start, rate = fast_peak(
             scatterers, vehicle_x, vehicle_z, config=config, acquisition=acquisition, rng=rng
         )

@@ -4,6 +4,7 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.patches import Patch
 
+from sonarsim.acoustics.detection import DETECTOR_TABLE
 from sonarsim.plots.style import figure_and_axes, save
 
 
@@ -69,8 +70,8 @@ def plot_profile(path, result):
 def _soundings_label(valid, detector):
     """Legend text of the soundings: how many beams gave one, and why the others did not."""
     why = "no echo above noise"
-    if detector == "phase":
-        why += ",\nor no phase zero in the main lobe"
+    if DETECTOR_TABLE[detector].refusal:
+        why += f",\nor {DETECTOR_TABLE[detector].refusal}"
     return f"soundings: {valid.sum()} of {valid.size} beams\n(others: {why})"
 
 

@@ -1,7 +1,6 @@
 """The paper's figures (matplotlib, Agg canvas: no display and no global backend change)."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 from matplotlib import colormaps
@@ -267,25 +266,3 @@ def plot_error_comparison(path, results):
     ax.set_title("Coverage error: the paper's laws and the coverage-front law", fontsize=9)
     ax.legend(loc="lower left", fontsize=7)
     return save(figure, path)
-
-
-def write_mission_figures(folder, result):
-    """Figs. 3-7 (and Fig. 8 and the mosaic with imaging in the loop) and a summary, as PNG
-    files in ``folder``; return their paths."""
-    from sonarsim.plots.imaging import plot_mosaic, plot_profile
-
-    folder = Path(folder)
-    imaging = []
-    if result.imaging is not None:
-        imaging = [
-            plot_profile(folder / "fig8_profile.png", result),
-            plot_mosaic(folder / "mosaic.png", result),
-        ]
-    return imaging + [
-        plot_beam_pattern(folder / "fig3_beam_pattern.png", result.scenario.line_array()),
-        plot_deployment(folder / "fig4_deployment.png", result),
-        plot_controls(folder / "fig5_control_effort.png", result),
-        plot_error(folder / "fig6_error.png", result),
-        plot_coverage(folder / "fig7_coverage.png", result),
-        plot_summary(folder / "summary.png", result),
-    ]

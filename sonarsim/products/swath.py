@@ -88,6 +88,32 @@ def grid_soundings(soundings, x_edges, y_edges):
     )
 
 
+@dataclass(frozen=True)
+class MosaicImages:
+    """Finished plan-view mosaics on pixel centres x, y.
+
+    Attributes
+    ----------
+    x, y : ndarray
+        Shapes (nx,), (ny,), m: the pixel centres.
+    elevation : ndarray
+        Shape (ny, nx), m (z up), NaN where no swath reached.
+    backscatter : ndarray
+        Shape (ny, nx), dB (20 log10 s*), NaN where no swath reached.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    elevation: np.ndarray
+    backscatter: np.ndarray
+
+    def image(self, name):
+        """The mosaic ``name``: "elevation" (m) or "backscatter" (dB), shape (ny, nx)."""
+        if name not in ("elevation", "backscatter"):
+            raise SonarsimInputError(f"mosaic {name!r}: must be 'elevation' or 'backscatter'")
+        return getattr(self, name)
+
+
 class SwathMosaic:
     """Plan-view mosaics of elevation (m, z up) and backscatter (dB) on a grid; see the module
     docstring.
@@ -174,6 +200,10 @@ class SwathMosaic:
             raise SonarsimInputError(f"mosaic {name!r}: must be 'elevation' or 'backscatter'")
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self._weight > 1e-3, self._sum[name] / self._weight, np.nan)
+
+    def images(self):
+        """The blended mosaics as they stand, a MosaicImages."""
+        return MosaicImages(self.x, self.y, self.image("elevation"), self.image("backscatter"))
 
     @property
     def weight(self):

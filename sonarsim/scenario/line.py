@@ -46,6 +46,9 @@ class Scenario:
     simulation: SimulationConfig
     imaging: ImagingConfig = ImagingConfig()
 
+    kind = "line"
+    """The mission kind (vehicles on a line), as dyncov.laws.table.KINDS names it."""
+
     def domain(self):
         """The seabed as a dyncov.Domain (trapezoid weights, phi = 1)."""
         x = np.linspace(self.seabed.x_start, self.seabed.x_end, self.seabed.n_points)

@@ -5,7 +5,8 @@ The tables and every key's default, unit and rule are in scenario_planar_tables;
 is the "The plane" part of docs/scenario_keys.md (``sonarsim keys``). This module holds the
 checks that need more than one key (the surface before the fleet's plane, the fleet's
 positions against the surface and d_min) and what a scenario builds: the SurfaceDomain, the
-deployment and the arguments of run_planar_survey.
+deployment, and the sensor, controller settings, workspace and pings of its mission
+(sonarsim.missions.plane).
 """
 
 import math
@@ -14,8 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from dyncov import ControllerConfig, PlaneWorkspace
 from dyncov.errors import InputError
 from sonarsim.acoustics.array import LineArray
+from sonarsim.coverage.mills_cross import MillsCrossSensor
 from sonarsim.errors import ScenarioError
 from sonarsim.ping.strip import gate_for
 from sonarsim.scenario.plane_tables import (
@@ -88,21 +91,35 @@ class PlanarScenario:
             "fleet.initial_positions"
         )
 
-    def survey_arguments(self, seed):
-        """Keyword arguments of planar_mission.run_planar_survey (with the output folder)."""
+    kind = "plane"
+    """The mission kind (vehicles on the plane), as dyncov.laws.table.KINDS names it."""
+
+    def coverage_sensor(self):
+        """The Mills cross the controller steers by: windowed to the cross of its main lobes
+        (``window_nulls=1``), which never credits more than the full model."""
         receive, transmit = self.arrays()
-        return dict(
-            surface=self.surface, initial_positions=self.initial_positions(seed),
-            line_height=self.fleet.line_height, c_star=self.control.c_star,
-            max_speed=self.control.max_speed, time_step=self.simulation.time_step,
-            duration=self.simulation.duration, collision_distance=self.fleet.min_separation,
-            margin=self.fleet.margin, receive=receive, transmit=transmit,
-            swath_deg=self.sensor.swath_deg, ping_interval=self.imaging.ping_interval,
-            cell=self.imaging.cell, mosaic_resolution=self.imaging.mosaic_resolution,
-            ping_config=gate_for(self.surface, self.fleet.line_height, mode=self.imaging.mode),
-            georeference=self.georeference, seed=seed,
-            lower_bound=self.simulation.lower_bound, scenario_text=self.text,
+        return MillsCrossSensor(
+            line_height=self.fleet.line_height, receive=receive, transmit=transmit,
+            swath_deg=self.sensor.swath_deg, window_nulls=1,
         )  # fmt: skip
+
+    def controller_config(self):
+        """The dyncov.ControllerConfig of this survey (its ``[control] law``)."""
+        return ControllerConfig(
+            c_star=self.control.c_star, max_speed=self.control.max_speed,
+            time_step=self.simulation.time_step, duration=self.simulation.duration,
+            law=self.control.law,
+        )  # fmt: skip
+
+    def workspace(self):
+        """Where the vehicles may go and how close they may come (dyncov.PlaneWorkspace)."""
+        return PlaneWorkspace(
+            margin=self.fleet.margin, collision_distance=self.fleet.min_separation
+        )
+
+    def ping_config(self):
+        """The pings' PingConfig: ``[imaging] mode``, the gate reaching the deepest point."""
+        return gate_for(self.surface, self.fleet.line_height, mode=self.imaging.mode)
 
 
 def _pair(dotted, value, *, positive=False):
@@ -250,9 +267,13 @@ def _fleet_checks(surface):
     return {"line_height": line_height, "initial_positions": initial_positions}
 
 
-def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text=""):
+def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text="", surface=None):
     """Validate the TOML tables ``raw`` (a dict, seabed.kind = "surface") into a
-    PlanarScenario; raise ScenarioError naming what is wrong."""
+    PlanarScenario; raise ScenarioError naming what is wrong.
+
+    ``surface``: a (SurfaceDomain, Georeference or None) pair that is the surface, instead of
+    building it from ``[seabed]`` (its keys are still checked; a ``file`` is not read): a run
+    file's stored grid, so that a survey of a bathymetry file re-runs without the file."""
     scenario_name, tables = split_tables(
         raw, PLANAR_TABLES, name, what="a planar scenario",
         accepts=lambda table: f'[{table}] of a planar scenario (seabed.kind = "surface")',
@@ -262,7 +283,7 @@ def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text=""):
         "seabed", SurfaceSeabedConfig, tables["seabed"], known,
         _seabed_checks(tables["seabed"], base_dir),
     )  # fmt: skip
-    surface, georeference = _surface(seabed, known)
+    surface, georeference = _surface(seabed, known) if surface is None else surface
     fleet = validate_table(
         "fleet", PlanarFleetConfig, tables["fleet"], known,
         _fleet_checks(surface),

@@ -1,15 +1,12 @@
-"""Bathymetry in and mosaics out: GeoTIFF (rasterio, GDAL georeferencing) and netCDF (xarray,
-CF coordinates), in local metric coordinates.
+"""Bathymetry in: seabed surfaces from GeoTIFF (rasterio, GDAL georeferencing) and netCDF
+(xarray, CF coordinates) grids, in local metric coordinates.
 
 A grid read becomes a dyncov.SurfaceDomain whose x, y are metres from the grid's first cell
 centre (``Georeference.origin`` holds that centre's projected coordinates and ``crs`` the
 file's coordinate system), z its values as elevations (z up; ``positive_down=True`` for
 files that store depths). Grids must be north-up with square or rectangular metric cells
-(no rotation, no geographic degrees: a survey's local frame is metric).
-
-A mosaic written is a GeoTIFF of float32 bands (NaN: no data), north-up, its transform from
-the mosaic's pixel centres plus the origin, each band described by name; written to a
-temporary name and renamed, so an existing file is never left half-written.
+(no rotation, no geographic degrees: a survey's local frame is metric). Mosaics out are
+sonarsim.io.geotiff's.
 """
 
 from dataclasses import dataclass
@@ -19,7 +16,6 @@ import numpy as np
 
 from dyncov.surface import SurfaceDomain
 from sonarsim.errors import SonarsimInputError
-from sonarsim.io.atomic import write_atomically
 
 
 @dataclass(frozen=True)
@@ -29,53 +25,6 @@ class Georeference:
 
     origin: tuple = (0.0, 0.0)
     crs: str | None = None
-
-
-def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
-    """Write bands on pixel centres x (nx,), y (ny,) (m, increasing, evenly spaced).
-
-    Parameters
-    ----------
-    path : str or Path
-    x, y : ndarray, m, local pixel centres
-    bands : dict name -> ndarray (ny, nx), row j at y[j] (NaN: no data)
-    georeference : Georeference or None (local frame at the origin)
-    overwrite : bool
-
-    Returns
-    -------
-    Path
-    """
-    import rasterio
-    from rasterio.transform import Affine
-
-    georeference = georeference or Georeference()
-    x, y = (_even_axis(name, v) for name, v in (("x", x), ("y", y)))
-    if not bands:
-        raise SonarsimInputError("bands: at least one band is needed")
-    stack = []
-    for name, band in bands.items():
-        band = np.asarray(band, dtype=np.float32)
-        if band.shape != (y.size, x.size):
-            raise SonarsimInputError(
-                f"band {name!r} has shape {band.shape}, the pixels are {(y.size, x.size)}"
-            )
-        stack.append(band[::-1])  # north-up: the first row is the largest y
-    dx, dy = _spacing(x), _spacing(y)
-    east, north = georeference.origin
-    # north-up: the west edge of the first column, the north edge of the first row
-    transform = Affine(dx, 0.0, east + x[0] - dx / 2, 0.0, -dy, north + y[-1] + dy / 2)
-
-    def write(temporary):
-        with rasterio.open(
-            temporary, "w", driver="GTiff", width=x.size, height=y.size, count=len(stack),
-            dtype="float32", crs=georeference.crs, transform=transform, nodata=np.nan,
-        ) as dataset:  # fmt: skip
-            for k, (name, band) in enumerate(zip(bands, stack, strict=True), start=1):
-                dataset.write(band, k)
-                dataset.set_band_description(k, name)
-
-    return write_atomically(path, write, overwrite=overwrite)
 
 
 def read_bathymetry(path, *, variable=None, positive_down=False, density=None):
@@ -103,7 +52,7 @@ def read_bathymetry(path, *, variable=None, positive_down=False, density=None):
 
 
 def _read_geotiff(path):
-    import rasterio
+    import rasterio  # deferred: import cost (rasterio and GDAL, about 0.3 s)
 
     try:
         dataset = rasterio.open(path)
@@ -129,7 +78,7 @@ def _read_geotiff(path):
 
 
 def _read_netcdf(path, variable):
-    import xarray as xr
+    import xarray as xr  # deferred: import cost (xarray, about 0.5 s)
 
     try:
         data = xr.open_dataset(path)
@@ -179,17 +128,3 @@ def _metric_axes(grid):
         elif standard == "projection_y_coordinate" or name in ("y", "northing"):
             found["y"] = name
     return (found["y"], found["x"]) if len(found) == 2 else None
-
-
-def _even_axis(name, values):
-    values = np.asarray(values, dtype=np.float64)
-    if values.ndim != 1 or values.size < 2 or not np.all(np.isfinite(values)):
-        raise SonarsimInputError(f"{name} must be at least two finite pixel centres (m)")
-    step = np.diff(values)
-    if np.any(step <= 0) or not np.allclose(step, step[0], rtol=1e-6, atol=0):
-        raise SonarsimInputError(f"{name} must be increasing and evenly spaced")
-    return values
-
-
-def _spacing(axis):
-    return float((axis[-1] - axis[0]) / (axis.size - 1))

@@ -124,7 +124,7 @@ def _read_csv(path):
 
 
 def _read_netcdf(dotted, path):
-    import xarray as xr
+    import xarray as xr  # deferred: import cost (xarray, about 0.5 s)
 
     with xr.open_dataset(path) as data:
         names = [name for name, var in data.data_vars.items() if var.ndim == 1]

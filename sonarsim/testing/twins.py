@@ -6,6 +6,7 @@ slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in 
 """
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
 from sonarsim.acoustics.detection_timing import ECHO_FLOOR, PHASE_LIMIT
 
@@ -216,7 +217,6 @@ def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
     """Twin of sonarsim.acoustics.detection_timing.zero_crossing_indices: the smoothed phase
     over every sample (scipy's moving mean), then the span, fit and refusals of
     ``zero_crossing_index``."""
-    from scipy.ndimage import uniform_filter1d
 
     cross = halves[1] * np.conj(halves[0])
     if smoothing > 1:

@@ -1,0 +1,71 @@
+"""Mosaics out: GeoTIFFs of float32 bands (NaN: no data), north-up, their transform from the
+mosaic's pixel centres plus the local frame's origin (sonarsim.seabed.bathymetry.Georeference),
+each band described by name; written to a temporary name and renamed, so an existing file is
+never left half-written."""
+
+import numpy as np
+
+from sonarsim.errors import SonarsimInputError
+from sonarsim.io.atomic import write_atomically
+from sonarsim.seabed.bathymetry import Georeference
+
+
+def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
+    """Write bands on pixel centres x (nx,), y (ny,) (m, increasing, evenly spaced).
+
+    Parameters
+    ----------
+    path : str or Path
+    x, y : ndarray, m, local pixel centres
+    bands : dict name -> ndarray (ny, nx), row j at y[j] (NaN: no data)
+    georeference : Georeference or None (local frame at the origin)
+    overwrite : bool
+
+    Returns
+    -------
+    Path
+    """
+    import rasterio  # deferred: import cost (rasterio and GDAL, about 0.3 s)
+    from rasterio.transform import Affine
+
+    georeference = georeference or Georeference()
+    x, y = (_even_axis(name, v) for name, v in (("x", x), ("y", y)))
+    if not bands:
+        raise SonarsimInputError("bands: at least one band is needed")
+    stack = []
+    for name, band in bands.items():
+        band = np.asarray(band, dtype=np.float32)
+        if band.shape != (y.size, x.size):
+            raise SonarsimInputError(
+                f"band {name!r} has shape {band.shape}, the pixels are {(y.size, x.size)}"
+            )
+        stack.append(band[::-1])  # north-up: the first row is the largest y
+    dx, dy = _spacing(x), _spacing(y)
+    east, north = georeference.origin
+    # north-up: the west edge of the first column, the north edge of the first row
+    transform = Affine(dx, 0.0, east + x[0] - dx / 2, 0.0, -dy, north + y[-1] + dy / 2)
+
+    def write(temporary):
+        with rasterio.open(
+            temporary, "w", driver="GTiff", width=x.size, height=y.size, count=len(stack),
+            dtype="float32", crs=georeference.crs, transform=transform, nodata=np.nan,
+        ) as dataset:  # fmt: skip
+            for k, (name, band) in enumerate(zip(bands, stack, strict=True), start=1):
+                dataset.write(band, k)
+                dataset.set_band_description(k, name)
+
+    return write_atomically(path, write, overwrite=overwrite)
+
+
+def _even_axis(name, values):
+    values = np.asarray(values, dtype=np.float64)
+    if values.ndim != 1 or values.size < 2 or not np.all(np.isfinite(values)):
+        raise SonarsimInputError(f"{name} must be at least two finite pixel centres (m)")
+    step = np.diff(values)
+    if np.any(step <= 0) or not np.allclose(step, step[0], rtol=1e-6, atol=0):
+        raise SonarsimInputError(f"{name} must be increasing and evenly spaced")
+    return values
+
+
+def _spacing(axis):
+    return float((axis[-1] - axis[0]) / (axis.size - 1))
