@@ -1,6 +1,6 @@
 """In-band beam noise of the four ping modes against the documented level sigma_e sqrt(Ns).
 
-sigma_e = noise_level x the RMS echo of one element (MODEL.md section 3), measured here on the
+sigma_e = noise_level x the RMS echo of one element (docs/model.md section 3), measured here on the
 signal-level element signals of a sloping seabed; after delay-and-sum of Ns elements the
 noise of a beam is sigma_e sqrt(Ns). Each mode's beam noise (noisy minus noise-free beams,
 same scene) is measured by a Welch spectrum within +-50 kHz of the carrier (baseband: of 0 Hz)

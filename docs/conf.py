@@ -82,8 +82,16 @@ def write_reference():
                 lines += ["   :toctree: generated"] if toctree else []
                 lines += [""] + [f"   {name}" for name in group] + [""]
         (API / f"{face}.rst").write_text("\n".join(lines), encoding="utf-8")
-    index = ["API reference", "=============", "", "Every package's face: the names it lists, "
-             "with their numpydoc docstrings.", "", ".. toctree::", "   :maxdepth: 1", ""]
+    index = [
+        "API reference",
+        "=============",
+        "",
+        "Every package's face: the names it lists, with their numpydoc docstrings.",
+        "",
+        ".. toctree::",
+        "   :maxdepth: 1",
+        "",
+    ]
     index += [f"   {face}" for face in faces()]
     (API / "index.rst").write_text("\n".join(index) + "\n", encoding="utf-8")
 

@@ -1,6 +1,6 @@
 """Collision avoidance on the plane: a safety filter on the commanded velocities.
 
-MODEL.md §6 asks for ||q_i - q_j|| >= d_min at all times, never violated. The filter works on
+docs/model.md §6 asks for ||q_i - q_j|| >= d_min at all times, never violated. The filter works on
 one forward-Euler step (q' = q + dt u, inside the workspace's rectangle) in two stages:
 
 1. **Barrier** (a discrete control-barrier condition, as in Hussein & Stipanovic's avoidance
@@ -15,7 +15,12 @@ one forward-Euler step (q' = q + dt u, inside the workspace's rectangle) in two 
    latest with every vehicle held) and no step ever ends below d_min.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 BARRIER_RATE = 0.5
 """Fraction of the gap above d_min a pair may close in one step."""
@@ -24,33 +29,75 @@ BARRIER_SWEEPS = 4
 """Gauss-Seidel sweeps over the close pairs in stage 1."""
 
 
-def pairwise_distances(positions):
-    """(N, N) m: ||q_i - q_j|| (inf on the diagonal)."""
+def pairwise_distances(positions: np.ndarray) -> np.ndarray:
+    """(N, N) m: ||q_i - q_j|| (inf on the diagonal).
+
+    Parameters
+    ----------
+    positions : ndarray, shape (N, 2)
+        The vehicles' positions q_i, m.
+
+    Returns
+    -------
+    ndarray, shape (N, N)
+        ||q_i - q_j||, m, inf on the diagonal.
+    """
     offset = positions[:, None, :] - positions[None, :, :]
     distance = np.hypot(offset[..., 0], offset[..., 1])
     np.fill_diagonal(distance, np.inf)
     return distance
 
 
-def min_separation(positions):
-    """Least pairwise distance of a (N, 2) fleet, m (inf for one vehicle)."""
-    return float(pairwise_distances(positions).min()) if positions.shape[0] > 1 else np.inf
-
-
-def safe_step(positions, velocity, dt, min_distance, bounds, max_speed=None):
-    """The step the fleet takes: (new positions, applied velocities), both (N, 2).
+def min_separation(positions: np.ndarray) -> float:
+    """Least pairwise distance of a (N, 2) fleet, m (inf for one vehicle).
 
     Parameters
     ----------
-    positions : ndarray, shape (N, 2), m, pairwise at least ``min_distance`` apart
-    velocity : ndarray, shape (N, 2), m/s, the saturated commands
-    dt : float, s
-    min_distance : float, m, d_min (0 turns the filter off)
-    bounds : (x_min, x_max, y_min, y_max), m, the rectangle positions are kept in
-    max_speed : float or None, m/s: the barrier's corrections are saturated to it again
+    positions : ndarray, shape (N, 2)
+        The vehicles' positions q_i, m.
+
+    Returns
+    -------
+    float
+        min over i != j of ||q_i - q_j||, m; inf for one vehicle.
+    """
+    return float(pairwise_distances(positions).min()) if positions.shape[0] > 1 else np.inf
+
+
+def safe_step(
+    positions: np.ndarray,
+    velocity: ArrayLike,
+    dt: float,
+    min_distance: float,
+    bounds: Sequence[float],
+    max_speed: float | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The step the fleet takes: (new positions, applied velocities), both (N, 2).
 
     The applied velocity is (q' - q) / dt: the command after the barrier, the rectangle and
     any hold.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (N, 2)
+        The vehicles' positions q, m, pairwise at least ``min_distance`` apart.
+    velocity : array_like, shape (N, 2)
+        The saturated commands u, m/s.
+    dt : float
+        The forward-Euler step, s.
+    min_distance : float
+        d_min, m (0 turns the filter off).
+    bounds : sequence of 4 float
+        (x_min, x_max, y_min, y_max), m: the rectangle positions are kept in.
+    max_speed : float or None
+        Speed limit, m/s: the barrier's corrections are saturated to it again (None: not).
+
+    Returns
+    -------
+    stepped : ndarray, shape (N, 2)
+        The new positions q', m.
+    applied : ndarray, shape (N, 2)
+        The applied velocities (q' - q) / dt, m/s.
     """
     x_min, x_max, y_min, y_max = bounds
     velocity = np.array(velocity, dtype=np.float64)

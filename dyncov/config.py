@@ -1,5 +1,7 @@
 """Controller settings of a coverage mission (validated on construction)."""
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
@@ -20,7 +22,7 @@ def _finite(value):
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """Settings of the switching coverage controller (paper §4; MODEL.md §3 for the defaults).
+    """Settings of the switching coverage controller (paper §4; docs/model.md §3 for the defaults).
 
     Parameters
     ----------
@@ -32,43 +34,47 @@ class ControllerConfig:
         k_i of the nominal law (7), m/s per unit of the integral (0.05 in the paper).
     perturbation_gain : float, > 0
         k-bar_i of the perturbation law (8), 1/s (0.05 in the paper).
-    max_speed : float or None, m/s
-        Speed saturation |u_i| <= max_speed; None runs the literal unsaturated laws.
-    stall_speed : float, >= 0, m/s
-        A nominal command slower than this counts as stalled (MODEL.md §3).
+    max_speed : float or None
+        Speed saturation ``|u_i| <= max_speed``, m/s; None runs the literal unsaturated laws.
+    stall_speed : float, >= 0
+        A nominal command slower than this, m/s, counts as stalled (docs/model.md §3).
     footprint_fraction : float in (0, 1)
         W_i = points whose coverage rate is at least this fraction of the sensor's peak rate
-        (0.5: the -3 dB main lobe, |BP| >= Ns / sqrt 2).
+        (0.5: the -3 dB main lobe, ``|BP| >= Ns / sqrt 2``).
     target_selection : {"nearest", "fleet_aware"}
         "nearest": the paper's q*_i, the uncovered point nearest to vehicle i along the line.
         "fleet_aware": the nearest uncovered point not within claim_radius of another
         vehicle's position or target (falls back to "nearest" where none is left).
-    claim_radius : float, >= 0, m
-        Radius of the claims of "fleet_aware".
-    time_step : float, > 0, s
-        Forward-Euler step dt.
-    duration : float, > time_step, s
-        Simulated time limit; the run stops earlier when e = 0.
-    line_start, line_end : float, m
-        The vehicles' line is the segment [line_start, line_end]; positions are kept on it.
+    claim_radius : float, >= 0
+        Radius of the claims of "fleet_aware", m.
+    time_step : float, > 0
+        Forward-Euler step dt, s.
+    duration : float, > time_step
+        Simulated time limit, s; the run stops earlier when e = 0.
+    line_start : float
+        Start of the vehicles' line, m: the line is the segment [line_start, line_end];
+        positions are kept on it.
+    line_end : float, > line_start
+        End of the vehicles' line, m.
     law : {"paper", "front", "lanes"}
         "paper": laws (7) and (8) switched by the supervisor, as in the paper. "front": this
         project's coverage-front law (dyncov.laws.front), not the paper's, on a line. "lanes": the
         front law carried to the plane (dyncov.laws.lanes), on a SurfaceDomain only.
-    coverage_margin : float, >= 0
+    coverage_margin : float in [0, 1]
         "front" aims at C* (1 + coverage_margin) while a point is open (a point counts as
         done at C*): the margin absorbs discretisation and a wrong seabed estimate.
-    min_separation : float, >= 0, m
-        "front": gaps between neighbours are never commanded below this.
-    partition_interval : float, > 0, s
-        "front": the least time between two cuts of the sectors from P and the positions; a
+    min_separation : float, >= 0
+        "front": gaps between neighbours are never commanded below this, m.
+    partition_interval : float, > 0
+        "front": the least time, s, between two cuts of the sectors from P and the positions; a
         cut is made once it has passed and some vehicle's sector has no open point left (and
         at once when a vehicle fails). Every re-cut moves the boundaries a little, and a
         vehicle on its way to a boundary then chases it: 2 s re-cuts at fixed intervals gave
         N = 4 / 8 on the paper's scenario 1.04-1.06x / 1.11-1.25x the LP limit, 0.1 s re-cuts
         1.03-1.10x / 1.16-1.32x.
-    failures : tuple of (vehicle index, time s)
-        Vehicles lost at those times: from then on they neither move nor cover.
+    failures : tuple of (int, float)
+        (vehicle index, time in s) pairs: vehicles lost at those times, from then on they
+        neither move nor cover.
     """
 
     c_star: float = 6000.0
@@ -88,7 +94,7 @@ class ControllerConfig:
     coverage_margin: float = 0.01
     min_separation: float = 0.2
     partition_interval: float = 2.0
-    failures: tuple = ()
+    failures: tuple[tuple[int, float], ...] = ()
 
     def __post_init__(self):
         _require(self.law in LAWS, "law", self.law, f"must be one of {', '.join(LAWS)}")

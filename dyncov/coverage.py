@@ -1,8 +1,11 @@
 """Effective coverage P and the per-step integrals, on top of the Numba kernel."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov._kernels.coverage_step import coverage_step as _coverage_step_kernel
 from dyncov._kernels.coverage_step_footprints import footprint_coverage_step
@@ -39,10 +42,15 @@ class Footprints:
 
     Attributes
     ----------
-    offsets : ndarray, shape (N + 1,), int64, non-decreasing, offsets[0] = 0
-    index : ndarray, shape (nnz,), int64, domain point indices
-    rate : ndarray, shape (nnz,), float64, S at those points (P per s)
-    gradient : ndarray, shape (d, nnz), float64, dS/dq per coordinate (P per s per m)
+    offsets : ndarray, shape (N + 1,), int64
+        Where each vehicle's points begin in ``index``: non-decreasing, offsets[0] = 0 and
+        offsets[N] = nnz.
+    index : ndarray, shape (nnz,), int64
+        Domain point indices.
+    rate : ndarray, shape (nnz,), float64
+        S at those points, P per s.
+    gradient : ndarray, shape (d, nnz), float64
+        dS/dq per coordinate (d = 1 on a line, 2 on the plane), P per s per m.
     """
 
     offsets: np.ndarray
@@ -50,8 +58,14 @@ class Footprints:
     rate: np.ndarray
     gradient: np.ndarray
 
-    def silence(self, vehicles):
-        """Zero the rates and gradients of ``vehicles`` (a boolean mask of shape (N,))."""
+    def silence(self, vehicles: ArrayLike) -> None:
+        """Zero the rates and gradients of ``vehicles`` (a boolean mask of shape (N,)).
+
+        Parameters
+        ----------
+        vehicles : array_like of bool, shape (N,)
+            The vehicles whose points get no dose this step (the failed ones), in place.
+        """
         for i in np.flatnonzero(vehicles):
             self.rate[self.offsets[i] : self.offsets[i + 1]] = 0.0
             self.gradient[:, self.offsets[i] : self.offsets[i + 1]] = 0.0
@@ -60,17 +74,34 @@ class Footprints:
 class CoverageAccumulator:
     """Owns P on a domain and advances it by forward Euler: P += dt * sum_i S_i.
 
+    P itself is the attribute ``coverage``, an ndarray of shape (n_points,), zero at first.
+
     Parameters
     ----------
-    weights : ndarray, shape (n_points,), trapezoid weights times density, m
+    weights : array_like, shape (n_points,)
+        Trapezoid weights times density, m.
     n_vehicles : int
-    c_star : float, > 0, the required coverage C*
-    exponent : float, > 1, the penalty exponent n
-    footprint_rate : float, >= 0, rate at and above which a point is in a vehicle's footprint
-    n_coordinates : int, 1 (vehicles on a line) or 2 (on the plane)
+        Number of vehicles N.
+    c_star : float, > 0
+        The required coverage C* (units of P).
+    exponent : float, > 1
+        The penalty exponent n.
+    footprint_rate : float, >= 0
+        Rate at and above which a point is in a vehicle's footprint, P per s.
+    n_coordinates : int
+        1 (vehicles on a line) or 2 (on the plane).
     """
 
-    def __init__(self, weights, n_vehicles, *, c_star, exponent, footprint_rate, n_coordinates=1):
+    def __init__(
+        self,
+        weights: ArrayLike,
+        n_vehicles: int,
+        *,
+        c_star: float,
+        exponent: float,
+        footprint_rate: float,
+        n_coordinates: int = 1,
+    ):
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         if self.weights.ndim != 1:
             raise DyncovInputError(f"weights must be 1-D, got shape {self.weights.shape}")
@@ -93,18 +124,25 @@ class CoverageAccumulator:
         self._gradient_partial = np.zeros((n_blocks, self.n_vehicles, self.n_coordinates))
         self._open_partial = np.zeros((n_blocks, self.n_vehicles), dtype=np.int64)
 
-    def step(self, rate, rate_gradient, dt):
+    def step(self, rate: np.ndarray, rate_gradient: np.ndarray, dt: float) -> StepIntegrals:
         """Measure the integrals on the current P, then advance P by one Euler step of dt (s).
+
+        The stepped P becomes current at :meth:`commit`.
 
         Parameters
         ----------
         rate : ndarray, shape (n_vehicles, n_points), float64
-        rate_gradient : ndarray, float64, shape (n_vehicles, n_points) on a line,
-            (n_vehicles, 2, n_points) on the plane (dS/dq_x, dS/dq_y)
+            The coverage rate S_i of every vehicle at every point, P per s.
+        rate_gradient : ndarray, float64, shape (n_vehicles, n_points) or (n_vehicles, 2, n_points)
+            dS_i/dq_i, P per s per m: shape (n_vehicles, n_points) on a line,
+            (n_vehicles, 2, n_points) on the plane (dS/dq_x, dS/dq_y).
+        dt : float
+            The Euler step, s.
 
         Returns
         -------
         StepIntegrals
+            The integrals measured on P before the step.
         """
         n, m = self.n_vehicles, self.weights.shape[0]
         gradient_shape = (n, m) if self.n_coordinates == 1 else (n, self.n_coordinates, m)
@@ -138,9 +176,23 @@ class CoverageAccumulator:
         )
         return integrals
 
-    def step_footprints(self, footprints, dt):
-        """As :meth:`step`, with the rates given on each vehicle's footprint only (Footprints);
-        points outside every footprint get no dose. Returns StepIntegrals."""
+    def step_footprints(self, footprints: Footprints, dt: float) -> StepIntegrals:
+        """As :meth:`step`, with the rates given on each vehicle's footprint only (Footprints).
+
+        Points outside every footprint get no dose.
+
+        Parameters
+        ----------
+        footprints : Footprints
+            The rates and gradients of every vehicle on its own points (d = n_coordinates).
+        dt : float
+            The Euler step, s.
+
+        Returns
+        -------
+        StepIntegrals
+            The integrals measured on P before the step.
+        """
         n, m, d = self.n_vehicles, self.weights.shape[0], self.n_coordinates
         offsets = np.asarray(footprints.offsets)
         nnz = footprints.index.shape[0]
@@ -183,7 +235,7 @@ class CoverageAccumulator:
             open_in_footprint=n_open,
         )
 
-    def commit(self):
+    def commit(self) -> None:
         """Make the stepped coverage current (call after deciding the step is taken)."""
         self.coverage, self._coverage_next = self._coverage_next, self.coverage
 

@@ -1,23 +1,28 @@
 """The domain D: a curve (the seabed) sampled at points, with trapezoid weights and density."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov._validate import finite_vector
 from dyncov.errors import DyncovInputError
 
 
-def trapezoid_weights(x):
+def trapezoid_weights(x: ArrayLike) -> np.ndarray:
     """Weights w such that sum(w * f(x)) is the trapezoid rule for the integral of f over x.
 
     Parameters
     ----------
-    x : ndarray, shape (n_points,), strictly increasing, m
+    x : array_like, shape (n_points,)
+        The sample positions, m, strictly increasing (at least 2 of them).
 
     Returns
     -------
-    ndarray, shape (n_points,), m. Their sum is x[-1] - x[0].
+    ndarray, shape (n_points,)
+        The weights, m. Their sum is x[-1] - x[0].
     """
     x = finite_vector(x, "x")
     if x.shape[0] < 2:
@@ -37,16 +42,24 @@ class Domain:
 
     Integrals over D are taken over the projected length dx (paper §5: "l = 20 m").
 
+    The arrays are stored as read-only float64 vectors, and ``weights`` (shape (n_points,),
+    m) holds the trapezoid weights times the density, so that sum(weights * f) is the
+    integral of f phi over D.
+
     Parameters
     ----------
-    x : ndarray, shape (n_points,), m, strictly increasing
-    z : ndarray, shape (n_points,), m, elevation of the curve (z up)
-    density : ndarray, shape (n_points,), >= 0, the weighting phi (default 1)
+    x : ndarray, shape (n_points,)
+        Positions of the points along the vehicles' line, m, strictly increasing.
+    z : ndarray, shape (n_points,)
+        Elevation of the curve at each point, m (z up).
+    density : ndarray, shape (n_points,), or None
+        The weighting phi, >= 0 and positive somewhere; None (the default) weighs every
+        point 1.
     """
 
     x: np.ndarray
     z: np.ndarray
-    density: np.ndarray = None
+    density: np.ndarray | None = None
     weights: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -68,16 +81,16 @@ class Domain:
         object.__setattr__(self, "weights", weights)
 
     @property
-    def size(self):
+    def size(self) -> int:
         """Number of domain points."""
         return self.x.shape[0]
 
     @property
-    def length(self):
+    def length(self) -> float:
         """Projected length l of the domain, m."""
         return float(self.x[-1] - self.x[0])
 
     @property
-    def weighted_length(self):
+    def weighted_length(self) -> float:
         """Integral of the density over D, m (= length when phi = 1)."""
         return float(self.weights.sum())

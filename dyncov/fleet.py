@@ -1,8 +1,13 @@
 """The closed loop: sensor -> coverage -> supervisor -> laws -> forward Euler, until e = 0."""
 
+from __future__ import annotations
+
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.coverage import CoverageAccumulator
 from dyncov.errors import DyncovInputError
@@ -11,6 +16,11 @@ from dyncov.modes import Mode
 from dyncov.motion import LineMotion, PlaneMotion, PlaneWorkspace, saturate
 from dyncov.recredit import DwellRecord
 from dyncov.surface import SurfaceDomain
+
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
+    from dyncov.domain import Domain
+    from dyncov.sensor import PlanarSensorModel, SensorModel
 
 PROGRESS_EVERY = 200
 """Steps between progress callbacks."""
@@ -22,23 +32,34 @@ class CoverageHistory:
 
     Attributes
     ----------
-    time : ndarray, shape (T,), s
-    error : ndarray, shape (T,), normalised e(t) (e(0) = 1)
-    positions : ndarray, shape (T, N) on a line, (T, N, 2) on the plane, m
-    controls : ndarray, shaped as positions, m/s, applied from time[k] to time[k] + dt
-        (zero in the final row once e = 0)
-    modes : ndarray, shape (T, N), int8, dyncov.Mode of each vehicle
-    targets : ndarray, shape (T, N), int, domain index of the perturbation target or -1
-    coverage : ndarray, shape (n_points,), P at time[-1]
-    snapshot_time : ndarray, shape (S,), s
-    snapshots : ndarray, shape (S, n_points), P at snapshot_time
-    time_to_cover : float or None, s: the first time with e = 0
-    headings : ndarray, shape (T, N), rad, on the plane: psi during step k, the direction of
-        step k - 1's velocity (the rates of step k are needed to compute its control, so the
-        heading follows the velocity one step late; row 0 is the initial heading); None on a
-        line
-    separation : ndarray, shape (T,), m, on the plane: the least pairwise distance at
-        time[k] (inf for one vehicle); None on a line
+    time : ndarray, shape (T,)
+        Time of each row, s.
+    error : ndarray, shape (T,)
+        Normalised e(t) (e(0) = 1).
+    positions : ndarray, shape (T, N) on a line, (T, N, 2) on the plane
+        The vehicles' positions, m.
+    controls : ndarray, shaped as positions
+        The velocities applied from time[k] to time[k] + dt, m/s (zero in the final row once
+        e = 0).
+    modes : ndarray, shape (T, N), int8
+        dyncov.Mode of each vehicle.
+    targets : ndarray, shape (T, N), int
+        Domain index of the perturbation target, or -1 (dyncov.NO_TARGET).
+    coverage : ndarray, shape (n_points,)
+        P at time[-1] (units of P).
+    snapshot_time : ndarray, shape (S,)
+        Times of the coverage snapshots, s.
+    snapshots : ndarray, shape (S, n_points)
+        P at snapshot_time.
+    time_to_cover : float or None
+        The first time with e = 0, s; None if the run ended at ``duration`` first.
+    headings : ndarray, shape (T, N), or None
+        On the plane: psi during step k, rad, the direction of step k - 1's velocity (the
+        rates of step k are needed to compute its control, so the heading follows the
+        velocity one step late; row 0 is the initial heading); None on a line.
+    separation : ndarray, shape (T,), or None
+        On the plane: the least pairwise distance at time[k], m (inf for one vehicle); None
+        on a line.
     """
 
     time: np.ndarray
@@ -56,39 +77,49 @@ class CoverageHistory:
 
 
 def simulate_coverage(
-    domain,
-    sensor,
-    config,
-    initial_positions,
+    domain: Domain | SurfaceDomain,
+    sensor: SensorModel | PlanarSensorModel,
+    config: ControllerConfig,
+    initial_positions: ArrayLike,
     *,
-    snapshot_interval=5.0,
-    progress=None,
-    workspace=None,
-):
+    snapshot_interval: float = 5.0,
+    progress: Callable[[float, float], object] | None = None,
+    workspace: PlaneWorkspace | None = None,
+) -> CoverageHistory:
     """Run the coverage controller of ``config.law`` on ``domain`` until e = 0: the paper's
     switching controller of §4 (``"paper"``), the coverage-front law (``"front"``,
     dyncov.laws.front, on a line) or the lane law (``"lanes"``, dyncov.laws.lanes, on the
     plane); dyncov.laws.table lists them.
 
     On a line (``domain`` a dyncov.Domain) as in the paper; on the plane (a
-    dyncov.SurfaceDomain, MODEL.md §6) with the paper's laws generalised: law (7) takes the
+    dyncov.SurfaceDomain, docs/model.md §6) with the paper's laws generalised: law (7) takes the
     gradient in both coordinates, law (8) the nearest uncovered grid point, and every step
     passes the collision filter of ``workspace``.
 
     Parameters
     ----------
     domain : dyncov.Domain or dyncov.SurfaceDomain
-    sensor : dyncov.SensorModel (line) or dyncov.PlanarSensorModel (plane)
+        The seabed to cover: a curve under a line of vehicles, or a surface under vehicles
+        on the plane.
+    sensor : dyncov.SensorModel or dyncov.PlanarSensorModel
+        The sensor model: a SensorModel on a line, a PlanarSensorModel on the plane.
     config : dyncov.ControllerConfig
-    initial_positions : ndarray, shape (n_vehicles,) on [line_start, line_end], or
-        (n_vehicles, 2) on the plane, m
-    snapshot_interval : float, s, time between stored coverage snapshots
-    progress : callable(time_s, error) or None, called every few hundred steps
-    workspace : dyncov.PlaneWorkspace or None (plane only; default PlaneWorkspace())
+        The controller settings, ``law`` among them.
+    initial_positions : array_like, shape (n_vehicles,) or (n_vehicles, 2)
+        The vehicles' positions at t = 0, m: on [line_start, line_end] on a line, inside
+        the workspace on the plane.
+    snapshot_interval : float
+        Time between stored coverage snapshots, s, > 0.
+    progress : callable or None
+        ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
+        once e = 0; None: no callback.
+    workspace : dyncov.PlaneWorkspace or None
+        Where the vehicles may go on the plane (plane only; None: PlaneWorkspace()).
 
     Returns
     -------
     CoverageHistory
+        The simulated mission.
     """
     law = LAW_TABLE[config.law]
 
@@ -108,22 +139,44 @@ def simulate_coverage(
 
 
 def simulate_lawnmower(
-    domain,
-    sensor,
-    config,
-    initial_positions,
+    domain: Domain | SurfaceDomain,
+    sensor: SensorModel | PlanarSensorModel,
+    config: ControllerConfig,
+    initial_positions: ArrayLike,
     *,
-    snapshot_interval=5.0,
-    progress=None,
-    workspace=None,
-):
-    """Run the planned lawnmower of ``domain``'s kind through the same loop as the controllers:
-    on a line the depth-matched sweep of sectors, on the plane the planned boustrophedon
+    snapshot_interval: float = 5.0,
+    progress: Callable[[float, float], object] | None = None,
+    workspace: PlaneWorkspace | None = None,
+) -> CoverageHistory:
+    """Run the planned lawnmower of ``domain``'s kind through the same loop as the controllers.
+
+    On a line the depth-matched sweep of sectors, on the plane the planned boustrophedon
     (dyncov.laws.lawnmower). Arguments as :func:`simulate_coverage`.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain or dyncov.SurfaceDomain
+        The seabed to cover: a curve under a line of vehicles, or a surface under vehicles
+        on the plane.
+    sensor : dyncov.SensorModel or dyncov.PlanarSensorModel
+        The sensor model: a SensorModel on a line, a PlanarSensorModel on the plane.
+    config : dyncov.ControllerConfig
+        The controller settings (``law`` is not read).
+    initial_positions : array_like, shape (n_vehicles,) or (n_vehicles, 2)
+        The vehicles' positions at t = 0, m: on [line_start, line_end] on a line, inside
+        the workspace on the plane.
+    snapshot_interval : float
+        Time between stored coverage snapshots, s, > 0.
+    progress : callable or None
+        ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
+        once e = 0; None: no callback.
+    workspace : dyncov.PlaneWorkspace or None
+        Where the vehicles may go on the plane (plane only; None: PlaneWorkspace()).
 
     Returns
     -------
-    CoverageHistory, with modes LAWNMOWER (then STOPPED once e = 0).
+    CoverageHistory
+        The simulated mission, with modes LAWNMOWER (then STOPPED once e = 0).
     """
 
     def build(motion, domain, sensor, config):
@@ -154,8 +207,30 @@ def _simulate(
     )
 
 
-def make_motion(domain, config, initial_positions, workspace=None):
-    """LineMotion for a dyncov.Domain, PlaneMotion for a dyncov.SurfaceDomain."""
+def make_motion(
+    domain: Domain | SurfaceDomain,
+    config: ControllerConfig,
+    initial_positions: ArrayLike,
+    workspace: PlaneWorkspace | None = None,
+) -> LineMotion | PlaneMotion:
+    """LineMotion for a dyncov.Domain, PlaneMotion for a dyncov.SurfaceDomain.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain or dyncov.SurfaceDomain
+        The seabed: its kind decides the motion.
+    config : dyncov.ControllerConfig
+        The controller settings.
+    initial_positions : array_like, shape (n_vehicles,) or (n_vehicles, 2)
+        The vehicles' positions at t = 0, m.
+    workspace : dyncov.PlaneWorkspace or None
+        Plane only (None: PlaneWorkspace()); a workspace with a dyncov.Domain is an error.
+
+    Returns
+    -------
+    LineMotion or PlaneMotion
+        The kinematics of the vehicles over ``domain``.
+    """
     if isinstance(domain, SurfaceDomain):
         workspace = PlaneWorkspace() if workspace is None else workspace
         return PlaneMotion(config, initial_positions, domain, workspace)
@@ -165,16 +240,16 @@ def make_motion(domain, config, initial_positions, workspace=None):
 
 
 def run_fleet(
-    domain,
-    sensor,
-    config,
-    initial_positions,
-    controller,
+    domain: Domain | SurfaceDomain,
+    sensor: SensorModel | PlanarSensorModel,
+    config: ControllerConfig,
+    initial_positions: ArrayLike,
+    controller: Any,
     *,
-    snapshot_interval=5.0,
-    progress=None,
-    motion=None,
-):
+    snapshot_interval: float = 5.0,
+    progress: Callable[[float, float], object] | None = None,
+    motion: LineMotion | PlaneMotion | None = None,
+) -> CoverageHistory:
     """Forward-Euler loop shared by every controller: sense, cover, command, move.
 
     At step k (time k dt): the sensor gives S_i(q_k); the accumulator measures e_k and the
@@ -193,10 +268,32 @@ def run_fleet(
 
     Parameters
     ----------
-    controller : object with ``command(positions, integrals, coverage) -> ndarray``,
-        ``stop()``, and arrays ``modes`` and ``targets`` of shape (n_vehicles,)
-    motion : LineMotion or PlaneMotion, or None for the line (see :func:`make_motion`)
-    Other parameters as in :func:`simulate_coverage`.
+    domain : dyncov.Domain or dyncov.SurfaceDomain
+        The seabed to cover (its ``weights``, ``size`` and ``weighted_length`` are read).
+    sensor : dyncov.SensorModel or dyncov.PlanarSensorModel
+        The sensor model: a SensorModel on a line, a PlanarSensorModel on the plane.
+    config : dyncov.ControllerConfig
+        The controller settings (time_step, duration, c_star, exponent,
+        footprint_fraction, max_speed, failures, line_start, line_end).
+    initial_positions : array_like, shape (n_vehicles,)
+        The vehicles' positions at t = 0 on the line, m; read only when ``motion`` is None
+        (a motion holds its own).
+    controller : object
+        An object with ``command(positions, integrals, coverage) -> ndarray``, ``stop()``,
+        and arrays ``modes`` and ``targets`` of shape (n_vehicles,); ``fail(vehicle)``
+        where it re-plans for a lost vehicle.
+    snapshot_interval : float
+        Time between stored coverage snapshots, s, > 0.
+    progress : callable or None
+        ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
+        once e = 0; None: no callback.
+    motion : LineMotion or PlaneMotion, or None
+        The kinematics, or None for the line (see :func:`make_motion`).
+
+    Returns
+    -------
+    CoverageHistory
+        The simulated mission.
     """
     motion = LineMotion(config, initial_positions) if motion is None else motion
     positions = motion.initial_positions.copy()

@@ -12,9 +12,14 @@ import numpy as np
 class SensorModel(Protocol):
     """A sensor model for effective coverage.
 
-    Attributes
-    ----------
-    peak_rate : float
+    A protocol: any object with the attribute and the method below drives the controller on
+    a line (dyncov.motion.LineMotion).
+
+    Notes
+    -----
+    Besides :meth:`evaluate`, a sensor model has the attribute
+
+    ``peak_rate`` : float
         The largest coverage rate one vehicle can deliver to one point (units of P per s).
         The footprint W_i of condition C1 is where the rate is at least a fraction of it.
     """
@@ -34,11 +39,16 @@ class SensorModel(Protocol):
 
         Parameters
         ----------
-        vehicle_x : ndarray, shape (n_vehicles,), m, positions on the vehicles' line
-        point_x, point_z : ndarray, shape (n_points,), m, domain points
-        out_rate : ndarray, shape (n_vehicles, n_points), float64, written: S_ij (P per s)
-        out_rate_gradient : ndarray, shape (n_vehicles, n_points), float64, written:
-            dS_ij/dx_i (P per s per m)
+        vehicle_x : ndarray, shape (n_vehicles,)
+            The vehicles' positions on their line, m.
+        point_x : ndarray, shape (n_points,)
+            The domain points' x, m.
+        point_z : ndarray, shape (n_points,)
+            The domain points' z, m.
+        out_rate : ndarray, shape (n_vehicles, n_points), float64
+            Written: S_ij, P per s.
+        out_rate_gradient : ndarray, shape (n_vehicles, n_points), float64
+            Written: dS_ij/dx_i, P per s per m.
         """
         ...
 
@@ -46,10 +56,17 @@ class SensorModel(Protocol):
 class PlanarSensorModel(Protocol):
     """A sensor model for vehicles on the plane (dyncov.motion.PlaneMotion).
 
-    Attributes
-    ----------
-    peak_rate : float, the largest coverage rate one vehicle gives one point (P per s)
-    line_height : float, m, z of the vehicles' plane
+    A protocol: any object with the attributes and the method below drives the controller on
+    the plane.
+
+    Notes
+    -----
+    Besides :meth:`evaluate`, a planar sensor model has the attributes
+
+    ``peak_rate`` : float
+        The largest coverage rate one vehicle gives one point, P per s.
+    ``line_height`` : float
+        z of the vehicles' plane, m.
     """
 
     peak_rate: float
@@ -68,10 +85,15 @@ class PlanarSensorModel(Protocol):
 
         Parameters
         ----------
-        vehicle_xy : ndarray, shape (N, 2), m
-        heading : ndarray, shape (N,), rad, from the x axis towards y
-        point_xyz : ndarray, shape (M, 3), m, seabed points below the plane
-        out_rate : ndarray, shape (N, M), float64, written: R (P per s)
-        out_gradient : ndarray, shape (N, 2, M), float64, written: dR/dq_x, dR/dq_y
+        vehicle_xy : ndarray, shape (N, 2)
+            The vehicles' positions q_i on the plane, m.
+        heading : ndarray, shape (N,)
+            The vehicles' headings, rad, from the x axis towards y.
+        point_xyz : ndarray, shape (M, 3)
+            Seabed points below the plane, m.
+        out_rate : ndarray, shape (N, M), float64
+            Written: R, P per s.
+        out_gradient : ndarray, shape (N, 2, M), float64
+            Written: dR/dq_x and dR/dq_y, P per s per m.
         """
         ...

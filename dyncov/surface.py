@@ -8,9 +8,12 @@ so its coverage error is the 1-D one. Integrals are over the projected area dx d
 domain's are over the projected length dx.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.domain import trapezoid_weights
 from dyncov.errors import DyncovInputError
@@ -36,18 +39,27 @@ def _weights(axis):
 class SurfaceDomain:
     """z_b on a grid; see the module docstring. Arrays are read-only once built.
 
+    Once built, ``weights`` (shape (M,), M = nx * ny) holds the area weights times the
+    density, m^2 (m for a strip), and ``points`` (shape (M, 3), m) the (x, y, z) of every
+    grid point, both in row-major order (y, then x).
+
     Parameters
     ----------
-    x : ndarray, shape (nx,), m, strictly increasing (at least 2 values)
-    y : ndarray, shape (ny,), m, strictly increasing (one value: a strip)
-    z : ndarray, shape (ny, nx), m, elevation (z up)
-    density : ndarray, shape (ny, nx), >= 0, the weighting phi (default 1)
+    x : ndarray, shape (nx,)
+        The grid's x axis, m, strictly increasing (at least 2 values).
+    y : ndarray, shape (ny,)
+        The grid's y axis, m, strictly increasing (one value: a strip).
+    z : ndarray, shape (ny, nx)
+        Elevation of the seabed at each grid point, m (z up).
+    density : ndarray, shape (ny, nx), or None
+        The weighting phi, >= 0 and positive somewhere; None (the default) weighs every
+        point 1.
     """
 
     x: np.ndarray
     y: np.ndarray
     z: np.ndarray
-    density: np.ndarray = None
+    density: np.ndarray | None = None
     weights: np.ndarray = field(init=False, repr=False)
     points: np.ndarray = field(init=False, repr=False)
 
@@ -77,37 +89,53 @@ class SurfaceDomain:
             object.__setattr__(self, name, value)
 
     @property
-    def size(self):
+    def size(self) -> int:
         """Number of grid points M = nx * ny."""
         return self.weights.shape[0]
 
     @property
-    def shape(self):
+    def shape(self) -> tuple[int, int]:
         """(ny, nx): the grid's shape, for reshaping per-point arrays."""
         return self.z.shape
 
     @property
-    def is_strip(self):
+    def is_strip(self) -> bool:
         """Whether this is a strip (one row: the 1-D seabed under a track along x)."""
         return self.y.shape[0] == 1
 
     @property
-    def xy(self):
+    def xy(self) -> np.ndarray:
         """(M, 2) m: the horizontal position of every grid point."""
         return self.points[:, :2]
 
     @property
-    def bounds(self):
+    def bounds(self) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max), m: the grid's rectangle."""
         return (float(self.x[0]), float(self.x[-1]), float(self.y[0]), float(self.y[-1]))
 
     @property
-    def weighted_length(self):
+    def weighted_length(self) -> float:
         """Integral of the density over the surface, m^2 (m for a strip): the error's scale."""
         return float(self.weights.sum())
 
-    def error(self, coverage, c_star, exponent=2.0):
-        """e = sum w h(C* - P) / (C*^n sum w), h(d) = max(0, d)^n (1 at P = 0)."""
+    def error(self, coverage: ArrayLike, c_star: float, exponent: float = 2.0) -> float:
+        """e = sum w h(C* - P) / (C*^n sum w), h(d) = max(0, d)^n (1 at P = 0).
+
+        Parameters
+        ----------
+        coverage : array_like, shape (M,) or (ny, nx)
+            The coverage P at every grid point (units of P), raveled in row-major order.
+        c_star : float
+            The required coverage C*, > 0 (units of P).
+        exponent : float
+            The penalty exponent n (default 2).
+
+        Returns
+        -------
+        float
+            The normalised coverage error e: 1 at P = 0, 0 once every point of positive
+            density has at least C*.
+        """
         coverage = np.asarray(coverage, dtype=np.float64).ravel()
         if coverage.shape != self.weights.shape:
             raise DyncovInputError(

@@ -49,7 +49,20 @@ SPEC_KEYS = ("name", "base", "seeds", "strategy", "grid", "set")
 
 @dataclass(frozen=True)
 class PlannedRun:
-    """One run of a sweep: its parameters, scenario text, seed, strategy and file name."""
+    """One run of a sweep: its parameters, scenario text, seed, strategy and file name.
+
+    Attributes
+    ----------
+    parameters : dict
+        Swept key ("table.key") -> its value in this run (the grid's combination).
+    scenario_toml : str
+        The run's scenario as TOML text (the base, the ``[set]`` overrides and the
+        parameters).
+    seed : int
+        The run's seed, >= 0.
+    strategy : str
+        "controller" or "lawnmower".
+    """
 
     parameters: dict
     scenario_toml: str
@@ -57,18 +70,30 @@ class PlannedRun:
     strategy: str
 
     @property
-    def run_id(self):
+    def run_id(self) -> str:
+        """The run's id: 16 hex digits of the SHA-1 of its scenario text, seed and strategy."""
         text = f"{self.scenario_toml}\nseed={self.seed}\nstrategy={self.strategy}\n"
         return hashlib.sha1(text.encode()).hexdigest()[:16]
 
     @property
-    def file_name(self):
+    def file_name(self) -> str:
+        """The run file's name in the sweep's folder, ``run_<id>.h5``."""
         return f"run_{self.run_id}.h5"
 
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A validated sweep: its name and every planned run."""
+    """A validated sweep: its name and every planned run.
+
+    Attributes
+    ----------
+    name : str
+        The sweep's name (the spec's ``name``, else the spec file's name).
+    runs : tuple of PlannedRun
+        Every planned run: each grid combination times each seed.
+    grid_keys : tuple of str
+        The swept keys ("table.key"), in the spec's order.
+    """
 
     name: str
     runs: tuple
@@ -104,12 +129,24 @@ def _override(scenario, dotted, value):
     return scenario.replace(**{table: section})
 
 
-def load_sweep_spec(path):
+def load_sweep_spec(path: str | os.PathLike) -> SweepSpec:
     """Read and validate a sweep spec; every run's scenario is validated here.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep spec (TOML); a relative ``base`` path is looked for beside it.
+
+    Returns
+    -------
+    SweepSpec
+        The sweep's name, its planned runs and its grid's keys.
 
     Raises
     ------
     SweepSpecError
+        The spec cannot be read, is not TOML, holds an unknown or bad key, a base or an
+        override that is not a valid line scenario, or more than 100,000 runs.
     """
     path = Path(path)
     try:
@@ -174,9 +211,29 @@ def load_sweep_spec(path):
     return SweepSpec(name=name, runs=tuple(runs), grid_keys=keys)
 
 
-def run_one(scenario_toml, seed, strategy, path):
+def run_one(
+    scenario_toml: str, seed: int, strategy: str, path: str | os.PathLike
+) -> dict[str, float]:
     """Run one mission and write it (a Dask task: module-level and picklable). The mission
-    uses one Numba thread: the parallelism is across Dask workers."""
+    uses one Numba thread: the parallelism is across Dask workers.
+
+    Parameters
+    ----------
+    scenario_toml : str
+        The line scenario's TOML.
+    seed : int
+        >= 0: the deployment, speckle and noise.
+    strategy : str
+        "controller" or "lawnmower".
+    path : str or os.PathLike
+        The run file to write (atomically; an existing file raises).
+
+    Returns
+    -------
+    dict of str to float
+        The run's outcomes as the index keeps them (SUMMARY_UNITS names them, in their
+        units).
+    """
     numba.set_num_threads(1)
     result = run_mission(parse_line_scenario(scenario_toml), seed=seed, strategy=strategy)
     write_run(path, result)
@@ -200,12 +257,26 @@ def _summary(result):
     }
 
 
-def verify_run(path, run):
+def verify_run(path: str | os.PathLike, run: PlannedRun) -> dict[str, float]:
     """The summary of a finished run file, after checking it is the planned run.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The run file found under the planned run's name.
+    run : PlannedRun
+        The run the sweep planned under that name.
+
+    Returns
+    -------
+    dict of str to float
+        The run's outcomes as the index keeps them (SUMMARY_UNITS names them).
 
     Raises
     ------
     RunFileError
+        The file is not a readable run file, or holds another run (its scenario, seed or
+        strategy differ).
     """
     result = open_run(path)
     if (
@@ -231,17 +302,40 @@ def _prepare_folder(folder):
     return folder
 
 
-def run_sweep(spec_path, out, *, scheduler=None, n_workers=None, progress=True):
+def run_sweep(
+    spec_path: str | os.PathLike,
+    out: str | os.PathLike,
+    *,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    progress: bool = True,
+) -> Path:
     """Run (or resume) a sweep. Returns the path of its index file.
 
     Parameters
     ----------
-    spec_path : str or Path, the sweep spec (TOML)
-    out : str or Path, output folder
-    scheduler : str or None, address of an existing Dask scheduler; None starts a
-        LocalCluster on this machine (one single-threaded worker process per core)
-    n_workers : int or None, LocalCluster workers (default: the number of cores)
-    progress : bool, show a progress bar over tasks
+    spec_path : str or os.PathLike
+        The sweep spec (TOML).
+    out : str or os.PathLike
+        Output folder.
+    scheduler : str or None
+        Address of an existing Dask scheduler; None starts a LocalCluster on this machine
+        (one single-threaded worker process per core).
+    n_workers : int or None
+        LocalCluster workers (default: the number of cores).
+    progress : bool
+        Show a progress bar over tasks.
+
+    Returns
+    -------
+    Path
+        The sweep's index file, ``out/index.h5``.
+
+    Raises
+    ------
+    SweepSpecError
+        A bad spec, an output folder that is not writable, or a file under a run's name
+        that is not that finished run (it is not overwritten).
     """
     spec = load_sweep_spec(spec_path)
     folder = _prepare_folder(out)

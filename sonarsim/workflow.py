@@ -9,10 +9,14 @@ replaced unless ``overwrite``); a run that fails or is interrupted removes the f
 created while they are still empty, and never leaves a partial run file.
 """
 
+from __future__ import annotations
+
 import math
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -27,6 +31,10 @@ from sonarsim.plots.figures import write_figures
 from sonarsim.plots.line import plot_error_comparison
 from sonarsim.scenario.shipped import with_shipped_front_law
 from sonarsim.seabed.bathymetry import Georeference
+
+if TYPE_CHECKING:
+    from sonarsim.scenario.line import Scenario
+    from sonarsim.scenario.plane import PlanarScenario
 
 RUN_FILE = "mission.h5"
 """The run file's name in the output folder (either kind)."""
@@ -104,8 +112,27 @@ def _simulate(scenario, seed, strategy, progress, name):
         bars.close()
 
 
-def prepare_folder(folder, *, overwrite=False, files=(RUN_FILE,)):
+def prepare_folder(
+    folder: str | os.PathLike, *, overwrite: bool = False, files: Iterable[str] = (RUN_FILE,)
+) -> tuple[Path, list[Path]]:
     """The output folder, created if need be; returns (folder, the folders this call made).
+
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The output folder.
+    overwrite : bool
+        Allow ``files`` to exist already (they will be replaced).
+    files : iterable of str
+        The names of the files the run will write into the folder (default: RUN_FILE).
+
+    Returns
+    -------
+    folder : Path
+        The folder, created if need be and writable.
+    made : list of Path
+        The folders this call created, innermost first (removed again if the run fails
+        while they are still empty).
 
     Raises
     ------
@@ -141,8 +168,8 @@ def _remove_if_empty(made):
 
 
 def run(
-    scenario,
-    out,
+    scenario: Scenario | PlanarScenario,
+    out: str | os.PathLike,
     *,
     seed: int = 0,
     strategy: str = "controller",
@@ -156,7 +183,7 @@ def run(
     ----------
     scenario : Scenario or PlanarScenario
         From sonarsim.load_scenario.
-    out : str or Path
+    out : str or os.PathLike
         The output folder (created if need be).
     seed : int
         >= 0: the deployment, speckle and noise.

@@ -172,7 +172,7 @@ def test_delay_and_sum_writes_into_a_given_buffer_and_refuses_a_wrong_one(signal
 def test_ping_buffers_come_zeroed_and_are_per_thread():
     import threading
 
-    from sonarsim.ping.ping import buffers
+    from sonarsim.ping import buffers
 
     first = buffers.zeroed("test buffer", (4, 50))
     first[:] = np.random.default_rng(3).normal(size=first.shape)

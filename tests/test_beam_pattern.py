@@ -1,4 +1,4 @@
-"""The beam pattern against eq. 3's closed-form properties (paper Fig. 3, MODEL.md §2)."""
+"""The beam pattern against eq. 3's closed-form properties (paper Fig. 3, docs/model.md §2)."""
 
 import math
 

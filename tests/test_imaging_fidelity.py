@@ -1,6 +1,6 @@
 """Imaging fidelity (issue 10): the same noise in every ping mode, one geometry check, and a
 phase detector whose span is the echo. In-band beam noise = sigma_e sqrt(Ns), sigma_e = noise_level
-x the element echo RMS measured on the signal-level element signals (MODEL.md section 3).
+x the element echo RMS measured on the signal-level element signals (docs/model.md section 3).
 
 The expected level is built here from the element signals and a periodogram written in the test:
 for a real RF beam of white noise with variance s^2 at f_s the one-sided density is 2 s^2 / f_s;
@@ -52,7 +52,7 @@ def test_in_band_beam_noise_is_the_same_in_all_four_modes(rng):
     x, z, reflectivity = scatterers
     noise_level = rng.uniform(0.3, 0.8)
     # sigma_e from the signal-level element signals (noise-free, after TVG), per element over
-    # its echo (first to last non-zero sample), as MODEL.md defines it
+    # its echo (first to last non-zero sample), as docs/model.md defines it
     clean_signal = _config("signal", 0.0)
     start, n = clean_signal.window(ARRAY)
     elements = sonarsim.acoustics.synthesize_echoes(

@@ -60,7 +60,7 @@ def test_narrowband_plane_wave_reproduces_eq3_within_0_1_db(rng):
 
 
 def test_linear_interpolation_is_not_enough():
-    """The MODEL.md warning, checked: 2-tap interpolation misses eq. 3 by dB near the nulls."""
+    """The docs/model.md warning, checked: 2-tap interpolation misses eq. 3 by dB near the nulls."""
     phi = math.radians(20.0)
     signals = plane_wave(phi, np.arange(3000) / FS)
     angles = np.radians(np.linspace(-90, 90, 361))

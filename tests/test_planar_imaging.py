@@ -230,7 +230,11 @@ def test_a_small_survey_end_to_end(tmp_path):
     np.testing.assert_allclose(data["seabed_z"].values, scenario.surface.z)
     data.close()
     back = sonarsim.open_run(paths["run"])  # the same result, read back from the file alone
-    assert isinstance(back, sonarsim.PlanarMissionResult) and back.scenario == scenario
+    assert isinstance(back, sonarsim.PlanarMissionResult)
+    assert back.scenario.text == scenario.text and back.scenario.name == "knoll"
+    for table in ("seabed", "fleet", "sensor", "control", "simulation", "imaging"):
+        assert getattr(back.scenario, table) == getattr(scenario, table), table
+    np.testing.assert_array_equal(back.surface.z, scenario.surface.z)
     for name in ("time", "positions", "headings", "controls", "modes", "coverage", "snapshots"):
         np.testing.assert_array_equal(getattr(back, name), getattr(result, name))
     np.testing.assert_array_equal(back.true_coverage, result.true_coverage)

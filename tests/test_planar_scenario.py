@@ -10,6 +10,7 @@ import pytest
 import rasterio
 from affine import Affine
 
+from sonarsim import open_run
 from sonarsim.cli import main
 from sonarsim.errors import ScenarioError
 from sonarsim.scenario import PlanarScenario, load_scenario, parse_line_scenario, parse_scenario
@@ -147,13 +148,14 @@ def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys)
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out), "--no-progress", "--seed", "2"]) == 0
     last = capsys.readouterr().out
-    assert "knoll, seed 2, lanes: covered at t = " in last
-    with h5py.File(out / "run.h5", "r") as run:
+    assert "knoll, seed 2, controller (lanes): covered at t = " in last
+    with h5py.File(out / "mission.h5", "r") as run:
         true_min = float(run.attrs["true_min_coverage"])
         assert true_min >= 1.0
-        assert run.attrs["strategy"] == "lanes"
+        assert run.attrs["strategy"] == "controller" and run.attrs["law"] == "lanes"
         assert 0 < float(run.attrs["time_lower_bound"]) < float(run.attrs["time_to_cover"])
-        assert 'file = "knoll.tif"' in run.attrs["scenario"]
+        assert 'file = "knoll.tif"' in run["scenario"].attrs["toml"]
+        assert run.attrs["crs"] and run.attrs["kernel_layout"]  # placed, and its provenance
         assert float(np.min(run["true_coverage"][...])) / 300.0 == pytest.approx(true_min)
     assert f"true seabed min P = {true_min:.3f} C*" in last
     with rasterio.open(out / "mosaic.tif") as mosaic:  # placed by the file's georeference
@@ -161,10 +163,16 @@ def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys)
         assert x_min == pytest.approx(east[0] - 0.5 * mosaic.transform.a)
         assert y_max == pytest.approx(north[0] + 0.5 * mosaic.transform.a)
         assert mosaic.crs.to_epsg() == 32633
+    (tmp_path / "knoll.tif").rename(tmp_path / "moved.tif")  # the run file stands alone
+    back = open_run(out / "mission.h5")
+    assert back.scenario.georeference.origin == pytest.approx((east[0], north[-1]))
+    assert back.true_min_coverage == pytest.approx(true_min)
+    np.testing.assert_allclose(back.surface.z, -depth[::-1])
+    (tmp_path / "moved.tif").rename(tmp_path / "knoll.tif")
     # the same folder again is refused (the run file is kept), --overwrite replaces it
     assert main(["run", str(path), "--out", str(out), "--no-progress"]) == 2
-    assert "run.h5 exists" in capsys.readouterr().err
-    assert (out / "run.h5").stat().st_size > 0
+    assert "mission.h5 exists" in capsys.readouterr().err
+    assert (out / "mission.h5").stat().st_size > 0
 
 
 @pytest.mark.slow
@@ -184,7 +192,7 @@ def test_sonarsim_run_lawnmower_on_the_plane_keeps_d_min_and_covers_the_true_sur
     last = capsys.readouterr().out
     assert "patch, seed 0, lawnmower: covered at t = " in last
     assert "dual dwell-time bound" not in last  # lower_bound = false
-    with h5py.File(out / "run.h5", "r") as run:
+    with h5py.File(out / "mission.h5", "r") as run:
         assert run.attrs["strategy"] == "lawnmower"
         assert float(run.attrs["true_min_coverage"]) >= 1.0
         positions = run["positions"][...]  # (T, N, 2): the distances from the tracks

@@ -1,4 +1,4 @@
-"""The Mills-cross sensor of the plane (MODEL.md §6) against closed forms written here."""
+"""The Mills-cross sensor of the plane (docs/model.md §6) against closed forms written here."""
 
 import math
 import re

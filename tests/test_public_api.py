@@ -105,10 +105,12 @@ def entries(doc, *sections):
     return [entry for section in sections for entry in doc[section]]
 
 
-def check_entries(dotted, doc, names, sections):
+def check_entries(dotted, doc, names, sections, extra=()):
     """The documented entries of ``sections`` are exactly ``names``, one name each, typed
-    and described."""
-    documented = entries(doc, *sections)
+    and described; entries of the ``extra`` sections (a class's Attributes) may also name
+    attributes that are not constructor arguments."""
+    documented = entries(doc, *sections, *extra)
+    optional = {entry.name for entry in entries(doc, *extra)}
     problems = []
     for entry in documented:
         if "," in entry.name:
@@ -119,7 +121,7 @@ def check_entries(dotted, doc, names, sections):
             problems.append(f"{entry.name!r}: no description")
     seen = [entry.name.lstrip("*") for entry in documented]
     missing = [name for name in names if name not in seen]
-    unknown = [name for name in seen if name not in names]
+    unknown = [name for name in seen if name not in names and name not in optional]
     if missing:
         problems.append(f"not documented: {missing}")
     if unknown:
@@ -155,7 +157,9 @@ def test_public_docstrings_follow_numpydoc(dotted, obj):
             ]
             if dataclasses.is_dataclass(obj):
                 names = [f.name for f in dataclasses.fields(obj) if f.init]
-            check_entries(dotted, doc, names, ("Parameters", "Attributes", "Other Parameters"))
+            check_entries(
+                dotted, doc, names, ("Parameters", "Other Parameters"), extra=("Attributes",)
+            )
         for name, member in members(obj):
             target = member.fget if isinstance(member, property) else member
             member_doc = docstring(f"{dotted}.{name}", target)

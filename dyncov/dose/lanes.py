@@ -19,9 +19,17 @@ sensor itself (a virtual vehicle on a track, ``sensor.evaluate``, points 1 m bel
 by bilinear interpolation.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.errors import DyncovInputError
+
+if TYPE_CHECKING:
+    from dyncov.sensor import PlanarSensorModel
 
 RESOLUTION = 0.0025
 """Table spacing of o / H and a / H (the Mills cross's first null is at 0.05: 20 samples)."""
@@ -32,14 +40,20 @@ ALONG_REACH = 1.2
 class LaneDose:
     """C(o, a, H) of a direction-only sensor.
 
+    The table C1 is the attribute ``table``, shape (n_across, n_along), over the normalised
+    offsets ``across`` (a / H, from 0 to across_reach) and ``along`` (o / H, from -ALONG_REACH
+    to ALONG_REACH), RESOLUTION apart.
+
     Parameters
     ----------
-    sensor : a planar sensor model (``evaluate(q, psi, points, out_rate=, out_gradient=)``,
-        ``line_height``)
-    across_reach : float, > 0, the largest |a| / H asked for (larger offsets read the edge)
+    sensor : dyncov.PlanarSensorModel
+        A planar sensor model (``evaluate(q, psi, points, out_rate=, out_gradient=)``,
+        ``line_height``).
+    across_reach : float, > 0
+        The largest ``|a| / H`` asked for (larger offsets read the edge).
     """
 
-    def __init__(self, sensor, across_reach):
+    def __init__(self, sensor: PlanarSensorModel, across_reach: float):
         if not (np.isfinite(across_reach) and across_reach > 0):
             raise DyncovInputError(f"across_reach = {across_reach!r}: must be > 0")
         n_along = 2 * int(np.ceil(ALONG_REACH / RESOLUTION)) + 1
@@ -61,20 +75,50 @@ class LaneDose:
         self.table = np.ascontiguousarray((step * cumulative).T)  # (n_across, n_along)
 
     @property
-    def reach(self):
-        """|o| / H covered by the table (multiply by H for metres)."""
+    def reach(self) -> float:
+        """``|o| / H`` covered by the table (multiply by H for metres)."""
         return ALONG_REACH
 
-    def full(self, across, depth):
+    def full(self, across: ArrayLike, depth: ArrayLike) -> np.ndarray:
         """D(a, H): the dose of a whole pass per unit inverse speed (the table's last column,
-        read linearly in a / H: the same value as ``cumulative`` at o = +inf)."""
+        read linearly in a / H: the same value as ``cumulative`` at o = +inf).
+
+        Parameters
+        ----------
+        across : array_like
+            The across-lane offsets a, m (their sign does not matter).
+        depth : array_like
+            The depths H below the vehicles' plane, m, broadcast against ``across``.
+
+        Returns
+        -------
+        ndarray
+            D(a, H) at the broadcast shape, units of P times m/s.
+        """
         across, depth = np.broadcast_arrays(
             np.abs(np.asarray(across, dtype=np.float64)), np.asarray(depth, dtype=np.float64)
         )
         return depth * np.interp(across / depth, self.across, self.table[:, -1])
 
-    def cumulative(self, along, across, depth):
-        """C(o, a, H) at broadcast arrays, m (o clipped to the table: 0 behind, D ahead)."""
+    def cumulative(self, along: ArrayLike, across: ArrayLike, depth: ArrayLike) -> np.ndarray:
+        """C(o, a, H) at broadcast arrays, m (o clipped to the table: 0 behind, D ahead).
+
+        Read by bilinear interpolation of the table in o / H and a / H.
+
+        Parameters
+        ----------
+        along : array_like
+            The along-lane offsets o of the points ahead of the vehicle, m.
+        across : array_like
+            The across-lane offsets a, m (their sign does not matter).
+        depth : array_like
+            The depths H below the vehicles' plane, m.
+
+        Returns
+        -------
+        ndarray
+            C(o, a, H) at the broadcast shape, units of P times m/s.
+        """
         along, across, depth = np.broadcast_arrays(
             np.asarray(along, dtype=np.float64),
             np.abs(np.asarray(across, dtype=np.float64)),

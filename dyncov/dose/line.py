@@ -19,19 +19,50 @@ travel ignored (scipy.optimize.linprog, HiGHS). The programme is solved on a gri
 the 5 cm position grid is within 0.05 % of the 1 cm one (110.51 s vs 110.47 s for N = 1).
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import linprog
 
 from dyncov.errors import DyncovInputError
+
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
+    from dyncov.domain import Domain
+    from dyncov.sensor import SensorModel
 
 CHUNK = 256
 """Vehicle positions evaluated per sensor call (bounds memory)."""
 
 
-def rate_chunks(sensor, point_x, point_z, positions):
-    """Yield (slice, S) for chunks of CHUNK positions; S = S(q_j, x_k), shape (chunk, M)."""
+def rate_chunks(
+    sensor: SensorModel, point_x: ArrayLike, point_z: ArrayLike, positions: ArrayLike
+) -> Iterator[tuple[slice, np.ndarray]]:
+    """Yield (slice, S) for chunks of CHUNK positions; S = S(q_j, x_k), shape (chunk, M).
+
+    Parameters
+    ----------
+    sensor : dyncov.SensorModel
+        The sensor model on the line (``evaluate``).
+    point_x : array_like, shape (M,)
+        The domain points' x, m.
+    point_z : array_like, shape (M,)
+        The domain points' z, m.
+    positions : array_like, shape (n_positions,)
+        The vehicle positions q_j, m.
+
+    Yields
+    ------
+    part : slice
+        The positions of the chunk.
+    rate : ndarray, shape (chunk, M)
+        S(q_j, x_k) for them, P per s.
+    """
     positions = np.ascontiguousarray(positions, dtype=np.float64)
     point_x = np.ascontiguousarray(point_x, dtype=np.float64)
     point_z = np.ascontiguousarray(point_z, dtype=np.float64)
@@ -43,35 +74,103 @@ def rate_chunks(sensor, point_x, point_z, positions):
         yield slice(start, start + chunk.shape[0]), rate
 
 
-def rate_table(sensor, point_x, point_z, positions):
+def rate_table(
+    sensor: SensorModel, point_x: ArrayLike, point_z: ArrayLike, positions: ArrayLike
+) -> np.ndarray:
     """S(q_j, x_k) for every position and point, shape (n_positions, n_points), float64.
 
     A sensor model that has ``rate_table(point_x, point_z, positions)`` (one that keeps its
-    table, e.g. sonarsim's EstimateModel) is asked for it; its table may be read-only."""
+    table, e.g. sonarsim's EstimateModel) is asked for it; its table may be read-only.
+
+    Parameters
+    ----------
+    sensor : dyncov.SensorModel
+        The sensor model on the line.
+    point_x : array_like, shape (n_points,)
+        The domain points' x, m.
+    point_z : array_like, shape (n_points,)
+        The domain points' z, m.
+    positions : array_like, shape (n_positions,)
+        The vehicle positions q_j, m.
+
+    Returns
+    -------
+    ndarray, shape (n_positions, n_points), float64
+        S(q_j, x_k), P per s (possibly read-only).
+    """
     own_table = getattr(sensor, "rate_table", None)
     if own_table is not None:
         return own_table(point_x, point_z, positions)
     return tabulate_rates(sensor, point_x, point_z, positions)
 
 
-def tabulate_rates(sensor, point_x, point_z, positions):
-    """rate_table evaluated by ``sensor.evaluate``, CHUNK positions at a time."""
+def tabulate_rates(
+    sensor: SensorModel, point_x: ArrayLike, point_z: ArrayLike, positions: ArrayLike
+) -> np.ndarray:
+    """rate_table evaluated by ``sensor.evaluate``, CHUNK positions at a time.
+
+    Parameters
+    ----------
+    sensor : dyncov.SensorModel
+        The sensor model on the line.
+    point_x : array_like, shape (n_points,)
+        The domain points' x, m.
+    point_z : array_like, shape (n_points,)
+        The domain points' z, m.
+    positions : array_like, shape (n_positions,)
+        The vehicle positions q_j, m.
+
+    Returns
+    -------
+    ndarray, shape (n_positions, n_points), float64
+        S(q_j, x_k), P per s.
+    """
     table = np.empty((np.shape(positions)[0], np.shape(point_x)[0]))
     for part, rate in rate_chunks(sensor, point_x, point_z, positions):
         table[part] = rate
     return table
 
 
-def line_grid(line_start, line_end, spacing):
-    """Equally spaced positions from line_start to line_end (both included), m."""
+def line_grid(line_start: float, line_end: float, spacing: float) -> np.ndarray:
+    """Equally spaced positions from line_start to line_end (both included), m.
+
+    Parameters
+    ----------
+    line_start : float
+        Start of the line, m.
+    line_end : float
+        End of the line, m.
+    spacing : float
+        The largest step, m (the step is the line's length over a whole number of steps).
+
+    Returns
+    -------
+    ndarray, shape (J,)
+        The positions, m, J >= 2.
+    """
     count = max(2, int(np.ceil((line_end - line_start) / spacing - 1e-9)) + 1)
     return np.linspace(line_start, line_end, count)
 
 
-def main_lobe(rate):
+def main_lobe(rate: np.ndarray) -> tuple[int, int, int]:
     """(first, axis, last): axis = argmax(rate), the beam's axis on the domain, and the first
     and last index of the contiguous run around it where the rate falls away from the maximum
-    on both sides (up to the first local minimum: the first nulls)."""
+    on both sides (up to the first local minimum: the first nulls).
+
+    Parameters
+    ----------
+    rate : ndarray, shape (M,)
+        A rate profile S(q, x_k) over the domain points.
+
+    Returns
+    -------
+    first : int
+        The first index of the main lobe.
+    axis : int
+        argmax(rate).
+    last : int
+        The last index of the main lobe.
+    """
     peak = int(np.argmax(rate))
     left = np.flatnonzero(np.diff(rate[: peak + 1]) <= 0)
     first = int(left[-1]) + 1 if left.size else 0
@@ -86,20 +185,43 @@ class PassDose:
     Parameters
     ----------
     domain : dyncov.Domain
+        The seabed curve (its points).
     sensor : dyncov.SensorModel
-    line_start, line_end : float, m
-    spacing : float, m, grid step of the positions (default 1 cm)
+        The sensor model on the line (or one that keeps its own ``rate_table``).
+    line_start : float
+        Start of the vehicles' line, m.
+    line_end : float
+        End of the vehicles' line, m.
+    spacing : float
+        Grid step of the positions, m, > 0 (default 1 cm).
 
-    Attributes
-    ----------
-    positions : ndarray, shape (J,), m
-    point_x : ndarray, shape (M,), m, the domain points
-    rate : ndarray, shape (J, M), float32, S(q_j, x_k) in P per s
-    ahead : ndarray, shape (J, M), R_+(q_j, x_k) in P m/s
-    total : ndarray, shape (M,), D(x_k) in P m/s
+    Notes
+    -----
+    The tables are these attributes:
+
+    ``positions`` : ndarray, shape (J,)
+        The grid positions q_j, m.
+    ``point_x`` : ndarray, shape (M,)
+        The domain points, m.
+    ``rate`` : ndarray, shape (J, M), float32
+        S(q_j, x_k), P per s.
+    ``ahead`` : ndarray, shape (J, M)
+        R_+(q_j, x_k), P m/s.
+    ``total`` : ndarray, shape (M,)
+        D(x_k), P m/s.
+
+    :meth:`pace` adds the paced tables ``pace_speed``, ``paced_ahead`` and ``paced_total``.
     """
 
-    def __init__(self, domain, sensor, line_start, line_end, *, spacing=0.01):
+    def __init__(
+        self,
+        domain: Domain,
+        sensor: SensorModel,
+        line_start: float,
+        line_end: float,
+        *,
+        spacing: float = 0.01,
+    ):
         if not (np.isfinite(spacing) and spacing > 0):
             raise DyncovInputError(f"spacing = {spacing!r}: must be > 0 m")
         self.positions = line_grid(line_start, line_end, spacing)
@@ -136,10 +258,23 @@ class PassDose:
         low = min(int(j), self.positions.shape[0] - 2)
         return low, j - low
 
-    def pace(self, speed, c_star, needed):
+    def pace(self, speed: ArrayLike, c_star: float, needed: np.ndarray) -> None:
         """Adopt the pace v_p(q_j) = ``speed`` (m/s, on ``positions``), rescaled so that one whole
         pass at it gives the median needed point C*, and tabulate B_+(q_j, x_k), the dose a
-        pass at that pace gives x_k from q_j to the line's end (P)."""
+        pass at that pace gives x_k from q_j to the line's end (P).
+
+        Sets ``pace_speed`` (shape (J,), m/s: v_p), ``paced_ahead`` (shape (J, M), float32:
+        B_+, P) and ``paced_total`` (shape (M,): B_full, P).
+
+        Parameters
+        ----------
+        speed : array_like, shape (J,)
+            The pace's shape, m/s, on ``positions`` (e.g. :func:`one_pass_speed`).
+        c_star : float
+            The required coverage C* (units of P).
+        needed : ndarray of bool, shape (M,)
+            The points that need coverage; their median sets the scale.
+        """
         dwell = 1.0 / np.asarray(speed, dtype=np.float64)
         ahead = self._to_line_end(self.rate.astype(np.float64) * dwell[:, None])
         factor = c_star / float(np.median(ahead[0][needed]))
@@ -147,30 +282,86 @@ class PassDose:
         self.paced_ahead = (ahead * factor).astype(np.float32)
         self.paced_total = self.paced_ahead[0].astype(np.float64)
 
-    def pace_at(self, q):
+    def pace_at(self, q: ArrayLike) -> float | np.ndarray:
         """v_p(q), m/s (q a float or an array), with 1 / v_p interpolated linearly between the
         grid positions, so that crossing a cell at the pace takes the time the tables'
-        trapezoid rule gives it."""
+        trapezoid rule gives it.
+
+        Parameters
+        ----------
+        q : float or array_like
+            Positions on the line, m.
+
+        Returns
+        -------
+        float or ndarray
+            v_p(q), m/s, shaped as ``q``.
+        """
         return 1.0 / np.interp(q, self.positions, 1.0 / self.pace_speed)
 
-    def paced_between(self, start, end, columns):
-        """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P."""
+    def paced_between(self, start: float, end: float, columns: np.ndarray | slice) -> np.ndarray:
+        """Dose a pass at the pace gives the points ``columns`` from ``start`` to ``end``, P.
+
+        Parameters
+        ----------
+        start : float
+            Where the pass starts, m.
+        end : float
+            Where it ends, m (either side of ``start``).
+        columns : ndarray of int, or slice
+            The domain points asked for.
+
+        Returns
+        -------
+        ndarray
+            The dose, P, one per point of ``columns``.
+        """
         return self._span(self.paced_ahead, start, end, columns)
 
-    def between(self, start, end):
+    def between(self, start: float, end: float) -> np.ndarray:
         """Integral of S(q, x) over q from ``start`` to ``end`` for every domain point, P m/s
-        (the dose of a crossing at speed v is this / v)."""
+        (the dose of a crossing at speed v is this / v).
+
+        Parameters
+        ----------
+        start : float
+            Where the crossing starts, m.
+        end : float
+            Where it ends, m (either side of ``start``).
+
+        Returns
+        -------
+        ndarray, shape (M,)
+            The integral, P m/s.
+        """
         return self._span(self.ahead, start, end, slice(None))
 
-    def main_lobes(self):
+    def main_lobes(self) -> np.ndarray:
         """(J, 2) int: the first and last domain index of the main lobe of S(q_j, .) for every
-        grid position (main_lobe), computed once."""
+        grid position (main_lobe), computed once.
+
+        Returns
+        -------
+        ndarray, shape (J, 2), int64
+            first and last of :func:`main_lobe` for every grid position.
+        """
         if self._lobes is None:
             self._lobes = np.array([main_lobe(row)[::2] for row in self.rate], dtype=np.int64)
         return self._lobes
 
-    def rate_at(self, q):
-        """S(q, x) for every domain point at the grid position nearest q, float32."""
+    def rate_at(self, q: float) -> np.ndarray:
+        """S(q, x) for every domain point at the grid position nearest q, float32.
+
+        Parameters
+        ----------
+        q : float
+            A position on the line, m.
+
+        Returns
+        -------
+        ndarray, shape (M,), float32
+            S(q_j, x) at the grid position q_j nearest q, P per s.
+        """
         low, frac = self._row(q)
         return self.rate[low + (1 if frac >= 0.5 else 0)]
 
@@ -181,10 +372,16 @@ class DwellLimit:
 
     Attributes
     ----------
-    time : float, s, T_LP for ``n_vehicles``
-    total_dwell : float, s, the optimum of the programme (T_LP for one vehicle)
+    time : float
+        T_LP for ``n_vehicles``, s.
+    total_dwell : float
+        The optimum of the programme, s (T_LP for one vehicle).
     n_vehicles : int
-    positions, dwell : ndarray, shape (J,), m and s: the optimal dwell times on the grid
+        Number of vehicles N.
+    positions : ndarray, shape (J,)
+        The grid of the dwell positions, m.
+    dwell : ndarray, shape (J,)
+        The optimal dwell times tau_j on the grid, s.
     """
 
     time: float
@@ -195,23 +392,36 @@ class DwellLimit:
 
 
 def dwell_time_limit(
-    domain, sensor, config, n_vehicles, *, position_spacing=None, max_constraints=800
-):
+    domain: Domain,
+    sensor: SensorModel,
+    config: ControllerConfig,
+    n_vehicles: int,
+    *,
+    position_spacing: float | None = None,
+    max_constraints: int = 800,
+) -> DwellLimit:
     """T_LP, the least time in which ``n_vehicles`` can deliver C* to every point of ``domain``.
 
     Parameters
     ----------
     domain : dyncov.Domain
+        The seabed curve; its points of positive weight are the constraints.
     sensor : dyncov.SensorModel
-    config : dyncov.ControllerConfig (c_star, line_start, line_end)
+        The sensor model on the line.
+    config : dyncov.ControllerConfig
+        The controller settings read: c_star, line_start, line_end.
     n_vehicles : int, >= 1
-    position_spacing : float, m, grid of the dwell positions (default line length / 400,
-        at least 0.01 m)
-    max_constraints : int, the points are subsampled to at most about this many
+        Number of vehicles N.
+    position_spacing : float or None
+        Grid of the dwell positions, m (None: the default, line length / 400, at least
+        0.01 m).
+    max_constraints : int
+        The points are subsampled to at most about this many.
 
     Returns
     -------
     DwellLimit
+        T_LP and the optimal dwell.
     """
     if isinstance(n_vehicles, bool) or not isinstance(n_vehicles, (int, np.integer)):
         raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
@@ -248,12 +458,42 @@ def dwell_time_limit(
     )
 
 
-def one_pass_speed(domain, sensor, config, *, dose=None, iterations=8):
+def one_pass_speed(
+    domain: Domain,
+    sensor: SensorModel,
+    config: ControllerConfig,
+    *,
+    dose: PassDose | None = None,
+    iterations: int = 8,
+) -> tuple[np.ndarray, np.ndarray]:
     """(q, v(q)), m and m/s: the speed profile at which one pass over the whole line gives
-    every point at least C*. From v = D(q) / C*, v(q) is multiplied by P(q) / C* (P by
-    quadrature on the grid) ``iterations`` times, then scaled so that min P = C*; capped at
-    config.max_speed. Used by the lawnmower (as its plan) and the front law (as its pace on
-    fresh ground)."""
+    every point at least C*.
+
+    From v = D(q) / C*, v(q) is multiplied by P(q) / C* (P by quadrature on the grid)
+    ``iterations`` times, then scaled so that min P = C*; capped at config.max_speed. Used
+    by the lawnmower (as its plan) and the front law (as its pace on fresh ground).
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+        The seabed curve; its points of positive weight must get C*.
+    sensor : dyncov.SensorModel
+        The sensor model on the line (not read when ``dose`` is given).
+    config : dyncov.ControllerConfig
+        The controller settings read: c_star, max_speed, line_start, line_end.
+    dose : PassDose or None
+        The pass-dose tables of ``domain`` and ``sensor``, or None to build them (PassDose
+        on [line_start, line_end]).
+    iterations : int
+        Number of corrections by P(q) / C*.
+
+    Returns
+    -------
+    q : ndarray, shape (J,)
+        The grid positions of ``dose``, m.
+    speed : ndarray, shape (J,)
+        v(q), m/s.
+    """
     dose = dose or PassDose(domain, sensor, config.line_start, config.line_end)
     rate = dose.rate.astype(np.float64)
     weights = np.full(dose.positions.shape[0], dose.step)

@@ -24,13 +24,21 @@ full rates, and reports C* sum y / scale / N. It is below T_LP on the same grid,
 it where the survey is large against the footprint (the edges are then a small part).
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import linprog
 from scipy.sparse import csc_matrix
 
 from dyncov.errors import DyncovInputError
+
+if TYPE_CHECKING:
+    from dyncov.sensor import PlanarSensorModel
+    from dyncov.surface import SurfaceDomain
 
 CHUNK = 512
 """Positions evaluated per sensor call (fewer where the points are many: CHUNK_PAIRS)."""
@@ -44,12 +52,18 @@ class PlanarDwellLimit:
 
     Attributes
     ----------
-    time : float, s, the lower bound T_LP for the fleet (the scaled dual)
-    primal_time : float, s, the thinned programme's optimum / N (>= time)
-    dwell : ndarray, shape (n_positions, n_headings), s, the optimal tau
-    positions : ndarray, shape (n_positions, 2), m
-    headings : ndarray, shape (n_headings,), rad
-    dual_scale : float, the largest entry of A^T y (1 when nothing dropped mattered)
+    time : float
+        The lower bound T_LP for the fleet, s (the scaled dual).
+    primal_time : float
+        The thinned programme's optimum / N, s (>= time).
+    dwell : ndarray, shape (n_positions, n_headings)
+        The optimal tau, s.
+    positions : ndarray, shape (n_positions, 2)
+        The grid of positions q_j, m.
+    headings : ndarray, shape (n_headings,)
+        The headings psi_k of the programme, rad.
+    dual_scale : float
+        The largest entry of A^T y (1 when nothing dropped mattered).
     """
 
     time: float
@@ -61,37 +75,48 @@ class PlanarDwellLimit:
 
 
 def planar_dwell_time_limit(
-    domain,
-    sensor,
-    n_vehicles,
-    c_star,
-    bounds,
+    domain: SurfaceDomain,
+    sensor: PlanarSensorModel,
+    n_vehicles: int,
+    c_star: float,
+    bounds: Sequence[float],
     *,
-    position_spacing,
-    point_stride=2,
-    headings=8,
-    check_headings=16,
-    threshold=1e-4,
-):
+    position_spacing: float,
+    point_stride: int = 2,
+    headings: int = 8,
+    check_headings: int = 16,
+    threshold: float = 1e-4,
+) -> PlanarDwellLimit:
     """T_LP of ``n_vehicles`` over a SurfaceDomain; see the module docstring.
 
     Parameters
     ----------
     domain : dyncov.SurfaceDomain
-    sensor : planar sensor model (``evaluate``, ``peak_rate``)
+        The surface to cover.
+    sensor : dyncov.PlanarSensorModel
+        The planar sensor model (``evaluate``, ``peak_rate``).
     n_vehicles : int, >= 1
+        Number of vehicles N.
     c_star : float, > 0
-    bounds : (x_min, x_max, y_min, y_max), m, where vehicles may be
-    position_spacing : float, m, > 0, the grid of positions q_j
-    point_stride : int, >= 1, every k-th grid point in x and y is a constraint
-    headings : int, >= 1, headings of the programme, evenly over [0, pi) (the rate of a
-        Mills cross is the same at psi + pi)
-    check_headings : int, >= 1, headings (evenly over [0, pi)) the dual is checked against
-    threshold : float, >= 0, fraction of the peak rate below which entries are dropped
+        The required coverage C* (units of P).
+    bounds : sequence of 4 float
+        (x_min, x_max, y_min, y_max), m: where vehicles may be.
+    position_spacing : float, > 0
+        Step of the grid of positions q_j, m.
+    point_stride : int, >= 1
+        Every k-th grid point in x and y is a constraint.
+    headings : int, >= 1
+        Headings of the programme, evenly over [0, pi) (the rate of a Mills cross is the
+        same at psi + pi).
+    check_headings : int, >= 1
+        Headings (evenly over [0, pi)) the dual is checked against.
+    threshold : float, >= 0
+        Fraction of the peak rate below which entries are dropped.
 
     Returns
     -------
     PlanarDwellLimit
+        The bound, the thinned programme's optimum and its dwell.
     """
     _check_grid(n_vehicles, position_spacing, point_stride)
     positions, _ = _position_grid(bounds, position_spacing)
@@ -146,10 +171,14 @@ class PlanarDoseBound:
 
     Attributes
     ----------
-    time : float, s, the lower bound for the fleet
-    dual : ndarray, shape (n_points,), the scaled dual y / scale on the constraint points
-    points : ndarray, shape (n_points,), int, their indices in the domain
-    dual_scale : float, the largest sum_p y_p R(q, psi; p) over the positions checked
+    time : float
+        The lower bound for the fleet, s.
+    dual : ndarray, shape (n_points,)
+        The scaled dual y / scale on the constraint points.
+    points : ndarray, shape (n_points,), int
+        Their indices in the domain.
+    dual_scale : float
+        The largest sum_p y_p R(q, psi; p) over the positions checked.
     """
 
     time: float
@@ -159,14 +188,51 @@ class PlanarDoseBound:
 
 
 def planar_dose_bound(
-    domain, sensor, n_vehicles, c_star, bounds, *, position_spacing=1.0, point_stride=2,
-    headings=8, rounds=4,
-):  # fmt: skip
-    """A lower bound on the time to cover for large surveys, from the dual y_p = w_p / H_p^2
-    on every ``point_stride``-th grid point in x and y (module docstring), checked at positions
-    ``position_spacing`` apart over ``bounds`` and ``headings`` headings evenly over [0, pi).
-    Arguments as in :func:`planar_dwell_time_limit`; the sensor must be the full model (no
-    window: the bound is on the physics). Returns PlanarDoseBound."""
+    domain: SurfaceDomain,
+    sensor: PlanarSensorModel,
+    n_vehicles: int,
+    c_star: float,
+    bounds: Sequence[float],
+    *,
+    position_spacing: float = 1.0,
+    point_stride: int = 2,
+    headings: int = 8,
+    rounds: int = 4,
+) -> PlanarDoseBound:
+    """A lower bound on the time to cover for large surveys, from the dual y_p = w_p / H_p^2.
+
+    The dual is taken on every ``point_stride``-th grid point in x and y (module docstring),
+    checked at positions ``position_spacing`` apart over ``bounds`` and ``headings`` headings
+    evenly over [0, pi). Arguments as in :func:`planar_dwell_time_limit`; the sensor must be
+    the full model (no window: the bound is on the physics). Each round re-weights the dual
+    (points whose vehicles above them deliver less weigh more) and the best bound is kept.
+
+    Parameters
+    ----------
+    domain : dyncov.SurfaceDomain
+        The surface to cover.
+    sensor : dyncov.PlanarSensorModel
+        The full planar sensor model (``evaluate``, ``line_height``; not ``windowed``).
+    n_vehicles : int, >= 1
+        Number of vehicles N.
+    c_star : float, > 0
+        The required coverage C* (units of P).
+    bounds : sequence of 4 float
+        (x_min, x_max, y_min, y_max), m: where vehicles may be.
+    position_spacing : float, > 0
+        Step of the grid of positions checked, m.
+    point_stride : int, >= 1
+        Every k-th grid point in x and y is a constraint point.
+    headings : int, >= 1
+        Headings checked, evenly over [0, pi).
+    rounds : int
+        Rounds of the multiplicative re-weighting of the dual.
+
+    Returns
+    -------
+    PlanarDoseBound
+        The best bound of the rounds.
+    """
     _check_grid(n_vehicles, position_spacing, point_stride)
     if getattr(sensor, "windowed", False):
         raise DyncovInputError("planar_dose_bound needs the full sensor model, not a window")

@@ -53,6 +53,10 @@ sectors and legs below are recomputed from them).
    of ``min_separation``, so gaps never close below it.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from dyncov.dose.line import PassDose, main_lobe, one_pass_speed
@@ -60,6 +64,12 @@ from dyncov.laws.front_geometry import keep_apart, open_ground
 from dyncov.laws.front_plan import sweep_time_density
 from dyncov.laws.sectors import partition
 from dyncov.modes import NO_TARGET, Mode
+
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
+    from dyncov.coverage import StepIntegrals
+    from dyncov.domain import Domain
+    from dyncov.sensor import SensorModel
 
 BLOCKED_WAIT = 1.0
 """s: a sweep held back by a neighbour keeps dwelling at the seam this long before it ends (a
@@ -86,19 +96,28 @@ give the pace ripples; 8 measured best: N = 2 median 1.025x the LP limit, 40 gav
 class FrontController:
     """The coverage-front law of the module docstring.
 
+    Its arrays ``modes`` (dyncov.Mode, int8; SWEEP at first) and ``targets`` (always -1:
+    NO_TARGET) have shape (n_vehicles,).
+
     Parameters
     ----------
     n_vehicles : int
-    config : ControllerConfig (c_star, max_speed, coverage_margin, min_separation,
-        partition_interval, time_step, line_start, line_end)
+        Number of vehicles N.
+    config : ControllerConfig
+        The controller settings read: c_star, max_speed, coverage_margin, min_separation,
+        partition_interval, time_step, line_start, line_end.
     domain : dyncov.Domain
-    sensor : dyncov.SensorModel. A sensor whose rates change as it learns the seabed may have
+        The seabed curve; its points of positive weight are the ones to cover.
+    sensor : dyncov.SensorModel
+        The sensor model. A sensor whose rates change as it learns the seabed may have
         ``estimate_version`` (the pass-dose table is rebuilt when it changes) and
         ``coverage_model()``, a side-effect-free model of its current rates that the table is
-        built from (evaluate itself may ping)
+        built from (evaluate itself may ping).
     """
 
-    def __init__(self, n_vehicles, config, domain, sensor):
+    def __init__(
+        self, n_vehicles: int, config: ControllerConfig, domain: Domain, sensor: SensorModel
+    ):
         self.config = config
         self.domain = domain
         self.sensor = sensor
@@ -141,15 +160,42 @@ class FrontController:
             self._version = version
         return self._dose
 
-    def fail(self, vehicle):
-        """Vehicle ``vehicle`` has stopped for good: the others take over its sector."""
+    def fail(self, vehicle: int) -> None:
+        """Vehicle ``vehicle`` has stopped for good: the others take over its sector.
+
+        The sectors are cut again at the next command, busy or not.
+
+        Parameters
+        ----------
+        vehicle : int
+            Index of the lost vehicle.
+        """
         self.active[vehicle] = False
         self.modes[vehicle] = Mode.FAILED
         self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
         self._steps_to_partition = 0
         self.makespan = float("nan")  # cut at once, busy or not
 
-    def command(self, positions, integrals, coverage):
+    def command(
+        self, positions: np.ndarray, integrals: StepIntegrals, coverage: np.ndarray
+    ) -> np.ndarray:
+        """Velocity commands of the coverage-front law (steps 1-5 of the module docstring).
+
+        Parameters
+        ----------
+        positions : ndarray, shape (n_vehicles,)
+            The vehicles' positions q_i on the line, m.
+        integrals : StepIntegrals
+            The step's integrals (not read: the law reads only P and the positions).
+        coverage : ndarray, shape (n_points,)
+            The current P (units of P).
+
+        Returns
+        -------
+        ndarray, shape (n_vehicles,)
+            The commands, m/s (zero for a lost vehicle), clipped so that neighbours keep
+            min_separation.
+        """
         config = self.config
         dose = self._pass_dose()
         need = config.c_star * (1.0 + config.coverage_margin) - coverage
@@ -367,5 +413,6 @@ class FrontController:
         )
         return command
 
-    def stop(self):
+    def stop(self) -> None:
+        """e = 0: every vehicle still active stops."""
         self.modes[self.active] = Mode.STOPPED

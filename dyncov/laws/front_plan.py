@@ -27,24 +27,59 @@ deep sectors and under-charged the ends (vehicles finished 0.2-0.3 s early or la
 meets the pace's longest dwell last.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov._kernels.sweep_density import sweep_density
+
+if TYPE_CHECKING:
+    from dyncov.dose.line import PassDose
 
 DIRECTIONS = (1, -1)
 
 
-def sweep_time_density(dose, need, is_open, max_speed, *, lead_span, negligible, scale_cap):
+def sweep_time_density(
+    dose: PassDose,
+    need: ArrayLike,
+    is_open: ArrayLike,
+    max_speed: float,
+    *,
+    lead_span: float,
+    negligible: float,
+    scale_cap: float,
+) -> np.ndarray:
     """(2, J) s per m on ``dose.positions``: the module docstring's density for sweeps in
     direction +1 (row 0) and -1 (row 1).
 
     Parameters
     ----------
-    dose : dyncov.dose.line.PassDose with its pace adopted (PassDose.pace)
-    need : ndarray, shape (M,), P: the dose each domain point still needs
-    is_open : ndarray, shape (M,), bool: the points that still need work
-    max_speed : float, m/s
-    lead_span : float, m; negligible, scale_cap : float, see dyncov.laws.front
+    dose : dyncov.dose.line.PassDose
+        The pass-dose tables, with its pace adopted (PassDose.pace).
+    need : array_like, shape (M,)
+        The dose each domain point still needs, P.
+    is_open : array_like of bool, shape (M,)
+        The points that still need work.
+    max_speed : float
+        The speed limit, m/s.
+    lead_span : float
+        How far beyond the main lobe's leading edge the entering points count, m (see
+        dyncov.laws.front).
+    negligible : float
+        Fraction of B_full below which a point's dose still to come does not set the speed
+        (see dyncov.laws.front).
+    scale_cap : float
+        Largest dwell scale a point may ask for; beyond it the point is left for a later
+        pass (see dyncov.laws.front).
+
+    Returns
+    -------
+    ndarray, shape (2, J)
+        The time density, s per m, at least 1 / max_speed: row 0 for sweeps in direction
+        +1, row 1 for -1.
     """
     x = dose.point_x
     lobes = dose.main_lobes()

@@ -39,11 +39,22 @@ not the paper's). Every step it reads only the coverage P and the positions q_i.
 5. Avoidance is the fleet loop's collision filter (dyncov.collision).
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from dyncov.dose.lanes import LaneDose
 from dyncov.errors import DyncovInputError
 from dyncov.modes import NO_TARGET, Mode
+
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
+    from dyncov.coverage import StepIntegrals
+    from dyncov.sensor import PlanarSensorModel
+    from dyncov.surface import SurfaceDomain
 
 STUCK_TIME = 2.0
 """s: a vehicle with a lane that has not moved this long gives it up (and does not take it
@@ -70,19 +81,37 @@ pass's whole dose could (step 1)."""
 class LaneController:
     """The lane law on a SurfaceDomain; see the module docstring.
 
+    Its arrays ``modes`` (dyncov.Mode, int8; TRANSIT at first) and ``targets`` (each
+    vehicle's lane index, or -1: NO_TARGET) have shape (n_vehicles,).
+
     Parameters
     ----------
     n_vehicles : int
-    config : ControllerConfig (c_star, coverage_margin, max_speed)
+        Number of vehicles N.
+    config : ControllerConfig
+        The controller settings read: c_star, coverage_margin, max_speed (which must be
+        set), time_step.
     domain : dyncov.SurfaceDomain
-    sensor : planar sensor model (``evaluate``, ``line_height``)
-    collision_distance : float, m, d_min of the fleet (lanes are not shared closer than it)
-    bounds : (x_min, x_max, y_min, y_max), m, where the vehicles may go (sweeps are clipped)
-    spacing : float or None, m, the lane spacing s (None: chosen as in step 1)
+        The surface to cover.
+    sensor : dyncov.PlanarSensorModel
+        The planar sensor model (``evaluate``, ``line_height``).
+    collision_distance : float
+        d_min of the fleet, m (lanes are not shared closer than it).
+    bounds : sequence of 4 float
+        (x_min, x_max, y_min, y_max), m: where the vehicles may go (sweeps are clipped).
+    spacing : float or None
+        The lane spacing s, m, > 0 (None: chosen as in step 1).
     """
 
     def __init__(
-        self, n_vehicles, config, domain, sensor, collision_distance, bounds, spacing=None
+        self,
+        n_vehicles: int,
+        config: ControllerConfig,
+        domain: SurfaceDomain,
+        sensor: PlanarSensorModel,
+        collision_distance: float,
+        bounds: Sequence[float],
+        spacing: float | None = None,
     ):
         if config.max_speed is None:
             raise DyncovInputError('law = "lanes" needs a speed limit: max_speed must be set')
@@ -164,17 +193,46 @@ class LaneController:
         return float(along[np.argmax(cumulative >= (1.0 - LOBE_LOSS) * full)])
 
     # ----------------------------------------------------------------------------------
-    def fail(self, vehicle):
+    def fail(self, vehicle: int) -> None:
+        """Vehicle ``vehicle`` has stopped for good: it gives its lane up.
+
+        Parameters
+        ----------
+        vehicle : int
+            Index of the lost vehicle.
+        """
         self.failed[vehicle] = True
         self.lane[vehicle] = NO_TARGET
         self.sweeping[vehicle] = False
 
-    def stop(self):
+    def stop(self) -> None:
+        """e = 0: every vehicle stops and holds no lane."""
         self.modes[:] = Mode.STOPPED
         self.targets[:] = NO_TARGET
 
-    def command(self, positions, integrals, coverage):
-        """(N, 2) velocity commands, m/s."""
+    def command(
+        self, positions: np.ndarray, integrals: StepIntegrals, coverage: np.ndarray
+    ) -> np.ndarray:
+        """(N, 2) velocity commands, m/s.
+
+        Steps 2-4 of the module docstring: the blocks at the first call, then each vehicle's
+        lane and its transit or sweep command.
+
+        Parameters
+        ----------
+        positions : ndarray, shape (N, 2)
+            The vehicles' positions q_i, m.
+        integrals : StepIntegrals
+            The step's integrals (not read: the law reads only P and the positions).
+        coverage : ndarray, shape (M,)
+            The current P at every grid point (units of P).
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The commands, m/s (zero for a lost vehicle or one without a lane), before
+            saturation.
+        """
         cfg = self.config
         need = cfg.c_star * (1.0 + cfg.coverage_margin) - coverage
         is_open = coverage < cfg.c_star

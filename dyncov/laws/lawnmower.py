@@ -13,13 +13,26 @@ On the plane: the planned boustrophedon on the lane law's lanes and blocks (Plan
 each lane swept at a speed fixed in advance.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.dose.line import one_pass_speed
 from dyncov.laws.lanes import LaneController
 from dyncov.laws.sectors import partition
 from dyncov.modes import NO_TARGET, Mode
 from dyncov.motion import check_line_positions
+
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
+    from dyncov.coverage import StepIntegrals
+    from dyncov.domain import Domain
+    from dyncov.motion import LineMotion, PlaneMotion
+    from dyncov.sensor import PlanarSensorModel, SensorModel
+    from dyncov.surface import SurfaceDomain
 
 DEFAULT_TRANSIT_SPEED = 2.0
 """m/s, used for transit when the configuration is unsaturated."""
@@ -32,15 +45,34 @@ the LP limit for N = 1 / 2 / 4 / 8 (seeds 0-4, median); 100-200 gave outliers (1
 class LawnmowerController:
     """Transit to the sector start at full speed, then sweep at the planned speed v(q).
 
+    Its arrays ``modes`` (dyncov.Mode, int8; LAWNMOWER until it stops) and ``targets``
+    (always -1: NO_TARGET) have shape (n_vehicles,).
+
     Parameters
     ----------
-    starts, ends : ndarray, shape (n_vehicles,), m, each vehicle's sweep from start to end
-    profile_x, profile_speed : ndarray, shape (J,), m and m/s: v(q) on a grid
-    transit_speed : float, m/s
-    dt : float, s
+    starts : ndarray, shape (n_vehicles,)
+        Where each vehicle's sweep starts, m.
+    ends : ndarray, shape (n_vehicles,)
+        Where each vehicle's sweep ends, m.
+    profile_x : ndarray, shape (J,)
+        The grid q of the speed profile, m.
+    profile_speed : ndarray, shape (J,)
+        The planned speed v(q) on that grid, m/s.
+    transit_speed : float
+        The speed of the transit to the sweep's start, m/s.
+    dt : float
+        The forward-Euler step, s.
     """
 
-    def __init__(self, starts, ends, profile_x, profile_speed, transit_speed, dt):
+    def __init__(
+        self,
+        starts: np.ndarray,
+        ends: np.ndarray,
+        profile_x: np.ndarray,
+        profile_speed: np.ndarray,
+        transit_speed: float,
+        dt: float,
+    ):
         self.starts = starts
         self.ends = ends
         self.profile_x = profile_x
@@ -53,10 +85,38 @@ class LawnmowerController:
         self.sweeping = np.zeros(n, dtype=bool)
         self.active = np.ones(n, dtype=bool)
 
-    def fail(self, vehicle):
+    def fail(self, vehicle: int) -> None:
+        """Vehicle ``vehicle`` has stopped for good; the plan of the others is kept.
+
+        Parameters
+        ----------
+        vehicle : int
+            Index of the lost vehicle.
+        """
         self.active[vehicle] = False
 
-    def command(self, positions, integrals, coverage):
+    def command(
+        self, positions: np.ndarray, integrals: StepIntegrals, coverage: np.ndarray
+    ) -> np.ndarray:
+        """Velocity commands of the plan: transit to the start, then sweep at v(q).
+
+        A vehicle transits at ``transit_speed`` until it reaches its start, then sweeps
+        towards its end at v(q) (1 / v interpolated linearly on the profile) and stops there.
+
+        Parameters
+        ----------
+        positions : ndarray, shape (n_vehicles,)
+            The vehicles' positions on the line, m.
+        integrals : StepIntegrals
+            The step's integrals (not read: the plan has no feedback).
+        coverage : ndarray, shape (n_points,)
+            The current P (not read).
+
+        Returns
+        -------
+        ndarray, shape (n_vehicles,)
+            The commands, m/s (zero for a lost vehicle).
+        """
         gap = self.starts - positions
         self.sweeping |= np.abs(gap) < 1e-9
         transit = np.clip(gap / self.dt, -self.transit_speed, self.transit_speed)
@@ -68,17 +128,40 @@ class LawnmowerController:
         )
         return np.where(self.active, np.where(self.sweeping, sweep, transit), 0.0)
 
-    def stop(self):
+    def stop(self) -> None:
+        """e = 0: every vehicle stops."""
         self.modes[:] = Mode.STOPPED
 
 
-def plan_lawnmower(domain, sensor, config, initial_positions):
+def plan_lawnmower(
+    domain: Domain,
+    sensor: SensorModel,
+    config: ControllerConfig,
+    initial_positions: ArrayLike,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Sectors and sweep directions of the depth-matched lawnmower, and its speed profile.
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+        The seabed curve.
+    sensor : dyncov.SensorModel
+        The sensor model on the line.
+    config : dyncov.ControllerConfig
+        The controller settings (c_star, max_speed, line_start, line_end).
+    initial_positions : array_like, shape (n_vehicles,)
+        The vehicles' positions at t = 0, m, on [line_start, line_end].
 
     Returns
     -------
-    starts, ends : ndarray, shape (n_vehicles,), m (in the order of ``initial_positions``)
-    profile_x, profile_speed : ndarray, shape (J,), m and m/s
+    starts : ndarray, shape (n_vehicles,)
+        Where each vehicle's sweep starts, m (in the order of ``initial_positions``).
+    ends : ndarray, shape (n_vehicles,)
+        Where each vehicle's sweep ends, m (a vehicle without a sector: both its position).
+    profile_x : ndarray, shape (J,)
+        The grid q of the speed profile, m.
+    profile_speed : ndarray, shape (J,)
+        The planned speed v(q), m/s.
     """
     positions = check_line_positions(initial_positions, config)
     profile_x, profile_speed = one_pass_speed(domain, sensor, config, iterations=PROFILE_ITERATIONS)
@@ -110,9 +193,12 @@ class PlannedLawnmower(LaneController):
 
     (depth-matched: faster where the beam is wide; slower near the ends, where a pass is cut
     short), with no feedback from P; a lane left with open points (a neighbour swept at
-    another speed) is swept again at its planned speed, as a survey re-runs a line with gaps."""
+    another speed) is swept again at its planned speed, as a survey re-runs a line with gaps.
 
-    def __init__(self, *args, **kwargs):
+    It is built with the arguments of :class:`LaneController` (config.max_speed must be set).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
         target = self.config.c_star * (1.0 + self.config.coverage_margin)
         x_min, x_max = self.bounds[:2]
@@ -146,9 +232,28 @@ class PlannedLawnmower(LaneController):
         return float(self.planned_speed[self.lane[i]][column])
 
 
-def line_lawnmower(motion, domain, sensor, config):
+def line_lawnmower(
+    motion: LineMotion, domain: Domain, sensor: SensorModel, config: ControllerConfig
+) -> LawnmowerController:
     """The depth-matched lawnmower of a line mission, planned from ``motion``'s initial
-    positions (a LawnmowerController)."""
+    positions (a LawnmowerController).
+
+    Parameters
+    ----------
+    motion : dyncov.motion.LineMotion
+        The vehicles' kinematics (their initial positions).
+    domain : dyncov.Domain
+        The seabed curve.
+    sensor : dyncov.SensorModel
+        The sensor model on the line.
+    config : dyncov.ControllerConfig
+        The controller settings.
+
+    Returns
+    -------
+    LawnmowerController
+        The planned controller.
+    """
     starts, ends, profile_x, profile_speed = plan_lawnmower(
         domain, sensor, config, motion.initial_positions
     )
@@ -156,9 +261,31 @@ def line_lawnmower(motion, domain, sensor, config):
     return LawnmowerController(starts, ends, profile_x, profile_speed, transit, config.time_step)
 
 
-def planar_lawnmower(motion, domain, sensor, config):
+def planar_lawnmower(
+    motion: PlaneMotion,
+    domain: SurfaceDomain,
+    sensor: PlanarSensorModel,
+    config: ControllerConfig,
+) -> PlannedLawnmower:
     """The planned boustrophedon of a planar mission on the lane law's lanes and blocks (a
-    PlannedLawnmower)."""
+    PlannedLawnmower).
+
+    Parameters
+    ----------
+    motion : dyncov.motion.PlaneMotion
+        The vehicles' kinematics (their initial positions, workspace and bounds).
+    domain : dyncov.SurfaceDomain
+        The surface to cover.
+    sensor : dyncov.PlanarSensorModel
+        The planar sensor model.
+    config : dyncov.ControllerConfig
+        The controller settings.
+
+    Returns
+    -------
+    PlannedLawnmower
+        The planned controller.
+    """
     n_vehicles = motion.initial_positions.shape[0]
     distance = motion.workspace.collision_distance
     return PlannedLawnmower(n_vehicles, config, domain, sensor, distance, motion.bounds)

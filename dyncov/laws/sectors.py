@@ -32,7 +32,10 @@ makespan are fixed at it, the least common limit of the others is found by bisec
 and so on until every vehicle is fixed (at most N rounds).
 """
 
+from __future__ import annotations
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 BISECTION_STEPS = 40
 TOLERANCE = 1e-3
@@ -40,10 +43,45 @@ TOLERANCE = 1e-3
 DIRECTIONS = (1, -1)
 
 
-def sector_costs(start, position, x, cum_time, next_open, prev_open, speed, direction):
+def sector_costs(
+    start: int,
+    position: float,
+    x: np.ndarray,
+    cum_time: np.ndarray,
+    next_open: np.ndarray,
+    prev_open: np.ndarray,
+    speed: float,
+    direction: int,
+) -> np.ndarray:
     """Finishing time of a vehicle at ``position`` sweeping in ``direction`` (+1 or -1) for
     every sector [x[start], x[b]], b = start .. M-1 (non-decreasing in b: the time density is
-    at least 1 / speed), s, seam costs not included."""
+    at least 1 / speed), s, seam costs not included.
+
+    Parameters
+    ----------
+    start : int
+        The sector's first domain index.
+    position : float
+        The vehicle's position, m.
+    x : ndarray, shape (M,)
+        The domain points, m, increasing.
+    cum_time : ndarray, shape (M,)
+        The time density of ``direction`` integrated from x[0] to each point, s.
+    next_open : ndarray, shape (M,), int
+        The first open index at or after each index (-1: none).
+    prev_open : ndarray, shape (M,), int
+        The last open index at or before each index (-1: none).
+    speed : float
+        The transit speed, m/s.
+    direction : int
+        +1 (sweep from the first open point lo to the last hi) or -1 (from hi to lo).
+
+    Returns
+    -------
+    ndarray, shape (M - start,)
+        The finishing time of each sector [x[start], x[b]], s (0 for one with no open
+        point).
+    """
     b = np.arange(start, x.shape[0])
     lo = next_open[start]
     if lo < 0:
@@ -56,28 +94,49 @@ def sector_costs(start, position, x, cum_time, next_open, prev_open, speed, dire
     return np.where(has, transit / speed + work, 0.0)
 
 
-def partition(positions, x, time_density, is_open, speed, *, separation=0.0, refine=True):
+def partition(
+    positions: np.ndarray,
+    x: np.ndarray,
+    time_density: ArrayLike,
+    is_open: np.ndarray,
+    speed: float,
+    *,
+    separation: float = 0.0,
+    refine: bool = True,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Sector ends and sweep directions minimising the latest finishing time; see the module
     docstring.
 
     Parameters
     ----------
-    positions : ndarray, shape (N,), m
-    x : ndarray, shape (M,), m, increasing
-    time_density : ndarray, shape (M,) or (2, M), s per m of sweep, >= 1 / speed: one for both
-        directions, or rows for sweeps in direction +1 and -1
-    is_open : ndarray, shape (M,), bool, the points that still need work
-    speed : float, m/s, the transit speed
-    separation : float, m, the gap neighbours are held to (0: no seam cost)
-    refine : bool, after the least makespan, lower the other vehicles' finishing times in turn
-        (lexicographic min-max), so that no vehicle takes work a nearer one could finish sooner
+    positions : ndarray, shape (N,)
+        The vehicles' positions, m.
+    x : ndarray, shape (M,)
+        The domain points, m, increasing.
+    time_density : array_like, shape (M,) or (2, M)
+        s per m of sweep, >= 1 / speed: one for both directions, or rows for sweeps in
+        direction +1 and -1.
+    is_open : ndarray of bool, shape (M,)
+        The points that still need work.
+    speed : float
+        The transit speed, m/s.
+    separation : float
+        The gap neighbours are held to, m (0: no seam cost).
+    refine : bool
+        After the least makespan, lower the other vehicles' finishing times in turn
+        (lexicographic min-max), so that no vehicle takes work a nearer one could finish
+        sooner.
 
     Returns
     -------
-    order : ndarray, shape (N,), vehicle indices from left to right
-    ends : ndarray, shape (N,), int: sector k is points ends[k-1]+1 .. ends[k]
-    directions : ndarray, shape (N,), int, +1 or -1: the direction vehicle order[k] sweeps in
-    makespan : float, s
+    order : ndarray, shape (N,)
+        Vehicle indices from left to right.
+    ends : ndarray, shape (N,), int
+        Sector k is points ends[k-1]+1 .. ends[k].
+    directions : ndarray, shape (N,), int
+        +1 or -1: the direction vehicle order[k] sweeps in.
+    makespan : float
+        The least latest finishing time, s.
     """
     order = np.argsort(positions, kind="stable")
     m = x.shape[0]

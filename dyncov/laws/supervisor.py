@@ -1,6 +1,6 @@
 """The switching supervisor of paper §4: which law each vehicle follows, and its target.
 
-Transitions, per vehicle and step (MODEL.md §3):
+Transitions, per vehicle and step (docs/model.md §3):
 - NOMINAL -> PERTURBATION when condition C1 holds (no uncovered point in the footprint W_i)
   or the nominal command is slower than ``stall_speed``; a target q*_i is chosen then.
 - PERTURBATION: the target is re-selected as soon as it becomes covered (a stale target
@@ -14,27 +14,64 @@ footprint (ties: the lower index leads) counts as stalled, as long as some uncov
 outside every other vehicle's claim; its target is then chosen among the unclaimed points.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.modes import NO_TARGET, Mode
 
+if TYPE_CHECKING:
+    from dyncov.config import ControllerConfig
 
-def distance(points, centres, planar):
-    """|points - centres| (broadcast), m: along the line, or on the plane (``planar``: the
-    last axis of both holds (x, y))."""
+
+def distance(points: ArrayLike, centres: ArrayLike, planar: bool) -> np.ndarray:
+    """``|points - centres|`` (broadcast), m: along the line, or on the plane (``planar``: the
+    last axis of both holds (x, y)).
+
+    Parameters
+    ----------
+    points : array_like
+        Positions, m: on the line, or (x, y) on the last axis.
+    centres : array_like
+        Positions, m, broadcast against ``points``.
+    planar : bool
+        Whether the last axis of both holds (x, y).
+
+    Returns
+    -------
+    ndarray
+        The distances, m, of the broadcast shape (less the last axis on the plane).
+    """
     offset = np.asarray(points) - np.asarray(centres)
     return np.hypot(offset[..., 0], offset[..., 1]) if planar else np.abs(offset)
 
 
-def nearest_uncovered(position, open_x, open_index, excluded=None):
+def nearest_uncovered(
+    position: float | np.ndarray,
+    open_x: np.ndarray,
+    open_index: np.ndarray,
+    excluded: np.ndarray | None = None,
+) -> int:
     """Index of the uncovered point nearest to ``position`` (on the line, or on the plane).
 
     Parameters
     ----------
-    position : float, or ndarray shape (2,), m
-    open_x : ndarray, shape (n_open,) or (n_open, 2), m, positions of the uncovered points
-    open_index : ndarray, shape (n_open,), int, their domain indices
-    excluded : ndarray of bool, shape (n_open,), or None: points not to choose
+    position : float, or ndarray, shape (2,)
+        The vehicle's position, m.
+    open_x : ndarray, shape (n_open,) or (n_open, 2)
+        Positions of the uncovered points, m.
+    open_index : ndarray, shape (n_open,), int
+        Their domain indices.
+    excluded : ndarray of bool, shape (n_open,), or None
+        Points not to choose (ignored when every point is excluded); None: none.
+
+    Returns
+    -------
+    int
+        The domain index of the nearest uncovered point that is not excluded.
     """
     distance_to = distance(open_x, position, open_x.ndim == 2)
     if excluded is not None and not np.all(excluded):
@@ -45,27 +82,50 @@ def nearest_uncovered(position, open_x, open_index, excluded=None):
 class Supervisor:
     """Keeps each vehicle's mode and target between steps.
 
+    Its arrays ``modes`` (dyncov.Mode, int8) and ``targets`` (domain indices, or -1:
+    NO_TARGET) have shape (n_vehicles,); every vehicle starts NOMINAL without a target.
+
     Parameters
     ----------
     n_vehicles : int
+        Number of vehicles N.
     config : ControllerConfig
+        The controller settings (stall_speed, target_selection, claim_radius, c_star).
     """
 
-    def __init__(self, n_vehicles, config):
+    def __init__(self, n_vehicles: int, config: ControllerConfig):
         self.config = config
         self.modes = np.full(n_vehicles, Mode.NOMINAL, dtype=np.int8)
         self.targets = np.full(n_vehicles, NO_TARGET, dtype=np.int64)
 
-    def update(self, positions, nominal, open_in_footprint, coverage, domain_x):
+    def update(
+        self,
+        positions: np.ndarray,
+        nominal: np.ndarray,
+        open_in_footprint: np.ndarray,
+        coverage: np.ndarray,
+        domain_x: np.ndarray,
+    ) -> np.ndarray:
         """Switch modes and pick targets; return the target index of each vehicle (or -1).
 
         Parameters
         ----------
-        positions : ndarray, shape (n_vehicles,) on a line, (n_vehicles, 2) on the plane, m
-        nominal : ndarray, shaped as positions, m/s, unsaturated nominal commands
-        open_in_footprint : ndarray, shape (n_vehicles,), uncovered points in each W_i
-        coverage : ndarray, shape (n_points,), current P
-        domain_x : ndarray, shape (n_points,) or (n_points, 2), m, the points' positions
+        positions : ndarray, shape (n_vehicles,) on a line, (n_vehicles, 2) on the plane
+            The vehicles' positions q_i, m.
+        nominal : ndarray, shaped as positions
+            The unsaturated nominal commands, m/s.
+        open_in_footprint : ndarray, shape (n_vehicles,), int
+            The number of uncovered points in each W_i.
+        coverage : ndarray, shape (n_points,)
+            The current P (units of P).
+        domain_x : ndarray, shape (n_points,) or (n_points, 2)
+            The points' positions, m.
+
+        Returns
+        -------
+        ndarray, shape (n_vehicles,), int64
+            The target index of each vehicle, or -1 (NO_TARGET); the array ``targets``
+            itself.
         """
         cfg = self.config
         slow = distance(nominal, 0.0, domain_x.ndim == 2) < cfg.stall_speed
@@ -130,7 +190,7 @@ class Supervisor:
         nearest = distance(open_x[:, None], centres[None, :], open_x.ndim == 2).min(axis=1)
         return nearest <= self.config.claim_radius
 
-    def stop(self):
+    def stop(self) -> None:
         """e = 0: every vehicle stops."""
         self.modes[:] = Mode.STOPPED
         self.targets[:] = NO_TARGET

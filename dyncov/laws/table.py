@@ -9,7 +9,11 @@ before saturation), ``stop()``, and arrays ``modes`` and ``targets`` of shape (n
 law: write its controller in this folder and add a row here.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from dyncov.laws.front import FrontController
 from dyncov.laws.lanes import LaneController
@@ -39,9 +43,9 @@ class Law:
     """
 
     name: str
-    kinds: tuple
+    kinds: tuple[str, ...]
     summary: str
-    build: object
+    build: Callable[..., Any]
 
 
 def _paper(motion, domain, sensor, config):
@@ -89,6 +93,17 @@ LAWNMOWERS = {"line": line_lawnmower, "plane": planar_lawnmower}
 """The planned baseline of each kind (dyncov.laws.lawnmower), built as a law is."""
 
 
-def laws_for(kind):
-    """The names of the laws that run on ``kind`` ("line" or "plane"), in table order."""
+def laws_for(kind: str) -> tuple[str, ...]:
+    """The names of the laws that run on ``kind`` ("line" or "plane"), in table order.
+
+    Parameters
+    ----------
+    kind : {"line", "plane"}
+        Where the vehicles move (KINDS).
+
+    Returns
+    -------
+    tuple of str
+        The laws' names (LAW_TABLE's keys) whose ``kinds`` hold ``kind``.
+    """
     return tuple(name for name, law in LAW_TABLE.items() if kind in law.kinds)

@@ -1,4 +1,4 @@
-"""Coverage rate of a Mills cross over a seabed surface (MODEL.md §6), and its gradient.
+"""Coverage rate of a Mills cross over a seabed surface (docs/model.md §6), and its gradient.
 
 A vehicle at q = (q_x, q_y) on the plane z = z_line, heading psi: h = (cos psi, sin psi, 0)
 along track, a = (-sin psi, cos psi, 0) across track. For a seabed point p, r = p - q (with

@@ -12,18 +12,37 @@ about 1 dB over a 70 m two-way path).
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def francois_garrison(frequency, *, temperature=10.0, salinity=35.0, depth=0.0, ph=8.0):
-    """Absorption coefficient, dB/m.
+def francois_garrison(
+    frequency: ArrayLike,
+    *,
+    temperature: float = 10.0,
+    salinity: float = 35.0,
+    depth: float = 0.0,
+    ph: float = 8.0,
+) -> np.ndarray | float:
+    """Absorption coefficient of sea water (Francois & Garrison 1982), dB/m.
 
     Parameters
     ----------
-    frequency : float or ndarray, Hz
-    temperature : float, degC
-    salinity : float, ppt
-    depth : float, m
-    ph : float
+    frequency : float or array_like
+        Acoustic frequency, Hz.
+    temperature : float, default 10.0
+        Water temperature, degC.
+    salinity : float, default 35.0
+        Salinity, ppt.
+    depth : float, default 0.0
+        Depth, m.
+    ph : float, default 8.0
+        pH of the water, dimensionless.
+
+    Returns
+    -------
+    float or ndarray
+        Absorption coefficient alpha, dB/m, of the shape of ``frequency`` (a scalar for a
+        scalar frequency).
     """
     f = np.asarray(frequency, dtype=np.float64) / 1e3  # kHz
     t, s, d = temperature, salinity, depth

@@ -1,9 +1,12 @@
 """The receiving line array of paper §3: geometry and the beam pattern of eq. 3."""
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim._kernels import beam_pattern as _bp
 from sonarsim.checks import integer_at_least, positive_real
@@ -16,10 +19,14 @@ class LineArray:
 
     Parameters
     ----------
-    n_elements : int, >= 2
-    spacing : float, m, element pitch d
-    frequency : float, Hz, f (omega = 2 pi f)
-    sound_speed : float, m/s, c
+    n_elements : int, default 40
+        Number of elements Ns, >= 2.
+    spacing : float, default 1.5e-3
+        Element pitch d, m.
+    frequency : float, default 500e3
+        Frequency f, Hz (omega = 2 pi f).
+    sound_speed : float, default 1500.0
+        Sound speed c of the medium, m/s.
     """
 
     n_elements: int = 40
@@ -33,26 +40,57 @@ class LineArray:
             positive_real(name, getattr(self, name), unit)
 
     @property
-    def wavelength(self):
+    def wavelength(self) -> float:
         """lambda = c / f, m."""
         return self.sound_speed / self.frequency
 
     @property
-    def half_phase(self):
+    def half_phase(self) -> float:
         """omega d / (2 c): the phase psi per unit of (sin beta - sin theta), rad."""
         return math.pi * self.frequency * self.spacing / self.sound_speed
 
     @property
-    def element_x(self):
+    def element_x(self) -> np.ndarray:
         """Element positions x_l = (l - (Ns - 1)/2) d, m, shape (n_elements,)."""
         return (np.arange(self.n_elements) - 0.5 * (self.n_elements - 1)) * self.spacing
 
-    def subarray(self, part):
-        """The elements ``part`` (a slice or index array) of this array, in its medium."""
+    def subarray(self, part: slice | ArrayLike) -> Elements:
+        """The elements ``part`` of this array, in its medium.
+
+        Parameters
+        ----------
+        part : slice or array_like of int
+            The elements to keep: a slice or an index array into ``element_x``.
+
+        Returns
+        -------
+        Elements
+            Their positions (m), this array's sound speed (m/s) and frequency (Hz).
+        """
         return Elements(self.element_x[part], self.sound_speed, self.frequency)
 
-    def pattern(self, beta, theta=0.0):
-        """BP and dBP/dbeta at arrival angles ``beta`` (rad) for steering ``theta`` (rad)."""
+    def pattern(self, beta: ArrayLike, theta: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """BP and dBP/dbeta at arrival angles ``beta`` for steering ``theta``.
+
+        Parameters
+        ----------
+        beta : array_like
+            Arrival angles from the downward vertical (positive towards +x), rad; finite.
+        theta : float, default 0.0
+            Steering angle, rad; finite.
+
+        Returns
+        -------
+        value : ndarray
+            BP of eq. 3, dimensionless, of the shape of ``beta``.
+        derivative : ndarray
+            dBP/dbeta, per rad, of the shape of ``beta``.
+
+        Raises
+        ------
+        SonarsimInputError
+            Where ``beta`` holds NaN or infinite values or ``theta`` is not finite.
+        """
         beta = np.asarray(beta, dtype=np.float64)
         flat = np.ascontiguousarray(beta.ravel())
         if not np.all(np.isfinite(flat)):
@@ -71,9 +109,12 @@ class Elements:
 
     Parameters
     ----------
-    element_x : ndarray, shape (n_elements,), m, positions along the array axis
-    sound_speed : float, m/s, of the medium the array is in
-    frequency : float, Hz, the carrier
+    element_x : ndarray, shape (n_elements,)
+        Element positions along the array axis, m.
+    sound_speed : float
+        Sound speed of the medium the array is in, m/s.
+    frequency : float
+        The carrier, Hz.
     """
 
     element_x: np.ndarray
@@ -101,34 +142,76 @@ def element_layout(array, element_x, sound_speed):
 
 
 def beam_pattern(
-    beta, theta=0.0, *, n_elements=40, spacing=1.5e-3, frequency=500e3, sound_speed=1500.0
-):
+    beta: ArrayLike,
+    theta: float = 0.0,
+    *,
+    n_elements: int = 40,
+    spacing: float = 1.5e-3,
+    frequency: float = 500e3,
+    sound_speed: float = 1500.0,
+) -> np.ndarray:
     """Beam pattern of paper eq. 3, unnormalised (BP = Ns on the main-lobe axis).
 
-    BP(omega, beta, theta) = sin[omega Ns d (sin beta - sin theta) / 2c]
-                             / sin[omega d (sin beta - sin theta) / 2c]
+    ::
+
+        BP(omega, beta, theta) = sin[omega Ns d (sin beta - sin theta) / 2c]
+                                 / sin[omega d (sin beta - sin theta) / 2c]
 
     Parameters
     ----------
-    beta : array_like, rad, arrival angle from the downward vertical (positive towards +x)
-    theta : float, rad, steering angle
-    n_elements : int, Ns
-    spacing : float, m, element pitch d
-    frequency : float, Hz
-    sound_speed : float, m/s
+    beta : array_like
+        Arrival angle from the downward vertical (positive towards +x), rad.
+    theta : float, default 0.0
+        Steering angle, rad.
+    n_elements : int, default 40
+        Number of elements Ns.
+    spacing : float, default 1.5e-3
+        Element pitch d, m.
+    frequency : float, default 500e3
+        Frequency, Hz.
+    sound_speed : float, default 1500.0
+        Sound speed, m/s.
 
     Returns
     -------
-    ndarray, same shape as ``beta``: BP, dimensionless, in [-Ns, Ns]. The 0/0 points
-    (sin beta = sin theta, and grating directions) give their limit, +-Ns.
+    ndarray
+        Same shape as ``beta``: BP, dimensionless, in [-Ns, Ns]. The 0/0 points
+        (sin beta = sin theta, and grating directions) give their limit, +-Ns.
     """
     array = LineArray(n_elements, spacing, frequency, sound_speed)
     return array.pattern(beta, theta)[0]
 
 
 def beam_pattern_derivative(
-    beta, theta=0.0, *, n_elements=40, spacing=1.5e-3, frequency=500e3, sound_speed=1500.0
-):
-    """dBP/dbeta of :func:`beam_pattern`, per rad, same shape as ``beta``."""
+    beta: ArrayLike,
+    theta: float = 0.0,
+    *,
+    n_elements: int = 40,
+    spacing: float = 1.5e-3,
+    frequency: float = 500e3,
+    sound_speed: float = 1500.0,
+) -> np.ndarray:
+    """dBP/dbeta of :func:`beam_pattern`, per rad, same shape as ``beta``.
+
+    Parameters
+    ----------
+    beta : array_like
+        Arrival angle from the downward vertical (positive towards +x), rad.
+    theta : float, default 0.0
+        Steering angle, rad.
+    n_elements : int, default 40
+        Number of elements Ns.
+    spacing : float, default 1.5e-3
+        Element pitch d, m.
+    frequency : float, default 500e3
+        Frequency, Hz.
+    sound_speed : float, default 1500.0
+        Sound speed, m/s.
+
+    Returns
+    -------
+    ndarray
+        Same shape as ``beta``: dBP/dbeta, per rad.
+    """
     array = LineArray(n_elements, spacing, frequency, sound_speed)
     return array.pattern(beta, theta)[1]

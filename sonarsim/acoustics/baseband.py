@@ -7,9 +7,13 @@ carrier: at 5 MHz RF and D = 10 the beams have 10x fewer samples, and the envelo
 with no Hilbert transform.
 """
 
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.signal import firwin
 
 from sonarsim._kernels.baseband import delay_and_sum_baseband as _lagrange_kernel
@@ -28,6 +32,10 @@ from sonarsim.acoustics.beamforming import (
 )
 from sonarsim.errors import SonarsimInputError
 
+if TYPE_CHECKING:
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.array import Elements, LineArray
+
 BASEBAND_TAPS = 4  # Lagrange points of interpolation="lagrange" for the oversampled envelope
 
 
@@ -39,20 +47,33 @@ def lowpass_taps(sample_rate, decimation, *, n_taps=None):
     return 2.0 * firwin(n_taps, cutoff, window=("kaiser", 8.0), fs=sample_rate)
 
 
-def demodulate(signals, *, sample_rate, carrier, decimation=10, start_time=0.0):
+def demodulate(
+    signals: ArrayLike,
+    *,
+    sample_rate: float,
+    carrier: float,
+    decimation: int = 10,
+    start_time: float = 0.0,
+) -> np.ndarray:
     """Complex baseband of real element signals.
 
     Parameters
     ----------
-    signals : ndarray, shape (n_elements, n_samples), real
-    sample_rate : float, Hz
-    carrier : float, Hz, the mixing frequency
-    decimation : int, keep every D-th sample
-    start_time : float, s, time of sample 0 (the mixing phase is referred to t = 0)
+    signals : array_like, shape (n_elements, n_samples)
+        Real element signals.
+    sample_rate : float
+        Sample rate of ``signals``, Hz.
+    carrier : float
+        The mixing frequency, Hz.
+    decimation : int, default 10
+        D: keep every D-th sample (an integer in [1, 1000]).
+    start_time : float, default 0.0
+        Time of sample 0, s (the mixing phase is referred to t = 0).
 
     Returns
     -------
-    ndarray, shape (n_elements, ceil(n_samples / D)), complex128, at sample_rate / D
+    ndarray, shape (n_elements, ceil(n_samples / D))
+        The complex baseband, complex128, at sample_rate / D.
     """
     signals = np.ascontiguousarray(signals, dtype=np.float64)
     if signals.ndim != 2:
@@ -80,42 +101,58 @@ def carrier_mixer(n_samples, sample_rate, carrier, start_time):
 
 
 def delay_and_sum_iq(
-    iq,
+    iq: ArrayLike,
     *,
-    sample_rate,
-    angles,
-    array=None,
-    element_x=None,
-    sound_speed=None,
-    carrier=None,
-    weights=None,
-    n_taps=None,
-    interpolation="polyphase",
-    upsampling=DEFAULT_UPSAMPLING,
-):
-    """Beams from complex-baseband element signals: b(t, theta) =
-    sum_l w_l e^{i omega tau_l(theta)} q_l(t + tau_l(theta)).
+    sample_rate: float,
+    angles: ArrayLike,
+    array: LineArray | Acquisition | Elements | None = None,
+    element_x: ArrayLike | None = None,
+    sound_speed: float | None = None,
+    carrier: float | None = None,
+    weights: ArrayLike | None = None,
+    n_taps: int | None = None,
+    interpolation: str = "polyphase",
+    upsampling: int = DEFAULT_UPSAMPLING,
+) -> np.ndarray:
+    """Beams from complex-baseband element signals.
+
+    b(t, theta) = sum_l w_l e^{i omega tau_l(theta)} q_l(t + tau_l(theta)).
 
     Parameters
     ----------
-    iq : ndarray, shape (n_elements, n_samples), complex, at ``sample_rate`` (Hz)
-    angles : ndarray, rad, in [-pi/2, pi/2]
-    array : LineArray, Acquisition or Elements: the elements, their medium and the carrier;
-        or, for any other layout, element_x (ndarray, shape (n_elements,), m), sound_speed
-        (m/s) and carrier (Hz)
-    carrier : float, Hz, the frequency the signals were demodulated with (default: the
-        array's; it may not differ from it)
-    weights : ndarray, shape (n_elements,), or None (unitary)
-    n_taps : even int, 2..16, Lagrange points (default 6 for "polyphase", 4 for "lagrange")
-    interpolation : "polyphase" (each element's real and imaginary parts interpolated once
-        onto ``upsampling`` sub-sample phases, then 2 complex linear taps per beam: 4.4x
-        faster on the suite's ping) or "lagrange" (n_taps-point complex Lagrange per beam and
-        element)
-    upsampling : int, 2..64, sub-sample phases of the polyphase bank
+    iq : array_like, shape (n_elements, n_samples)
+        Complex element signals, at ``sample_rate``.
+    sample_rate : float
+        Sample rate of ``iq``, Hz.
+    angles : array_like, shape (n_angles,)
+        Steering angles, rad, in [-pi/2, pi/2].
+    array : LineArray, Acquisition, Elements or None
+        The elements, their medium and the carrier; or, for any other layout, None and
+        ``element_x``, ``sound_speed`` and ``carrier``.
+    element_x : array_like, shape (n_elements,), or None
+        Element positions, m, where no ``array`` is given.
+    sound_speed : float or None
+        Sound speed, m/s, where no ``array`` is given.
+    carrier : float or None
+        The frequency the signals were demodulated with, Hz (default: the array's; it may
+        not differ from it).
+    weights : array_like, shape (n_elements,), or None
+        Element weights, dimensionless, or None (unitary).
+    n_taps : int or None
+        Lagrange points, an even integer, 2..16 (None, the default: 6 for "polyphase", 4
+        for "lagrange").
+    interpolation : {"polyphase", "lagrange"}, default "polyphase"
+        "polyphase" (each element's real and imaginary parts interpolated once onto
+        ``upsampling`` sub-sample phases, then 2 complex linear taps per beam: 4.4x faster
+        on the suite's ping) or "lagrange" (n_taps-point complex Lagrange per beam and
+        element).
+    upsampling : int, default 8
+        Sub-sample phases of the polyphase bank, 2..64 (DEFAULT_UPSAMPLING).
 
     Returns
     -------
-    ndarray, shape (n_angles, n_samples), complex128; the envelope is its modulus
+    ndarray, shape (n_angles, n_samples)
+        The beams, complex128; the envelope is their modulus.
     """
     iq = np.ascontiguousarray(iq, dtype=np.complex128)
     element_x, sound_speed, frequency = element_layout(array, element_x, sound_speed)

@@ -1,8 +1,12 @@
-"""Delay-and-sum beamforming of element signals (paper §3.1; MODEL.md §4)."""
+"""Delay-and-sum beamforming of element signals (paper §3.1; docs/model.md §4)."""
+
+from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim._kernels.das import delay_and_sum_focused, delay_and_sum_plane
 from sonarsim._kernels.das_polyphase import GROUP as POLYPHASE_GROUP
@@ -10,6 +14,10 @@ from sonarsim._kernels.das_polyphase import delay_and_sum_polyphase
 from sonarsim.acoustics.array import element_layout
 from sonarsim.acoustics.gpu import delay_and_sum_gpu
 from sonarsim.errors import SonarsimInputError
+
+if TYPE_CHECKING:
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.array import Elements, LineArray
 
 DEFAULT_TAPS = 6
 DEFAULT_UPSAMPLING = 8
@@ -19,9 +27,25 @@ INTERPOLATIONS = ("polyphase", "lagrange")
 POLYPHASE_BLOCK = 1024
 
 
-def plane_wave_delays(element_x, angles, sound_speed):
-    """tau_l(theta) = -x_l sin(theta) / c, s, shape (n_angles, n_elements): a plane wave from
-    theta reaches element l this much later than the array centre."""
+def plane_wave_delays(element_x: ArrayLike, angles: ArrayLike, sound_speed: float) -> np.ndarray:
+    """Plane-wave delays tau_l(theta) = -x_l sin(theta) / c, s.
+
+    A plane wave from theta reaches element l this much later than the array centre.
+
+    Parameters
+    ----------
+    element_x : array_like, shape (n_elements,)
+        Element positions x_l relative to the array centre, m.
+    angles : array_like, shape (n_angles,)
+        Arrival angles theta from the downward vertical, rad.
+    sound_speed : float
+        Sound speed c, m/s.
+
+    Returns
+    -------
+    ndarray, shape (n_angles, n_elements)
+        tau_l(theta), s.
+    """
     return -np.sin(np.asarray(angles))[:, None] * np.asarray(element_x)[None, :] / sound_speed
 
 
@@ -52,50 +76,65 @@ def checked_beam_arguments(
 
 
 def delay_and_sum(
-    signals,
+    signals: ArrayLike,
     *,
-    sample_rate,
-    angles,
-    array=None,
-    element_x=None,
-    sound_speed=None,
-    weights=None,
-    focus="plane",
-    start_time=0.0,
-    n_taps=DEFAULT_TAPS,
-    interpolation="polyphase",
-    upsampling=DEFAULT_UPSAMPLING,
-    device="cpu",
-    out=None,
-):
+    sample_rate: float,
+    angles: ArrayLike,
+    array: LineArray | Acquisition | Elements | None = None,
+    element_x: ArrayLike | None = None,
+    sound_speed: float | None = None,
+    weights: ArrayLike | None = None,
+    focus: str = "plane",
+    start_time: float = 0.0,
+    n_taps: int = DEFAULT_TAPS,
+    interpolation: str = "polyphase",
+    upsampling: int = DEFAULT_UPSAMPLING,
+    device: str = "cpu",
+    out: np.ndarray | None = None,
+) -> np.ndarray:
     """Beam signals b(t, theta) = sum_l w_l p_l(t + tau_l(theta)).
 
     Parameters
     ----------
-    signals : ndarray, shape (n_elements, n_samples), float32 or float64
-    sample_rate : float, Hz
-    angles : ndarray, shape (n_angles,), rad, steering angles from the downward vertical
-    array : LineArray, Acquisition or Elements (``array.subarray(part)``): the elements and
-        their medium; or, for any other layout, both of
-    element_x : ndarray, shape (n_elements,), m, positions relative to the array centre
-    sound_speed : float, m/s
-    weights : ndarray, shape (n_elements,), or None (unitary, as in the paper)
-    focus : "plane" (far field) or "near" (dynamic focus at range c t / 2 on each beam)
-    start_time : float, s, time of sample 0 after emission (used by focus="near")
-    n_taps : int, even, 2..16: Lagrange interpolation points for fractional delays
-    interpolation : "polyphase" (plane waves: each element interpolated once onto
-        ``upsampling`` sub-sample phases with n_taps-point Lagrange, then 2 linear taps per
-        beam; 4-5x faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or
-        "lagrange" (n_taps-point Lagrange per beam and element; always used by focus="near")
-    upsampling : int, 2..64: sub-sample phases of the polyphase bank
-    device : "cpu" or "gpu" (plane waves, numba.cuda, n_taps-point Lagrange; a clear error
-        where no CUDA GPU is present: see sonarsim.gpu_status())
-    out : ndarray or None: a zeroed C-contiguous array of shape (n_angles, n_samples) and the
-        signals' dtype to write the beams into (CPU only), or None for a new one
+    signals : array_like, shape (n_elements, n_samples)
+        Element signals, float32 or float64.
+    sample_rate : float
+        Sample rate of ``signals``, Hz.
+    angles : array_like, shape (n_angles,)
+        Steering angles from the downward vertical, rad.
+    array : LineArray, Acquisition, Elements or None
+        The elements and their medium (``array.subarray(part)`` for some of them); or, for
+        any other layout, None and both of ``element_x`` and ``sound_speed``.
+    element_x : array_like, shape (n_elements,), or None
+        Element positions relative to the array centre, m, where no ``array`` is given.
+    sound_speed : float or None
+        Sound speed, m/s, where no ``array`` is given.
+    weights : array_like, shape (n_elements,), or None
+        Element weights, dimensionless, or None (unitary, as in the paper).
+    focus : {"plane", "near"}, default "plane"
+        "plane" (far field) or "near" (dynamic focus at range c t / 2 on each beam).
+    start_time : float, default 0.0
+        Time of sample 0 after emission, s (used by focus="near").
+    n_taps : int, default 6
+        Lagrange interpolation points for fractional delays, even, 2..16 (DEFAULT_TAPS).
+    interpolation : {"polyphase", "lagrange"}, default "polyphase"
+        "polyphase" (plane waves: each element interpolated once onto ``upsampling``
+        sub-sample phases with n_taps-point Lagrange, then 2 linear taps per beam; 4-5x
+        faster, within 1e-3 of "lagrange" at 10 samples per carrier period) or "lagrange"
+        (n_taps-point Lagrange per beam and element; always used by focus="near").
+    upsampling : int, default 8
+        Sub-sample phases of the polyphase bank, 2..64 (DEFAULT_UPSAMPLING).
+    device : {"cpu", "gpu"}, default "cpu"
+        "cpu", or "gpu" (plane waves, numba.cuda, n_taps-point Lagrange; a clear error
+        where no CUDA GPU is present: see sonarsim.gpu_status()).
+    out : ndarray or None
+        A zeroed C-contiguous array of shape (n_angles, n_samples) and the signals' dtype to
+        write the beams into (CPU only), or None for a new one.
 
     Returns
     -------
-    ndarray, shape (n_angles, n_samples), dtype of ``signals``
+    ndarray, shape (n_angles, n_samples)
+        The beams, in the units and dtype of ``signals``.
     """
     signals = np.asarray(signals)
     if signals.dtype not in (np.float32, np.float64):

@@ -16,11 +16,15 @@ Three detectors (paper §3.2 and beyond), rows of one table (DETECTOR_TABLE):
   strongest speckle anywhere in the beam to the axis.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.fft
+from numpy.typing import ArrayLike
 from scipy.fft import next_fast_len
 from scipy.signal import firwin
 
@@ -30,13 +34,17 @@ from sonarsim.acoustics.detection_timing import centroid_index, zero_crossing_in
 from sonarsim.checks import integer_at_least, is_real, positive_real
 from sonarsim.errors import SonarsimInputError
 
+if TYPE_CHECKING:
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.array import LineArray
+
 ANALYTIC_MARGIN = 256
 """Samples of zeros kept on each side of the signal's span by ``analytic_signal``: the
 Hilbert transform of a band-pass echo decays like its envelope, within about 5 pulse sigmas
 (100 samples at 5 MHz for the 100 kHz tone burst)."""
 
 
-def analytic_signal(beams):
+def analytic_signal(beams: ArrayLike) -> np.ndarray:
     """b + i H b along the last axis, by FFT (scipy.fft, all cores), over the span that holds
     the signal only.
 
@@ -45,6 +53,17 @@ def analytic_signal(beams):
     a fast FFT length (scipy.fft.next_fast_len); the result is embedded in zeros. A whole
     window of a length with a large prime factor (219,999 samples) made the FFT 3x slower;
     zero padding also keeps the end of the echo from wrapping round onto its start.
+
+    Parameters
+    ----------
+    beams : array_like, shape (..., n_samples)
+        Real beam signals, at least 2 samples along the last axis (units of the beams).
+
+    Returns
+    -------
+    ndarray, shape of ``beams``
+        The analytic signal b + i H b, complex128, in the units of ``beams``; zero outside
+        the span that holds the signal.
     """
     beams = np.asarray(beams)
     if beams.ndim < 1 or beams.shape[-1] < 2:
@@ -69,8 +88,19 @@ def analytic_signal(beams):
     return result
 
 
-def envelope(beams):
-    """|analytic signal| of each beam along its last axis (``analytic_signal``)."""
+def envelope(beams: ArrayLike) -> np.ndarray:
+    """``|analytic signal|`` of each beam along its last axis (``analytic_signal``).
+
+    Parameters
+    ----------
+    beams : array_like, shape (..., n_samples)
+        Real beam signals, at least 2 samples along the last axis (units of the beams).
+
+    Returns
+    -------
+    ndarray, shape of ``beams``
+        The envelope ``abs(b + i H b)``, float64, in the units of ``beams``.
+    """
     return np.abs(analytic_signal(beams))
 
 
@@ -87,24 +117,42 @@ def envelope_decimation(sample_rate, carrier):
     return max(1, round(sample_rate / carrier))
 
 
-def envelope_peaks(beams, *, sample_rate, carrier, start_time=0.0, decimation=None):
+def envelope_peaks(
+    beams: ArrayLike,
+    *,
+    sample_rate: float,
+    carrier: float,
+    start_time: float = 0.0,
+    decimation: int | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Envelope (every D-th sample) and the full-rate peak of real RF beams, in one kernel.
 
-    The envelope is 2 |h * (b e^{-i omega t})| (``envelope_filter``), which equals the
-    Hilbert envelope |b + i H b| for beams whose band lies within f0 +- f0/2; out-of-band noise
-    is filtered out instead of kept. The peak is the exact full-rate maximum, searched within
-    D samples of the maximum of the decimated envelope.
+    The envelope is ``2 |h * (b e^{-i omega t})|`` (``envelope_filter``), which equals the
+    Hilbert envelope ``|b + i H b|`` for beams whose band lies within f0 +- f0/2; out-of-band
+    noise is filtered out instead of kept. The peak is the exact full-rate maximum, searched
+    within D samples of the maximum of the decimated envelope.
 
     Parameters
     ----------
-    beams : ndarray, shape (A, N), real
-    sample_rate : float, Hz; carrier : float, Hz
-    start_time : float, s, time of sample 0 (the mixing phase is referred to t = 0)
-    decimation : int or None: D (None: one carrier period, round(fs / f0))
+    beams : array_like, shape (A, N)
+        Real RF beam signals, N >= 2 samples each (units of the beams).
+    sample_rate : float
+        Sample rate of ``beams``, Hz.
+    carrier : float
+        The carrier f0, Hz, in (0, sample_rate / 2).
+    start_time : float, default 0.0
+        Time of sample 0, s (the mixing phase is referred to t = 0).
+    decimation : int or None
+        D, a positive integer (None, the default: one carrier period, round(fs / f0)).
 
     Returns
     -------
-    (envelope (A, ceil(N / D)) at sample_rate / D, peak_index (A,) int, peak_value (A,))
+    envelope : ndarray, shape (A, ceil(N / D))
+        The envelope at sample_rate / D, float64, in the units of ``beams``.
+    peak_index : ndarray, shape (A,)
+        The full-rate sample index of each beam's peak, int64.
+    peak_value : ndarray, shape (A,)
+        The envelope at that peak, float64, in the units of ``beams``.
     """
     beams = np.ascontiguousarray(beams, dtype=np.float64)
     if beams.ndim != 2 or beams.shape[1] < 2:
@@ -140,15 +188,20 @@ class Triplets:
 
     Attributes
     ----------
-    angle : ndarray, shape (A,), rad, theta
-    range : ndarray, shape (A,), m, R* = c t* / 2
-    strength : ndarray, shape (A,), s*, the envelope maximum (units of the beams)
-    valid : ndarray, shape (A,), bool: the detector succeeded (the phase detector marks the
-        beams where it found no main-lobe zero crossing; the amplitude detectors, beams with
-        no echo at all; in a noisy ping, every detector the beams whose peak does not stand
-        above their noise, ``echo_above_noise``)
-    phase_residual : ndarray, shape (A,), rad, or None: the phase detector's RMS residual
-        about its line fit (NaN where no fit was made; None for the amplitude detectors)
+    angle : ndarray, shape (A,)
+        The steering angle theta of each beam, rad.
+    range : ndarray, shape (A,)
+        R* = c t* / 2, m.
+    strength : ndarray, shape (A,)
+        s*, the envelope maximum (units of the beams).
+    valid : ndarray of bool, shape (A,)
+        The detector succeeded (the phase detector marks the beams where it found no
+        main-lobe zero crossing; the amplitude detectors, beams with no echo at all; in a
+        noisy ping, every detector the beams whose peak does not stand above their noise,
+        ``echo_above_noise``).
+    phase_residual : ndarray, shape (A,), or None
+        The phase detector's RMS residual about its line fit, rad (NaN where no fit was
+        made; None, the default, for the amplitude detectors).
     """
 
     angle: np.ndarray
@@ -157,8 +210,23 @@ class Triplets:
     valid: np.ndarray
     phase_residual: np.ndarray | None = None
 
-    def project(self, vehicle_x, vehicle_z):
-        """Seabed points x* = q_x + R* sin theta, z* = q_z - R* cos theta, m (NaN if invalid)."""
+    def project(self, vehicle_x: float, vehicle_z: float) -> tuple[np.ndarray, np.ndarray]:
+        """Seabed points x* = q_x + R* sin theta, z* = q_z - R* cos theta, m (NaN if invalid).
+
+        Parameters
+        ----------
+        vehicle_x : float
+            q_x, the array centre's horizontal position, m.
+        vehicle_z : float
+            q_z, the array centre's elevation, m.
+
+        Returns
+        -------
+        x : ndarray, shape (A,)
+            x* of each beam's seabed point, m; NaN where the triplet is invalid.
+        z : ndarray, shape (A,)
+            z* of each beam's seabed point, m; NaN where the triplet is invalid.
+        """
         r = np.where(self.valid, self.range, np.nan)
         return vehicle_x + r * np.sin(self.angle), vehicle_z - r * np.cos(self.angle)
 
@@ -203,43 +271,56 @@ def echo_above_noise(strength, envelopes, margin=ECHO_MARGIN, samples=None):
 
 
 def detect(
-    beams,
+    beams: ArrayLike | None,
     *,
-    angles,
-    sample_rate,
-    sound_speed=None,
-    medium=None,
-    start_time=0.0,
-    detector="peak",
-    envelopes=None,
-    halves=None,
-    phase_smoothing=1,
-    noisy=False,
-):
+    angles: ArrayLike,
+    sample_rate: float,
+    sound_speed: float | None = None,
+    medium: Acquisition | LineArray | None = None,
+    start_time: float = 0.0,
+    detector: str = "peak",
+    envelopes: ArrayLike | None = None,
+    halves: tuple[ArrayLike, ArrayLike] | None = None,
+    phase_smoothing: int = 1,
+    noisy: bool = False,
+) -> Triplets:
     """Triplets (theta, R*, s*) from beam signals.
 
     Parameters
     ----------
-    beams : ndarray, shape (A, N), beam signals (ignored when ``envelopes`` is given)
-    angles : ndarray, shape (A,), rad
-    sample_rate : float, Hz
-    sound_speed : float, m/s; or
-    medium : an object with ``sound_speed`` (an Acquisition or a LineArray: the medium its
-        echoes crossed)
-    start_time : float, s, time of sample 0 after emission
-    detector : "peak" (the paper's) or "centroid"
-    envelopes : ndarray, shape (A, N), or None to compute them from ``beams``
-    halves : (ndarray, ndarray), each shape (A, N), complex: analytic signals of the left-
-        and right-half beams; required by detector="phase"
-    phase_smoothing : int, samples: the cross product of the halves is averaged over this
-        many samples before its phase is taken (about one pulse length: less phase noise)
-    noisy : bool, the beams hold noise (a ping with noise_level > 0): a beam whose peak does
-        not stand above its noise (``echo_above_noise``) has no triplet. Leave False for
-        noise-free beams, whose floor is the echo's own tail.
+    beams : array_like, shape (A, N), or None
+        Beam signals (ignored when ``envelopes`` is given).
+    angles : array_like, shape (A,)
+        Steering angles, rad.
+    sample_rate : float
+        Sample rate of the beams, Hz.
+    sound_speed : float or None
+        Sound speed, m/s; or None and ``medium`` (one of the two).
+    medium : Acquisition, LineArray or None
+        An object with ``sound_speed`` (m/s; an Acquisition or a LineArray: the medium its
+        echoes crossed); or None and ``sound_speed``.
+    start_time : float, default 0.0
+        Time of sample 0 after emission, s.
+    detector : {"peak", "centroid", "phase"}, default "peak"
+        "peak" (the paper's), "centroid" or "phase" (one of DETECTORS; see the module
+        docstring).
+    envelopes : array_like, shape (A, N), or None
+        The beams' envelopes (units of the beams), or None to compute them from ``beams``.
+    halves : tuple of two ndarray, each shape (A, N), or None
+        Complex analytic signals of the left- and right-half beams; required by
+        detector="phase".
+    phase_smoothing : int, default 1
+        Samples: the cross product of the halves is averaged over this many samples before
+        its phase is taken (about one pulse length: less phase noise).
+    noisy : bool, default False
+        The beams hold noise (a ping with noise_level > 0): a beam whose peak does not stand
+        above its noise (``echo_above_noise``) has no triplet. Leave False for noise-free
+        beams, whose floor is the echo's own tail.
 
     Returns
     -------
     Triplets
+        One detection (theta, R*, s*) per steering direction.
     """
     if detector not in DETECTORS:
         raise SonarsimInputError(f"detector = {detector!r}: must be one of {', '.join(DETECTORS)}")

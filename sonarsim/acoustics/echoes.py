@@ -1,8 +1,12 @@
 """Element signals of one ping: echo synthesis, time-varying gain and sensor noise."""
 
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim._kernels.echo_level import present_power
 from sonarsim._kernels.echoes import Receivers, Scatterers, synthesize
@@ -11,30 +15,49 @@ from sonarsim.acoustics.acquisition import Acquisition
 from sonarsim.acoustics.noise import add_gaussian_noise
 from sonarsim.errors import SonarsimInputError
 
+if TYPE_CHECKING:
+    from sonarsim.acoustics.array import LineArray
+    from sonarsim.acoustics.pulse import ToneBurst
 
-def sample_times(start_time, n_samples, sample_rate):
-    """t_n = start_time + n / sample_rate, s, shape (n_samples,)."""
+
+def sample_times(start_time: float, n_samples: int, sample_rate: float) -> np.ndarray:
+    """t_n = start_time + n / sample_rate, s, shape (n_samples,).
+
+    Parameters
+    ----------
+    start_time : float
+        Time of sample 0, s.
+    n_samples : int
+        Number of samples.
+    sample_rate : float
+        Sample rate, Hz.
+
+    Returns
+    -------
+    ndarray, shape (n_samples,)
+        The sample times t_n, s.
+    """
     return start_time + np.arange(n_samples) / sample_rate
 
 
 def synthesize_echoes(
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
+    scatterer_x: ArrayLike,
+    scatterer_z: ArrayLike,
+    reflectivity: ArrayLike,
     *,
-    vehicle_x,
-    vehicle_z,
-    acquisition=None,
-    array=None,
-    pulse=None,
-    sample_rate=5e6,
-    start_time=0.0,
-    n_samples,
-    absorption_db_per_m=None,
-    tvg=True,
-    noise_level=0.5,
-    rng=None,
-):
+    vehicle_x: float,
+    vehicle_z: float,
+    acquisition: Acquisition | None = None,
+    array: LineArray | None = None,
+    pulse: ToneBurst | None = None,
+    sample_rate: float = 5e6,
+    start_time: float = 0.0,
+    n_samples: int,
+    absorption_db_per_m: float | None = None,
+    tvg: bool = True,
+    noise_level: float = 0.5,
+    rng: np.random.Generator | None = None,
+) -> np.ndarray:
     """Received time series of every element for one ping (paper §3.1).
 
     An ideal point source at the array centre (vehicle_x, vehicle_z) emits ``pulse``; each
@@ -43,28 +66,47 @@ def synthesize_echoes(
 
     Parameters
     ----------
-    scatterer_x, scatterer_z : ndarray, shape (M,), m
-    reflectivity : ndarray, shape (M,), complex (dimensionless; see seabed_scatterers)
-    vehicle_x, vehicle_z : float, m, the array centre
-    acquisition : Acquisition (the array, its medium and the pulse), or None: built from
-        ``array``, ``pulse`` and ``absorption_db_per_m`` (pass either it or those, not both)
-    array : LineArray (default: the paper's 40 elements, 1.5 mm, 500 kHz, 1500 m/s)
-    pulse : ToneBurst (default: 500 kHz, 100 kHz bandwidth)
-    sample_rate : float, Hz
-    start_time : float, s, time of sample 0 after emission (range gating)
+    scatterer_x : array_like, shape (M,)
+        Horizontal positions of the scatterers, m.
+    scatterer_z : array_like, shape (M,)
+        Elevations of the scatterers, m, below ``vehicle_z``.
+    reflectivity : array_like, shape (M,)
+        Complex reflectivities C_m (dimensionless; see seabed_scatterers).
+    vehicle_x : float
+        Horizontal position of the array centre, m.
+    vehicle_z : float
+        Elevation of the array centre, m.
+    acquisition : Acquisition or None
+        The array, its medium and the pulse; or None: built from ``array``, ``pulse`` and
+        ``absorption_db_per_m`` (pass either it or those, not both).
+    array : LineArray or None
+        The receiving array (None, the default: the paper's 40 elements, 1.5 mm, 500 kHz,
+        1500 m/s).
+    pulse : ToneBurst or None
+        The transmitted pulse (None, the default: 500 kHz, 100 kHz bandwidth).
+    sample_rate : float, default 5e6
+        Sample rate, Hz; above 2 (f0 + B) of the pulse.
+    start_time : float, default 0.0
+        Time of sample 0 after emission, s (range gating).
     n_samples : int
-    absorption_db_per_m : float or None: None = Francois-Garrison at the pulse's carrier
-        (10 degC, 35 ppt, pH 8, surface); 0 disables absorption
-    tvg : bool, apply the acquisition's time-varying gain (Acquisition.time_varying_gain)
-    noise_level : float, >= 0: additive white Gaussian noise with standard deviation
-        noise_level x the RMS seabed echo amplitude on one element (after TVG, over the
-        samples where the echo is present; MODEL.md §3: 0.5)
-    rng : numpy.random.Generator, required when noise_level > 0
+        Number of samples per element, 1 to 1e8.
+    absorption_db_per_m : float or None
+        Absorption, dB/m; None (the default) = Francois-Garrison at the pulse's carrier
+        (10 degC, 35 ppt, pH 8, surface); 0 disables absorption.
+    tvg : bool, default True
+        Apply the acquisition's time-varying gain (Acquisition.time_varying_gain).
+    noise_level : float, default 0.5
+        >= 0: additive white Gaussian noise with standard deviation noise_level x the RMS
+        seabed echo amplitude on one element (after TVG, over the samples where the echo is
+        present; docs/model.md §3: 0.5). Dimensionless.
+    rng : numpy.random.Generator or None
+        The noise's generator, required when noise_level > 0.
 
     Returns
     -------
-    ndarray, shape (n_elements, n_samples), float64: pressure, arbitrary units
-    (1 = a unit-reflectivity scatterer at 1 m without absorption, before TVG).
+    ndarray, shape (n_elements, n_samples)
+        float64: pressure, arbitrary units (1 = a unit-reflectivity scatterer at 1 m
+        without absorption, before TVG).
     """
     acquisition, x, z, c_m = _checked_synthesis(
         scatterer_x, scatterer_z, reflectivity, vehicle_x=vehicle_x, vehicle_z=vehicle_z,
@@ -86,21 +128,21 @@ def synthesize_echoes(
 
 
 def synthesize_echoes_baseband(
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
+    scatterer_x: ArrayLike,
+    scatterer_z: ArrayLike,
+    reflectivity: ArrayLike,
     *,
-    vehicle_x,
-    vehicle_z,
-    acquisition=None,
-    sample_rate=500e3,
-    start_time=0.0,
-    n_samples,
-    rf_sample_rate=5e6,
-    tvg=True,
-    noise_level=0.5,
-    rng=None,
-):
+    vehicle_x: float,
+    vehicle_z: float,
+    acquisition: Acquisition | None = None,
+    sample_rate: float = 500e3,
+    start_time: float = 0.0,
+    n_samples: int,
+    rf_sample_rate: float = 5e6,
+    tvg: bool = True,
+    noise_level: float = 0.5,
+    rng: np.random.Generator | None = None,
+) -> np.ndarray:
     """Complex baseband of every element's signal for one ping, synthesised directly at the
     baseband rate: what ``synthesize_echoes`` gives at RF, demodulated at the pulse's carrier
     f0 (the RF signal is Re{e~(t) e^{i 2 pi f0 t}}).
@@ -111,20 +153,42 @@ def synthesize_echoes_baseband(
 
     Parameters
     ----------
-    scatterer_x, scatterer_z, reflectivity, vehicle_x, vehicle_z, start_time, n_samples, tvg,
-    rng : as in synthesize_echoes (start_time and n_samples on the baseband grid)
-    acquisition : Acquisition (default: the paper's array, pulse and absorption)
-    sample_rate : float, Hz, the complex sample rate (at least twice the pulse bandwidth)
-    rf_sample_rate : float, Hz, the RF rate of the sensor whose noise is modelled: white
-        noise of sigma_e per RF sample (sigma_e = noise_level x the element's RMS echo at RF,
-        as synthesize_echoes draws it) has, in complex baseband at f_b, the same in-band
-        density with sigma_e sqrt(2 f_b / f_s) on each part
-    noise_level : float, >= 0, as in synthesize_echoes
+    scatterer_x : array_like, shape (M,)
+        Horizontal positions of the scatterers, m (as in synthesize_echoes).
+    scatterer_z : array_like, shape (M,)
+        Elevations of the scatterers, m, below ``vehicle_z`` (as in synthesize_echoes).
+    reflectivity : array_like, shape (M,)
+        Complex reflectivities C_m, dimensionless (as in synthesize_echoes).
+    vehicle_x : float
+        Horizontal position of the array centre, m (as in synthesize_echoes).
+    vehicle_z : float
+        Elevation of the array centre, m (as in synthesize_echoes).
+    acquisition : Acquisition or None
+        The array, its medium and the pulse (None, the default: the paper's array, pulse
+        and absorption).
+    sample_rate : float, default 500e3
+        The complex sample rate, Hz (at least twice the pulse bandwidth).
+    start_time : float, default 0.0
+        Time of sample 0 after emission, s, on the baseband grid (as in synthesize_echoes).
+    n_samples : int
+        Number of samples per element on the baseband grid (as in synthesize_echoes).
+    rf_sample_rate : float, default 5e6
+        The RF rate of the sensor whose noise is modelled, Hz, >= sample_rate: white noise
+        of sigma_e per RF sample (sigma_e = noise_level x the element's RMS echo at RF, as
+        synthesize_echoes draws it) has, in complex baseband at f_b, the same in-band
+        density with sigma_e sqrt(2 f_b / f_s) on each part.
+    tvg : bool, default True
+        Apply the acquisition's time-varying gain (as in synthesize_echoes).
+    noise_level : float, default 0.5
+        >= 0, dimensionless, as in synthesize_echoes.
+    rng : numpy.random.Generator or None
+        The noise's generator, required when noise_level > 0 (as in synthesize_echoes).
 
     Returns
     -------
-    ndarray, shape (n_elements, n_samples), complex128: the complex envelope, in the units of
-    synthesize_echoes (its modulus is the RF signal's envelope).
+    ndarray, shape (n_elements, n_samples)
+        complex128: the complex envelope, in the units of synthesize_echoes (its modulus is
+        the RF signal's envelope).
     """
     acquisition, x, z, c_m = _checked_synthesis(
         scatterer_x, scatterer_z, reflectivity, vehicle_x=vehicle_x, vehicle_z=vehicle_z,

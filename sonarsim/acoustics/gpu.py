@@ -16,8 +16,14 @@ from sonarsim.errors import SonarsimInputError
 THREADS = (128, 2)  # samples x beams per block
 
 
-def gpu_status():
-    """'available: <name>' or 'not available: <reason>'."""
+def gpu_status() -> str:
+    """Whether ``delay_and_sum(..., device="gpu")`` can run here, and why not.
+
+    Returns
+    -------
+    str
+        'available: <name>' (the CUDA device's name) or 'not available: <reason>'.
+    """
     try:
         from numba import cuda  # deferred: numba.cuda loads the CUDA stack (or fails) on import
 

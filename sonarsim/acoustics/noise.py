@@ -29,15 +29,23 @@ def _pool():
     return _POOL
 
 
-def add_gaussian_noise(out, sigma, rng):
+def add_gaussian_noise(out: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
     """out += sigma N(0, 1), in place; for a complex ``out`` the real and imaginary parts
-    each get sigma (E|n|^2 = 2 sigma^2).
+    each get sigma (``E|n|^2 = 2 sigma^2``).
 
     Parameters
     ----------
-    out : ndarray, float64 or complex128, C-contiguous
-    sigma : float >= 0, the standard deviation (units of ``out``)
-    rng : numpy.random.Generator; advanced by one draw of the chunks' seeds
+    out : ndarray
+        The array to add noise to, float64 or complex128, C-contiguous.
+    sigma : float
+        The standard deviation, >= 0 (units of ``out``).
+    rng : numpy.random.Generator
+        The caller's generator; advanced by one draw of the chunks' seeds.
+
+    Returns
+    -------
+    ndarray
+        ``out`` itself, with the noise added.
     """
     if not isinstance(rng, np.random.Generator):
         raise SonarsimInputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim._kernels.beam_pattern import beam_coverage_rate
 from sonarsim.acoustics.array import LineArray
@@ -10,7 +11,13 @@ from sonarsim.checks import writeable_output
 from sonarsim.errors import SonarsimInputError
 
 
-def checked_sensor_arguments(vehicle_x, point_x, point_z, out_rate, out_rate_gradient):
+def checked_sensor_arguments(
+    vehicle_x: ArrayLike,
+    point_x: ArrayLike,
+    point_z: ArrayLike,
+    out_rate: np.ndarray,
+    out_rate_gradient: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The arguments of every SensorModel.evaluate, checked before a kernel touches them.
 
     ``vehicle_x``, ``point_x`` and ``point_z`` must be finite 1-D arrays, the last two of one
@@ -46,11 +53,15 @@ class BeamPatternSensor:
     Parameters
     ----------
     array : LineArray
-    line_height : float, m, z of the vehicles' line
-    steering_angle : float, rad, theta (0: straight down, as for coverage in the paper)
+        The receive array (its element count, pitch, frequency and sound speed).
+    line_height : float
+        z of the vehicles' line, m.
+    steering_angle : float
+        The beam's steering theta, rad (0, the default: straight down, as for coverage in
+        the paper).
     """
 
-    def __init__(self, array, *, line_height, steering_angle=0.0):
+    def __init__(self, array: LineArray, *, line_height: float, steering_angle: float = 0.0):
         if not isinstance(array, LineArray):
             raise SonarsimInputError(f"array must be a LineArray, got {type(array).__name__}")
         if not math.isfinite(line_height):
@@ -60,8 +71,30 @@ class BeamPatternSensor:
         self.steering_angle = float(steering_angle)
         self.peak_rate = float(array.n_elements) ** 2
 
-    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
-        """Write S_ij = BP^2 and dS_ij/dx_i; see dyncov.SensorModel.evaluate."""
+    def evaluate(
+        self,
+        vehicle_x: ArrayLike,
+        point_x: ArrayLike,
+        point_z: ArrayLike,
+        *,
+        out_rate: np.ndarray,
+        out_rate_gradient: np.ndarray,
+    ) -> None:
+        """Write S_ij = BP^2 and dS_ij/dx_i; see dyncov.SensorModel.evaluate.
+
+        Parameters
+        ----------
+        vehicle_x : array_like, shape (n_vehicles,)
+            Positions on the vehicles' line, m.
+        point_x : array_like, shape (n_points,)
+            x of the domain points, m.
+        point_z : array_like, shape (n_points,)
+            z of the domain points, m, below the vehicles' line.
+        out_rate : ndarray, shape (n_vehicles, n_points)
+            float64, written: S_ij, 1/s.
+        out_rate_gradient : ndarray, shape (n_vehicles, n_points)
+            float64, written: dS_ij/dx_i, 1/s/m.
+        """
         vehicle_x, point_x, point_z = checked_sensor_arguments(
             vehicle_x, point_x, point_z, out_rate, out_rate_gradient
         )

@@ -9,9 +9,18 @@ made where it matters and on a random sample: the points the controller credited
 points drawn at random.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from dyncov.fleet import CoverageHistory
+    from dyncov.surface import SurfaceDomain
+    from sonarsim.coverage.mills_cross import MillsCrossSensor
 
 FULL_CHECK_RATES = 3e9
 """Steps x vehicles x points up to which every point is checked (about a minute on 2 cores)."""
@@ -27,21 +36,41 @@ class CoverageCheck:
 
     Attributes
     ----------
-    points : ndarray of int, sorted, the grid indices checked (every one when ``complete``)
-    coverage : ndarray, shape (M,), P of the full model there, NaN at the points not checked
-    complete : bool, every point checked
+    points : ndarray of int
+        The grid indices checked, sorted (every one when ``complete``).
+    coverage : ndarray, shape (M,)
+        P of the full model there (in the units of R times s), NaN at the points not checked.
+    complete : bool
+        Every point checked.
     """
 
     points: np.ndarray
     coverage: np.ndarray
     complete: bool
 
-    def least(self, c_star):
-        """The least checked P / C*."""
+    def least(self, c_star: float) -> float:
+        """The least checked P / C*.
+
+        Parameters
+        ----------
+        c_star : float
+            C*, the coverage each point must reach (in the units of P).
+
+        Returns
+        -------
+        float
+            The least P / C* over the checked points, dimensionless.
+        """
         return float(np.min(self.coverage[self.points]) / c_star)
 
-    def description(self):
-        """What was checked, in words."""
+    def description(self) -> str:
+        """What was checked, in words.
+
+        Returns
+        -------
+        str
+            E.g. "all 160,801 points", or how many were checked and how they were chosen.
+        """
         if self.complete:
             return f"all {self.points.size:,} points"
         return (
@@ -50,23 +79,40 @@ class CoverageCheck:
         )
 
 
-def check_coverage(sensor, history, surface, time_step, *, rng, budget=FULL_CHECK_RATES,
-                   progress=None):  # fmt: skip
+def check_coverage(
+    sensor: MillsCrossSensor,
+    history: CoverageHistory,
+    surface: SurfaceDomain,
+    time_step: float,
+    *,
+    rng: np.random.Generator,
+    budget: float = FULL_CHECK_RATES,
+    progress: Callable[[int, int], object] | None = None,
+) -> CoverageCheck:
     """The full model's coverage of ``history``'s recorded tracks on ``surface``.
 
     Parameters
     ----------
-    sensor : MillsCrossSensor, the full model (its ``full_model()``)
-    history : dyncov.CoverageHistory of a planar run (positions (T, N, 2), headings (T, N))
+    sensor : MillsCrossSensor
+        The full model (its ``full_model()``).
+    history : dyncov.CoverageHistory
+        A planar run's (positions (T, N, 2) m, headings (T, N) rad).
     surface : dyncov.SurfaceDomain
-    time_step : float, s
-    rng : numpy.random.Generator, draws the random sample
-    budget : float, rates (steps x vehicles x points) up to which every point is checked
-    progress : callable(done, total) or None, as MillsCrossSensor.track_coverage's
+        The seabed the run covered, m.
+    time_step : float
+        The run's time step, s.
+    rng : numpy.random.Generator
+        Draws the random sample.
+    budget : float
+        Rates (steps x vehicles x points) up to which every point is checked (default
+        FULL_CHECK_RATES, 3e9).
+    progress : callable or None
+        ``progress(done, total)``, as MillsCrossSensor.track_coverage's.
 
     Returns
     -------
     CoverageCheck
+        The full model's coverage at the checked points.
     """
     tracks, headings = history.positions[:-1], history.headings[:-1]
     rates = tracks.shape[0] * tracks.shape[1] * surface.size

@@ -16,9 +16,13 @@ range, so an estimate delta too deep or too shallow over-credits by ~delta / ran
 of the two ends cannot, where the truth lies within delta.
 """
 
+from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim._kernels.beam_pattern import (
     beam_coverage_rate,
@@ -32,47 +36,65 @@ from sonarsim.products.profile import DEPTH_MARGIN, depth_uncertainty, grid_prof
 from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert
 from sonarsim.seabed.scatterers import seabed_scatterers
 
+if TYPE_CHECKING:
+    from sonarsim.acoustics.array import LineArray
+    from sonarsim.ping.chain import PingConfig
+    from sonarsim.scenario.line import Scenario
+
 
 class ImagingSensor:
     """Beam-pattern coverage on a seabed estimated from the fleet's own pings.
 
+    Its attribute ``estimate_version`` (int) is incremented at every round of pings (the
+    estimate changed).
+
     Parameters
     ----------
-    scatterers : (x, z, reflectivity), the true seabed (the world the sonar sees)
+    scatterers : tuple of array_like
+        (x, z, reflectivity), the true seabed (the world the sonar sees); x and z in m.
     array : LineArray
+        The vehicles' array.
     ping_config : PingConfig
-    line_height : float, m
-    ping_every : int, steps between pings
-    cell_edges : ndarray, m, the profile's cells
-    prior_elevation : float, m, the seabed the controller assumes before any sounding
-    rng : numpy.random.Generator (sensor noise)
-    mosaic_grid, local_grid : ImageGrid or None: where to blend each ping's range image
-    store_envelopes : bool, keep every ping's beam envelopes (float32; large)
-    steering_angle : float, rad, theta of the coverage beam (as BeamPatternSensor)
-    depth_margin : float or None, m: the least depth uncertainty credited against (None:
-        credit on the estimate alone, not conservatively)
-
-    Attributes
-    ----------
-    estimate_version : int, incremented at every round of pings (the estimate changed)
+        How each ping is simulated and processed.
+    line_height : float
+        z of the vehicles' line, m.
+    ping_every : int
+        Steps (evaluations) between pings.
+    cell_edges : array_like
+        The profile's cell edges, m.
+    prior_elevation : float
+        The seabed the controller assumes before any sounding, m.
+    rng : numpy.random.Generator
+        Draws the sensor noise.
+    mosaic_grid : ImageGrid or None
+        Where to blend each ping's range image, world coordinates, m (None: no mosaic).
+    local_grid : ImageGrid or None
+        The vehicle-frame grid each ping's range image is scan-converted on, m.
+    store_envelopes : bool
+        Keep every ping's beam envelopes (float32; large). Default False.
+    steering_angle : float
+        Theta of the coverage beam, rad (as BeamPatternSensor). Default 0.
+    depth_margin : float or None
+        The least depth uncertainty credited against, m (default DEPTH_MARGIN, 0.02 m; None:
+        credit on the estimate alone, not conservatively).
     """
 
     def __init__(
         self,
-        scatterers,
+        scatterers: tuple[ArrayLike, ArrayLike, ArrayLike],
         *,
-        array,
-        ping_config,
-        line_height,
-        ping_every,
-        cell_edges,
-        prior_elevation,
-        rng,
-        mosaic_grid=None,
-        local_grid=None,
-        store_envelopes=False,
-        steering_angle=0.0,
-        depth_margin=DEPTH_MARGIN,
+        array: LineArray,
+        ping_config: PingConfig,
+        line_height: float,
+        ping_every: int,
+        cell_edges: ArrayLike,
+        prior_elevation: float,
+        rng: np.random.Generator,
+        mosaic_grid: ImageGrid | None = None,
+        local_grid: ImageGrid | None = None,
+        store_envelopes: bool = False,
+        steering_angle: float = 0.0,
+        depth_margin: float | None = DEPTH_MARGIN,
     ):
         self.scatterers = scatterers
         self.steering_angle = float(steering_angle)
@@ -156,9 +178,32 @@ class ImagingSensor:
             )
         self._model = EstimateModel(self, estimated_z, band)
 
-    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
-        """dyncov.SensorModel.evaluate on the estimated seabed (``point_z`` is checked, then
-        not used)."""
+    def evaluate(
+        self,
+        vehicle_x: ArrayLike,
+        point_x: ArrayLike,
+        point_z: ArrayLike,
+        *,
+        out_rate: np.ndarray,
+        out_rate_gradient: np.ndarray,
+    ) -> None:
+        """dyncov.SensorModel.evaluate on the estimated seabed.
+
+        Every ``ping_every`` calls each vehicle pings first and the estimate is updated.
+
+        Parameters
+        ----------
+        vehicle_x : array_like, shape (n_vehicles,)
+            Positions on the vehicles' line, m.
+        point_x : array_like, shape (n_points,)
+            x of the domain points, m.
+        point_z : array_like, shape (n_points,)
+            z of the domain points, m (the true seabed: checked, then not used).
+        out_rate : ndarray, shape (n_vehicles, n_points)
+            float64, written: S_ij, 1/s.
+        out_rate_gradient : ndarray, shape (n_vehicles, n_points)
+            float64, written: dS_ij/dx_i, 1/s/m.
+        """
         vehicle_x, point_x, _ = checked_sensor_arguments(
             vehicle_x, point_x, point_z, out_rate, out_rate_gradient
         )
@@ -167,10 +212,18 @@ class ImagingSensor:
         self.calls += 1
         self._rates_on_estimate(vehicle_x, point_x, out_rate, out_rate_gradient)
 
-    def coverage_model(self):
-        """The EstimateModel of the current estimate: a side-effect-free SensorModel (no
-        pings, no counting) that a controller may query for planning, e.g. dyncov.laws.front's
-        pass-dose table; the same object until the estimate changes."""
+    def coverage_model(self) -> EstimateModel | None:
+        """The EstimateModel of the current estimate.
+
+        A side-effect-free SensorModel (no pings, no counting) that a controller may query for
+        planning, e.g. dyncov.laws.front's pass-dose table; the same object until the estimate
+        changes.
+
+        Returns
+        -------
+        EstimateModel or None
+            The current estimate's model (None before the first ping).
+        """
         return self._model
 
     def _rates_on_estimate(self, vehicle_x, point_x, out_rate, out_rate_gradient):
@@ -179,14 +232,22 @@ class ImagingSensor:
             raise SonarsimInputError("the imaging sensor has no estimate before its first ping")
         self._model.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
 
-    def soundings(self):
-        """All soundings so far, (x*, z*) in m, NaN for invalid detections."""
+    def soundings(self) -> tuple[np.ndarray, np.ndarray]:
+        """All soundings so far, (x*, z*) in m, NaN for invalid detections.
+
+        Returns
+        -------
+        x : ndarray
+            x* of every ping's beams, ping after ping, m.
+        z : ndarray
+            z* of every ping's beams, ping after ping, m.
+        """
         if not self.sounding_x:
             return np.empty(0), np.empty(0)
         return np.concatenate(self.sounding_x), np.concatenate(self.sounding_z)
 
 
-def vehicle_frame_grid(ping_config, resolution):
+def vehicle_frame_grid(ping_config: PingConfig, resolution: float) -> ImageGrid:
     """The vehicle-frame ImageGrid that holds a ping's whole fan, m."""
     reach = ping_config.max_range
     half_angle = max(abs(a) for a in ping_config.angles_deg[:2])
@@ -201,13 +262,27 @@ def vehicle_frame_grid(ping_config, resolution):
 class EstimateModel:
     """BP^2 rates on one seabed estimate of an ImagingSensor, without pinging.
 
-    ``estimated_z`` (m, on the domain's points) and, with conservative crediting, ``band``
-    = (deeper, shallower), the ends of its plausible depths; each point is then credited the
-    lesser of the two ends' rates. ``rate_table`` keeps its last table: the fleet loop's
-    re-crediting and the front law's pass-dose table ask for the same one per estimate.
+    With conservative crediting each point is credited the lesser of the two ends' rates of
+    ``band``. ``rate_table`` keeps its last table: the fleet loop's re-crediting and the front
+    law's pass-dose table ask for the same one per estimate.
+
+    Parameters
+    ----------
+    sensor : ImagingSensor
+        The sensor whose estimate this is (its array, line height and steering angle).
+    estimated_z : ndarray, shape (n_points,)
+        The estimated seabed on the domain's points, m.
+    band : tuple of ndarray or None
+        (deeper, shallower), shape (n_points,) each, m: the ends of the plausible depths,
+        with conservative crediting; None: credit on ``estimated_z`` alone.
     """
 
-    def __init__(self, sensor, estimated_z, band):
+    def __init__(
+        self,
+        sensor: ImagingSensor,
+        estimated_z: np.ndarray,
+        band: tuple[np.ndarray, np.ndarray] | None,
+    ):
         self.peak_rate = sensor.peak_rate
         self.estimated_z = estimated_z
         self.band = band
@@ -219,16 +294,57 @@ class EstimateModel:
         )
         self._table = None
 
-    def evaluate(self, vehicle_x, point_x, point_z, *, out_rate, out_rate_gradient):
-        """dyncov.SensorModel.evaluate on this estimate (``point_z`` is checked, not used)."""
+    def evaluate(
+        self,
+        vehicle_x: ArrayLike,
+        point_x: ArrayLike,
+        point_z: ArrayLike,
+        *,
+        out_rate: np.ndarray,
+        out_rate_gradient: np.ndarray,
+    ) -> None:
+        """dyncov.SensorModel.evaluate on this estimate (``point_z`` is checked, not used).
+
+        Parameters
+        ----------
+        vehicle_x : array_like, shape (n_vehicles,)
+            Positions on the vehicles' line, m.
+        point_x : array_like, shape (n_points,)
+            x of the domain points, m.
+        point_z : array_like, shape (n_points,)
+            z of the domain points, m (checked, not used).
+        out_rate : ndarray, shape (n_vehicles, n_points)
+            float64, written: S_ij, 1/s.
+        out_rate_gradient : ndarray, shape (n_vehicles, n_points)
+            float64, written: dS_ij/dx_i, 1/s/m.
+        """
         vehicle_x, point_x, _ = checked_sensor_arguments(
             vehicle_x, point_x, point_z, out_rate, out_rate_gradient
         )
         self.rates(vehicle_x, point_x, out_rate, out_rate_gradient)
 
-    def rate_table(self, point_x, point_z, positions):
-        """dyncov.dose.line.rate_table on this estimate (the rates of ``evaluate``, without
-        gradients, in one kernel pass), read-only, computed once per grid."""
+    def rate_table(
+        self, point_x: ArrayLike, point_z: ArrayLike, positions: ArrayLike
+    ) -> np.ndarray:
+        """dyncov.dose.line.rate_table on this estimate.
+
+        The rates of ``evaluate``, without gradients, in one kernel pass, read-only, computed
+        once per grid.
+
+        Parameters
+        ----------
+        point_x : array_like, shape (n_points,)
+            x of the domain points, m (those of the estimate).
+        point_z : array_like, shape (n_points,)
+            z of the domain points, m (not used: the estimate stands for them).
+        positions : array_like, shape (n_positions,)
+            Vehicle positions on the line, m.
+
+        Returns
+        -------
+        ndarray, shape (n_positions, n_points)
+            The rate at each point from a vehicle at each position, 1/s (read-only).
+        """
         if self._table is not None:
             last_x, last_positions, table = self._table
             if np.array_equal(last_x, point_x) and np.array_equal(last_positions, positions):
@@ -252,8 +368,26 @@ class EstimateModel:
                 f"{self.estimated_z.shape} points"
             )
 
-    def rates(self, vehicle_x, point_x, out_rate, out_rate_gradient):
-        """The rates; the arguments were checked (checked_sensor_arguments)."""
+    def rates(
+        self,
+        vehicle_x: np.ndarray,
+        point_x: np.ndarray,
+        out_rate: np.ndarray,
+        out_rate_gradient: np.ndarray,
+    ) -> None:
+        """The rates; the arguments were checked (checked_sensor_arguments).
+
+        Parameters
+        ----------
+        vehicle_x : ndarray, shape (n_vehicles,)
+            Positions on the vehicles' line, m, contiguous float64.
+        point_x : ndarray, shape (n_points,)
+            x of the domain points, m, contiguous float64 (those of the estimate).
+        out_rate : ndarray, shape (n_vehicles, n_points)
+            float64, written: S_ij, 1/s.
+        out_rate_gradient : ndarray, shape (n_vehicles, n_points)
+            float64, written: dS_ij/dx_i, 1/s/m.
+        """
         self._check_points(point_x)
         heights = np.full(vehicle_x.shape[0], self._line_height)
         if self.band is None:
@@ -272,9 +406,21 @@ class EstimateModel:
         )  # fmt: skip
 
 
-def build_imaging_sensor(scenario, *, seed):
-    """The ImagingSensor of a scenario with [imaging] enabled; the speckle is drawn from
-    ``seed`` (a stream apart from the initial positions')."""
+def build_imaging_sensor(scenario: Scenario, *, seed: int) -> ImagingSensor:
+    """The ImagingSensor of a scenario with [imaging] enabled.
+
+    Parameters
+    ----------
+    scenario : sonarsim.scenario.Scenario
+        A line scenario with [imaging] enabled.
+    seed : int
+        The speckle is drawn from it (a stream apart from the initial positions').
+
+    Returns
+    -------
+    ImagingSensor
+        The scenario's imaging sensor.
+    """
     imaging = scenario.imaging
     array = scenario.line_array()
     rng = np.random.default_rng([seed, 1])

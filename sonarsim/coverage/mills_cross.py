@@ -1,4 +1,4 @@
-"""The planar vehicle's sensor for coverage: a Mills cross (MODEL.md §6).
+"""The planar vehicle's sensor for coverage: a Mills cross (docs/model.md §6).
 
 The paper's 40-element array receives across track and a line projector transmits along
 track, so one ping insonifies a thin across-track strip and the receive beams resolve it:
@@ -24,9 +24,14 @@ what makes large surveys affordable: the fleet loop then steps coverage on the f
 (dyncov.coverage.Footprints) instead of on every point.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.coverage import Footprints
 from sonarsim._kernels.mills_cross import Arrays, mills_cross_dose, mills_cross_rate
@@ -38,6 +43,9 @@ from sonarsim._kernels.mills_cross_footprint import (
 from sonarsim.acoustics.array import LineArray
 from sonarsim.checks import writeable_output
 from sonarsim.errors import SonarsimInputError
+
+if TYPE_CHECKING:
+    from dyncov.surface import SurfaceDomain
 
 PROGRESS_BLOCKS = 50
 """Blocks of points of track_coverage when it reports progress."""
@@ -51,24 +59,30 @@ class MillsCrossSensor:
 
     Parameters
     ----------
-    receive : LineArray, across track (default: the paper's 40 elements at lambda/2)
-    transmit : LineArray, along track (default: 40 elements at lambda/2)
-    line_height : float, m, z of the vehicles' plane
-    swath_deg : float, (0, 90] deg, beta_max: no coverage beyond the fan's edge
-    steering_angle_deg : float, deg, the receive beam's steering theta (0: broadside)
-    window_nulls : int >= 1 or None: keep R within this many nulls of each main lobe (the
-        cross of the module docstring); None: the full pattern everywhere in the swath
+    line_height : float
+        z of the vehicles' plane, m.
+    receive : LineArray or None
+        The receive array, across track (default: the paper's 40 elements at lambda/2).
+    transmit : LineArray or None
+        The projector, along track (default: 40 elements at lambda/2).
+    swath_deg : float
+        beta_max, deg, in (0, 90]: no coverage beyond the fan's edge. Default 60 deg.
+    steering_angle_deg : float
+        The receive beam's steering theta, deg (0, the default: broadside).
+    window_nulls : int or None
+        An int >= 1: keep R within this many nulls of each main lobe (the cross of the
+        module docstring); None (the default): the full pattern everywhere in the swath.
     """
 
     def __init__(
         self,
         *,
-        line_height,
-        receive=None,
-        transmit=None,
-        swath_deg=60.0,
-        steering_angle_deg=0.0,
-        window_nulls=None,
+        line_height: float,
+        receive: LineArray | None = None,
+        transmit: LineArray | None = None,
+        swath_deg: float = 60.0,
+        steering_angle_deg: float = 0.0,
+        window_nulls: int | None = None,
     ):
         receive = LineArray() if receive is None else receive
         transmit = LineArray() if transmit is None else transmit
@@ -98,12 +112,18 @@ class MillsCrossSensor:
         self.peak_rate = float(receive.n_elements) ** 2
 
     @property
-    def windowed(self):
+    def windowed(self) -> bool:
         """Whether R is kept only in the main lobes' cross (then ``footprints`` applies)."""
         return self.window_nulls is not None
 
-    def full_model(self):
-        """The same sensor without a window: the physics the window approximates from below."""
+    def full_model(self) -> MillsCrossSensor:
+        """The same sensor without a window: the physics the window approximates from below.
+
+        Returns
+        -------
+        MillsCrossSensor
+            This sensor's arrays, plane, swath and steering, with ``window_nulls`` None.
+        """
         return MillsCrossSensor(
             line_height=self.line_height,
             receive=self.receive,
@@ -112,19 +132,25 @@ class MillsCrossSensor:
             steering_angle_deg=math.degrees(self.steering_angle),
         )
 
-    def footprints(self, vehicle_xy, heading, domain):
+    def footprints(
+        self, vehicle_xy: ArrayLike, heading: ArrayLike, domain: SurfaceDomain
+    ) -> Footprints:
         """R and dR/dq at the grid points of each vehicle's window (a windowed sensor only).
 
         Parameters
         ----------
-        vehicle_xy : ndarray, shape (N, 2), m
-        heading : ndarray, shape (N,), rad
-        domain : dyncov.SurfaceDomain, below the plane
+        vehicle_xy : array_like, shape (N, 2)
+            (x, y) of the vehicles, m.
+        heading : array_like, shape (N,)
+            Their headings psi, rad.
+        domain : dyncov.SurfaceDomain
+            The seabed grid, m, below the plane.
 
         Returns
         -------
-        dyncov.coverage.Footprints: vehicle i's points are index[offsets[i]:offsets[i + 1]]
-        (row-major grid indices), with their rate and gradient (2, nnz)
+        dyncov.coverage.Footprints
+            Vehicle i's points are ``index[offsets[i]:offsets[i + 1]]`` (row-major grid
+            indices), with their rate (1/s) and gradient (2, nnz) (1/s/m).
         """
         if not self.windowed:
             raise SonarsimInputError("footprints: only a windowed sensor (window_nulls set)")
@@ -157,17 +183,30 @@ class MillsCrossSensor:
         )
         return Footprints(offsets, index, rate, gradient)
 
-    def evaluate(self, vehicle_xy, heading, point_xyz, *, out_rate, out_gradient):
+    def evaluate(
+        self,
+        vehicle_xy: ArrayLike,
+        heading: ArrayLike,
+        point_xyz: ArrayLike,
+        *,
+        out_rate: np.ndarray,
+        out_gradient: np.ndarray,
+    ) -> None:
         """Write R_ij and its gradient with respect to vehicle i's position (heading held).
 
         Parameters
         ----------
-        vehicle_xy : ndarray, shape (N, 2), m
-        heading : ndarray, shape (N,), rad, psi from the x axis towards y
-        point_xyz : ndarray, shape (M, 3), m, seabed points below the plane
-        out_rate : ndarray, shape (N, M), float64, written: R (1/s)
-        out_gradient : ndarray, shape (N, 2, M), float64, written: dR/dq_x, dR/dq_y (1/s/m)
-            (the layout dyncov's coverage step reads: each component contiguous over points)
+        vehicle_xy : array_like, shape (N, 2)
+            (x, y) of the vehicles, m.
+        heading : array_like, shape (N,)
+            Their headings psi, rad, from the x axis towards y.
+        point_xyz : array_like, shape (M, 3)
+            Seabed points below the plane, m.
+        out_rate : ndarray, shape (N, M)
+            float64, written: R, 1/s.
+        out_gradient : ndarray, shape (N, 2, M)
+            float64, written: dR/dq_x, dR/dq_y, 1/s/m (the layout dyncov's coverage step
+            reads: each component contiguous over points).
         """
         vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
         heading = _finite("heading", heading, (vehicle_xy.shape[0],))
@@ -185,8 +224,27 @@ class MillsCrossSensor:
             out_gradient,
         )
 
-    def rate(self, vehicle_xy, heading, point_xyz):
-        """(R, dR/dq) as new arrays, shapes (N, M) and (N, 2, M); see evaluate."""
+    def rate(
+        self, vehicle_xy: ArrayLike, heading: ArrayLike, point_xyz: ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(R, dR/dq) as new arrays, shapes (N, M) and (N, 2, M); see evaluate.
+
+        Parameters
+        ----------
+        vehicle_xy : array_like, shape (N, 2)
+            (x, y) of the vehicles, m.
+        heading : array_like, shape (N,)
+            Their headings psi, rad, from the x axis towards y.
+        point_xyz : array_like, shape (M, 3)
+            Seabed points below the plane, m.
+
+        Returns
+        -------
+        rate : ndarray, shape (N, M)
+            R, 1/s.
+        gradient : ndarray, shape (N, 2, M)
+            dR/dq_x, dR/dq_y, 1/s/m.
+        """
         n = np.shape(vehicle_xy)[0] if np.ndim(vehicle_xy) == 2 else 0
         m = np.shape(point_xyz)[0] if np.ndim(point_xyz) == 2 else 0
         out_rate = np.empty((n, m))
@@ -194,22 +252,38 @@ class MillsCrossSensor:
         self.evaluate(vehicle_xy, heading, point_xyz, out_rate=out_rate, out_gradient=out_gradient)
         return out_rate, out_gradient
 
-    def track_coverage(self, track_xy, track_heading, time_step, point_xyz, *, progress=None):
-        """P at the points after recorded tracks: dt * sum over steps k and vehicles i of
-        R(q_i(k dt), psi_i(k dt); p), the controllers' forward-Euler sum (dyncov.run_fleet).
+    def track_coverage(
+        self,
+        track_xy: ArrayLike,
+        track_heading: ArrayLike,
+        time_step: float,
+        point_xyz: ArrayLike,
+        *,
+        progress: Callable[[int, int], object] | None = None,
+    ) -> np.ndarray:
+        """P at the points after recorded tracks.
+
+        dt times the sum over steps k and vehicles i of R(q_i(k dt), psi_i(k dt); p), the
+        controllers' forward-Euler sum (dyncov.run_fleet).
 
         Parameters
         ----------
-        track_xy : ndarray, shape (K, N, 2), m, positions at steps 0 .. K-1
-        track_heading : ndarray, shape (K, N), rad (see headings_from_track)
-        time_step : float, s
-        point_xyz : ndarray, shape (M, 3), m, below the plane
-        progress : callable(done, total) or None, called after each block of points (the
-            points are summed in blocks; each point's sum is the same either way)
+        track_xy : array_like, shape (K, N, 2)
+            Positions at steps 0 .. K-1, m.
+        track_heading : array_like, shape (K, N)
+            Headings, rad (see headings_from_track).
+        time_step : float
+            dt, s.
+        point_xyz : array_like, shape (M, 3)
+            Seabed points below the plane, m.
+        progress : callable or None
+            ``progress(done, total)``, called after each block of points (the points are
+            summed in blocks; each point's sum is the same either way).
 
         Returns
         -------
-        ndarray, shape (M,): coverage in the units of R times s
+        ndarray, shape (M,)
+            Coverage in the units of R times s.
         """
         track_xy = _finite("track_xy", track_xy, (None, None, 2))
         track_heading = _finite("track_heading", track_heading, track_xy.shape[:2])
@@ -270,10 +344,24 @@ class MillsCrossSensor:
         )
 
 
-def headings_from_track(track_xy, initial_heading):
-    """psi at every step of a track (K, N, 2): the direction of the step to the next position
-    (MODEL.md §6: the heading follows the velocity), kept where a vehicle does not move and at
-    the last step; ``initial_heading`` (N,) rad before any motion."""
+def headings_from_track(track_xy: ArrayLike, initial_heading: ArrayLike) -> np.ndarray:
+    """psi at every step of a track: the direction of the step to the next position.
+
+    docs/model.md §6: the heading follows the velocity. It is kept where a vehicle does not
+    move and at the last step.
+
+    Parameters
+    ----------
+    track_xy : array_like, shape (K, N, 2)
+        Positions of the N vehicles at the K steps, m.
+    initial_heading : array_like, shape (N,)
+        The headings before any motion, rad.
+
+    Returns
+    -------
+    ndarray, shape (K, N)
+        psi at every step, rad.
+    """
     track_xy = _finite("track_xy", track_xy, (None, None, 2))
     heading = np.array(
         _finite("initial_heading", initial_heading, (track_xy.shape[1],)), dtype=np.float64

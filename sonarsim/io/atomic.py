@@ -3,15 +3,44 @@ so an interrupted or refused write never leaves a partial file or harms an exist
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 from sonarsim.errors import SonarsimInputError
 
 
-def write_atomically(path, write, *, overwrite=False, hint="pass overwrite=True"):
+def write_atomically(
+    path: str | os.PathLike,
+    write: Callable[[str], object],
+    *,
+    overwrite: bool = False,
+    hint: str = "pass overwrite=True",
+) -> Path:
     """Call ``write(temporary_path)`` and rename the result to ``path``; returns the Path.
 
     An existing ``path`` raises unless ``overwrite`` (``hint`` says how to ask for it).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (its folder is created if need be).
+    write : callable
+        ``write(temporary_path)`` writes the whole file under the temporary name (a str, in
+        the target folder).
+    overwrite : bool
+        Replace an existing ``path``; otherwise it raises and is left as it was.
+    hint : str
+        How the message tells the caller to ask for ``overwrite``.
+
+    Returns
+    -------
+    Path
+        The written file (its mode the usual one under the umask).
+
+    Raises
+    ------
+    SonarsimInputError
+        ``path`` exists and ``overwrite`` is false.
     """
     path = Path(path)
     if path.exists() and not overwrite:

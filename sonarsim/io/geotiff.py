@@ -3,27 +3,57 @@ mosaic's pixel centres plus the local frame's origin (sonarsim.seabed.bathymetry
 each band described by name; written to a temporary name and renamed, so an existing file is
 never left half-written."""
 
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
 from sonarsim.io.atomic import write_atomically
 from sonarsim.seabed.bathymetry import Georeference
 
 
-def write_geotiff(path, x, y, bands, *, georeference=None, overwrite=False):
+def write_geotiff(
+    path: str | os.PathLike,
+    x: ArrayLike,
+    y: ArrayLike,
+    bands: Mapping[str, ArrayLike],
+    *,
+    georeference: Georeference | None = None,
+    overwrite: bool = False,
+) -> Path:
     """Write bands on pixel centres x (nx,), y (ny,) (m, increasing, evenly spaced).
 
     Parameters
     ----------
-    path : str or Path
-    x, y : ndarray, m, local pixel centres
-    bands : dict name -> ndarray (ny, nx), row j at y[j] (NaN: no data)
-    georeference : Georeference or None (local frame at the origin)
+    path : str or os.PathLike
+        The GeoTIFF to write.
+    x : array_like, shape (nx,)
+        Local pixel centres along x (east), m, increasing and evenly spaced.
+    y : array_like, shape (ny,)
+        Local pixel centres along y (north), m, increasing and evenly spaced.
+    bands : mapping of str to array_like
+        Band name -> its values, shape (ny, nx), row j at y[j] (NaN: no data), written as
+        float32, each band described by its name.
+    georeference : Georeference or None
+        Where the local frame lies (None: a local frame at the origin).
     overwrite : bool
+        Replace an existing file; otherwise an existing file raises.
 
     Returns
     -------
     Path
+        The written file.
+
+    Raises
+    ------
+    SonarsimInputError
+        Bad pixel centres, no band, a band of the wrong shape, or the file exists and
+        ``overwrite`` is false.
     """
     import rasterio  # deferred: import cost (rasterio and GDAL, about 0.3 s)
     from rasterio.transform import Affine

@@ -2,14 +2,32 @@
 ``units`` and ``long_name``, those named after their one dimension made dimension scales, and
 every other dataset's axes attached to them."""
 
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import h5py
 
 CHUNK_ABOVE = 4096
 """Arrays of two or more dimensions with more values than this are chunked and compressed."""
 
 
-def write_variables(handle, variables):
-    """Write ``variables`` (name -> (data, dims, units, long_name)) into an h5py group."""
+def write_variables(handle: h5py.Group, variables: Mapping[str, tuple]) -> None:
+    """Write ``variables`` (name -> (data, dims, units, long_name)) into an h5py group.
+
+    Parameters
+    ----------
+    handle : h5py.Group
+        An open group (or file) to write into.
+    variables : mapping of str to tuple
+        Name -> (data, dims, units, long_name): the array, the names of its dimensions (a
+        tuple of str, each a variable of ``variables``), its ``units`` attribute and its
+        ``long_name`` attribute.
+    """
     for name, (data, _dims, units, description) in variables.items():
         data = np.asarray(data)
         chunked = data.ndim >= 2 and data.size > CHUNK_ABOVE

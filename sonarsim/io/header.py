@@ -15,17 +15,26 @@ A run is reproducible from its scenario and seed, bit for bit on a machine with 
 kernel_layout and cpu_features, to rounding (1e-12) elsewhere.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+import os
 import platform
 from datetime import UTC, datetime
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sonarsim._version import __version__
 from sonarsim.errors import RunFileError
 from sonarsim.io.provenance import cpu_description, kernel_layout
+
+if TYPE_CHECKING:
+    import h5py
+
+    from sonarsim.missions.result import MissionResult
 
 FORMATS = {"sonarsim-run": ("line", 1), "sonarsim-planar-run": ("plane", 2)}
 """format attribute -> (the mission kind, the layout version this sonarsim writes and reads)."""
@@ -41,9 +50,17 @@ def _version(package):
         return "unknown"
 
 
-def provenance():
+def provenance() -> dict[str, str]:
     """What a run's numbers depend on beyond its scenario and seed: the package versions, the
-    machine, the kernels' layout and the CPU's features, as root attributes."""
+    machine, the kernels' layout and the CPU's features, as root attributes.
+
+    Returns
+    -------
+    dict of str to str
+        Attribute name -> value: sonarsim_version, numpy_version, numba_version,
+        scipy_version, h5py_version ("unknown" for a package not installed),
+        python_version, machine, kernel_layout, cpu and cpu_features.
+    """
     attrs = {"sonarsim_version": __version__}
     for package in PROVENANCE_PACKAGES:
         attrs[f"{package}_version"] = _version(package)
@@ -63,9 +80,19 @@ def _scenario_attributes(scenario):
     return attrs
 
 
-def write_header(handle, result, toml):
+def write_header(handle: h5py.File, result: MissionResult, toml: str) -> None:
     """Write the root attributes and the /scenario group of ``result`` (a MissionResult) into
-    an open h5py file; ``toml`` is the scenario's TOML as the file keeps it."""
+    an open h5py file; ``toml`` is the scenario's TOML as the file keeps it.
+
+    Parameters
+    ----------
+    handle : h5py.File
+        The run file, open for writing.
+    result : MissionResult
+        The mission, line or plane.
+    toml : str
+        The scenario's TOML as the file keeps it (what the readers trust).
+    """
     attrs = handle.attrs
     attrs["format"] = FORMAT_OF_KIND[result.kind]
     attrs["layout_version"] = FORMATS[attrs["format"]][1]
@@ -89,9 +116,28 @@ def write_header(handle, result, toml):
         group.attrs[key] = value
 
 
-def read_kind(handle, path):
+def read_kind(handle: h5py.File, path: str | os.PathLike) -> str:
     """The mission kind ("line" or "plane") of an open run file, after checking its format
-    and layout version; raises RunFileError otherwise."""
+    and layout version; raises RunFileError otherwise.
+
+    Parameters
+    ----------
+    handle : h5py.File
+        The run file, open for reading.
+    path : str or os.PathLike
+        Its path, as the messages name it.
+
+    Returns
+    -------
+    str
+        "line" or "plane".
+
+    Raises
+    ------
+    RunFileError
+        Not a sonarsim run file, of a layout version this sonarsim does not read, or
+        missing its scenario.
+    """
     name = handle.attrs.get("format")
     if name not in FORMATS:
         raise RunFileError(
@@ -111,10 +157,24 @@ def read_kind(handle, path):
     return kind
 
 
-def read_core(handle):
+def read_core(handle: h5py.File) -> tuple[dict[str, object], float | None]:
     """The core fields every run file holds (seed, strategy, time_lower_bound, wall_time,
     min_separation, time_to_cover), as keyword arguments of a MissionResult (time_to_cover
-    for its CoverageHistory)."""
+    for its CoverageHistory).
+
+    Parameters
+    ----------
+    handle : h5py.File
+        The run file, open for reading (its header already checked).
+
+    Returns
+    -------
+    core : dict
+        seed, strategy, time_lower_bound (s), wall_time (s) and min_separation (m, NaN when
+        the file has none), as keyword arguments of a MissionResult.
+    time_to_cover : float or None
+        s, None when the mission never covered (stored as NaN).
+    """
     attrs = handle.attrs
     time_to_cover = float(attrs["time_to_cover"])
     return {

@@ -2,10 +2,17 @@
 soundings, pings and their triplets, the gridded profile, the true coverage, the mosaic and,
 optionally, the beam envelopes."""
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from sonarsim.missions.imaging import ImagingOutcome
 from sonarsim.products.profile import Profile
+
+if TYPE_CHECKING:
+    import h5py
 
 # name in /imaging -> (attribute path on ImagingOutcome, dimensions, units)
 IMAGING_VARIABLES = {
@@ -37,8 +44,16 @@ def _attribute(obj, dotted):
     return obj
 
 
-def write_imaging(handle, outcome):
-    """Write ``outcome`` (an ImagingOutcome) as the group /imaging of an open run file."""
+def write_imaging(handle: h5py.File, outcome: ImagingOutcome) -> None:
+    """Write ``outcome`` (an ImagingOutcome) as the group /imaging of an open run file.
+
+    Parameters
+    ----------
+    handle : h5py.File
+        The run file, open for writing.
+    outcome : ImagingOutcome
+        What the fleet's sonar measured.
+    """
     group = handle.create_group("imaging")
     group.attrs["profile_rmse"] = outcome.profile_rmse
     for name, (field, _dims, units) in IMAGING_VARIABLES.items():
@@ -80,8 +95,19 @@ def write_imaging(handle, outcome):
             group[name].dims[axis].attach_scale(group[dim] if dim in group else handle[dim])
 
 
-def read_imaging(group):
-    """The ImagingOutcome stored in the group /imaging of a run file."""
+def read_imaging(group: h5py.Group) -> ImagingOutcome:
+    """The ImagingOutcome stored in the group /imaging of a run file.
+
+    Parameters
+    ----------
+    group : h5py.Group
+        The group /imaging of an open run file.
+
+    Returns
+    -------
+    ImagingOutcome
+        As it was written (envelopes and their ranges None when not stored).
+    """
     data = {name: group[name][()] for name in IMAGING_VARIABLES}
     profile = Profile(
         edges=data["profile_edges"],

@@ -17,8 +17,15 @@ from sonarsim._kernels.das_polyphase import GROUP as POLYPHASE_GROUP
 CPU_FEATURES_RECORDED = ("avx512f", "avx2", "fma", "sse4.2")
 
 
-def kernel_layout():
-    """The kernels' layout, as one line: element groups, FMA contraction, vector registers."""
+def kernel_layout() -> str:
+    """The kernels' layout, as one line: element groups, FMA contraction, vector registers.
+
+    Returns
+    -------
+    str
+        E.g. "das_polyphase_group=4; das_baseband_polyphase_group=2; fma_contraction=on
+        (streaming kernels); vector_registers=16".
+    """
     contraction = "on" if "contract" in STREAMING_JIT_OPTIONS.get("fastmath", ()) else "off"
     return (
         f"das_polyphase_group={POLYPHASE_GROUP}; das_baseband_polyphase_group={BASEBAND_GROUP}; "
@@ -27,8 +34,17 @@ def kernel_layout():
     )
 
 
-def cpu_description():
-    """(host CPU name as LLVM sees it, the features that change the kernels' arithmetic)."""
+def cpu_description() -> tuple[str, str]:
+    """(host CPU name as LLVM sees it, the features that change the kernels' arithmetic).
+
+    Returns
+    -------
+    cpu : str
+        The host CPU's name as LLVM sees it.
+    features : str
+        Each of CPU_FEATURES_RECORDED with + (present) or - (absent), e.g. "-avx512f, +avx2,
+        +fma, +sse4.2".
+    """
     features = llvm.get_host_cpu_features()
     flags = ", ".join(
         f"{'+' if features.get(name, False) else '-'}{name}" for name in CPU_FEATURES_RECORDED

@@ -3,6 +3,7 @@ and on the file's format by the table RUN_FILE_KINDS. Files are written to a tem
 the target folder and renamed, so an interrupted write never leaves a partial file under the
 final name."""
 
+import os
 from pathlib import Path
 
 import h5py
@@ -17,12 +18,12 @@ RUN_FILE_KINDS = {"line": line, "plane": plane}
 """The mission kind -> the module that writes (``_write``) and reads (``_read``) its files."""
 
 
-def write_run(path, result: MissionResult, *, overwrite: bool = False) -> Path:
+def write_run(path: str | os.PathLike, result: MissionResult, *, overwrite: bool = False) -> Path:
     """Write a mission result to ``path`` (HDF5, netCDF-4 style), atomically.
 
     Parameters
     ----------
-    path : str or Path
+    path : str or os.PathLike
         The file to write.
     result : MissionResult
         A line or a planar mission's result (sonarsim.run_mission).
@@ -52,12 +53,12 @@ def write_run(path, result: MissionResult, *, overwrite: bool = False) -> Path:
     )
 
 
-def open_run(path) -> MissionResult:
+def open_run(path: str | os.PathLike) -> MissionResult:
     """Read a run file of either kind written by :func:`write_run` (or by ``sonarsim run``).
 
     Parameters
     ----------
-    path : str or Path
+    path : str or os.PathLike
         The run file.
 
     Returns

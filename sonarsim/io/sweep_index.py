@@ -1,13 +1,22 @@
 """A sweep's index.h5 (the table of runs over a named ``run`` dimension, with external links
 to the run files) and ``open_sweep``, every run of a sweep as one xarray data set."""
 
+from __future__ import annotations
+
 import os
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
 
 from sonarsim.errors import RunFileError
+
+if TYPE_CHECKING:
+    import xarray
+
+    from sonarsim.sweep import SweepSpec
 
 INDEX_FILE = "index.h5"
 SUMMARY_UNITS = {
@@ -30,9 +39,28 @@ INDEX_LAYOUT_VERSION = 2
 dimension (a dimension scale of run ids), so xarray opens it as a data set."""
 
 
-def write_index(folder, spec, summaries):
+def write_index(
+    folder: Path, spec: SweepSpec, summaries: Mapping[str, Mapping[str, float]]
+) -> Path:
     """index.h5: the table of parameters and outcomes over a ``run`` dimension, and external
-    links to the runs (/runs/<id>)."""
+    links to the runs (/runs/<id>).
+
+    Parameters
+    ----------
+    folder : Path
+        The sweep's output folder (holding the run files); the index is written into it,
+        to a temporary name and renamed.
+    spec : SweepSpec
+        The sweep: its name, its planned runs and its grid's keys.
+    summaries : mapping of str to mapping
+        Run id -> the run's outcomes by SUMMARY_UNITS name (in their units; an absent one is
+        stored as NaN).
+
+    Returns
+    -------
+    Path
+        The index file, ``folder / INDEX_FILE``.
+    """
     index = folder / INDEX_FILE
     temporary = folder / f".{INDEX_FILE}.{os.getpid()}.part"
     runs = spec.runs
@@ -74,9 +102,26 @@ def write_index(folder, spec, summaries):
     return index
 
 
-def read_index(path):
+def read_index(path: str | os.PathLike) -> dict[str, np.ndarray]:
     """The table of a sweep's index file, as a dict of column name -> ndarray (``run``: the
-    run ids)."""
+    run ids).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The index file, or a sweep's folder (its index.h5 is read).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Column name -> its values along ``run`` (file, seed, strategy, every swept key, and
+        the outcomes of SUMMARY_UNITS, in their units).
+
+    Raises
+    ------
+    RunFileError
+        Missing, unreadable, not a sonarsim sweep index, or of an unknown layout.
+    """
     return _read_index(path)[0]
 
 
@@ -106,12 +151,13 @@ def _read_index(path):
         raise RunFileError(f"{path}: cannot read the sweep index ({exc})") from None
 
 
-def open_sweep(folder):
+def open_sweep(folder: str | os.PathLike) -> xarray.Dataset:
     """Every run of a sweep as one xarray.Dataset with a ``run`` dimension.
 
     Parameters
     ----------
-    folder : str or Path, the sweep's output folder (holding index.h5 and the run files)
+    folder : str or os.PathLike
+        The sweep's output folder (holding index.h5 and the run files).
 
     Returns
     -------
@@ -122,6 +168,12 @@ def open_sweep(folder):
         positions, coverage, ...). Runs that differ in length (a run stops when e = 0) or in
         fleet size are aligned on their coordinates and padded with NaN (an outer join), so
         ``ds.error.sel(run=...)`` is one run and ``ds.time_to_cover`` compares them all.
+
+    Raises
+    ------
+    RunFileError
+        The folder holds no index.h5, the index cannot be read, or a run file cannot be
+        opened.
     """
     import xarray as xr  # deferred: import cost (xarray, about 0.5 s)
 

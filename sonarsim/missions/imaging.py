@@ -1,34 +1,65 @@
 """What a mission with imaging in the loop measured (ImagingOutcome), collected from its
 ImagingSensor, with the coverage the recorded trajectory delivered on the true seabed."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sonarsim.products.profile import Profile
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from dyncov import Domain, SensorModel
+    from sonarsim.coverage.imaging import ImagingSensor
+    from sonarsim.scenario.line import Scenario
 
 
 @dataclass(frozen=True)
 class ImagingOutcome:
     """What the fleet's sonar measured during a mission with imaging in the loop.
 
+    Ping p produced soundings [p * n_beams, (p + 1) * n_beams).
+
     Attributes
     ----------
-    sounding_x, sounding_z : ndarray, shape (S,), m (NaN: invalid detection)
-    ping_time : ndarray, shape (P,), s; ping_vehicle : ndarray, shape (P,), int;
-    ping_position : ndarray, shape (P,), m. Ping p produced soundings
-        [p * n_beams, (p + 1) * n_beams).
-    beam_angle : ndarray, shape (A,), rad; ping_range : ndarray, shape (P, A), m (NaN:
-        invalid); ping_strength : ndarray, shape (P, A): the triplets (theta, R*, s*)
-    profile : Profile, the final gridded seabed estimate
-    profile_rmse : float, m, its vertical RMSE against the true seabed
-    mosaic : ndarray, shape (H, W), float32, blended range images (NaN: no data)
-    mosaic_x, mosaic_z : ndarray, m, the mosaic's pixel centres
-    envelopes : ndarray, shape (P, A, N), float32, or None: every ping's beam envelopes (with
-        [imaging] store_envelopes); envelope_range : ndarray, shape (N,), m, or None
-    true_coverage : ndarray, shape (M,): P at the final time on the *true* seabed, recomputed
-        from the recorded positions (what the controller credited is ``MissionResult.coverage``,
-        on its estimate)
+    sounding_x : ndarray, shape (S,)
+        The soundings' x, m (NaN: invalid detection).
+    sounding_z : ndarray, shape (S,)
+        The soundings' z, m (NaN: invalid detection).
+    ping_time : ndarray, shape (P,)
+        When each ping was made, s.
+    ping_vehicle : ndarray of int, shape (P,)
+        The vehicle (index) that made each ping.
+    ping_position : ndarray, shape (P,)
+        Where on the line each ping was made, m.
+    beam_angle : ndarray, shape (A,)
+        The beams' steering angles theta, rad.
+    ping_range : ndarray, shape (P, A)
+        The range R* detected per ping and beam, m (NaN: invalid).
+    ping_strength : ndarray, shape (P, A)
+        The strength s* detected per ping and beam: with ``beam_angle`` and ``ping_range``,
+        the triplets (theta, R*, s*).
+    profile : Profile
+        The final gridded seabed estimate.
+    profile_rmse : float
+        Its vertical RMSE against the true seabed, m.
+    mosaic : ndarray of float32, shape (H, W)
+        Blended range images (NaN: no data).
+    mosaic_x : ndarray, shape (W,)
+        The mosaic's pixel centres along x, m.
+    mosaic_z : ndarray, shape (H,)
+        The mosaic's pixel centres along z, m.
+    true_coverage : ndarray, shape (M,)
+        P at the final time on the *true* seabed, recomputed from the recorded positions
+        (what the controller credited is ``MissionResult.coverage``, on its estimate).
+    envelopes : ndarray of float32, shape (P, A, N), or None
+        Every ping's beam envelopes (with [imaging] store_envelopes), else None.
+    envelope_range : ndarray, shape (N,), or None
+        The envelopes' range samples, m, else None.
     """
 
     sounding_x: np.ndarray
@@ -49,9 +80,30 @@ class ImagingOutcome:
     envelope_range: np.ndarray | None = None
 
 
-def delivered_coverage(sensor, domain, positions, dt, *, chunk=512):
+def delivered_coverage(
+    sensor: SensorModel, domain: Domain, positions: ArrayLike, dt: float, *, chunk: int = 512
+) -> np.ndarray:
     """sum over rows k of dt * sum_i S(positions[k, i]) on ``domain``: the coverage that a
-    recorded trajectory delivered, under ``sensor`` (shape (M,))."""
+    recorded trajectory delivered, under ``sensor`` (shape (M,)).
+
+    Parameters
+    ----------
+    sensor : dyncov.SensorModel
+        The sensor model S (e.g. the scenario's BeamPatternSensor).
+    domain : dyncov.Domain
+        The seabed points, m.
+    positions : array_like, shape (T, N)
+        The recorded vehicle positions, m, one row per step.
+    dt : float
+        The time step, s.
+    chunk : int
+        Positions evaluated at once (bounds the memory).
+
+    Returns
+    -------
+    ndarray, shape (M,)
+        The delivered coverage at each seabed point, units of P.
+    """
     flat = np.ascontiguousarray(positions, dtype=np.float64).ravel()
     total = np.zeros(domain.size)
     for start in range(0, flat.shape[0], chunk):
@@ -63,9 +115,27 @@ def delivered_coverage(sensor, domain, positions, dt, *, chunk=512):
     return dt * total
 
 
-def imaging_outcome(sensor, scenario, positions):
+def imaging_outcome(
+    sensor: ImagingSensor, scenario: Scenario, positions: np.ndarray
+) -> ImagingOutcome:
     """Collect an ImagingSensor's measurements after a mission whose recorded positions are
-    ``positions`` (T, N)."""
+    ``positions`` (T, N).
+
+    Parameters
+    ----------
+    sensor : ImagingSensor
+        The sensor the mission ran with.
+    scenario : Scenario
+        The mission's scenario (time step, seabed, coverage sensor).
+    positions : ndarray, shape (T, N)
+        The recorded vehicle positions, m.
+
+    Returns
+    -------
+    ImagingOutcome
+        The soundings, pings, profile, mosaic and the true coverage delivered by
+        ``positions[:-1]``.
+    """
     x, z = sensor.soundings()
     profile = sensor.estimate
     return ImagingOutcome(

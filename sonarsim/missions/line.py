@@ -1,7 +1,11 @@
 """The paper's mission on a line: scenario -> beam-pattern (or imaging) sensor -> dyncov
 controller -> LineMissionResult."""
 
+from __future__ import annotations
+
 import time
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,16 +16,35 @@ from sonarsim.coverage.imaging import build_imaging_sensor
 from sonarsim.missions.imaging import imaging_outcome
 from sonarsim.missions.result import LineMissionResult
 
+if TYPE_CHECKING:
+    from sonarsim.missions.progress import MissionProgress
+    from sonarsim.scenario.line import Scenario
+
 SIMULATORS = {"controller": simulate_coverage, "lawnmower": simulate_lawnmower}
 """Strategy -> the dyncov simulation that runs it."""
 
 
-def run_line_mission(scenario, *, seed, strategy, progress):
+def run_line_mission(
+    scenario: Scenario, *, seed: int, strategy: str, progress: MissionProgress
+) -> LineMissionResult:
     """Simulate a line scenario (arguments checked by sonarsim.missions.run_mission).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The line scenario.
+    seed : int
+        >= 0: the initial positions (when the scenario does not fix them), the speckle and
+        the noise.
+    strategy : {"controller", "lawnmower"}
+        The scenario's feedback law, or the planned baseline (SIMULATORS).
+    progress : MissionProgress
+        Told the coverage loop's time (s) and error.
 
     Returns
     -------
     LineMissionResult
+        The mission, its dwell-time limit and energy bound (s) and the least separation (m).
     """
     domain = scenario.domain()
     imaging = scenario.imaging.enabled and strategy == "controller"
@@ -61,10 +84,28 @@ SEPARATION_AFTER = 10.0
 """s: the least gap between vehicles is measured after this start-up time."""
 
 
-def minimum_separation(positions, time_step, failures=()):
+def minimum_separation(
+    positions: np.ndarray, time_step: float, failures: Iterable[tuple[int, float]] = ()
+) -> float:
     """Least distance between two vehicles after SEPARATION_AFTER s, m (NaN for one vehicle).
     A vehicle lost at time t (``failures``: (vehicle, t) pairs) has left the line (surfaced):
-    from t on it is not counted."""
+    from t on it is not counted.
+
+    Parameters
+    ----------
+    positions : ndarray, shape (T, N)
+        The recorded positions on the line, m, one row per time step.
+    time_step : float
+        The time between rows, s.
+    failures : iterable of tuple of (int, float)
+        (vehicle index, time in s) of every vehicle lost; none by default.
+
+    Returns
+    -------
+    float
+        The least gap between two vehicles still on the line, m (NaN for one vehicle, or when
+        no two are left).
+    """
     if positions.shape[1] < 2:
         return float("nan")
     positions = np.array(positions, dtype=np.float64)

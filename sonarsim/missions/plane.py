@@ -6,8 +6,11 @@ tracks, the dual dwell-time bound when asked for, pings along the tracks
 (sonarsim.workflow does that).
 """
 
+from __future__ import annotations
+
 import math
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +20,10 @@ from sonarsim.coverage.check import check_coverage
 from sonarsim.missions.result import PlanarMissionResult
 from sonarsim.ping.strip import elevation_on, survey_pings
 from sonarsim.products.swath import SwathMosaic, grid_soundings
+
+if TYPE_CHECKING:
+    from sonarsim.missions.progress import MissionProgress
+    from sonarsim.scenario.plane import PlanarScenario
 
 SIMULATORS = {"controller": simulate_coverage, "lawnmower": simulate_lawnmower}
 """Strategy -> the dyncov simulation that runs it."""
@@ -28,12 +35,28 @@ SNAPSHOT_BYTES = 64e6
 """The coverage snapshots kept (in memory and in the run file) over the whole time limit."""
 
 
-def run_planar_mission(scenario, *, seed, strategy, progress):
+def run_planar_mission(
+    scenario: PlanarScenario, *, seed: int, strategy: str, progress: MissionProgress
+) -> PlanarMissionResult:
     """Simulate a planar scenario (arguments checked by sonarsim.missions.run_mission).
+
+    Parameters
+    ----------
+    scenario : PlanarScenario
+        The planar survey.
+    seed : int
+        >= 0: the initial positions (when the scenario does not fix them), the check's
+        sample, the speckle and the noise.
+    strategy : {"controller", "lawnmower"}
+        The scenario's feedback law, or the planned baseline (SIMULATORS).
+    progress : MissionProgress
+        Told the coverage loop's time (s) and error, then each later stage's units done.
 
     Returns
     -------
     PlanarMissionResult
+        The survey, its check on the full sensor model, the bound (s, NaN unless
+        ``simulation.lower_bound``), the gridded depths and the mosaics.
     """
     started = time.perf_counter()
     surface = scenario.surface

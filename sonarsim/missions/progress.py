@@ -2,6 +2,7 @@
 stages after it (a check, a bound, the pings). Missions never draw bars themselves: the
 caller (sonarsim.workflow, a notebook) decides how to show them."""
 
+from collections.abc import Callable
 from typing import Protocol
 
 
@@ -10,10 +11,28 @@ class MissionProgress(Protocol):
 
     def coverage(self, time_s: float, error: float) -> None:
         """The coverage loop reached simulated time ``time_s`` (s) with normalised error
-        ``error`` (every few hundred steps, and at the last)."""
+        ``error`` (every few hundred steps, and at the last).
+
+        Parameters
+        ----------
+        time_s : float
+            The simulated time reached, s.
+        error : float
+            The normalised coverage error e(t), 1 at the start and 0 once covered.
+        """
 
     def stage(self, name: str, done: int, total: int) -> None:
-        """Stage ``name`` (e.g. "pings") has done ``done`` of ``total`` units."""
+        """Stage ``name`` (e.g. "pings") has done ``done`` of ``total`` units.
+
+        Parameters
+        ----------
+        name : str
+            The stage, e.g. "pings", "coverage on the full model", "dual dwell-time bound".
+        done : int
+            Units done so far.
+        total : int
+            Units in the stage.
+        """
 
 
 class _Silent:
@@ -32,9 +51,28 @@ class _CoverageOnly(_Silent):
         self.callback(time_s, error)
 
 
-def as_progress(progress) -> MissionProgress:
+def as_progress(
+    progress: Callable[[float, float], object] | MissionProgress | None,
+) -> MissionProgress:
     """A MissionProgress from what a caller passed: None (silent), a callable
-    ``(time_s, error)`` (the coverage loop only), or a MissionProgress."""
+    ``(time_s, error)`` (the coverage loop only), or a MissionProgress.
+
+    Parameters
+    ----------
+    progress : callable or MissionProgress or None
+        None (silent), a callable ``(time_s, error)`` (s, normalised e) called by the
+        coverage loop only, or an object with ``coverage`` and ``stage``.
+
+    Returns
+    -------
+    MissionProgress
+        ``progress`` itself when it has both methods, else a wrapper.
+
+    Raises
+    ------
+    TypeError
+        ``progress`` is none of these.
+    """
     if progress is None:
         return _Silent()
     if hasattr(progress, "coverage") and hasattr(progress, "stage"):

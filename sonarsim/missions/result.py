@@ -88,17 +88,37 @@ class MissionResult:
 class LineMissionResult(MissionResult):
     """The outcome of a line mission (the paper's 1-D case).
 
+    The base's ``time_lower_bound`` is the dwell-time limit T_LP (dyncov.dose.line): no
+    controller of the surviving vehicles covers D sooner, travel ignored.
+
     Attributes
     ----------
-    domain_x, domain_z : ndarray
-        Shape (M,), m: the seabed points.
+    scenario : Scenario
+        The validated scenario (C* is ``scenario.control.c_star``, also read as ``c_star``).
+    seed : int
+        The seed of the deployment, the speckle and the noise.
+    strategy : str
+        "controller" (the scenario's ``[control] law``) or "lawnmower" (the planned baseline).
+    history : dyncov.CoverageHistory
+        The simulated mission. Its fields are read through the result too: time (T,) s,
+        error (T,) normalised e(t), positions (T, N) or (T, N, 2) m, controls, modes,
+        targets, coverage (M,) the credited P at time[-1], snapshot_time, snapshots,
+        time_to_cover (s or None), headings and separation (the plane).
+    time_lower_bound : float
+        s: the dwell-time limit T_LP (dyncov.dose.line), a lower bound on the time to cover.
+    wall_time : float
+        s: how long the mission took to simulate.
+    min_separation : float
+        m: the least distance between two vehicles after the first SEPARATION_AFTER s (NaN
+        for one vehicle).
+    domain_x : ndarray, shape (M,)
+        The seabed points' x, m.
+    domain_z : ndarray, shape (M,)
+        The seabed points' elevation z, m.
     imaging : ImagingOutcome or None
         Soundings, profile and mosaic when ``[imaging]`` is enabled.
     energy_bound : float
         s: the looser bound C* l / (N max R) (dyncov.dose.energy).
-
-    The base's ``time_lower_bound`` is the dwell-time limit T_LP (dyncov.dose.line): no
-    controller of the surviving vehicles covers D sooner, travel ignored.
     """
 
     domain_x: np.ndarray
@@ -130,6 +150,25 @@ class PlanarMissionResult(MissionResult):
 
     Attributes
     ----------
+    scenario : PlanarScenario
+        The validated scenario (C* is ``scenario.control.c_star``, also read as ``c_star``).
+    seed : int
+        The seed of the deployment, the speckle and the noise.
+    strategy : str
+        "controller" (the scenario's ``[control] law``) or "lawnmower" (the planned baseline).
+    history : dyncov.CoverageHistory
+        The simulated mission. Its fields are read through the result too: time (T,) s,
+        error (T,) normalised e(t), positions (T, N) or (T, N, 2) m, controls, modes,
+        targets, coverage (M,) the credited P at time[-1], snapshot_time, snapshots,
+        time_to_cover (s or None), headings and separation (the plane).
+    time_lower_bound : float
+        s: the dual dwell-time bound (dyncov.dose.plane), a lower bound on the time to cover
+        (NaN when not computed: ``simulation.lower_bound = false``).
+    wall_time : float
+        s: how long the mission took to simulate.
+    min_separation : float
+        m: the least distance between two vehicles over the whole mission (NaN for one
+        vehicle).
     surface : dyncov.SurfaceDomain
         The true seabed surface.
     check : sonarsim.coverage.CoverageCheck

@@ -1,6 +1,11 @@
 """One entry point for a mission of either kind: ``run_mission(scenario)``, dispatched on the
 scenario's kind by the table MISSION_KINDS."""
 
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from sonarsim.errors import SonarsimInputError
@@ -10,6 +15,9 @@ from sonarsim.missions.progress import as_progress
 from sonarsim.missions.result import MissionResult
 from sonarsim.scenario.line import Scenario
 from sonarsim.scenario.plane import PlanarScenario
+
+if TYPE_CHECKING:
+    from sonarsim.missions.progress import MissionProgress
 
 STRATEGIES = ("controller", "lawnmower")
 """controller: the scenario's ``[control] law`` (dyncov.laws.table); lawnmower: the planned
@@ -23,7 +31,7 @@ def run_mission(
     *,
     seed: int = 0,
     strategy: str = "controller",
-    progress=None,
+    progress: Callable[[float, float], object] | MissionProgress | None = None,
 ) -> MissionResult:
     """Simulate a coverage mission, on a line or on the plane.
 

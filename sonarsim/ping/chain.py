@@ -13,10 +13,14 @@ and the one entry point; the pipelines are in ping_elements and ping_eq2, chosen
 in ping_modes.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.acoustics.baseband import demodulate
 from sonarsim.acoustics.detection import (
@@ -33,6 +37,10 @@ from sonarsim.errors import SonarsimInputError
 from sonarsim.ping.modes import MODE_TABLE, MODES
 from sonarsim.ping.scene import ping_scene
 
+if TYPE_CHECKING:
+    from sonarsim.acoustics.acquisition import Acquisition
+    from sonarsim.acoustics.array import LineArray
+
 __all__ = ["MODES", "Ping", "PingConfig", "analytic_halves", "half_beams", "ping"]
 
 
@@ -42,24 +50,39 @@ class PingConfig:
 
     Parameters
     ----------
-    mode : "signal" (element signals + delay-and-sum), "iq" (the same in complex baseband:
+    mode : str
+        "signal" (element signals + delay-and-sum), "iq" (the same in complex baseband:
         element signals synthesised at sample_rate / D, IQ delay-and-sum), "beam" (eq. 2) or
-        "baseband" (eq. 2 in baseband)
-    sample_rate : float, Hz. Default 5 MHz = 10 samples per carrier period: the RF signal's
-        band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point Lagrange delays at 10
-        samples per period keep the beam pattern within 0.02 dB of eq. 3 down to -30 dB.
-    bandwidth : float, Hz, the tone burst's -6 dB bandwidth (range resolution c / 2B)
-    angles_deg : (start, stop, step), deg, the steering fan (stop included)
-    min_range, max_range : float, m, the range gate
-    noise_level : float, noise sigma as a fraction of the RMS echo (MODEL.md §3: 0.5)
-    detector : "peak" (the paper's envelope maximum), "centroid" or "phase" (split aperture)
-    absorption_db_per_m : float or None (None: Francois-Garrison at f0)
-    n_taps : int, Lagrange points of the fractional delays
-    baseband_rate : float, Hz, complex sample rate of mode "baseband" (default 500 kHz,
-        5 x the pulse bandwidth: 1.5 mm range samples)
-    range_gating : bool, modes "signal" and "iq": synthesise, beamform and detect only the
-        part of the range gate where echoes can arrive (see ``echo_gate``); the beams and
-        envelopes are zero elsewhere, where without gating they would hold noise only
+        "baseband" (eq. 2 in baseband). Default "signal".
+    sample_rate : float
+        Sample rate of the element signals, Hz. Default 5 MHz = 10 samples per carrier
+        period: the RF signal's band reaches f0 + B = 600 kHz (Nyquist 1.2 MHz), and 6-point
+        Lagrange delays at 10 samples per period keep the beam pattern within 0.02 dB of
+        eq. 3 down to -30 dB.
+    bandwidth : float
+        The tone burst's -6 dB bandwidth, Hz (range resolution c / 2B). Default 100 kHz.
+    angles_deg : tuple of float
+        (start, stop, step), deg, the steering fan (stop included). Default (-45, 45, 1).
+    min_range : float
+        Start of the range gate, m. Default 2 m.
+    max_range : float
+        End of the range gate, m. Default 35 m.
+    noise_level : float
+        Noise sigma as a fraction of the RMS echo (docs/model.md §3: 0.5), dimensionless.
+    detector : str
+        "peak" (the paper's envelope maximum, the default), "centroid" or "phase" (split
+        aperture).
+    absorption_db_per_m : float or None
+        Absorption, dB/m (None, the default: Francois-Garrison at f0).
+    n_taps : int
+        Lagrange points of the fractional delays. Default 6.
+    baseband_rate : float
+        Complex sample rate of mode "baseband", Hz (default 500 kHz, 5 x the pulse
+        bandwidth: 1.5 mm range samples).
+    range_gating : bool
+        Modes "signal" and "iq": synthesise, beamform and detect only the part of the range
+        gate where echoes can arrive (see ``echo_gate``); the beams and envelopes are zero
+        elsewhere, where without gating they would hold noise only. Default True.
     """
 
     mode: str = "signal"
@@ -121,44 +144,70 @@ class PingConfig:
             )
 
     @property
-    def angles(self):
+    def angles(self) -> np.ndarray:
         """Steering angles, rad, shape (A,)."""
         start, stop, step = self.angles_deg
         count = int(math.floor((stop - start) / step + 1e-9)) + 1
         return np.radians(start + step * np.arange(count))
 
     @property
-    def phase_smoothing(self):
+    def phase_smoothing(self) -> int:
         """Samples in the pulse's -6 dB envelope duration at this mode's beam rate (at least
         1); see smoothing_samples."""
         return self.smoothing_samples(self.rate)
 
-    def smoothing_samples(self, rate):
-        """Samples in the pulse's -6 dB envelope duration at ``rate`` Hz (at least 1): the
-        phase detector's smoothing at the rate it runs at (the envelope's width depends on
-        the bandwidth only, ToneBurst.sigma)."""
+    def smoothing_samples(self, rate: float) -> int:
+        """Samples in the pulse's -6 dB envelope duration at ``rate`` (at least 1).
+
+        The phase detector's smoothing at the rate it runs at (the envelope's width depends on
+        the bandwidth only, ToneBurst.sigma).
+
+        Parameters
+        ----------
+        rate : float
+            Sample rate the smoothing runs at, Hz.
+
+        Returns
+        -------
+        int
+            Samples in the pulse's -6 dB envelope duration at ``rate``, at least 1.
+        """
         duration = 2 * ToneBurst(bandwidth=self.bandwidth).sigma * math.sqrt(2 * math.log(2))
         return max(1, int(round(duration * rate)))
 
     @property
-    def rate(self):
+    def rate(self) -> float:
         """Sample rate of the beams this mode produces, Hz."""
         return MODE_TABLE[self.mode].rate(self)
 
     @property
-    def decimation(self):
-        """D: RF samples per baseband sample of the element signals in mode "iq" (its rate is
-        sample_rate / D; the noise is that of the RF sensor at sample_rate)."""
+    def decimation(self) -> int:
+        """D: RF samples per baseband sample of the element signals in mode "iq".
+
+        Its rate is sample_rate / D; the noise is that of the RF sensor at sample_rate.
+        """
         return max(1, int(round(self.sample_rate / self.baseband_rate)))
 
     @property
-    def rf_per_sample(self):
+    def rf_per_sample(self) -> int:
         """RF samples per beam sample: the decimation in mode "iq", else 1."""
         return MODE_TABLE[self.mode].rf_per_sample(self)
 
-    def window(self, medium):
-        """(start_time s, n_samples) of the range gate at this mode's rate, in ``medium`` (an
-        Acquisition or a LineArray: its sound speed)."""
+    def window(self, medium: Acquisition | LineArray) -> tuple[float, int]:
+        """(start_time s, n_samples) of the range gate at this mode's rate, in ``medium``.
+
+        Parameters
+        ----------
+        medium : Acquisition or LineArray
+            What the ping travels in: its sound speed, m/s, is used.
+
+        Returns
+        -------
+        start_time : float
+            Two-way time of the gate's start, 2 min_range / c, s.
+        n_samples : int
+            Samples of the gate at this mode's rate (``rate``).
+        """
         sound_speed = medium.sound_speed
         start = 2.0 * self.min_range / sound_speed
         n = int(math.ceil(2.0 * (self.max_range - self.min_range) / sound_speed * self.rate))
@@ -171,11 +220,20 @@ class Ping:
 
     Attributes
     ----------
-    vehicle_x, vehicle_z : float, m
-    triplets : Triplets (theta, R*, s*) per steering direction
-    envelopes : ndarray, shape (A, N), beam envelopes (after TVG)
-    start_time : float, s; sample_rate : float, Hz
-    sound_speed : float, m/s, of the medium the ping travelled in (the array's)
+    vehicle_x : float
+        x of the array centre, m.
+    vehicle_z : float
+        z of the array centre, m.
+    triplets : Triplets
+        (theta, R*, s*) per steering direction.
+    envelopes : ndarray, shape (A, N)
+        Beam envelopes (after TVG), in the units of the beams.
+    start_time : float
+        Two-way time of the first envelope sample, s.
+    sample_rate : float
+        Sample rate of the envelopes, Hz.
+    sound_speed : float
+        Speed of sound of the medium the ping travelled in (the array's), m/s.
     """
 
     vehicle_x: float
@@ -186,23 +244,69 @@ class Ping:
     sample_rate: float
     sound_speed: float
 
-    def soundings(self):
-        """Seabed points (x*, z*) of the triplets, m."""
+    def soundings(self) -> tuple[np.ndarray, np.ndarray]:
+        """Seabed points (x*, z*) of the triplets, m.
+
+        Returns
+        -------
+        x : ndarray, shape (A,)
+            x* of each steering direction, m (NaN where the detection is invalid).
+        z : ndarray, shape (A,)
+            z* of each steering direction, m (NaN where the detection is invalid).
+        """
         return self.triplets.project(self.vehicle_x, self.vehicle_z)
 
-    def ranges(self):
-        """Range of each envelope sample, m, shape (N,) (two-way time x c / 2)."""
+    def ranges(self) -> np.ndarray:
+        """Range of each envelope sample, m (two-way time x c / 2).
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            Range of each envelope sample, m.
+        """
         n = self.envelopes.shape[1]
         return 0.5 * self.sound_speed * sample_times(self.start_time, n, self.sample_rate)
 
 
-def half_beams(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
+def half_beams(
+    scatterers: tuple[ArrayLike, ArrayLike, ArrayLike],
+    vehicle_x: float,
+    vehicle_z: float,
+    *,
+    config: PingConfig,
+    array: LineArray | Acquisition | None,
+    rng: np.random.Generator | None,
+) -> tuple[np.ndarray, np.ndarray, float]:
     """Beam signals (A, N) of the left and right half-arrays of one ping, and the gate's start.
 
-    Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The full
-    array's beams are their sum (delay-and-sum is linear). An odd array (amplitude detectors
-    only) splits into Ns // 2 elements on the left and the rest on the right. ``array`` is a
-    LineArray (the pulse and absorption then come from ``config``) or an Acquisition.
+    Real RF beams for modes "signal" and "beam", complex baseband for "iq" and "baseband". The
+    full array's beams are their sum (delay-and-sum is linear). An odd array (amplitude
+    detectors only) splits into Ns // 2 elements on the left and the rest on the right.
+
+    Parameters
+    ----------
+    scatterers : tuple of array_like
+        (x, z, reflectivity) from seabed_scatterers: x and z in m, shape (M,) each.
+    vehicle_x : float
+        x of the array centre, m.
+    vehicle_z : float
+        z of the array centre, m.
+    config : PingConfig
+        How the ping is simulated and processed.
+    array : LineArray or Acquisition or None
+        A LineArray (the pulse and absorption then come from ``config``; None: the paper's)
+        or an Acquisition that agrees with ``config``.
+    rng : numpy.random.Generator or None
+        Draws the noise (needed when ``config.noise_level`` > 0).
+
+    Returns
+    -------
+    left : ndarray, shape (A, N)
+        Beams of the left half-array over the window, real RF or complex baseband.
+    right : ndarray, shape (A, N)
+        Beams of the right half-array over the window, real RF or complex baseband.
+    start_time : float
+        Two-way time of the gate's start, s.
     """
     scatterers, acquisition = ping_scene(
         scatterers, vehicle_x, vehicle_z, config=config, array=array
@@ -267,11 +371,46 @@ def _complex_halves(left, right, offset, config, acquisition):
     return left, right, offset // decimation, rate / decimation
 
 
-def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
-    """The complex left/right half beams the detectors receive (complex baseband: as the mode
-    makes them, or demodulated from real RF beams), over the window at their rate, the gate's
-    start and that rate (Hz): count the phase detector's smoothing at it,
-    ``config.smoothing_samples(rate)``."""
+def analytic_halves(
+    scatterers: tuple[ArrayLike, ArrayLike, ArrayLike],
+    vehicle_x: float,
+    vehicle_z: float,
+    *,
+    config: PingConfig,
+    array: LineArray | Acquisition | None,
+    rng: np.random.Generator | None,
+) -> tuple[tuple[np.ndarray, np.ndarray], float, float]:
+    """The complex left/right half beams the detectors receive, the gate's start and their rate.
+
+    Complex baseband: as the mode makes them, or demodulated from real RF beams, over the
+    window at their rate. Count the phase detector's smoothing at that rate,
+    ``config.smoothing_samples(rate)``.
+
+    Parameters
+    ----------
+    scatterers : tuple of array_like
+        (x, z, reflectivity) from seabed_scatterers: x and z in m, shape (M,) each.
+    vehicle_x : float
+        x of the array centre, m.
+    vehicle_z : float
+        z of the array centre, m.
+    config : PingConfig
+        How the ping is simulated and processed.
+    array : LineArray or Acquisition or None
+        A LineArray (the pulse and absorption then come from ``config``; None: the paper's)
+        or an Acquisition that agrees with ``config``.
+    rng : numpy.random.Generator or None
+        Draws the noise (needed when ``config.noise_level`` > 0).
+
+    Returns
+    -------
+    halves : tuple of ndarray
+        (left, right), complex, shape (A, n) each: the half beams over the window at ``rate``.
+    start_time : float
+        Two-way time of the gate's start, s.
+    rate : float
+        Sample rate of the half beams, Hz.
+    """
     scatterers, acquisition = ping_scene(
         scatterers, vehicle_x, vehicle_z, config=config, array=array
     )
@@ -283,20 +422,36 @@ def analytic_halves(scatterers, vehicle_x, vehicle_z, *, config, array, rng):
     return (_in_window(left, offset, n), _in_window(right, offset, n)), start, rate
 
 
-def ping(scatterers, vehicle_x, vehicle_z, *, config=None, array=None, rng=None):
+def ping(
+    scatterers: tuple[ArrayLike, ArrayLike, ArrayLike],
+    vehicle_x: float,
+    vehicle_z: float,
+    *,
+    config: PingConfig | None = None,
+    array: LineArray | Acquisition | None = None,
+    rng: np.random.Generator | None = None,
+) -> Ping:
     """Simulate and process one ping.
 
     Parameters
     ----------
-    scatterers : (x, z, reflectivity) from seabed_scatterers
-    vehicle_x, vehicle_z : float, m, array centre
-    config : PingConfig
-    array : LineArray (default: the paper's), or an Acquisition that agrees with ``config``
-    rng : numpy.random.Generator (noise)
+    scatterers : tuple of array_like
+        (x, z, reflectivity) from seabed_scatterers: x and z in m, shape (M,) each.
+    vehicle_x : float
+        x of the array centre, m.
+    vehicle_z : float
+        z of the array centre, m.
+    config : PingConfig or None
+        How the ping is simulated and processed (None: ``PingConfig()``).
+    array : LineArray or Acquisition or None
+        A LineArray (default: the paper's), or an Acquisition that agrees with ``config``.
+    rng : numpy.random.Generator or None
+        Draws the noise (needed when ``config.noise_level`` > 0).
 
     Returns
     -------
     Ping
+        What the ping measured.
     """
     config = config or PingConfig()
     if config.noise_level > 0 and rng is None:

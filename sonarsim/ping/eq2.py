@@ -4,7 +4,7 @@ The paper's eq. 2: beams synthesised directly as sum_m q(t - 2 r_m/c) C_m BP(ome
 theta), with no element signals and no beamforming; mode "baseband" evaluates it in complex
 baseband at ``baseband_rate`` (the carrier phase e^{-i omega tau} carried by each scatterer's
 weight), so the pulse spans ~10x fewer samples and no Hilbert transform is needed. The noise
-is calibrated at the element level as mode "signal" adds it (MODEL.md section 3).
+is calibrated at the element level as mode "signal" adds it (docs/model.md section 3).
 """
 
 import math
@@ -66,7 +66,7 @@ def element_echo_rms(scatterers, vehicle_x, vehicle_z, config, acquisition):
 def beam_level_noise_sigma(scatterers, vehicle_x, vehicle_z, config, acquisition, n_summed=None,
                            *, baseband):  # fmt: skip
     """Noise sigma of one half-array beam in modes "beam" and "baseband", calibrated at the
-    element level as mode "signal" is (MODEL.md section 3).
+    element level as mode "signal" is (docs/model.md section 3).
 
     Each element gets white noise of sigma_e = noise_level x (element echo RMS) per RF sample
     at ``sample_rate`` f_s; a beam of ``n_summed`` elements (default Ns // 2) sums that many

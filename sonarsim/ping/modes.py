@@ -22,11 +22,17 @@ path (``fast_peak``): one full-array beamformer and the fused envelope/peak kern
 peak is searched at the full rate.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 from functools import partial
+from typing import TYPE_CHECKING
 
 from sonarsim.ping.elements import element_half_beams, peak_ping
 from sonarsim.ping.eq2 import eq2_half_beams
+
+if TYPE_CHECKING:
+    from sonarsim.ping.chain import PingConfig
 
 
 @dataclass(frozen=True)
@@ -36,15 +42,26 @@ class PingMode:
     Attributes
     ----------
     name : str
-    synthesis, demodulation, beamformer : str, what the pipeline does (for people)
-    complex_beams : bool, the beams are complex baseband (no Hilbert transform needed)
-    baseband_rate : bool, the beams come out at ``baseband_rate`` (else at ``sample_rate``)
-    element_level : bool, element signals are synthesised (range gating applies)
-    half_beams : callable(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng)
-        -> (left, right, offset): half-array beams, shape (A, m) each, from window sample
-        ``offset`` on (the window's other samples are zero: no echo reaches them)
-    fast_peak : callable or None, the whole ping for the peak detector -> (triplets,
-        envelopes, start time s, envelope rate Hz)
+        The mode's name ("signal", "iq", "beam" or "baseband").
+    synthesis : str
+        What the pipeline synthesises (for people).
+    demodulation : str
+        How the pipeline demodulates (for people).
+    beamformer : str
+        How the pipeline beamforms (for people).
+    complex_beams : bool
+        The beams are complex baseband (no Hilbert transform needed).
+    baseband_rate : bool
+        The beams come out at ``baseband_rate`` (else at ``sample_rate``).
+    element_level : bool
+        Element signals are synthesised (range gating applies).
+    half_beams : callable
+        ``half_beams(scatterers, vehicle_x, vehicle_z, *, config, acquisition, rng)`` ->
+        (left, right, offset): half-array beams, shape (A, m) each, from window sample
+        ``offset`` on (the window's other samples are zero: no echo reaches them).
+    fast_peak : callable or None
+        The whole ping for the peak detector -> (triplets, envelopes, start time s, envelope
+        rate Hz); None (the default) where the mode has no such path.
     """
 
     name: str
@@ -57,16 +74,38 @@ class PingMode:
     half_beams: object
     fast_peak: object = None
 
-    def rate(self, config):
-        """Sample rate of this mode's beams, Hz."""
+    def rate(self, config: PingConfig) -> float:
+        """Sample rate of this mode's beams, Hz.
+
+        Parameters
+        ----------
+        config : PingConfig
+            The ping's configuration (its sample_rate, decimation and baseband_rate, Hz).
+
+        Returns
+        -------
+        float
+            Sample rate of this mode's beams, Hz.
+        """
         if not self.baseband_rate:
             return config.sample_rate
         if self.element_level:  # decimated from the RF samples: an integer ratio
             return config.sample_rate / config.decimation
         return config.baseband_rate
 
-    def rf_per_sample(self, config):
-        """RF samples per beam sample (the decimation of mode "iq", else 1)."""
+    def rf_per_sample(self, config: PingConfig) -> int:
+        """RF samples per beam sample (the decimation of mode "iq", else 1).
+
+        Parameters
+        ----------
+        config : PingConfig
+            The ping's configuration (its decimation).
+
+        Returns
+        -------
+        int
+            RF samples per beam sample.
+        """
         return config.decimation if self.element_level and self.baseband_rate else 1
 
 

@@ -1,4 +1,4 @@
-"""Imaging on the plane (MODEL.md §6): one Mills-cross ping over the insonified strip, by the
+"""Imaging on the plane (docs/model.md §6): one Mills-cross ping over the insonified strip, by the
 1-D chain, its soundings placed in (x*, y*, z*) by the vehicle's position and heading.
 
 The receive array lies across track, along a = (-sin psi, cos psi), centred at q on z = z_line.
@@ -12,7 +12,7 @@ eq. 2) on these equivalent scatterers, each weighted by the projector's one-way 
 BP_tx(alpha) / N_tx, sin alpha = o / |p - q|. A sounding (x*, z*) of that plane is placed where
 a multibeam places it, in the transmit plane o = 0: (q + x* a, z*).
 
-Scatterers (MODEL.md §6): at c / (2 B) / SCATTERERS_PER_CELL across track (1.5 mm: five per
+Scatterers (docs/model.md §6): at c / (2 B) / SCATTERERS_PER_CELL across track (1.5 mm: five per
 range cell, the 1-D chain's density) over the swath the range gate can reach, each at a random
 along-track offset inside the transmit beam's first null alpha_1 at the depth H_q under the
 vehicle, |o| <= tan(alpha_1) sqrt(s^2 + H_q^2) (uniform), on the
@@ -20,15 +20,23 @@ surface (bilinear in its grid); complex Gaussian reflectivity with E|C|^2 = the 
 stands for, so echo levels do not depend on the sampling.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import RegularGridInterpolator
 
 from sonarsim.acoustics.array import LineArray
 from sonarsim.errors import SonarsimInputError
 from sonarsim.ping.chain import PingConfig, ping
+
+if TYPE_CHECKING:
+    from dyncov.surface import SurfaceDomain
 
 SCATTERERS_PER_CELL = 5
 """Scatterers per range-resolution cell c / (2 B) across track."""
@@ -40,10 +48,16 @@ class PlanarPing:
 
     Attributes
     ----------
-    position : ndarray, shape (2,), m; heading : float, rad
-    soundings : ndarray, shape (A, 3), m, (x*, y*, z*) per beam (NaN where not detected)
-    strength : ndarray, shape (A,), s*, the beams' envelope maxima (backscatter)
-    angle : ndarray, shape (A,), rad, the steering angles across track
+    position : ndarray, shape (2,)
+        (x, y) of the vehicle when it pinged, m.
+    heading : float
+        The vehicle's heading psi, rad.
+    soundings : ndarray, shape (A, 3)
+        (x*, y*, z*) per beam, m (NaN where not detected).
+    strength : ndarray, shape (A,)
+        s*, the beams' envelope maxima (backscatter), in the units of the beams.
+    angle : ndarray, shape (A,)
+        The steering angles across track, rad.
     """
 
     position: np.ndarray
@@ -53,14 +67,27 @@ class PlanarPing:
     angle: np.ndarray
 
 
-def elevation_on(surface, *, beyond="edge"):
+def elevation_on(
+    surface: SurfaceDomain, *, beyond: str = "edge"
+) -> Callable[[ArrayLike, ArrayLike], np.ndarray]:
     """z_b(x, y) of a SurfaceDomain, bilinear in its grid.
 
-    ``beyond``: what lies outside the grid. "edge": the seabed goes on at its edge values
-    (each point takes the value of the nearest grid point on the edge, as
-    cv2.BORDER_REPLICATE), so beams that reach past the surveyed area see seabed there, as
-    they would at sea; "nothing": NaN (no seabed, no scatterers: a cliff into the void at the
-    edge, whose cut footprints bias the soundings of beams that straddle it)."""
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain
+        The seabed (not a strip: it needs a second axis), m.
+    beyond : str
+        What lies outside the grid. "edge" (the default): the seabed goes on at its edge
+        values (each point takes the value of the nearest grid point on the edge, as
+        cv2.BORDER_REPLICATE), so beams that reach past the surveyed area see seabed there,
+        as they would at sea; "nothing": NaN (no seabed, no scatterers: a cliff into the void
+        at the edge, whose cut footprints bias the soundings of beams that straddle it).
+
+    Returns
+    -------
+    callable
+        ``elevation(x, y)`` -> z, m, the shape of ``x``, for x and y in m.
+    """
     if surface.is_strip:
         raise SonarsimInputError("a strip has no second axis to image across; use a surface")
     if beyond not in ("edge", "nothing"):
@@ -79,23 +106,45 @@ def elevation_on(surface, *, beyond="edge"):
 
 
 def strip_scatterers(
-    elevation, position, heading, line_height, *, config, receive, transmit, rng
-):  # fmt: skip
+    elevation: Callable[[np.ndarray, np.ndarray], np.ndarray] | SurfaceDomain,
+    position: ArrayLike,
+    heading: float,
+    line_height: float,
+    *,
+    config: PingConfig,
+    receive: LineArray,
+    transmit: LineArray,
+    rng: np.random.Generator,
+) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """The insonified strip's scatterers, as the 1-D chain's equivalent ones.
 
     Parameters
     ----------
-    elevation : callable (x, y) -> z, m (NaN off the surface: those scatterers are dropped),
-        or a dyncov.SurfaceDomain
-    position : (2,) m; heading : float, rad; line_height : float, m
-    config : PingConfig (bandwidth: the across-track spacing; max_range: the swath reached)
-    receive, transmit : LineArray (the across-track receiver, the along-track projector)
+    elevation : callable or dyncov.SurfaceDomain
+        ``elevation(x, y)`` -> z, m (NaN off the surface: those scatterers are dropped), or
+        a dyncov.SurfaceDomain.
+    position : array_like, shape (2,)
+        (x, y) of the vehicle, m.
+    heading : float
+        The vehicle's heading psi, rad.
+    line_height : float
+        z of the vehicles' plane, m.
+    config : PingConfig
+        Its bandwidth gives the across-track spacing; its max_range, the swath reached.
+    receive : LineArray
+        The across-track receiver.
+    transmit : LineArray
+        The along-track projector.
     rng : numpy.random.Generator
+        Draws the along-track offsets and the speckle.
 
     Returns
     -------
-    (s, z_equivalent, reflectivity) for ``sonarsim.ping.chain.ping`` with the vehicle at
-    (0, line_height); and the scatterers' (x, y, z), shape (K, 3), m
+    equivalent : tuple of ndarray
+        (s, z_equivalent, reflectivity), shape (K,) each, s and z_equivalent in m, for
+        ``sonarsim.ping.chain.ping`` with the vehicle at (0, line_height).
+    xyz : ndarray, shape (K, 3)
+        The scatterers' (x, y, z), m.
     """
     elevation = elevation if callable(elevation) else elevation_on(elevation)
     qx, qy = (float(v) for v in position)
@@ -129,10 +178,36 @@ def strip_scatterers(
     return equivalent, np.column_stack((x, y, z))
 
 
-def gate_for(surface, line_height, *, mode="signal", margin=1.15, **settings):
-    """A PingConfig whose range gate reaches the deepest point of ``surface`` at the edge of
-    the fan (max_range = margin H_max / cos(max |angle|)): echoes cut by the gate's end would
-    give false soundings there. ``settings``: other PingConfig fields."""
+def gate_for(
+    surface: SurfaceDomain,
+    line_height: float,
+    *,
+    mode: str = "signal",
+    margin: float = 1.15,
+    **settings: Any,
+) -> PingConfig:
+    """A PingConfig whose range gate reaches the deepest point of ``surface`` at the fan's edge.
+
+    max_range = margin H_max / cos(max ``abs(angle)``): echoes cut by the gate's end would
+    give false soundings there. ``**settings``: other PingConfig fields.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain
+        The seabed, m; it must lie below the vehicles' plane.
+    line_height : float
+        z of the vehicles' plane, m.
+    mode : str
+        The ping mode (PingConfig.mode). Default "signal".
+    margin : float
+        Factor on the slant range to the deepest point at the fan's edge, dimensionless.
+        Default 1.15.
+
+    Returns
+    -------
+    PingConfig
+        The configuration, with that max_range in m.
+    """
     fan = PingConfig(mode=mode, **settings)
     deepest = line_height - float(np.min(surface.z))
     if not deepest > 0:
@@ -144,25 +219,47 @@ def gate_for(surface, line_height, *, mode="signal", margin=1.15, **settings):
 
 
 def planar_ping(
-    surface, position, heading, line_height, *, config=None, receive=None, transmit=None,
-    rng, allow_miss=False,
-):  # fmt: skip
+    surface: SurfaceDomain | Callable[[np.ndarray, np.ndarray], np.ndarray],
+    position: ArrayLike,
+    heading: float,
+    line_height: float,
+    *,
+    config: PingConfig | None = None,
+    receive: LineArray | None = None,
+    transmit: LineArray | None = None,
+    rng: np.random.Generator,
+    allow_miss: bool = False,
+) -> PlanarPing:
     """Simulate and process one ping of a Mills-cross vehicle over a SurfaceDomain.
 
     Parameters
     ----------
-    surface : dyncov.SurfaceDomain (or a callable (x, y) -> z, m)
-    position : (2,) m; heading : float, rad; line_height : float, m (above the seabed)
-    config : PingConfig (default: mode "signal", the paper's peak detector, the range gate
-        reaching the deepest point at the fan's edge: ``gate_for``)
-    receive, transmit : LineArray (default: the paper's 40 elements at lambda/2 each)
-    rng : numpy.random.Generator (speckle and noise)
-    allow_miss : bool, True: a ping whose strip misses the surface (a vehicle beyond its
-        edge, heading along it) has no soundings; False: it raises
+    surface : dyncov.SurfaceDomain or callable
+        The seabed, or a callable ``(x, y)`` -> z, m.
+    position : array_like, shape (2,)
+        (x, y) of the vehicle, m.
+    heading : float
+        The vehicle's heading psi, rad.
+    line_height : float
+        z of the vehicles' plane, m (above the seabed).
+    config : PingConfig or None
+        Default: mode "signal", the paper's peak detector, the range gate reaching the
+        deepest point at the fan's edge (``gate_for``); needed when ``surface`` is a
+        callable.
+    receive : LineArray or None
+        The across-track receiver (default: the paper's 40 elements at lambda/2).
+    transmit : LineArray or None
+        The along-track projector (default: the paper's 40 elements at lambda/2).
+    rng : numpy.random.Generator
+        Draws the speckle and the noise.
+    allow_miss : bool
+        True: a ping whose strip misses the surface (a vehicle beyond its edge, heading
+        along it) has no soundings; False (the default): it raises.
 
     Returns
     -------
     PlanarPing
+        The ping's soundings, backscatter and steering angles.
     """
     receive = LineArray() if receive is None else receive
     transmit = LineArray() if transmit is None else transmit
@@ -197,12 +294,52 @@ def planar_ping(
     )  # fmt: skip
 
 
-def survey_pings(surface, tracks, headings, line_height, *, every, config=None, receive=None,
-                 transmit=None, rng, beyond="edge", progress=None):  # fmt: skip
-    """Ping each vehicle every ``every`` steps of recorded tracks (K, N, 2) with headings
-    (K, N); ``config``, ``receive``, ``transmit`` as planar_ping's, ``beyond`` as
-    elevation_on's. Returns the list of PlanarPing, step by step, vehicle by vehicle (no
-    soundings where a strip misses the seabed)."""
+def survey_pings(
+    surface: SurfaceDomain,
+    tracks: ArrayLike,
+    headings: ArrayLike,
+    line_height: float,
+    *,
+    every: int,
+    config: PingConfig | None = None,
+    receive: LineArray | None = None,
+    transmit: LineArray | None = None,
+    rng: np.random.Generator,
+    beyond: str = "edge",
+    progress: Callable[[int, int], object] | None = None,
+) -> list[PlanarPing]:
+    """Ping each vehicle every ``every`` steps of recorded tracks.
+
+    Parameters
+    ----------
+    surface : dyncov.SurfaceDomain
+        The seabed, m.
+    tracks : array_like, shape (K, N, 2)
+        Recorded (x, y) of the N vehicles at the K steps, m.
+    headings : array_like, shape (K, N)
+        Their headings psi, rad.
+    line_height : float
+        z of the vehicles' plane, m (above the seabed).
+    every : int
+        Steps between pings, at least 1.
+    config : PingConfig or None
+        As planar_ping's (default: ``gate_for(surface, line_height)``).
+    receive : LineArray or None
+        As planar_ping's.
+    transmit : LineArray or None
+        As planar_ping's.
+    rng : numpy.random.Generator
+        Draws the speckle and the noise.
+    beyond : str
+        As elevation_on's: "edge" (the default) or "nothing".
+    progress : callable or None
+        ``progress(done, total)``, called after each step pinged (in steps pinged).
+
+    Returns
+    -------
+    list of PlanarPing
+        Step by step, vehicle by vehicle (no soundings where a strip misses the seabed).
+    """
     tracks = np.asarray(tracks, dtype=np.float64)
     headings = np.asarray(headings, dtype=np.float64)
     if tracks.ndim != 3 or tracks.shape[2] != 2 or headings.shape != tracks.shape[:2]:

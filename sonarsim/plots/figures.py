@@ -2,7 +2,11 @@
 the summary on the line (with Fig. 8 and the mosaic when it imaged in the loop), the survey
 and its products on the plane."""
 
+from __future__ import annotations
+
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sonarsim.ping.strip import elevation_on
 from sonarsim.plots.imaging import plot_mosaic, plot_profile
@@ -15,6 +19,9 @@ from sonarsim.plots.line import (
     plot_summary,
 )
 from sonarsim.plots.plane import plot_planar_mission, plot_planar_products
+
+if TYPE_CHECKING:
+    from sonarsim.missions.result import MissionResult
 
 
 def _line_figures(folder, result):
@@ -60,12 +67,12 @@ FIGURES = {"line": _line_figures, "plane": _planar_figures}
 """The mission kind -> the function that writes its figures into a folder."""
 
 
-def write_figures(folder, result) -> list[Path]:
+def write_figures(folder: str | os.PathLike, result: MissionResult) -> list[Path]:
     """Write every figure of ``result`` as PNG files into ``folder``.
 
     Parameters
     ----------
-    folder : str or Path
+    folder : str or os.PathLike
         An existing folder.
     result : MissionResult
         A line or a planar mission's result (sonarsim.run_mission, or read back with

@@ -1,5 +1,11 @@
 """The imaging figures: Fig. 8 (actual vs estimated profile) and the mosaic of range images."""
 
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 from matplotlib import colormaps
 from matplotlib.patches import Patch
@@ -7,9 +13,28 @@ from matplotlib.patches import Patch
 from sonarsim.acoustics.detection import DETECTOR_TABLE
 from sonarsim.plots.style import figure_and_axes, save
 
+if TYPE_CHECKING:
+    from sonarsim.missions.result import LineMissionResult
 
-def plot_profile(path, result):
-    """Fig. 8: the actual seabed against the profile estimated from the soundings."""
+
+def plot_profile(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Fig. 8: the actual seabed against the profile estimated from the soundings.
+
+    The soundings, the median per cell with its spread, the profile line and its kinks (an
+    inset shows the first kink up close); x and z in m.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result with imaging in the loop (``result.imaging`` not None).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     imaging = result.imaging
     figure, ax = figure_and_axes(width=8.6, height=4.4)
     valid = np.isfinite(imaging.sounding_x)
@@ -132,9 +157,26 @@ MASK_BELOW = 0.5
 seabed's sidelobes and noise, blended into a pattern that looks like structure)."""
 
 
-def plot_mosaic(path, result, *, dynamic_range_db=40.0):
+def plot_mosaic(
+    path: str | os.PathLike, result: LineMissionResult, *, dynamic_range_db: float = 40.0
+) -> Path:
     """The blended range images of all pings, in dB, cropped to the insonified area around the
-    seabed and masked below the detected seabed, with the actual seabed drawn over."""
+    seabed and masked below the detected seabed, with the actual seabed drawn over.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result with imaging in the loop (``result.imaging`` not None).
+    dynamic_range_db : float
+        The colour scale's span, dB below the 99.5th percentile of the echo level.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     imaging = result.imaging
     image = np.asarray(imaging.mosaic, dtype=np.float64)
     finite = np.isfinite(image) & (image > 0)

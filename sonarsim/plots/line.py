@@ -1,6 +1,12 @@
 """The paper's figures (matplotlib, Agg canvas: no display and no global backend change)."""
 
+from __future__ import annotations
+
 import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib import colormaps
@@ -17,6 +23,11 @@ from sonarsim.plots.style import (
     vehicle_colours,
     vehicle_traces,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from sonarsim.missions.result import LineMissionResult, MissionResult
 
 OVERLAP_BELOW = 1e-3
 """m: vehicles closer than this after the start-up overlap on a figure's scale."""
@@ -50,7 +61,17 @@ def _collapse_widths(result):
     return np.linspace(3.5, 0.8, n_vehicles)
 
 
-def draw_beam_pattern(ax, array):
+def draw_beam_pattern(ax: Axes, array: LineArray) -> None:
+    """Fig. 3's panel: 20 log10 (``abs(BP)`` / Ns) (dB) against the arrival angle β (deg),
+    steering 0, with the first nulls, the -3 dB level and the highest sidelobe.
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    array : LineArray
+        The array whose beam pattern is drawn.
+    """
     beta = np.radians(np.linspace(-90.0, 90.0, 7201))
     value = array.pattern(beta)[0]
     level = 20.0 * np.log10(np.maximum(np.abs(value) / array.n_elements, 1e-6))
@@ -73,12 +94,35 @@ def draw_beam_pattern(ax, array):
     ax.legend(loc="upper right", fontsize=8)
 
 
-def plot_beam_pattern(path, array=None):
-    """Fig. 3: 20 log10 |BP| / Ns against the arrival angle, steering 0."""
+def plot_beam_pattern(path: str | os.PathLike, array: LineArray | None = None) -> Path:
+    """Fig. 3: 20 log10 ``abs(BP)`` / Ns against the arrival angle, steering 0.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    array : LineArray or None
+        The array (None: the paper's, ``LineArray()``).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return single_panel(path, draw_beam_pattern, array or LineArray())
 
 
-def draw_deployment(ax, result):
+def draw_deployment(ax: Axes, result: LineMissionResult) -> None:
+    """Fig. 4's panel: the seabed (domain D), the vehicles' line and the initial positions,
+    each vehicle's beam wedge drawn 5x the -3 dB half-width; x and z in m.
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+    """
     scenario = result.scenario
     x, z = result.domain_x, result.domain_z
     line = scenario.fleet.line_height
@@ -113,19 +157,51 @@ def draw_deployment(ax, result):
     ax.legend(loc="best", fontsize=7)
 
 
-def plot_deployment(path, result):
-    """Fig. 4: seabed, vehicles' line and the initial positions."""
+def plot_deployment(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Fig. 4: seabed, vehicles' line and the initial positions.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return single_panel(path, draw_deployment, result)
 
 
-def draw_controls(ax, result):
+def draw_controls(ax: Axes, result: LineMissionResult) -> None:
+    """Fig. 5's upper panel: the control effort u_i(t) of every vehicle, m/s, against time, s.
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+    """
     vehicle_traces(ax, result.time, result.controls, widths=_collapse_widths(result), label="u")
     ax.set(xlabel="time (s)", ylabel="control u_i (m/s)")
     ax.set_title("Control effort", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), fontsize=7)
 
 
-def draw_positions(ax, result):
+def draw_positions(ax: Axes, result: LineMissionResult) -> None:
+    """Fig. 5's lower panel: the positions q_i(t), m, against time, s, thick where a vehicle
+    is in the perturbation law (8), with a note when vehicles lie on one another.
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+    """
     vehicle_traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
     title = "Positions"
     perturbing = np.any(result.modes == Mode.PERTURBATION)
@@ -141,15 +217,38 @@ def draw_positions(ax, result):
     _overlap_note(ax, result)
 
 
-def plot_controls(path, result):
-    """Fig. 5: control effort u_i(t), with the positions and modes beneath."""
+def plot_controls(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Fig. 5: control effort u_i(t), with the positions and modes beneath.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     figure, (top, bottom) = figure_and_axes(height=5.5, nrows=2, sharex=True)
     draw_controls(top, result)
     draw_positions(bottom, result)
     return save(figure, path)
 
 
-def draw_error(ax, result):
+def draw_error(ax: Axes, result: LineMissionResult) -> None:
+    """Fig. 6's panel: the normalised error e(t) against time (s), with the time to cover,
+    the dwell-time limit (LP) and, when known, the energy bound (s).
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+    """
     ax.plot(result.time, result.error, color="k", lw=1.0, label="e(t)")
     if result.time_to_cover is not None:
         ax.axvline(
@@ -179,13 +278,39 @@ def draw_error(ax, result):
     ax.legend(loc="upper right", fontsize=7)
 
 
-def plot_error(path, result):
-    """Fig. 6: the normalised error e(t)."""
+def plot_error(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Fig. 6: the normalised error e(t).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return single_panel(path, draw_error, result)
 
 
-def snapshot_indices(snapshot_time, count=5):
-    """Indices of ``count`` snapshots spread evenly over the run (first and last included)."""
+def snapshot_indices(snapshot_time: np.ndarray, count: int = 5) -> np.ndarray:
+    """Indices of ``count`` snapshots spread evenly over the run (first and last included).
+
+    Parameters
+    ----------
+    snapshot_time : ndarray, shape (K,)
+        The snapshots' times, s, increasing.
+    count : int
+        How many to pick (fewer when snapshots coincide).
+
+    Returns
+    -------
+    ndarray of int
+        Distinct indices into ``snapshot_time``, increasing.
+    """
     wanted = np.linspace(snapshot_time[0], snapshot_time[-1], count)
     return np.unique(np.searchsorted(snapshot_time, wanted).clip(0, len(snapshot_time) - 1))
 
@@ -194,9 +319,17 @@ COVERAGE_FLOOR = 1e-3
 """P / C* below this is drawn at it on Fig. 7's log axis (P = 0 before the first pass)."""
 
 
-def draw_coverage(ax, result):
+def draw_coverage(ax: Axes, result: LineMissionResult) -> None:
     """P / C* on a log axis (so that P >= C* everywhere is visible at a glance), the snapshots
-    in a sequential map from early (light) to late (dark), the final least P / C* marked."""
+    in a sequential map from early (light) to late (dark), the final least P / C* marked.
+
+    Parameters
+    ----------
+    ax : Axes
+        Where to draw.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+    """
     picks = snapshot_indices(result.snapshot_time)
     colours = colormaps["viridis_r"](np.linspace(0.15, 1.0, len(picks)))
     for colour, k in zip(colours, picks, strict=True):
@@ -229,13 +362,39 @@ def draw_coverage(ax, result):
     ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.06), fontsize=7)
 
 
-def plot_coverage(path, result):
-    """Fig. 7: P(x, t) at several times, against C*."""
+def plot_coverage(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Fig. 7: P(x, t) at several times, against C*.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     return single_panel(path, draw_coverage, result)
 
 
-def plot_summary(path, result):
-    """Deployment, error, controls and coverage of one run on one page."""
+def plot_summary(path: str | os.PathLike, result: LineMissionResult) -> Path:
+    """Deployment, error, controls and coverage of one run on one page.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The PNG to write.
+    result : LineMissionResult
+        A line mission's result (sonarsim.run_mission, or read back with sonarsim.open_run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
     figure, axes = figure_and_axes(width=11.0, height=7.5, nrows=2, ncols=2)
     draw_deployment(axes[0, 0], result)
     draw_error(axes[0, 1], result)
@@ -244,12 +403,21 @@ def plot_summary(path, result):
     return save(figure, path)
 
 
-def plot_error_comparison(path, results):
+def plot_error_comparison(path: str | os.PathLike, results: Mapping[str, MissionResult]) -> Path:
     """e(t) of several strategies on one scenario against their common dwell-time limit.
 
     Parameters
     ----------
-    results : dict, label -> MissionResult (same scenario and fleet size)
+    path : str or os.PathLike
+        The PNG to write.
+    results : mapping of str to MissionResult
+        Label -> MissionResult (same scenario and fleet size); the dwell-time limit drawn is
+        the last one's ``time_lower_bound``, s.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     figure, ax = figure_and_axes()
     limit = None

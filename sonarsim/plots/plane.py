@@ -2,11 +2,24 @@
 the true surface (P / C*), the error e(t), the least distance between two vehicles and the
 credited coverage over time."""
 
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import matplotlib
 import numpy as np
 
 from sonarsim.errors import SonarsimInputError
 from sonarsim.plots.style import figure_and_axes, mosaic_figure, save, vehicle_colours
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from dyncov import CoverageHistory, SurfaceDomain
+    from sonarsim.products.swath import GriddedDepth, MosaicImages, SwathMosaic
 
 TRACK_VERTICES = 4000
 """At most this many vertices per drawn track."""
@@ -14,22 +27,43 @@ SNAPSHOT_PANELS = 4
 """Panels of the credited coverage over time."""
 
 
-def plot_planar_mission(path, surface, history, coverage, c_star, *, collision_distance=None,
-                        time_lower_bound=None):  # fmt: skip
+def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
+                        history: CoverageHistory, coverage: ArrayLike, c_star: float, *,
+                        collision_distance: float | None = None,
+                        time_lower_bound: float | None = None) -> Path:  # fmt: skip
     """Write the figure of a planar mission to ``path`` (PNG) and return the path: the seabed
     and tracks, P / C* on the true surface, e(t), the least separation, and a row of the
     controller's credited P / C* at four times (its snapshots).
 
     Parameters
     ----------
-    surface : dyncov.SurfaceDomain, the true surface
-    history : dyncov.CoverageHistory of a planar run (positions (T, N, 2), separation (T,))
-    coverage : ndarray, shape (M,), the coverage on the true surface (e.g. recomputed from the
-        tracks with MillsCrossSensor.track_coverage), units of P; NaN at points not checked
-        (planar_check's sample: the credited map is drawn then)
-    c_star : float, > 0, the required coverage C*
-    collision_distance : float or None, m, d_min drawn on the separation panel
-    time_lower_bound : float or None, s, a lower bound on the time to cover, drawn on e(t)
+    path : str or os.PathLike
+        The PNG to write.
+    surface : dyncov.SurfaceDomain
+        The true surface.
+    history : dyncov.CoverageHistory
+        Of a planar run (positions (T, N, 2) m, separation (T,) m).
+    coverage : array_like, shape (M,)
+        The coverage on the true surface (e.g. recomputed from the tracks with
+        MillsCrossSensor.track_coverage), units of P; NaN at points not checked
+        (planar_check's sample: the credited map is drawn then).
+    c_star : float
+        > 0, the required coverage C*, units of P.
+    collision_distance : float or None
+        m, d_min drawn on the separation panel.
+    time_lower_bound : float or None
+        s, a lower bound on the time to cover, drawn on e(t).
+
+    Returns
+    -------
+    Path
+        ``path``.
+
+    Raises
+    ------
+    SonarsimInputError
+        ``history`` is not a planar run's, or ``coverage`` does not have one value per
+        surface point.
     """
     if history.separation is None or np.ndim(history.positions) != 3:
         raise SonarsimInputError("plot_planar_mission needs a planar run (positions (T, N, 2))")
@@ -133,16 +167,35 @@ def _snapshots(axes, surface, history, c_star, top):
         ax.set_axis_off()
 
 
-def plot_planar_products(path, surface, gridded, mosaic, elevation):
+def plot_planar_products(
+    path: str | os.PathLike,
+    surface: SurfaceDomain,
+    gridded: GriddedDepth,
+    mosaic: MosaicImages | SwathMosaic,
+    elevation: Callable[[np.ndarray, np.ndarray], np.ndarray],
+) -> Path:
     """Write the survey's products to ``path`` (PNG): the elevation (bathymetry) and
     backscatter mosaics and the gridded estimate's error against the true surface (m), each
     in plan view.
 
     Parameters
     ----------
-    surface : dyncov.SurfaceDomain, the true surface (its rectangle frames the panels)
-    gridded : swath_products.GriddedDepth; mosaic : swath_products.SwathMosaic
-    elevation : callable (x, y) -> z, m, the true surface
+    path : str or os.PathLike
+        The PNG to write.
+    surface : dyncov.SurfaceDomain
+        The true surface (its rectangle frames the panels).
+    gridded : GriddedDepth
+        The gridded soundings (swath_products.GriddedDepth), m.
+    mosaic : MosaicImages or SwathMosaic
+        The elevation (m) and backscatter (dB) mosaics (swath_products.SwathMosaic, or the
+        finished MosaicImages a PlanarMissionResult holds).
+    elevation : callable
+        ``elevation(x, y) -> z``, m, the true surface.
+
+    Returns
+    -------
+    Path
+        ``path``.
     """
     figure, axes = figure_and_axes(width=15.0, height=4.8, nrows=1, ncols=3)
     depth, backscatter, error = axes

@@ -1,10 +1,12 @@
 """The seabed profile from soundings: gridding (x*, z*) into cells along x, and the profile
 line through them that keeps a kink sharp."""
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
 
@@ -35,19 +37,25 @@ smooth seabed across a short gap differ by less."""
 class Profile:
     """A gridded seabed profile.
 
-    Attributes
-    ----------
-    edges : ndarray, shape (K + 1,), m, cell edges along x
-    x, z : ndarray, shape (K,), m: median x* and median z* of the soundings in each cell
-        (NaN where a cell has none). Medians of both keep (x, z) on a straight seabed inside
-        the cell, so a steep slope does not bias z by the slope times the cell offset.
-    count : ndarray, shape (K,), int, soundings per cell
-    spread : ndarray, shape (K,), m, median absolute deviation of z* about the cell's line
-        through the medians (its slope from the medians of the two halves of the cell, so
-        that outliers do not tilt it; NaN where empty)
-
     The profile line (``nodes``) runs through the filled cells' medians, except across a kink:
     see ``nodes``.
+
+    Attributes
+    ----------
+    edges : ndarray, shape (K + 1,)
+        Cell edges along x, m.
+    x : ndarray, shape (K,)
+        Median x* of the soundings in each cell, m (NaN where a cell has none).
+    z : ndarray, shape (K,)
+        Median z* of the soundings in each cell, m (NaN where a cell has none). Medians of
+        both x and z keep (x, z) on a straight seabed inside the cell, so a steep slope does
+        not bias z by the slope times the cell offset.
+    count : ndarray of int, shape (K,)
+        Soundings per cell.
+    spread : ndarray, shape (K,)
+        Median absolute deviation of z* about the cell's line through the medians, m (its
+        slope from the medians of the two halves of the cell, so that outliers do not tilt
+        it; NaN where empty).
     """
 
     edges: np.ndarray
@@ -57,10 +65,13 @@ class Profile:
     spread: np.ndarray
 
     @cached_property
-    def trusted(self):
-        """bool, shape (K,): filled cells with enough soundings (TRUSTED_COUNT_FRACTION of the
-        median filled cell's count, at least MIN_TRUSTED_COUNT) and a spread of at most
-        TRUSTED_SPREAD_FACTOR times the median filled cell's (or TRUSTED_SPREAD_FLOOR)."""
+    def trusted(self) -> np.ndarray:
+        """bool, shape (K,): filled cells with enough soundings and a small enough spread.
+
+        Enough: TRUSTED_COUNT_FRACTION of the median filled cell's count, at least
+        MIN_TRUSTED_COUNT; small enough: at most TRUSTED_SPREAD_FACTOR times the median filled
+        cell's spread (or TRUSTED_SPREAD_FLOOR, m).
+        """
         filled = self.count > 0
         if not np.any(filled):
             return filled
@@ -69,7 +80,7 @@ class Profile:
         return filled & (self.count >= least) & (self.spread <= widest)
 
     @property
-    def nodes(self):
+    def nodes(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of the profile line's vertices, m, increasing x.
 
         The filled cells' medians, except across a kink. Where untrusted or empty cells lie
@@ -89,7 +100,7 @@ class Profile:
         return xs, zs
 
     @property
-    def kinks(self):
+    def kinks(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of the vertices ``nodes`` put at kinks, m (empty where there are none)."""
         xs, zs, at_kink = self._line
         return xs[at_kink], zs[at_kink]
@@ -150,10 +161,22 @@ class Profile:
     def _cell_width(self):
         return float(np.min(np.diff(self.edges)))
 
-    def rmse(self, true_elevation):
-        """Vertical RMSE of the profile line against the true seabed z_b(x), m, at the centre
-        of every cell from the first to the last vertex (cells with no sounding included: a
-        gap bridged by the line is scored like any other cell)."""
+    def rmse(self, true_elevation: Callable[[np.ndarray], np.ndarray]) -> float:
+        """Vertical RMSE of the profile line against the true seabed z_b(x), m.
+
+        Scored at the centre of every cell from the first to the last vertex (cells with no
+        sounding included: a gap bridged by the line is scored like any other cell).
+
+        Parameters
+        ----------
+        true_elevation : callable
+            The true seabed z_b(x): x (m) -> z (m).
+
+        Returns
+        -------
+        float
+            The RMSE, m (NaN when the profile has no vertex).
+        """
         xs, _ = self.nodes
         if xs.shape[0] == 0:
             return float("nan")
@@ -164,23 +187,49 @@ class Profile:
         error = self.elevation_at(scored, np.nan) - true_elevation(scored)
         return float(np.sqrt(np.mean(error**2)))
 
-    def cell_medians_rmse(self, true_elevation):
-        """Vertical RMSE of the filled cells' medians against z_b at their median x, m (the
-        plain gridding, without the profile line's kinks)."""
+    def cell_medians_rmse(self, true_elevation: Callable[[np.ndarray], np.ndarray]) -> float:
+        """Vertical RMSE of the filled cells' medians against z_b at their median x, m.
+
+        The plain gridding, without the profile line's kinks.
+
+        Parameters
+        ----------
+        true_elevation : callable
+            The true seabed z_b(x): x (m) -> z (m).
+
+        Returns
+        -------
+        float
+            The RMSE, m.
+        """
         filled = self.count > 0
         error = self.z[filled] - true_elevation(self.x[filled])
         return float(np.sqrt(np.mean(error**2)))
 
-    def elevation_at(self, x, fallback):
-        """z at ``x``: linear interpolation between the profile line's vertices (``nodes``);
-        beyond the first or last vertex, as long as ``x`` still lies in a filled cell, the
+    def elevation_at(self, x: ArrayLike, fallback: float) -> np.ndarray:
+        """z at ``x``: linear interpolation between the profile line's vertices (``nodes``).
+
+        Beyond the first or last vertex, as long as ``x`` still lies in a filled cell, the
         line through the two end vertices (the end vertex itself when there is one, or when
         the two are less than half a cell apart); ``fallback`` in empty cells outside the
         filled span and outside the cells.
 
         (Not the fallback between an end cell's median and its outer edge: the fallback there
         put the prior's depth under the last 5-15 cm of a sounded line end, and coverage
-        credited on it was short on the true seabed.)"""
+        credited on it was short on the true seabed.)
+
+        Parameters
+        ----------
+        x : array_like
+            Where to evaluate, m.
+        fallback : float
+            z where the profile says nothing, m.
+
+        Returns
+        -------
+        ndarray
+            z at ``x``, m, the shape of ``x``.
+        """
         x = np.asarray(x, dtype=np.float64)
         filled = self.count > 0
         if not np.any(filled):
@@ -204,14 +253,28 @@ class Profile:
         return np.where(beyond & ~cell_filled, fallback, z)
 
 
-def depth_uncertainty(profile, x, *, floor=DEPTH_MARGIN):
-    """A plausible bound on |estimated - true| seabed elevation at ``x``, m (shape of ``x``).
+def depth_uncertainty(profile: Profile, x: ArrayLike, *, floor: float = DEPTH_MARGIN) -> np.ndarray:
+    """A plausible bound on ``abs(estimated - true)`` seabed elevation at ``x``, m.
 
     Per filled cell: the largest of ``floor``, the cell's spread and the distance of its median
     from the profile line (non-zero where a kink's vertex replaced biased medians). An empty
     cell takes the larger of its nearest filled neighbours' bounds plus half a cell (the line
     is interpolated across it); a point outside the cells, the bound of the nearest end cell.
     With no sounding at all, ``floor``.
+
+    Parameters
+    ----------
+    profile : Profile
+        The gridded profile the estimate comes from.
+    x : array_like
+        Where to bound the estimate, m.
+    floor : float
+        The least bound, m (default DEPTH_MARGIN, 0.02 m).
+
+    Returns
+    -------
+    ndarray
+        The bound at ``x``, m, the shape of ``x``.
     """
     x = np.asarray(x, dtype=np.float64)
     filled = profile.count > 0
@@ -231,17 +294,22 @@ def depth_uncertainty(profile, x, *, floor=DEPTH_MARGIN):
     return bound[cell]
 
 
-def grid_profile(x, z, *, edges):
+def grid_profile(x: ArrayLike, z: ArrayLike, *, edges: ArrayLike) -> Profile:
     """Median-per-cell profile of soundings (x, z) on cells with the given edges.
 
     Parameters
     ----------
-    x, z : ndarray, shape (S,), m
-    edges : ndarray, shape (K + 1,), m, increasing
+    x : array_like, shape (S,)
+        x* of the soundings, m (non-finite soundings are skipped).
+    z : array_like, shape (S,)
+        z* of the soundings, m (non-finite soundings are skipped).
+    edges : array_like, shape (K + 1,)
+        Cell edges, m, strictly increasing.
 
     Returns
     -------
     Profile
+        The gridded profile.
     """
     x = np.asarray(x, dtype=np.float64).ravel()
     z = np.asarray(z, dtype=np.float64).ravel()

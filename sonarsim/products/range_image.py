@@ -7,11 +7,15 @@ the origin); ``Mosaic`` places such images in world coordinates by the vehicle's
 holds sum(w I) / sum(w), w = 1 inside a ping's fan and 0 outside (bilinear at the edges).
 """
 
+from __future__ import annotations
+
 import math
+import os
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
 
@@ -23,6 +27,19 @@ class ImageGrid:
     """Pixel centres of a Cartesian image: x[j] = x0 + j res, z[i] = z0 + i res (z up).
 
     Row 0 is the lowest z; ``to_png`` flips so that up is up.
+
+    Attributes
+    ----------
+    x0 : float
+        x of the first column's pixel centres, m.
+    z0 : float
+        z of the first (lowest) row's pixel centres, m.
+    resolution : float
+        Pixel size res, m.
+    width : int
+        Columns.
+    height : int
+        Rows.
     """
 
     x0: float
@@ -32,8 +49,25 @@ class ImageGrid:
     height: int
 
     @classmethod
-    def covering(cls, x_range, z_range, resolution):
-        """The grid of pixels of size ``resolution`` (m) covering the two ranges (m)."""
+    def covering(
+        cls, x_range: tuple[float, float], z_range: tuple[float, float], resolution: float
+    ) -> ImageGrid:
+        """The grid of pixels of size ``resolution`` (m) covering the two ranges (m).
+
+        Parameters
+        ----------
+        x_range : tuple of float
+            (low, high) x to cover, m.
+        z_range : tuple of float
+            (low, high) z to cover, m.
+        resolution : float
+            Pixel size, m, > 0.
+
+        Returns
+        -------
+        ImageGrid
+            The grid, its first pixel centre at (x_range[0], z_range[0]).
+        """
         if not (math.isfinite(resolution) and resolution > 0):
             raise SonarsimInputError(f"resolution = {resolution!r}: must be > 0 m")
         width = int(math.ceil((x_range[1] - x_range[0]) / resolution)) + 1
@@ -45,11 +79,13 @@ class ImageGrid:
         return cls(float(x_range[0]), float(z_range[0]), float(resolution), width, height)
 
     @property
-    def x(self):
+    def x(self) -> np.ndarray:
+        """x of the pixel centres of each column, m, shape (width,)."""
         return self.x0 + self.resolution * np.arange(self.width)
 
     @property
-    def z(self):
+    def z(self) -> np.ndarray:
+        """z of the pixel centres of each row, m, shape (height,)."""
         return self.z0 + self.resolution * np.arange(self.height)
 
 
@@ -61,20 +97,28 @@ def _pool_ranges(envelopes, factor):
     return envelopes[:, :usable].reshape(envelopes.shape[0], -1, factor).mean(axis=2)
 
 
-def scan_convert(envelopes, *, angles, ranges, grid):
+def scan_convert(
+    envelopes: ArrayLike, *, angles: ArrayLike, ranges: ArrayLike, grid: ImageGrid
+) -> tuple[np.ndarray, np.ndarray]:
     """Resample envelopes from (angle, range) to the Cartesian ``grid`` of the vehicle frame.
 
     Parameters
     ----------
-    envelopes : ndarray, shape (A, N): beam envelopes
-    angles : ndarray, shape (A,), rad, increasing, evenly spaced
-    ranges : ndarray, shape (N,), m, increasing, evenly spaced
-    grid : ImageGrid, vehicle frame (the array centre at x = 0, z = 0)
+    envelopes : array_like, shape (A, N)
+        Beam envelopes, in the units of the beams.
+    angles : array_like, shape (A,)
+        Steering angles, rad, increasing, evenly spaced.
+    ranges : array_like, shape (N,)
+        Range of each envelope sample, m, increasing, evenly spaced.
+    grid : ImageGrid
+        Vehicle frame (the array centre at x = 0, z = 0), m.
 
     Returns
     -------
-    image, weight : ndarray, shape (grid.height, grid.width), float32; weight is 1 inside the
-        fan of beams and 0 outside.
+    image : ndarray of float32, shape (grid.height, grid.width)
+        The envelopes on the grid's pixels.
+    weight : ndarray of float32, shape (grid.height, grid.width)
+        1 inside the fan of beams and 0 outside.
     """
     envelopes = np.asarray(envelopes)
     angles = np.asarray(angles, dtype=np.float64)
@@ -110,18 +154,40 @@ class Mosaic:
 
     Parameters
     ----------
-    grid : ImageGrid, world coordinates (m)
+    grid : ImageGrid
+        The mosaic's pixels, world coordinates (m).
     """
 
-    def __init__(self, grid):
+    def __init__(self, grid: ImageGrid):
         self.grid = grid
         self.weighted_sum = np.zeros((grid.height, grid.width), dtype=np.float32)
         self.weight_sum = np.zeros_like(self.weighted_sum)
         self.count = 0
 
-    def add(self, image, weight, *, local_grid, vehicle_x, vehicle_z):
-        """Place a vehicle-frame image (``scan_convert``'s output on ``local_grid``) whose
-        frame origin is the vehicle at (vehicle_x, vehicle_z), m."""
+    def add(
+        self,
+        image: np.ndarray,
+        weight: np.ndarray,
+        *,
+        local_grid: ImageGrid,
+        vehicle_x: float,
+        vehicle_z: float,
+    ) -> None:
+        """Place a vehicle-frame image whose frame origin is the vehicle at (vehicle_x, vehicle_z).
+
+        Parameters
+        ----------
+        image : ndarray of float32, shape (local_grid.height, local_grid.width)
+            ``scan_convert``'s image on ``local_grid``.
+        weight : ndarray of float32, shape (local_grid.height, local_grid.width)
+            ``scan_convert``'s weight on ``local_grid``.
+        local_grid : ImageGrid
+            The vehicle frame, m; its resolution must be the mosaic's.
+        vehicle_x : float
+            x of the vehicle (the frame's origin), m.
+        vehicle_z : float
+            z of the vehicle (the frame's origin), m.
+        """
         if not math.isclose(local_grid.resolution, self.grid.resolution):
             raise SonarsimInputError("a ping's image must have the mosaic's resolution")
         # world pixel = local pixel + shift (sub-pixel translation)
@@ -152,13 +218,22 @@ class Mosaic:
         cv2.add(self.weight_sum, placed_weight, dst=self.weight_sum)
         self.count += 1
 
-    def image(self):
-        """The blended mosaic, float32 (height, width); NaN where no ping reached."""
+    def image(self) -> np.ndarray:
+        """The blended mosaic, float32 (height, width); NaN where no ping reached.
+
+        Returns
+        -------
+        ndarray, shape (height, width)
+            sum(w I) / sum(w) per pixel, in the units of the images; NaN where no ping
+            reached.
+        """
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self.weight_sum > 1e-6, self.weighted_sum / self.weight_sum, np.nan)
 
 
-def to_png(path, image, *, dynamic_range_db=40.0):
+def to_png(
+    path: str | os.PathLike, image: ArrayLike, *, dynamic_range_db: float = 40.0
+) -> str | os.PathLike:
     """Write an intensity image as a colour PNG: 20 log10 of the image over its 99.5th
     percentile, clipped to ``dynamic_range_db``; NaN pixels black. Row 0 at the bottom."""
     image = np.asarray(image, dtype=np.float64)

@@ -15,13 +15,21 @@ each pixel holding sum(w I) / sum(w) (w = 1 inside a swath, bilinear at its edge
 range-image mosaic does.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import cv2
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
+
+if TYPE_CHECKING:
+    from sonarsim.ping.strip import PlanarPing
 
 
 @dataclass(frozen=True)
@@ -30,10 +38,16 @@ class GriddedDepth:
 
     Attributes
     ----------
-    x, y : ndarray, shapes (nx,), (ny,), m, cell centres
-    z : ndarray, shape (ny, nx), m, mean z* (NaN where no sounding)
-    count : ndarray, shape (ny, nx), int
-    spread : ndarray, shape (ny, nx), m, standard deviation of z* (NaN below 2)
+    x : ndarray, shape (nx,)
+        x of the cell centres, m.
+    y : ndarray, shape (ny,)
+        y of the cell centres, m.
+    z : ndarray, shape (ny, nx)
+        Mean z* per cell, m (NaN where no sounding).
+    count : ndarray of int, shape (ny, nx)
+        Soundings per cell.
+    spread : ndarray, shape (ny, nx)
+        Standard deviation of z* per cell, m (NaN below 2 soundings).
     """
 
     x: np.ndarray
@@ -42,8 +56,19 @@ class GriddedDepth:
     count: np.ndarray
     spread: np.ndarray
 
-    def rmse(self, elevation):
-        """RMS of z - elevation(x, y) over the cells with soundings, m (elevation: callable)."""
+    def rmse(self, elevation: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> float:
+        """RMS of z - elevation(x, y) over the cells with soundings, m.
+
+        Parameters
+        ----------
+        elevation : callable
+            The true seabed ``elevation(x, y)`` -> z, m, at the cell centres.
+
+        Returns
+        -------
+        float
+            The RMS, m (NaN differences ignored).
+        """
         filled = self.count > 0
         if not np.any(filled):
             raise SonarsimInputError("no cell holds a sounding")
@@ -52,8 +77,23 @@ class GriddedDepth:
         return float(np.sqrt(np.nanmean(error**2)))
 
 
-def grid_soundings(soundings, x_edges, y_edges):
-    """GriddedDepth of soundings (K, 3) m (NaN rows skipped) on cells between the edges (m)."""
+def grid_soundings(soundings: ArrayLike, x_edges: ArrayLike, y_edges: ArrayLike) -> GriddedDepth:
+    """GriddedDepth of soundings (K, 3) m (NaN rows skipped) on cells between the edges (m).
+
+    Parameters
+    ----------
+    soundings : array_like, shape (K, 3)
+        (x*, y*, z*) of each sounding, m; rows with NaN are skipped.
+    x_edges : array_like, shape (nx + 1,)
+        Cell edges along x, m, at least two, increasing.
+    y_edges : array_like, shape (ny + 1,)
+        Cell edges along y, m, at least two, increasing.
+
+    Returns
+    -------
+    GriddedDepth
+        Count, mean z* and spread of the soundings per cell.
+    """
     soundings = np.asarray(soundings, dtype=np.float64)
     if soundings.ndim != 2 or soundings.shape[1] != 3:
         raise SonarsimInputError(f"soundings must have shape (K, 3), got {soundings.shape}")
@@ -94,8 +134,10 @@ class MosaicImages:
 
     Attributes
     ----------
-    x, y : ndarray
-        Shapes (nx,), (ny,), m: the pixel centres.
+    x : ndarray
+        Shape (nx,), m: the pixel centres along x.
+    y : ndarray
+        Shape (ny,), m: the pixel centres along y.
     elevation : ndarray
         Shape (ny, nx), m (z up), NaN where no swath reached.
     backscatter : ndarray
@@ -107,8 +149,19 @@ class MosaicImages:
     elevation: np.ndarray
     backscatter: np.ndarray
 
-    def image(self, name):
-        """The mosaic ``name``: "elevation" (m) or "backscatter" (dB), shape (ny, nx)."""
+    def image(self, name: str) -> np.ndarray:
+        """The mosaic ``name``: "elevation" (m) or "backscatter" (dB), shape (ny, nx).
+
+        Parameters
+        ----------
+        name : str
+            "elevation" or "backscatter".
+
+        Returns
+        -------
+        ndarray, shape (ny, nx)
+            The mosaic, m (elevation) or dB (backscatter).
+        """
         if name not in ("elevation", "backscatter"):
             raise SonarsimInputError(f"mosaic {name!r}: must be 'elevation' or 'backscatter'")
         return getattr(self, name)
@@ -120,11 +173,17 @@ class SwathMosaic:
 
     Parameters
     ----------
-    x_range, y_range : (float, float), m, the area
-    resolution : float, m, pixel size
+    x_range : tuple of float
+        (low, high) x of the area, m.
+    y_range : tuple of float
+        (low, high) y of the area, m.
+    resolution : float
+        Pixel size, m.
     """
 
-    def __init__(self, x_range, y_range, resolution):
+    def __init__(
+        self, x_range: tuple[float, float], y_range: tuple[float, float], resolution: float
+    ):
         if not (math.isfinite(resolution) and resolution > 0):
             raise SonarsimInputError(f"resolution = {resolution!r}: must be > 0 m")
         if not (x_range[1] > x_range[0] and y_range[1] > y_range[0]):
@@ -140,8 +199,17 @@ class SwathMosaic:
         }
         self._weight = np.zeros(shape, dtype=np.float32)
 
-    def add(self, planar_ping, along_width):
-        """Place one PlanarPing's swath, ``along_width`` m long along track."""
+    def add(self, planar_ping: PlanarPing, along_width: float) -> None:
+        """Place one PlanarPing's swath, ``along_width`` m long along track.
+
+        Parameters
+        ----------
+        planar_ping : PlanarPing
+            The ping whose soundings and backscatter are placed (nothing is placed with fewer
+            than two valid soundings).
+        along_width : float
+            Length of the swath along track, m (the distance run between pings), > 0.
+        """
         if not (math.isfinite(along_width) and along_width > 0):
             raise SonarsimInputError(f"along_width = {along_width!r}: must be > 0 m")
         valid = np.all(np.isfinite(planar_ping.soundings), axis=1) & (planar_ping.strength > 0)
@@ -193,19 +261,35 @@ class SwathMosaic:
             # bilinear with a zero border: the placed image is already w I
             self._sum[name][region] += place(np.repeat(line[None, :], rows, axis=0))
 
-    def image(self, name):
-        """The blended mosaic ``name`` ("elevation", m, or "backscatter", dB), shape (ny, nx),
-        NaN where no swath reached."""
+    def image(self, name: str) -> np.ndarray:
+        """The blended mosaic ``name`` ("elevation", m, or "backscatter", dB).
+
+        Parameters
+        ----------
+        name : str
+            "elevation" or "backscatter".
+
+        Returns
+        -------
+        ndarray, shape (ny, nx)
+            The mosaic, m (elevation) or dB (backscatter), NaN where no swath reached.
+        """
         if name not in self._sum:
             raise SonarsimInputError(f"mosaic {name!r}: must be 'elevation' or 'backscatter'")
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self._weight > 1e-3, self._sum[name] / self._weight, np.nan)
 
-    def images(self):
-        """The blended mosaics as they stand, a MosaicImages."""
+    def images(self) -> MosaicImages:
+        """The blended mosaics as they stand, a MosaicImages.
+
+        Returns
+        -------
+        MosaicImages
+            Elevation (m) and backscatter (dB) on the pixel centres x, y.
+        """
         return MosaicImages(self.x, self.y, self.image("elevation"), self.image("backscatter"))
 
     @property
-    def weight(self):
+    def weight(self) -> np.ndarray:
         """Sum of the swaths' weights per pixel, shape (ny, nx)."""
         return self._weight.copy()

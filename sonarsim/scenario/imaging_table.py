@@ -14,8 +14,19 @@ def _ping(name):
     return field_default(PingConfig, name)
 
 
-def key_value(dotted):
-    """A bound that is the value of another key, validated before."""
+def key_value(dotted: str) -> Bound:
+    """A bound that is the value of another key, validated before.
+
+    Parameters
+    ----------
+    dotted : str
+        The other key, "table.key" (validated before this one).
+
+    Returns
+    -------
+    Bound
+        The bound, its text the key's name.
+    """
     return Bound(dotted, lambda known: known[dotted])
 
 
@@ -23,7 +34,57 @@ def key_value(dotted):
 class ImagingConfig:
     """Imaging in the loop (none of it is in the paper). Defaults favour speed for closed-loop
     missions: complex-baseband eq. 2 beams, 2 deg steps, scatterers every 5 mm (still >= 1.5
-    per range-resolution cell); the split-aperture detector; the paper's sensor noise."""
+    per range-resolution cell); the split-aperture detector; the paper's sensor noise.
+
+    Attributes
+    ----------
+    enabled : bool
+        false: the controller knows the seabed (paper); true: only its soundings (default false;
+        true or false).
+    mode : str
+        signal, iq: element signals; beam, baseband: eq. 2 (a lone ping defaults to signal; missions
+        to baseband, fast in the loop) (default "baseband"; one of signal, iq, beam, baseband).
+    detector : str
+        Range per beam: peak (paper), centroid, phase (a lone ping defaults to peak; missions to
+        phase, cm-level profiles) (default "phase"; one of peak, centroid, phase).
+    noise_level : float
+        Noise sigma / RMS seabed echo (a fraction; default 0.5; a finite number >= 0 and <= 100).
+    angles_deg : tuple of (float, float, float)
+        Steering angles (a lone ping steps 1 deg; missions 2 deg, enough for 0.25 m cells) (deg;
+        default [-45, 45, 2]; -89 <= start <= stop <= 89, 0 < step <= 90, at most 2000 beams).
+    min_range : float
+        Echo gate start (m; default 2; a finite number > 0).
+    max_range : float
+        Echo gate end (m; default 35; a finite number > imaging.min_range and <= 1,000).
+    bandwidth : float
+        Pulse bandwidth B (Hz; default 100000; a finite number > 0 and <= 1.9 sensor.frequency).
+    sample_rate : float
+        RF sampling rate (signal, iq) (Hz; default 5e+06; a finite number > 2 (sensor.frequency +
+        imaging.bandwidth) and <= 1,000,000,000).
+    baseband_rate : float
+        Complex baseband rate (Hz; default 500000; a finite number > imaging.bandwidth and <=
+        1,000,000,000).
+    ping_interval : float
+        Time between pings (s; default 1; a finite number >= simulation.time_step and <= 1,000,000).
+    scatterer_spacing : float
+        Seabed scatterer spacing (m; default 0.005; a finite number >= 0.0001 and <= 1).
+    cell_size : float
+        Profile cell width (m; default 0.25; a finite number >= 0.001 and <= 100).
+    conservative_credit : bool
+        Credit each point the least rate over its plausible depths (false: the estimate's) (default
+        true; true or false).
+    depth_margin : float
+        Least depth uncertainty credited against (with the profile's spread and kinks) (m; default
+        0.02; a finite number >= 0 and <= 10).
+    prior_elevation : float
+        Seabed assumed where no sounding yet (m; default 0; a finite number).
+    mosaic_resolution : float
+        Mosaic pixel size (m; default 0.05; a finite number >= 0.001 and <= 10).
+    store_envelopes : bool
+        Keep every ping's beam envelopes in the run file (default false; true or false).
+    range_gating : bool
+        signal, iq: process only samples where echoes arrive (default true; true or false).
+    """
 
     enabled: bool = key(
         False,
@@ -121,8 +182,15 @@ class ImagingConfig:
         doc="signal, iq: process only samples where echoes arrive",
     )
 
-    def ping_config(self):
-        """The PingConfig of each ping."""
+    def ping_config(self) -> PingConfig:
+        """The PingConfig of each ping.
+
+        Returns
+        -------
+        PingConfig
+            This table's mode, rates (Hz), bandwidth (Hz), steering angles (deg), range gate
+            (m), noise level, detector and range gating.
+        """
         return PingConfig(
             mode=self.mode,
             sample_rate=self.sample_rate,

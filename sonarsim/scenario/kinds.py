@@ -9,7 +9,7 @@ SEABED_KINDS = ("line", "surface")
 """Every value of ``[seabed] kind``; "line" when the key is left out."""
 
 
-def seabed_kind(raw):
+def seabed_kind(raw: dict) -> str:
     """The kind of the TOML tables ``raw`` (a dict): "line" or "surface".
 
     Parameters

@@ -8,8 +8,11 @@ keys`` prints it). Any bad value raises ScenarioError naming the key, the value 
 would be valid.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+import os
 import tomllib
 from dataclasses import dataclass
 
@@ -36,7 +39,29 @@ from sonarsim.scenario.schema import split_tables
 
 @dataclass(frozen=True)
 class Scenario:
-    """A validated mission description; build it with load_scenario or parse_scenario."""
+    """A validated mission description; build it with load_scenario or parse_scenario.
+
+    Every key of the six tables is declared in ``line_tables`` (and ``imaging_table``) with
+    its default, unit and rule; docs/scenario_keys.md lists them.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name (figures, run files).
+    seabed : SeabedConfig
+        The ``[seabed]`` table: the domain D and the seabed curve under the line, m.
+    fleet : FleetConfig
+        The ``[fleet]`` table: the vehicles and their line z = line_height, m.
+    sensor : SensorConfig
+        The ``[sensor]`` table: the line array (elements, spacing m, carrier Hz, sound speed
+        m/s, steering deg).
+    control : ControlConfig
+        The ``[control]`` table: the controller's gains and switching rules.
+    simulation : SimulationConfig
+        The ``[simulation]`` table: time stepping, s.
+    imaging : ImagingConfig
+        The ``[imaging]`` table: imaging in the loop (off by default: ``ImagingConfig()``).
+    """
 
     name: str
     seabed: SeabedConfig
@@ -49,26 +74,54 @@ class Scenario:
     kind = "line"
     """The mission kind (vehicles on a line), as dyncov.laws.table.KINDS names it."""
 
-    def domain(self):
-        """The seabed as a dyncov.Domain (trapezoid weights, phi = 1)."""
+    def domain(self) -> Domain:
+        """The seabed as a dyncov.Domain (trapezoid weights, phi = 1).
+
+        Returns
+        -------
+        dyncov.Domain
+            ``seabed.n_points`` points from ``seabed.x_start`` to ``seabed.x_end`` (m) with
+            the seabed's elevation z_b(x), m.
+        """
         x = np.linspace(self.seabed.x_start, self.seabed.x_end, self.seabed.n_points)
         return Domain(x, self.seabed.elevation_at(x))
 
-    def line_array(self):
-        """The vehicles' LineArray."""
+    def line_array(self) -> LineArray:
+        """The vehicles' LineArray.
+
+        Returns
+        -------
+        LineArray
+            The ``[sensor]`` table's elements, spacing (m), frequency (Hz) and sound speed
+            (m/s).
+        """
         s = self.sensor
         return LineArray(s.n_elements, s.spacing, s.frequency, s.sound_speed)
 
-    def coverage_sensor(self):
-        """The beam-pattern sensor model of the coverage controller."""
+    def coverage_sensor(self) -> BeamPatternSensor:
+        """The beam-pattern sensor model of the coverage controller.
+
+        Returns
+        -------
+        BeamPatternSensor
+            The line array at ``fleet.line_height`` (m), steered by
+            ``sensor.steering_angle_deg`` (deg).
+        """
         return BeamPatternSensor(
             self.line_array(),
             line_height=self.fleet.line_height,
             steering_angle=math.radians(self.sensor.steering_angle_deg),
         )
 
-    def controller_config(self):
-        """The dyncov.ControllerConfig of this scenario."""
+    def controller_config(self) -> ControllerConfig:
+        """The dyncov.ControllerConfig of this scenario.
+
+        Returns
+        -------
+        dyncov.ControllerConfig
+            The ``[control]`` gains and rules (max_speed None unless ``control.saturate``),
+            the ``[simulation]`` time step and duration (s) and the fleet's line ends (m).
+        """
         c = self.control
         return ControllerConfig(
             c_star=c.c_star,
@@ -90,22 +143,53 @@ class Scenario:
             line_end=self.fleet.line_end,
         )
 
-    def initial_positions(self, seed):
-        """Initial vehicle positions (m): the scenario's, or uniform on the line from ``seed``."""
+    def initial_positions(self, seed: int) -> np.ndarray:
+        """Initial vehicle positions (m): the scenario's, or uniform on the line from ``seed``.
+
+        Parameters
+        ----------
+        seed : int
+            Seeds the uniform draw when the scenario gives no ``fleet.initial_positions``.
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            One position per vehicle on the line, m.
+        """
         if self.fleet.initial_positions is not None:
             return np.array(self.fleet.initial_positions, dtype=np.float64)
         rng = np.random.default_rng(seed)
         return rng.uniform(self.fleet.line_start, self.fleet.line_end, self.fleet.n_vehicles)
 
-    def replace(self, **tables):
-        """A copy with some tables replaced, re-validated (e.g. ``control=...``)."""
+    def replace(self, **tables: object) -> Scenario:
+        """A copy with some tables replaced, re-validated (e.g. ``control=...``).
+
+        Each keyword is a table's name (seabed, fleet, sensor, control, simulation, imaging)
+        and its value that table's new config object.
+
+        Returns
+        -------
+        Scenario
+            The copy, re-validated as if read from its TOML.
+
+        Raises
+        ------
+        ScenarioError
+            A replaced table holds a bad value.
+        """
         return parse_line_scenario(
             _dump_tables(dataclasses.replace(self, **tables)), name=self.name
         )
 
-    def to_toml(self):
+    def to_toml(self) -> str:
         """The scenario as TOML text, every key written; ``parse_scenario`` reads it back
-        equal."""
+        equal.
+
+        Returns
+        -------
+        str
+            The TOML text (a profile read from ``seabed.file`` is written as its points).
+        """
         return _dump_tables(self)
 
 
@@ -147,14 +231,40 @@ def _renamed(table, section):
     return out
 
 
-def parse_line_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False):
+def parse_line_scenario(
+    text: str,
+    *,
+    name: str = "scenario",
+    base_dir: str | os.PathLike | None = None,
+    accept_renamed: bool = False,
+) -> Scenario:
     """Validate TOML ``text`` into a :class:`Scenario` (a line scenario only: a planar one is
     refused); raise ScenarioError naming what is wrong.
 
-    ``base_dir``: where a relative ``seabed.file`` is looked for (None: the working folder).
-    ``accept_renamed``: read keys of earlier versions under their new names (RENAMED_KEYS), as
-    for the scenario stored in an older run file; otherwise such a key is an error that names
-    its new name."""
+    Parameters
+    ----------
+    text : str
+        The scenario's TOML.
+    name : str
+        Its name when the text gives none (``name = "..."``).
+    base_dir : str or os.PathLike or None
+        Where a relative ``seabed.file`` is looked for (None: the working folder).
+    accept_renamed : bool
+        Read keys of earlier versions under their new names (RENAMED_KEYS), as for the
+        scenario stored in an older run file; otherwise such a key is an error that names its
+        new name.
+
+    Returns
+    -------
+    Scenario
+        The validated line scenario.
+
+    Raises
+    ------
+    ScenarioError
+        Not TOML, a planar scenario (``seabed.kind = "surface"``), an unknown table or key,
+        or a bad value.
+    """
     try:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -167,9 +277,38 @@ def parse_line_scenario(text, *, name="scenario", base_dir=None, accept_renamed=
     return parse_line_tables(raw, name=name, base_dir=base_dir, accept_renamed=accept_renamed)
 
 
-def parse_line_tables(raw, *, name="scenario", base_dir=None, accept_renamed=False):
+def parse_line_tables(
+    raw: dict,
+    *,
+    name: str = "scenario",
+    base_dir: str | os.PathLike | None = None,
+    accept_renamed: bool = False,
+) -> Scenario:
     """A :class:`Scenario` from TOML tables ``raw`` (a dict) whose seabed kind is "line";
-    arguments as :func:`parse_line_scenario`."""
+    arguments as :func:`parse_line_scenario`.
+
+    Parameters
+    ----------
+    raw : dict
+        The scenario's TOML tables, as ``tomllib.loads`` gives them.
+    name : str
+        Its name when the tables give none.
+    base_dir : str or os.PathLike or None
+        Where a relative ``seabed.file`` is looked for (None: the working folder).
+    accept_renamed : bool
+        Read keys of earlier versions under their new names (RENAMED_KEYS); otherwise such a
+        key is an error that names its new name.
+
+    Returns
+    -------
+    Scenario
+        The validated line scenario.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown table or key, or a bad value.
+    """
 
     def renamed(table, section):
         section = _renamed(table, section) if accept_renamed else section

@@ -8,6 +8,7 @@ imaging band.
 """
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -217,18 +218,28 @@ def _check_recording(known):
         )
 
 
-def validate_tables(tables, *, base_dir=None):
+def validate_tables(
+    tables: dict[str, dict], *, base_dir: str | os.PathLike | None = None
+) -> dict[str, object]:
     """The six validated config objects of raw TOML ``tables`` (a dict per table name).
 
     Parameters
     ----------
-    tables : dict, table name -> dict of raw values (absent keys take their defaults)
-    base_dir : path or None, where a relative seabed.file is looked for (None: the working
-        folder)
+    tables : dict
+        Table name -> dict of raw values (absent keys take their defaults).
+    base_dir : str or os.PathLike or None
+        Where a relative seabed.file is looked for (None: the working folder).
 
     Returns
     -------
-    dict, table name -> config object
+    dict
+        Table name -> config object (SeabedConfig, FleetConfig, SensorConfig, ControlConfig,
+        SimulationConfig, ImagingConfig).
+
+    Raises
+    ------
+    ScenarioError
+        A bad value, or a rule between keys broken.
     """
     known = {}
     seabed = validate_table(

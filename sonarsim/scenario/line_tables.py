@@ -2,10 +2,13 @@
 [imaging] table is in scenario_imaging_table.
 
 The defaults are the paper's mission, or this project's choice where the paper is silent
-(MODEL.md). The checks that need more than one key are in scenario_rules.
+(docs/model.md). The checks that need more than one key are in scenario_rules.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from dyncov.config import TARGET_SELECTIONS, ControllerConfig
 from dyncov.laws.table import laws_for
@@ -14,6 +17,10 @@ from sonarsim.scenario.imaging_table import ImagingConfig, key_value
 from sonarsim.scenario.kinds import SEABED_KINDS
 from sonarsim.scenario.schema import field_default, key, law_docs
 from sonarsim.seabed.shapes import SEABED_SHAPES, elevation
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import ArrayLike
 
 MAX_VEHICLES = 100
 """Largest fleet: the figures draw every vehicle's trace, and T x N of four arrays is kept."""
@@ -37,7 +44,44 @@ class SeabedConfig:
     Shapes (x0 = origin, z0 = elevation): v z0 + slope |x - x0|; flat z0; slope
     z0 + slope (x - x0); step z0, and z0 + step_height from x0 on; sine
     z0 + amplitude sin(2 pi (x - x0) / wavelength); profile straight lines through points (x, z)
-    given in the table or in a CSV, NPY or netCDF file."""
+    given in the table or in a CSV, NPY or netCDF file.
+
+    Attributes
+    ----------
+    kind : str
+        line: this table, a seabed curve under the line; "surface": a planar survey (its own tables:
+        The plane, below) (default "line"; one of line, surface).
+    shape : str
+        The seabed's shape (default "v"; one of v, flat, slope, step, sine, profile).
+    slope : float
+        v, slope: dz/dx (v: negative for a ridge) (m/m; default 2.5; a finite number).
+    elevation : float
+        z0: v apex, flat depth, slope at x0, step's low side, sine mean (m; default 0; a finite
+        number).
+    origin : float
+        x0: v apex, slope reference, step edge, sine zero (m; default 0; a finite number).
+    step_height : float
+        step: rise at x0 (negative: a drop) (m; default 1; a finite number).
+    amplitude : float
+        sine: amplitude (m; default 1; a finite number).
+    wavelength : float
+        sine: wavelength (m; default 10; a finite number > 0).
+    points : tuple of (float, float) or None
+        profile: the seabed's vertices (joined by straight lines) (m; default none; profile only; >=
+        2 finite pairs, x strictly increasing).
+    file : str or None
+        profile: a file of vertices, relative to the scenario file (the run file keeps the points)
+        (default none; profile only, instead of points; .csv/.txt (x, z columns), .npy (n, 2) or
+        .nc).
+    center : float
+        The domain's middle (m; default 0 (profile: the middle of its points); a finite number).
+    length : float
+        The domain's length l: D spans center +- l/2 (m; default 20 (profile: the longest span
+        around center within its points); > 0; profile: the domain lies within the points' x span).
+    n_points : int
+        Domain points (trapezoid weights) (a count; default 2001; an integer >= 3 and <=
+        10,000,000).
+    """
 
     kind: str = key(
         "line", kind="choice", choices=SEABED_KINDS,
@@ -87,23 +131,50 @@ class SeabedConfig:
     )
 
     @property
-    def x_start(self):
+    def x_start(self) -> float:
         """The domain's left end, m."""
         return self.center - 0.5 * self.length
 
     @property
-    def x_end(self):
+    def x_end(self) -> float:
         """The domain's right end, m."""
         return self.center + 0.5 * self.length
 
-    def elevation_at(self, x):
-        """Seabed elevation z_b(x), m."""
+    def elevation_at(self, x: ArrayLike) -> np.ndarray:
+        """Seabed elevation z_b(x), m.
+
+        Parameters
+        ----------
+        x : array_like
+            Horizontal positions, m, any shape.
+
+        Returns
+        -------
+        ndarray
+            z_b at each x, m, of x's shape.
+        """
         return elevation(self, x)
 
 
 @dataclass(frozen=True)
 class FleetConfig:
-    """The vehicles and their line z = line_height (default 30 m: not in the paper)."""
+    """The vehicles and their line z = line_height (default 30 m: not in the paper).
+
+    Attributes
+    ----------
+    n_vehicles : int
+        Vehicles N (a count; default 2; an integer >= 1 and <= 100).
+    line_height : float
+        The line's height z_line (m; default 30; a finite number above every seabed point).
+    line_start : float or None
+        The line's left end (m; default the seabed's left end; a finite number).
+    line_end : float or None
+        The line's right end (m; default the seabed's right end; > fleet.line_start, at most 10,000
+        km longer).
+    initial_positions : tuple of float or None
+        The vehicles' starting positions (m; default uniform random on the line, from the seed; one
+        per vehicle, on the line).
+    """
 
     n_vehicles: int = key(2, kind="integer", low=1, high=MAX_VEHICLES, doc="vehicles N")
     line_height: float = key(
@@ -127,7 +198,21 @@ class FleetConfig:
 
 @dataclass(frozen=True)
 class SensorConfig:
-    """The 40-element line array of paper §5."""
+    """The 40-element line array of paper §5.
+
+    Attributes
+    ----------
+    n_elements : int
+        Array elements N_s (a count; default 40; an integer >= 2 and <= 10,000).
+    spacing : float
+        Element spacing d (m; default 0.0015; a finite number > 0).
+    frequency : float
+        Carrier f (Hz; default 500000; a finite number > 0).
+    sound_speed : float
+        Sound speed c (m/s; default 1500; a finite number > 0).
+    steering_angle_deg : float
+        The coverage beam's steering from nadir (deg; default 0; a finite number >= -89 and <= 89).
+    """
 
     n_elements: int = key(
         _array("n_elements"),
@@ -172,7 +257,44 @@ class SensorConfig:
 
 @dataclass(frozen=True)
 class ControlConfig:
-    """Controller gains and switching rules (paper §4; MODEL.md §3)."""
+    """Controller gains and switching rules (paper §4; docs/model.md §3).
+
+    Attributes
+    ----------
+    c_star : float
+        Required coverage C* (units of P) (default 6000; a finite number > 0).
+    exponent : float
+        Penalty exponent n (dimensionless; default 2; a finite number > 1).
+    nominal_gain : float
+        k of law (7) (m/s; default 0.05; a finite number > 0).
+    perturbation_gain : float
+        k-bar of law (8) (1/s; default 0.05; a finite number > 0).
+    saturate : bool
+        Clip ``abs(u)`` to max_speed (false: the literal laws) (default true; true or false).
+    max_speed : float
+        Speed limit (m/s; default 2; a finite number > 0).
+    stall_speed : float
+        a slower nominal command has stalled (m/s; default 0.001; a finite number >= 0).
+    footprint_fraction : float
+        Footprint W: rate >= this x peak rate (a fraction; default 0.5; a finite number > 0 and <=
+        0.999).
+    target_selection : str
+        paper: nearest; fleet_aware skips claimed points (default "nearest"; one of nearest,
+        fleet_aware).
+    claim_radius : float
+        fleet_aware: radius of a claim (m; default 1; a finite number >= 0).
+    law : str
+        paper: the paper's laws (7) and (8), switched by the supervisor (§4); front: this project's
+        coverage-front law, not the paper's (dyncov.laws.front) (default "paper"; one of paper,
+        front).
+    coverage_margin : float
+        front: aim at C* (1 + margin) (a fraction; default 0.01; a finite number >= 0 and <= 1).
+    min_separation : float
+        front: least gap between vehicles (m; default 0.2; a finite number >= 0).
+    failures : tuple of (int, float)
+        Vehicles lost at those times (vehicle index, s; default []; vehicle index 0..N-1 listed
+        once, time >= 0).
+    """
 
     c_star: float = key(
         _control("c_star"),
@@ -271,7 +393,18 @@ class ControlConfig:
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Time stepping (defaults: dt = 0.01 s, not in the paper)."""
+    """Time stepping (defaults: dt = 0.01 s, not in the paper).
+
+    Attributes
+    ----------
+    time_step : float
+        Euler step dt (s; default 0.01; a finite number > 0 and <= 10).
+    duration : float
+        Time limit (the run stops at e = 0) (s; default 1200; > simulation.time_step; at most 5e7
+        steps, and steps x vehicles <= 1.6e8).
+    snapshot_interval : float
+        P kept every ... (s; default 5; a finite number > 0).
+    """
 
     time_step: float = key(
         _control("time_step"),
@@ -306,4 +439,7 @@ RENAMED_KEYS = {
     "imaging.angles": "imaging.angles_deg",
 }
 """Keys of earlier versions -> their names now (angles typed by a user carry _deg)."""
-TABLE_DOCS = {name: " ".join(cls.__doc__.split()) for name, cls in TABLES.items()}
+TABLE_DOCS = {  # each table's description: its docstring before the Attributes (the keys)
+    name: " ".join(cls.__doc__.partition("\n    Attributes\n")[0].split())
+    for name, cls in TABLES.items()
+}

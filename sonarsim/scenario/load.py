@@ -1,14 +1,22 @@
 """Reading a scenario of either kind: the TOML file or text, its ``[seabed] kind``, and the
 parser of that kind (the table SCENARIO_KINDS: nothing else switches on the kind's name)."""
 
+from __future__ import annotations
+
+import os
 import tomllib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sonarsim.errors import ScenarioError
 from sonarsim.scenario.kinds import seabed_kind
 from sonarsim.scenario.line import parse_line_tables
 from sonarsim.scenario.plane import parse_planar_scenario
 from sonarsim.scenario.shipped import PAPER_SCENARIO
+
+if TYPE_CHECKING:
+    from sonarsim.scenario.line import Scenario
+    from sonarsim.scenario.plane import PlanarScenario
 
 
 def _line(raw, text, *, name, base_dir, accept_renamed):
@@ -23,7 +31,13 @@ SCENARIO_KINDS = {"line": _line, "surface": _surface}
 """``[seabed] kind`` -> the parser of that kind's tables (sonarsim.scenario.kinds)."""
 
 
-def parse_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False):
+def parse_scenario(
+    text: str,
+    *,
+    name: str = "scenario",
+    base_dir: str | os.PathLike | None = None,
+    accept_renamed: bool = False,
+) -> Scenario | PlanarScenario:
     """Validate TOML ``text`` into a scenario of the kind its ``[seabed] kind`` names.
 
     Parameters
@@ -58,7 +72,7 @@ def parse_scenario(text, *, name="scenario", base_dir=None, accept_renamed=False
     return parse(raw, text, name=name, base_dir=base_dir, accept_renamed=accept_renamed)
 
 
-def load_scenario(path=None):
+def load_scenario(path: str | os.PathLike | None = None) -> Scenario | PlanarScenario:
     """Load and validate a scenario file of either kind; ``None`` loads the paper's mission.
 
     Parameters

@@ -9,9 +9,13 @@ deployment, and the sensor, controller settings, workspace and pings of its miss
 (sonarsim.missions.plane).
 """
 
+from __future__ import annotations
+
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -41,6 +45,11 @@ from sonarsim.scenario.schema import (
 from sonarsim.seabed.bathymetry import read_bathymetry
 from sonarsim.seabed.surfaces import analytic_surface
 
+if TYPE_CHECKING:
+    from dyncov import SurfaceDomain
+    from sonarsim.ping.chain import PingConfig
+    from sonarsim.seabed.bathymetry import Georeference
+
 MAX_PLANAR_STEPS = 1e7
 MAX_PINGS = 1_000_000
 MAX_MOSAIC_PIXELS = 100_000_000  # swath_products.SwathMosaic's
@@ -53,7 +62,34 @@ SHAPE_KEYS = {"slope": "v", "gradient": "slope", "height": "seamount", "width": 
 class PlanarScenario:
     """A validated planar survey; build it with sonarsim.load_scenario or parse_scenario.
     ``surface`` is the SurfaceDomain the scenario describes, ``georeference`` the file's
-    placement (None for an analytic shape), ``text`` the TOML it was read from."""
+    placement (None for an analytic shape), ``text`` the TOML it was read from.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name (figures, run files).
+    seabed : SurfaceSeabedConfig
+        The ``[seabed]`` table (``kind = "surface"``): an analytic shape or a bathymetry
+        file, m.
+    fleet : PlanarFleetConfig
+        The ``[fleet]`` table: the vehicles in the plane z = line_height, m.
+    sensor : PlanarSensorConfig
+        The ``[sensor]`` table: the Mills cross (elements, spacing m, carrier Hz, sound
+        speed m/s, swath deg).
+    control : PlanarControlConfig
+        The ``[control]`` table: the coverage goal C*, the law and the speed limit, m/s.
+    simulation : PlanarSimulationConfig
+        The ``[simulation]`` table: time stepping, s, and the lower bound.
+    imaging : PlanarImagingConfig
+        The ``[imaging]`` table: the pings along the tracks and the products' cells, m.
+    surface : dyncov.SurfaceDomain
+        The seabed surface the scenario describes (grid in m, z up).
+    georeference : Georeference or None
+        The file's placement of the local frame (sonarsim.seabed.bathymetry); None for an
+        analytic shape.
+    text : str
+        The TOML the scenario was read from.
+    """
 
     name: str
     seabed: SurfaceSeabedConfig
@@ -66,14 +102,39 @@ class PlanarScenario:
     georeference: object
     text: str
 
-    def arrays(self):
-        """The Mills cross's receive and transmit LineArray (the same elements)."""
+    def arrays(self) -> tuple[LineArray, LineArray]:
+        """The Mills cross's receive and transmit LineArray (the same elements).
+
+        Returns
+        -------
+        tuple of (LineArray, LineArray)
+            The receive array (across track) and the transmit array (along track): one
+            object, the ``[sensor]`` elements, spacing (m), frequency (Hz) and sound speed
+            (m/s).
+        """
         s = self.sensor
         array = LineArray(s.n_elements, s.spacing, s.frequency, s.sound_speed)
         return array, array
 
-    def initial_positions(self, seed):
-        """(N, 2) m: the scenario's, or uniform on the surface, d_min apart, from ``seed``."""
+    def initial_positions(self, seed: int) -> np.ndarray:
+        """(N, 2) m: the scenario's, or uniform on the surface, d_min apart, from ``seed``.
+
+        Parameters
+        ----------
+        seed : int
+            Seeds the uniform draw when the scenario gives no ``fleet.initial_positions``.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            One (x, y) position per vehicle, m.
+
+        Raises
+        ------
+        ScenarioError
+            No random deployment d_min apart fits the surface (after DEPLOYMENT_TRIES
+            draws).
+        """
         if self.fleet.initial_positions is not None:
             return np.array(self.fleet.initial_positions, dtype=np.float64)
         x_min, x_max, y_min, y_max = self.surface.bounds
@@ -94,31 +155,57 @@ class PlanarScenario:
     kind = "plane"
     """The mission kind (vehicles on the plane), as dyncov.laws.table.KINDS names it."""
 
-    def coverage_sensor(self):
+    def coverage_sensor(self) -> MillsCrossSensor:
         """The Mills cross the controller steers by: windowed to the cross of its main lobes
-        (``window_nulls=1``), which never credits more than the full model."""
+        (``window_nulls=1``), which never credits more than the full model.
+
+        Returns
+        -------
+        MillsCrossSensor
+            At ``fleet.line_height`` (m), with the swath's half-angle ``sensor.swath_deg``
+            (deg).
+        """
         receive, transmit = self.arrays()
         return MillsCrossSensor(
             line_height=self.fleet.line_height, receive=receive, transmit=transmit,
             swath_deg=self.sensor.swath_deg, window_nulls=1,
         )  # fmt: skip
 
-    def controller_config(self):
-        """The dyncov.ControllerConfig of this survey (its ``[control] law``)."""
+    def controller_config(self) -> ControllerConfig:
+        """The dyncov.ControllerConfig of this survey (its ``[control] law``).
+
+        Returns
+        -------
+        dyncov.ControllerConfig
+            C*, the law, the speed limit (m/s), the time step and the duration (s).
+        """
         return ControllerConfig(
             c_star=self.control.c_star, max_speed=self.control.max_speed,
             time_step=self.simulation.time_step, duration=self.simulation.duration,
             law=self.control.law,
         )  # fmt: skip
 
-    def workspace(self):
-        """Where the vehicles may go and how close they may come (dyncov.PlaneWorkspace)."""
+    def workspace(self) -> PlaneWorkspace:
+        """Where the vehicles may go and how close they may come (dyncov.PlaneWorkspace).
+
+        Returns
+        -------
+        dyncov.PlaneWorkspace
+            The margin beyond the surface's edge and the collision distance d_min, m.
+        """
         return PlaneWorkspace(
             margin=self.fleet.margin, collision_distance=self.fleet.min_separation
         )
 
-    def ping_config(self):
-        """The pings' PingConfig: ``[imaging] mode``, the gate reaching the deepest point."""
+    def ping_config(self) -> PingConfig:
+        """The pings' PingConfig: ``[imaging] mode``, the gate reaching the deepest point.
+
+        Returns
+        -------
+        PingConfig
+            The ``[imaging] mode``, with a range gate (m) that reaches the deepest point of
+            the surface from ``fleet.line_height``.
+        """
         return gate_for(self.surface, self.fleet.line_height, mode=self.imaging.mode)
 
 
@@ -267,13 +354,44 @@ def _fleet_checks(surface):
     return {"line_height": line_height, "initial_positions": initial_positions}
 
 
-def parse_planar_scenario(raw, *, name="scenario", base_dir=None, text="", surface=None):
+def parse_planar_scenario(
+    raw: dict,
+    *,
+    name: str = "scenario",
+    base_dir: str | os.PathLike | None = None,
+    text: str = "",
+    surface: tuple[SurfaceDomain, Georeference | None] | None = None,
+) -> PlanarScenario:
     """Validate the TOML tables ``raw`` (a dict, seabed.kind = "surface") into a
     PlanarScenario; raise ScenarioError naming what is wrong.
 
-    ``surface``: a (SurfaceDomain, Georeference or None) pair that is the surface, instead of
-    building it from ``[seabed]`` (its keys are still checked; a ``file`` is not read): a run
-    file's stored grid, so that a survey of a bathymetry file re-runs without the file."""
+    Parameters
+    ----------
+    raw : dict
+        The scenario's TOML tables, as ``tomllib.loads`` gives them.
+    name : str
+        Its name when the tables give none.
+    base_dir : str or os.PathLike or None
+        Where a relative ``seabed.file`` is looked for (None: the working folder).
+    text : str
+        The TOML text the tables were read from (kept as ``PlanarScenario.text``).
+    surface : tuple of (dyncov.SurfaceDomain, Georeference or None), or None
+        A (SurfaceDomain, Georeference or None) pair that is the surface, instead of
+        building it from ``[seabed]`` (its keys are still checked; a ``file`` is not read):
+        a run file's stored grid, so that a survey of a bathymetry file re-runs without the
+        file.
+
+    Returns
+    -------
+    PlanarScenario
+        The validated planar survey.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown table or key, a bad value, or limits exceeded (grid points, steps, pings,
+        mosaic pixels).
+    """
     scenario_name, tables = split_tables(
         raw, PLANAR_TABLES, name, what="a planar scenario",
         accepts=lambda table: f'[{table}] of a planar scenario (seabed.kind = "surface")',

@@ -2,7 +2,7 @@
 (see scenario_schema); the checks that need more than one key are in scenario_planar.
 
 A planar scenario surveys a seabed surface z_b(x, y) with a fleet in the plane z = line_height
-(MODEL.md §6): the lane law (dyncov.laws.lanes) or the planned lawnmower on the windowed Mills
+(docs/model.md §6): the lane law (dyncov.laws.lanes) or the planned lawnmower on the windowed Mills
 cross, the coverage checked on the full sensor model, then pings along the recorded tracks,
 the gridded bathymetry and the OpenCV mosaics (sonarsim.missions.plane). Defaults: a 20 m x
 20 m square with a 4 m seamount 25 m below the vehicles, two vehicles, C* = 1500 (none of it
@@ -34,7 +34,46 @@ class SurfaceSeabedConfig:
     """The seabed surface z_b(x, y): an analytic shape on a square grid, or a bathymetry grid
     read from a file. Shapes (x0, y0 = origin, z0 = elevation): flat z0; slope
     z0 + g_x (x - x0) + g_y (y - y0); v (the paper's V extruded along y) z0 + slope |x - x0|;
-    seamount z0 + height exp(-r^2 / (2 width^2)), r the distance from (x0, y0)."""
+    seamount z0 + height exp(-r^2 / (2 width^2)), r the distance from (x0, y0).
+
+    Attributes
+    ----------
+    kind : str
+        "surface" for a planar survey (this table); "line" is the 1-D seabed above (default "line";
+        one of line, surface).
+    shape : str
+        The surface's shape (default "seamount"; one of flat, slope, v, seamount).
+    elevation : float
+        z0: the shape's base level (m; default 5; a finite number).
+    origin : tuple of (float, float)
+        (x0, y0): the V's axis, the slope's reference, the seamount's top (m; default [0, 0]; two
+        finite numbers).
+    slope : float
+        v: dz/dx either side of the axis (m/m; default 0.3; a finite number; v only).
+    gradient : tuple of (float, float)
+        slope: dz/dx and dz/dy (m/m; default [0.05, 0]; two finite numbers; slope only).
+    height : float
+        seamount: its height h (m; default 4; a finite number; seamount only).
+    width : float
+        seamount: its width w (m; default 3; > 0; seamount only).
+    size : tuple of (float, float)
+        The surveyed rectangle, centred on center (m; default [20, 20]; two numbers > 0; not with
+        seabed.file).
+    center : tuple of (float, float)
+        The rectangle's centre (m; default [0, 0]; two finite numbers; not with seabed.file).
+    cell : float
+        Grid spacing of the surface (the controller's points; the grid is the whole cells that fit
+        in size, centred on center) (m; default 0.25; > 0; not with seabed.file; at most 4,000,000
+        grid points).
+    file : str or None
+        a bathymetry grid, relative to the scenario file: its grid is the surface, its georeference
+        places the GeoTIFF (default none; a .tif/.tiff (band 1) or .nc grid in projected metres,
+        instead of the shape).
+    variable : str or None
+        The netCDF variable of the grid (default the first 2-D variable; seabed.file .nc only).
+    positive_down : bool
+        The file holds depths (positive down), not elevations (default false; true or false).
+    """
 
     kind: str = key(
         "line", kind="choice", choices=SEABED_KINDS,
@@ -91,7 +130,24 @@ class SurfaceSeabedConfig:
 
 @dataclass(frozen=True)
 class PlanarFleetConfig:
-    """The vehicles in the plane z = line_height."""
+    """The vehicles in the plane z = line_height.
+
+    Attributes
+    ----------
+    n_vehicles : int
+        Vehicles N (a count; default 2; an integer >= 1 and <= 64).
+    line_height : float
+        The vehicles' plane z (m; default 30; a finite number above every seabed point).
+    min_separation : float
+        d_min: the least distance between two vehicles (0: no collision avoidance) (m; default 2; a
+        finite number >= 0).
+    margin : float
+        How far beyond the surface's edge the vehicles may go (m; default 3; a finite number >= 0).
+    initial_positions : tuple of (float, float) or None
+        The vehicles' starting positions, in the surface's local frame (a file's: (0, 0) at its
+        south-west pixel centre) (m; default uniform random on the surface, d_min apart, from the
+        seed; one pair per vehicle, inside the surface grown by margin, d_min apart).
+    """
 
     n_vehicles: int = key(2, kind="integer", low=1, high=MAX_PLANAR_VEHICLES, doc="vehicles N")
     line_height: float = key(
@@ -117,8 +173,23 @@ class PlanarFleetConfig:
 
 @dataclass(frozen=True)
 class PlanarSensorConfig:
-    """The Mills cross (MODEL.md §6): the paper's 40-element array across track receives, a
-    projector of the same elements along track transmits."""
+    """The Mills cross (docs/model.md §6): the paper's 40-element array across track receives, a
+    projector of the same elements along track transmits.
+
+    Attributes
+    ----------
+    n_elements : int
+        Elements of each array (a count; default 40; an integer >= 2 and <= 10,000).
+    spacing : float
+        Element spacing d (m; default 0.0015; a finite number > 0).
+    frequency : float
+        Carrier f (Hz; default 500000; a finite number > 0).
+    sound_speed : float
+        Sound speed c (m/s; default 1500; a finite number > 0).
+    swath_deg : float
+        beta_max: the swath's half-angle from nadir (deg; default 60; a finite number > 0 and <=
+        89).
+    """
 
     n_elements: int = key(
         _array("n_elements"), kind="integer", low=2, high=10_000,
@@ -143,7 +214,19 @@ class PlanarSensorConfig:
 @dataclass(frozen=True)
 class PlanarControlConfig:
     """The coverage goal and the law (a row of dyncov.laws.table that runs on the plane;
-    --strategy lawnmower runs the planned boustrophedon instead)."""
+    --strategy lawnmower runs the planned boustrophedon instead).
+
+    Attributes
+    ----------
+    c_star : float
+        Required coverage C* (units of P; default 1500; a finite number > 0).
+    law : str
+        paper: the paper's laws (7) and (8), switched by the supervisor (§4); lanes: the front law
+        carried to the plane: lanes, blocks, paced sweeps (dyncov.laws.lanes) (default "lanes"; one
+        of paper, lanes).
+    max_speed : float
+        Speed limit u_max (m/s; default 2; a finite number > 0).
+    """
 
     c_star: float = key(1500.0, kind="real", low=0.0, low_open=True, doc="required coverage C*")
     law: str = key("lanes", kind="choice", choices=laws_for("plane"), doc=law_docs("plane"))
@@ -154,7 +237,19 @@ class PlanarControlConfig:
 
 @dataclass(frozen=True)
 class PlanarSimulationConfig:
-    """Time stepping."""
+    """Time stepping.
+
+    Attributes
+    ----------
+    time_step : float
+        Euler step dt (s; default 0.1; a finite number > 0 and <= 10).
+    duration : float
+        Time limit (the run stops at e = 0) (s; default 7200; > simulation.time_step, at most 1e7
+        steps).
+    lower_bound : bool
+        Compute the dual dwell-time bound (dyncov.dose.plane; minutes on a 100 m square) (default
+        true; true or false).
+    """
 
     time_step: float = key(
         0.1, kind="real", unit="s", low=0.0, low_open=True, high=10.0, doc="Euler step dt"
@@ -172,7 +267,22 @@ class PlanarSimulationConfig:
 @dataclass(frozen=True)
 class PlanarImagingConfig:
     """Pings along the recorded tracks, after the coverage mission (the controller knows the
-    surface), gridded and mosaicked."""
+    surface), gridded and mosaicked.
+
+    Attributes
+    ----------
+    mode : str
+        baseband, beam: eq. 2 beams (fast); signal, iq: element signals (default "baseband"; one of
+        signal, iq, beam, baseband).
+    ping_interval : float
+        Each vehicle pings every ... (s; default 2; >= simulation.time_step; at most 1,000,000 pings
+        over simulation.duration).
+    cell : float
+        Cells of the gridded bathymetry (m; default 0.5; > 0; at most 4,000,000 cells on the
+        surface).
+    mosaic_resolution : float
+        Mosaic pixels (m; default 0.25; > 0; at most 100,000,000 pixels on the surface).
+    """
 
     mode: str = key(
         "baseband", kind="choice", choices=MODES,
@@ -202,4 +312,7 @@ PLANAR_TABLES = {
     "simulation": PlanarSimulationConfig,
     "imaging": PlanarImagingConfig,
 }
-PLANAR_TABLE_DOCS = {name: " ".join(cls.__doc__.split()) for name, cls in PLANAR_TABLES.items()}
+PLANAR_TABLE_DOCS = {  # each table's description: its docstring before the Attributes
+    name: " ".join(cls.__doc__.partition("\n    Attributes\n")[0].split())
+    for name, cls in PLANAR_TABLES.items()
+}

@@ -12,8 +12,11 @@ check lives in code; its rule is stated in words). A bound may be a number or a
 :class:`Bound`: a rule that depends on keys validated earlier (``> imaging.min_range``).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,28 +32,54 @@ class Bound:
 
     Parameters
     ----------
-    text : str, the bound as the reference and the error message say it
-    value : callable, dict of validated values (by dotted key) -> float
+    text : str
+        The bound as the reference and the error message say it.
+    value : callable
+        Dict of validated values (by dotted key) -> float, the bound in the key's unit.
     """
 
     text: str
     value: object
 
 
-def key(default, *, kind, doc, unit="", low=None, high=None, low_open=False, choices=None,
-        type_text=None, rule=None, default_text=None, compare=True):  # fmt: skip
+def key(default: object, *, kind: str, doc: str, unit: str = "",
+        low: float | Bound | None = None, high: float | Bound | None = None,
+        low_open: bool = False, choices: tuple[str, ...] | None = None,
+        type_text: str | None = None, rule: str | None = None,
+        default_text: str | None = None, compare: bool = True) -> dataclasses.Field:  # fmt: skip
     """A dataclass field that is a scenario key.
 
     Parameters
     ----------
-    default : the value when the key is absent
-    kind : "real", "integer", "choice", "boolean", "text" or "custom"
-    doc : str, what the key means
-    unit : str, the SI unit ("" for a pure number)
-    low, high : float or Bound or None, inclusive bounds (``low_open``: low is exclusive)
-    choices : tuple of str
-    type_text, rule, default_text : str, override the words the reference prints
-    compare : bool, False for a key that only records where a value came from
+    default : object
+        The value when the key is absent.
+    kind : str
+        "real", "integer", "choice", "boolean", "text" or "custom".
+    doc : str
+        What the key means.
+    unit : str
+        The SI unit ("" for a pure number).
+    low : float or Bound or None
+        Inclusive lower bound, in the key's unit (``low_open``: low is exclusive).
+    high : float or Bound or None
+        Inclusive upper bound, in the key's unit.
+    low_open : bool
+        ``low`` is exclusive.
+    choices : tuple of str or None
+        The values of a "choice" key.
+    type_text : str or None
+        Overrides the words the reference prints for the type.
+    rule : str or None
+        Overrides the words the reference (and the error message) prints for the rule.
+    default_text : str or None
+        Overrides the words the reference prints for the default.
+    compare : bool
+        False for a key that only records where a value came from.
+
+    Returns
+    -------
+    dataclasses.Field
+        The field, its metadata the key's whole definition.
     """
     metadata = dict(
         kind=kind, doc=doc, unit=unit, low=low, high=high, low_open=low_open, choices=choices,
@@ -59,19 +88,60 @@ def key(default, *, kind, doc, unit="", low=None, high=None, low_open=False, cho
     return dataclasses.field(default=default, metadata=metadata, compare=compare)
 
 
-def law_docs(kind):
+def law_docs(kind: str) -> str:
     """The meaning of ``[control] law`` for scenarios of ``kind`` ("line" or "plane"): each
-    law's name and summary, from dyncov's table of laws."""
+    law's name and summary, from dyncov's table of laws.
+
+    Parameters
+    ----------
+    kind : str
+        "line" or "plane".
+
+    Returns
+    -------
+    str
+        "name: summary" of each law of that kind, joined by "; ".
+    """
     return "; ".join(f"{name}: {LAW_TABLE[name].summary}" for name in laws_for(kind))
 
 
-def field_default(config_class, name):
-    """The default of field ``name`` of a dataclass (a scenario table or a library class)."""
+def field_default(config_class: type, name: str) -> object:
+    """The default of field ``name`` of a dataclass (a scenario table or a library class).
+
+    Parameters
+    ----------
+    config_class : type
+        A dataclass.
+    name : str
+        One of its fields.
+
+    Returns
+    -------
+    object
+        The field's default.
+    """
     return config_class.__dataclass_fields__[name].default
 
 
-def real_rule(*, low=None, high=None, low_open=False):
-    """The metadata of an unnamed real value (a list item) for :func:`check_value`."""
+def real_rule(
+    *, low: float | None = None, high: float | None = None, low_open: bool = False
+) -> dict:
+    """The metadata of an unnamed real value (a list item) for :func:`check_value`.
+
+    Parameters
+    ----------
+    low : float or None
+        Inclusive lower bound (``low_open``: exclusive); None for none.
+    high : float or None
+        Inclusive upper bound; None for none.
+    low_open : bool
+        ``low`` is exclusive.
+
+    Returns
+    -------
+    dict
+        The metadata, as :func:`key` stores it for a "real" key.
+    """
     return dict(kind="real", low=low, high=high, low_open=low_open, rule=None)
 
 
@@ -87,8 +157,19 @@ def _bound_text(bound):
     return f"{bound:g}"
 
 
-def rule_text(meta):
-    """The rule of a key in words (what its error message says)."""
+def rule_text(meta: Mapping) -> str:
+    """The rule of a key in words (what its error message says).
+
+    Parameters
+    ----------
+    meta : mapping
+        The key's metadata (from :func:`key` or :func:`real_rule`).
+
+    Returns
+    -------
+    str
+        The rule, e.g. "a finite number > 0".
+    """
     if meta["rule"] is not None:
         return meta["rule"]
     kind = meta["kind"]
@@ -110,8 +191,32 @@ def _resolve(bound, known):
     return bound.value(known) if isinstance(bound, Bound) else bound
 
 
-def check_value(dotted, value, meta, known):
-    """``value`` of key ``dotted`` converted to its type, or ScenarioError naming the key."""
+def check_value(dotted: str, value: object, meta: Mapping, known: Mapping) -> object:
+    """``value`` of key ``dotted`` converted to its type, or ScenarioError naming the key.
+
+    Parameters
+    ----------
+    dotted : str
+        The key's name, "table.key".
+    value : object
+        The value as read from TOML.
+    meta : mapping
+        The key's metadata (from :func:`key` or :func:`real_rule`); not a "custom" key.
+    known : mapping
+        Dotted key -> validated value of every key checked so far (for Bound bounds).
+
+    Returns
+    -------
+    object
+        The value as a float ("real"), int ("integer"), bool ("boolean") or as given.
+
+    Raises
+    ------
+    ScenarioError
+        The value breaks the key's rule.
+    TypeError
+        A "custom" key (its table's own code checks it).
+    """
     kind = meta["kind"]
     if kind == "choice":
         ok = isinstance(value, str) and value in _choices(meta)
@@ -144,23 +249,44 @@ def check_value(dotted, value, meta, known):
     return value
 
 
-def split_tables(raw, tables, default_name, *, what, accepts, section_hook=None):
+def split_tables(
+    raw: dict,
+    tables: Mapping[str, type],
+    default_name: str,
+    *,
+    what: str,
+    accepts: Callable[[str], str],
+    section_hook: Callable[[str, dict], dict] | None = None,
+) -> tuple[str, dict[str, dict]]:
     """The scenario's name and its raw tables (dicts) from TOML ``raw``, refusing unknown
     tables and keys with a message naming them.
 
     Parameters
     ----------
-    raw : dict, the parsed TOML
-    tables : dict, table name -> config dataclass
-    default_name : str, the name when the file gives none
-    what : str, the kind of file in the messages ("a scenario", "a planar scenario")
-    accepts : callable(table) -> str, how a message names a table ("[seabed]")
-    section_hook : callable(table, section) -> section or None, applied to each table before
-        its keys are checked (e.g. to read or refuse renamed keys)
+    raw : dict
+        The parsed TOML.
+    tables : mapping
+        Table name -> config dataclass.
+    default_name : str
+        The name when the file gives none.
+    what : str
+        The kind of file in the messages ("a scenario", "a planar scenario").
+    accepts : callable
+        ``accepts(table) -> str``: how a message names a table ("[seabed]").
+    section_hook : callable or None
+        ``section_hook(table, section) -> section``, applied to each table before its keys
+        are checked (e.g. to read or refuse renamed keys); None for none.
 
     Returns
     -------
-    (str, dict table name -> dict)
+    tuple of (str, dict)
+        The name, and table name -> dict of its raw values.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown table or key, a name that is not a non-empty string, or a table that is
+        not a table.
     """
     unknown = sorted(set(raw) - set(tables) - {"name"})
     if unknown:
@@ -188,17 +314,38 @@ def split_tables(raw, tables, default_name, *, what, accepts, section_hook=None)
     return name, sections
 
 
-def validate_table(table, config_class, raw, known, custom=None):
+def validate_table(
+    table: str,
+    config_class: type,
+    raw: Mapping,
+    known: dict,
+    custom: Mapping[str, Callable[[str, object, dict], object]] | None = None,
+) -> object:
     """Validate one scenario table into ``config_class``.
 
     Parameters
     ----------
-    table : str, the table's name ("seabed", ...)
-    config_class : the table's dataclass (fields made with :func:`key`)
-    raw : dict, the table as read from TOML
-    known : dict, dotted key -> validated value of every key checked so far; updated
-    custom : dict, field name -> callable(dotted, value, known) for the ``custom`` keys, and
-        for keys whose value is decided by other keys (called with the raw value or None)
+    table : str
+        The table's name ("seabed", ...).
+    config_class : type
+        The table's dataclass (fields made with :func:`key`).
+    raw : mapping
+        The table as read from TOML.
+    known : dict
+        Dotted key -> validated value of every key checked so far; updated.
+    custom : mapping or None
+        Field name -> ``callable(dotted, value, known)`` for the ``custom`` keys, and for
+        keys whose value is decided by other keys (called with the raw value or None).
+
+    Returns
+    -------
+    object
+        An instance of ``config_class`` holding the validated values.
+
+    Raises
+    ------
+    ScenarioError
+        A value breaks its key's rule.
     """
     custom = custom or {}
     for field in dataclasses.fields(config_class):
@@ -238,8 +385,19 @@ def _default_text(field):
     return f"{value:g}"
 
 
-def reference_rows(tables):
-    """One row per scenario key: (table.key, type, unit, default, rule, meaning)."""
+def reference_rows(tables: Mapping[str, type]) -> list[tuple[str, str, str, str, str, str]]:
+    """One row per scenario key: (table.key, type, unit, default, rule, meaning).
+
+    Parameters
+    ----------
+    tables : mapping
+        Table name -> config dataclass.
+
+    Returns
+    -------
+    list of tuple of str
+        (table.key, type, unit, default, rule, meaning) of every key, table by table.
+    """
     rows = []
     for table, config_class in tables.items():
         for field in dataclasses.fields(config_class):
@@ -269,9 +427,31 @@ def _table_sections(tables, table_docs, title):
     return lines
 
 
-def reference_markdown(tables, table_docs, planar_tables, planar_docs):
+def reference_markdown(
+    tables: Mapping[str, type],
+    table_docs: Mapping[str, str],
+    planar_tables: Mapping[str, type],
+    planar_docs: Mapping[str, str],
+) -> str:
     """The reference of every scenario key, as Markdown (docs/scenario_keys.md): the line
-    scenarios' ``tables``, then the planar ones' (seabed.kind = "surface")."""
+    scenarios' ``tables``, then the planar ones' (seabed.kind = "surface").
+
+    Parameters
+    ----------
+    tables : mapping
+        The line scenarios' table name -> config dataclass.
+    table_docs : mapping
+        Table name -> the table's description, printed above its keys.
+    planar_tables : mapping
+        The planar scenarios' table name -> config dataclass.
+    planar_docs : mapping
+        Planar table name -> the table's description.
+
+    Returns
+    -------
+    str
+        The Markdown.
+    """
     lines = [
         "# Scenario keys",
         "",
@@ -279,7 +459,7 @@ def reference_markdown(tables, table_docs, planar_tables, planar_docs):
         "`sonarsim/scenario_imaging_table.py` and `sonarsim/scenario_planar_tables.py` by",
         "`sonarsim keys --markdown`; a test checks that this file is in sync with the code.",
         "Every key is optional: an absent key takes its default (the paper's value, or this",
-        "project's choice where the paper is silent: see MODEL.md). A bad value stops the run",
+        "project's choice where the paper is silent: see docs/model.md). A bad value stops the run",
         "with one line naming the key, the value and this rule.",
         "",
         "## Top level",
@@ -295,7 +475,7 @@ def reference_markdown(tables, table_docs, planar_tables, planar_docs):
         '# The plane: `[seabed] kind = "surface"`',
         "",
         'A scenario whose `[seabed]` table says `kind = "surface"` is a planar survey',
-        "(MODEL.md §6), run by `sonarsim run` like a line scenario. Its tables have the same",
+        "(docs/model.md §6), run by `sonarsim run` like a line scenario. Its tables have the same",
         "names and these keys (the line scenarios' keys are refused in it).",
         "",
     ]
@@ -303,9 +483,22 @@ def reference_markdown(tables, table_docs, planar_tables, planar_docs):
     return "\n".join(lines)
 
 
-def reference_text(tables, planar_tables):
+def reference_text(tables: Mapping[str, type], planar_tables: Mapping[str, type]) -> str:
     """The reference as plain text for a terminal (``sonarsim keys``); the planar keys are
-    marked (plane)."""
+    marked (plane).
+
+    Parameters
+    ----------
+    tables : mapping
+        The line scenarios' table name -> config dataclass.
+    planar_tables : mapping
+        The planar scenarios' table name -> config dataclass.
+
+    Returns
+    -------
+    str
+        One key a line (name, type, unit, default and rule), its meaning on the next.
+    """
     out = [
         "name (string) default the file's name without .toml; a non-empty string\n"
         "    the scenario's name (figures, run files)"

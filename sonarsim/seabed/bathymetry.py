@@ -9,10 +9,12 @@ files that store depths). Grids must be north-up with square or rectangular metr
 sonarsim.io.geotiff's.
 """
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.surface import SurfaceDomain
 from sonarsim.errors import SonarsimInputError
@@ -20,16 +22,57 @@ from sonarsim.errors import SonarsimInputError
 
 @dataclass(frozen=True)
 class Georeference:
-    """Where local (x, y) = (0, 0) is: ``origin`` (easting, northing) in ``crs`` (a WKT or
-    EPSG string, or None for a local frame)."""
+    """Where local (x, y) = (0, 0) is: ``origin`` (easting, northing) in ``crs``.
 
-    origin: tuple = (0.0, 0.0)
+    Parameters
+    ----------
+    origin : tuple of two float, default (0.0, 0.0)
+        (easting, northing) of local (0, 0), in the units of ``crs`` (m for the projected
+        grids read here).
+    crs : str or None
+        The coordinate system, a WKT or EPSG string, or None (the default) for a local
+        frame.
+    """
+
+    origin: tuple[float, float] = (0.0, 0.0)
     crs: str | None = None
 
 
-def read_bathymetry(path, *, variable=None, positive_down=False, density=None):
+def read_bathymetry(
+    path: str | os.PathLike,
+    *,
+    variable: str | None = None,
+    positive_down: bool = False,
+    density: ArrayLike | None = None,
+) -> tuple[SurfaceDomain, Georeference]:
     """A seabed surface from a GeoTIFF (band 1) or a netCDF grid (``variable``, default the
-    first 2-D variable on y/x), in local metres. Returns (SurfaceDomain, Georeference)."""
+    first 2-D variable on y/x), in local metres.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The grid file: .tif/.tiff (GeoTIFF) or .nc/.nc4/.cdf (netCDF).
+    variable : str or None
+        The netCDF variable to read (None, the default: the first 2-D variable on projected
+        y/x coordinates in metres); ignored for a GeoTIFF.
+    positive_down : bool, default False
+        The file stores depths (positive down), m: they are negated into elevations (z up).
+    density : array_like, shape (ny, nx), or None
+        The weighting phi of the surface's cells, >= 0, dimensionless (None, the default: 1).
+
+    Returns
+    -------
+    surface : SurfaceDomain
+        The grid's elevations, m, on x, y in metres from the grid's first cell centre.
+    georeference : Georeference
+        That centre's projected coordinates and the file's coordinate system.
+
+    Raises
+    ------
+    SonarsimInputError
+        Where the file is missing or unreadable, of another kind, rotated, in geographic
+        degrees, or has cells with no data.
+    """
     path = Path(path)
     if not path.is_file():
         raise SonarsimInputError(f"{path}: no such file")

@@ -1,4 +1,4 @@
-"""The seabed as point scatterers (MODEL.md §4; issue: signal-level imaging).
+"""The seabed as point scatterers (docs/model.md §4; issue: signal-level imaging).
 
 Scatterers are laid along the seabed curve at equal arc-length spacing, default lambda/2
 (1.5 mm at 500 kHz): five or more per range-resolution cell (7.5 mm) at any incidence, so
@@ -7,26 +7,45 @@ field of view. Reflectivities are circular complex Gaussian (speckle) scaled by
 sqrt(spacing), so the echo level does not depend on the sampling density.
 """
 
+from collections.abc import Callable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
 
 
-def seabed_scatterers(x_range, elevation, *, spacing, rng, n_fine=20001):
+def seabed_scatterers(
+    x_range: tuple[float, float],
+    elevation: Callable[[np.ndarray], ArrayLike],
+    *,
+    spacing: float,
+    rng: np.random.Generator,
+    n_fine: int = 20001,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Scatterer positions along z = elevation(x) and their complex reflectivities.
 
     Parameters
     ----------
-    x_range : (float, float), m, horizontal extent
-    elevation : callable, x (m) -> z (m)
-    spacing : float, m, arc length between scatterers
-    rng : numpy.random.Generator (reproducible speckle)
-    n_fine : int, points of the polyline used to measure arc length
+    x_range : tuple of two float
+        Horizontal extent (low, high), m, low < high.
+    elevation : callable
+        The seabed curve, x (m) -> z (m), on arrays.
+    spacing : float
+        Arc length between scatterers, m.
+    rng : numpy.random.Generator
+        The generator of the speckle (reproducible speckle).
+    n_fine : int, default 20001
+        Points of the polyline used to measure arc length.
 
     Returns
     -------
-    x, z : ndarray, shape (M,), m
-    reflectivity : ndarray, shape (M,), complex128, E|C|^2 = spacing (m)
+    x : ndarray, shape (M,)
+        Horizontal positions of the scatterers, m.
+    z : ndarray, shape (M,)
+        Their elevations, m.
+    reflectivity : ndarray, shape (M,)
+        Complex reflectivities, complex128, ``E|C|^2`` = spacing (m).
     """
     low, high = float(x_range[0]), float(x_range[1])
     if not (np.isfinite(low) and np.isfinite(high) and high > low):

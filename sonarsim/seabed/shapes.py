@@ -14,18 +14,39 @@ Shapes (x0 = ``origin``, z0 = ``elevation``):
   a variable named ``z`` or ``elevation`` is preferred).
 """
 
+from __future__ import annotations
+
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sonarsim.errors import ScenarioError
+
+if TYPE_CHECKING:
+    from sonarsim.scenario.line_tables import SeabedConfig
 
 SEABED_SHAPES = ("v", "flat", "slope", "step", "sine", "profile")
 PROFILE_SUFFIXES = (".csv", ".txt", ".npy", ".nc", ".nc4", ".cdf")
 
 
-def elevation(seabed, x):
-    """z_b(x) of a validated SeabedConfig, m; x in m, any shape."""
+def elevation(seabed: SeabedConfig, x: ArrayLike) -> np.ndarray:
+    """z_b(x) of a validated SeabedConfig, m; x in m, any shape.
+
+    Parameters
+    ----------
+    seabed : SeabedConfig
+        The validated seabed: its shape (one of SEABED_SHAPES) and that shape's parameters.
+    x : array_like
+        Horizontal positions, m, any shape.
+
+    Returns
+    -------
+    ndarray
+        The seabed's elevation z_b at ``x``, m, of the shape of ``x``.
+    """
     x = np.asarray(x, dtype=np.float64)
     s = seabed
     if s.shape == "v":
@@ -74,8 +95,26 @@ def _short(value):
     return text if len(text) < 80 else text[:77] + "..."
 
 
-def read_profile_file(dotted, path):
-    """The (n, 2) points of a profile file (CSV, NPY or netCDF), or ScenarioError."""
+def read_profile_file(dotted: str, path: str | os.PathLike) -> np.ndarray:
+    """The (n, 2) points of a profile file (CSV, NPY or netCDF), or ScenarioError.
+
+    Parameters
+    ----------
+    dotted : str
+        The scenario key the file was named by, for error messages.
+    path : str or os.PathLike
+        The profile file: .csv, .txt, .npy, .nc, .nc4 or .cdf.
+
+    Returns
+    -------
+    ndarray, shape (n, 2)
+        The profile's (x, z) points, m, as the file holds them.
+
+    Raises
+    ------
+    ScenarioError
+        Where the file is of an unknown kind, missing or unreadable.
+    """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in PROFILE_SUFFIXES:

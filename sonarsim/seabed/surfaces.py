@@ -1,4 +1,4 @@
-"""Seabed surfaces z_b(x, y) for the plane (MODEL.md §6): analytic shapes, and the 1-D seabed
+"""Seabed surfaces z_b(x, y) for the plane (docs/model.md §6): analytic shapes, and the 1-D seabed
 as a strip. Each is a dyncov.surface.SurfaceDomain (the grid, its area weights, the error e).
 
 Analytic shapes (x0, y0 = ``origin``, z0 = ``elevation``):
@@ -10,6 +10,7 @@ Analytic shapes (x0, y0 = ``origin``, z0 = ``elevation``):
 """
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from dyncov.surface import SurfaceDomain
 from sonarsim.errors import SonarsimInputError
@@ -24,17 +25,66 @@ def _axis(name, values):
     return axis
 
 
-def strip(x, z, *, y=0.0, density=None):
-    """The 1-D seabed z(x) as a strip of the plane at ``y`` (m)."""
+def strip(
+    x: ArrayLike, z: ArrayLike, *, y: float = 0.0, density: ArrayLike | None = None
+) -> SurfaceDomain:
+    """The 1-D seabed z(x) as a strip of the plane at ``y`` (m).
+
+    Parameters
+    ----------
+    x : array_like, shape (nx,)
+        Horizontal positions, m, strictly increasing.
+    z : array_like, shape (nx,)
+        The seabed's elevation at ``x``, m.
+    y : float, default 0.0
+        The strip's position across the line, m.
+    density : array_like, shape (nx,), or None
+        The weighting phi at ``x``, >= 0, dimensionless (None, the default: 1).
+
+    Returns
+    -------
+    SurfaceDomain
+        The strip: one row at ``y``.
+    """
     x = np.asarray(x, dtype=np.float64)
     density = None if density is None else np.asarray(density, dtype=np.float64)[None, :]
     return SurfaceDomain(x, np.array([y]), np.asarray(z, dtype=np.float64)[None, :], density)
 
 
-def analytic_surface(shape, x, y, *, elevation=0.0, origin=(0.0, 0.0), **parameters):
-    """A SurfaceDomain of one of SURFACE_SHAPES on the axes x, y (m); parameters: ``slope``
-    (g, for v), ``gradient`` ((g_x, g_y), for slope), ``height`` and ``width`` (h, w, m, for
-    seamount)."""
+def analytic_surface(
+    shape: str,
+    x: ArrayLike,
+    y: ArrayLike,
+    *,
+    elevation: float = 0.0,
+    origin: tuple[float, float] = (0.0, 0.0),
+    **parameters: float | tuple[float, float],
+) -> SurfaceDomain:
+    """A SurfaceDomain of one of SURFACE_SHAPES on the axes x, y (m).
+
+    The shape's parameters, as keywords (``**parameters``): ``slope`` (g, for v; default
+    2.5), ``gradient`` ((g_x, g_y), for slope; default (0, 0)), ``height`` and ``width``
+    (h, w, m, for seamount; default 10 and 10, w > 0). See the module docstring for the
+    shapes.
+
+    Parameters
+    ----------
+    shape : {"flat", "slope", "v", "seamount"}
+        One of SURFACE_SHAPES.
+    x : array_like, shape (nx,)
+        The grid's x axis, m, finite.
+    y : array_like, shape (ny,)
+        The grid's y axis, m, finite.
+    elevation : float, default 0.0
+        z0, m.
+    origin : tuple of two float, default (0.0, 0.0)
+        (x0, y0), m.
+
+    Returns
+    -------
+    SurfaceDomain
+        z_b(x, y) of the shape on the grid, m.
+    """
     x, y = _axis("x", x), _axis("y", y)
     if shape not in SURFACE_SHAPES:
         raise SonarsimInputError(f"shape = {shape!r}: must be one of {', '.join(SURFACE_SHAPES)}")

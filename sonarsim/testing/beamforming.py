@@ -3,10 +3,26 @@ delay-and-sum, demodulation, IQ delay-and-sum, and the fused envelope/peak kerne
 importable from ``sonarsim.testing`` with the others."""
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def lagrange_weights(fraction, n_taps):
-    """Lagrange weights on nodes -n/2+1 .. n/2 at ``fraction``, by the textbook product."""
+def lagrange_weights(fraction: float, n_taps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lagrange weights on nodes -n/2+1 .. n/2 at ``fraction``, by the textbook product.
+
+    Parameters
+    ----------
+    fraction : float
+        Where to interpolate, in samples from node 0.
+    n_taps : int
+        n, the number of nodes.
+
+    Returns
+    -------
+    nodes : ndarray of int, shape (n_taps,)
+        The nodes -n/2+1 .. n/2, samples.
+    weights : ndarray, shape (n_taps,)
+        The Lagrange weight of each node, dimensionless.
+    """
     nodes = np.arange(n_taps) - (n_taps // 2 - 1)
     weights = np.ones(n_taps)
     for k in range(n_taps):
@@ -16,8 +32,27 @@ def lagrange_weights(fraction, n_taps):
     return nodes, weights
 
 
-def delay_and_sum(signals, delays, weights, n_taps):
-    """b[a, n] = sum_l w_l p_l(n + delays[a, l]) with Lagrange interpolation, zero outside."""
+def delay_and_sum(
+    signals: np.ndarray, delays: np.ndarray, weights: np.ndarray, n_taps: int
+) -> np.ndarray:
+    """b[a, n] = sum_l w_l p_l(n + delays[a, l]) with Lagrange interpolation, zero outside.
+
+    Parameters
+    ----------
+    signals : ndarray, shape (n_elements, n_samples)
+        Element signals p_l, real.
+    delays : ndarray, shape (A, n_elements)
+        Delay of each element for each beam, samples.
+    weights : ndarray, shape (n_elements,)
+        Element weights w_l, dimensionless.
+    n_taps : int
+        Lagrange points of the fractional delays.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The beams b, in the units of the signals.
+    """
     n_elements, n_samples = signals.shape
     out = np.zeros((delays.shape[0], n_samples))
     padded_width = n_samples + 2 * (n_taps + int(np.ceil(np.abs(delays).max())) + 1)
@@ -34,9 +69,32 @@ def delay_and_sum(signals, delays, weights, n_taps):
     return out
 
 
-def delay_and_sum_polyphase(signals, delays, weights, n_taps, upsampling):
-    """The polyphase DAS: each element's record (zero-padded) interpolated at p / U with
-    Lagrange (reference.delay_and_sum of one element), then linear between adjacent phases."""
+def delay_and_sum_polyphase(
+    signals: np.ndarray, delays: np.ndarray, weights: np.ndarray, n_taps: int, upsampling: int
+) -> np.ndarray:
+    """The polyphase DAS: Lagrange at the phases p / U, then linear between adjacent phases.
+
+    Each element's record (zero-padded) is interpolated at p / U with Lagrange
+    (reference.delay_and_sum of one element), then linearly between adjacent phases.
+
+    Parameters
+    ----------
+    signals : ndarray, shape (n_elements, n_samples)
+        Element signals p_l, real.
+    delays : ndarray, shape (A, n_elements)
+        Delay of each element for each beam, samples.
+    weights : ndarray, shape (n_elements,)
+        Element weights w_l, dimensionless.
+    n_taps : int
+        Lagrange points of the phases.
+    upsampling : int
+        U, phases per sample.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The beams, in the units of the signals.
+    """
     n_elements, n_samples = signals.shape
     pad = int(np.ceil(np.abs(delays).max())) + n_taps + 2
     out = np.zeros((delays.shape[0], n_samples))
@@ -60,10 +118,43 @@ def delay_and_sum_polyphase(signals, delays, weights, n_taps, upsampling):
 
 
 def delay_and_sum_focused(
-    signals, element_x, angles, weights, n_taps, sample_rate, sound_speed, start_time
-):
-    """Dynamic-focus DAS: sample n of beam a reads element l at n + (|P - x_l| - R) fs / c,
-    P at range R = c t_n / 2 along angle a, by Lagrange interpolation (zero outside)."""
+    signals: np.ndarray,
+    element_x: np.ndarray,
+    angles: ArrayLike,
+    weights: np.ndarray,
+    n_taps: int,
+    sample_rate: float,
+    sound_speed: float,
+    start_time: float,
+) -> np.ndarray:
+    """Dynamic-focus DAS: sample n of beam a reads element l at n + (``|P - x_l|`` - R) fs / c.
+
+    P lies at range R = c t_n / 2 along angle a; Lagrange interpolation (zero outside).
+
+    Parameters
+    ----------
+    signals : ndarray, shape (n_elements, n_samples)
+        Element signals p_l, real.
+    element_x : ndarray, shape (n_elements,)
+        Element positions x_l along the array, m.
+    angles : array_like, shape (A,)
+        Steering angles, rad.
+    weights : ndarray, shape (n_elements,)
+        Element weights w_l, dimensionless.
+    n_taps : int
+        Lagrange points of the fractional delays.
+    sample_rate : float
+        fs, Hz.
+    sound_speed : float
+        c, m/s.
+    start_time : float
+        Time of sample 0, s.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The beams, in the units of the signals.
+    """
     n_elements, n_samples = signals.shape
     n = np.arange(n_samples)
     r = 0.5 * sound_speed * (start_time + n / sample_rate)
@@ -86,8 +177,36 @@ def delay_and_sum_focused(
     return out
 
 
-def demodulate(signals, taps, decimation, carrier, start_time, sample_rate):
-    """Mix with e^{-i omega t}, filter with ``taps`` (centred, zero outside), keep every D-th."""
+def demodulate(
+    signals: np.ndarray,
+    taps: np.ndarray,
+    decimation: int,
+    carrier: float,
+    start_time: float,
+    sample_rate: float,
+) -> np.ndarray:
+    """Mix with e^{-i omega t}, filter with ``taps`` (centred, zero outside), keep every D-th.
+
+    Parameters
+    ----------
+    signals : ndarray, shape (n_signals, n_samples)
+        Real RF signals.
+    taps : ndarray, shape (n_taps,)
+        The low-pass filter's taps.
+    decimation : int
+        D, samples per output sample.
+    carrier : float
+        The carrier frequency omega / 2 pi, Hz.
+    start_time : float
+        Time of sample 0, s.
+    sample_rate : float
+        Sample rate of the signals, Hz.
+
+    Returns
+    -------
+    ndarray, shape (n_signals, ceil(n_samples / D))
+        Complex baseband, in the units of the signals.
+    """
     t = start_time + np.arange(signals.shape[1]) / sample_rate
     mixed = signals * np.exp(-2j * np.pi * carrier * t)[None, :]
     centre = (len(taps) - 1) // 2
@@ -108,8 +227,29 @@ def _window(row, first, width):
     return out
 
 
-def delay_and_sum_iq(iq, delays, phases, weights, n_taps):
-    """b[a, n] = sum_l w_l phases[a, l] q_l(n + delays[a, l]), Lagrange, zero outside."""
+def delay_and_sum_iq(
+    iq: np.ndarray, delays: np.ndarray, phases: np.ndarray, weights: np.ndarray, n_taps: int
+) -> np.ndarray:
+    """b[a, n] = sum_l w_l phases[a, l] q_l(n + delays[a, l]), Lagrange, zero outside.
+
+    Parameters
+    ----------
+    iq : ndarray, shape (n_elements, n_samples)
+        Complex baseband element signals q_l.
+    delays : ndarray, shape (A, n_elements)
+        Delay of each element for each beam, samples.
+    phases : ndarray, shape (A, n_elements)
+        Complex phase correction of each element for each beam.
+    weights : ndarray, shape (n_elements,)
+        Element weights w_l, dimensionless.
+    n_taps : int
+        Lagrange points of the fractional delays.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The complex beams b, in the units of the signals.
+    """
 
     n_elements, n_samples = iq.shape
     out = np.zeros((delays.shape[0], n_samples), dtype=complex)
@@ -124,9 +264,39 @@ def delay_and_sum_iq(iq, delays, phases, weights, n_taps):
     return out
 
 
-def delay_and_sum_iq_polyphase(iq, delays, phases, weights, n_taps, upsampling):
-    """The polyphase baseband DAS: each element's real and imaginary parts interpolated by the
-    RF polyphase twin, times w_l phases[a, l], summed over the elements."""
+def delay_and_sum_iq_polyphase(
+    iq: np.ndarray,
+    delays: np.ndarray,
+    phases: np.ndarray,
+    weights: np.ndarray,
+    n_taps: int,
+    upsampling: int,
+) -> np.ndarray:
+    """The polyphase baseband DAS.
+
+    Each element's real and imaginary parts interpolated by the RF polyphase twin, times
+    w_l phases[a, l], summed over the elements.
+
+    Parameters
+    ----------
+    iq : ndarray, shape (n_elements, n_samples)
+        Complex baseband element signals.
+    delays : ndarray, shape (A, n_elements)
+        Delay of each element for each beam, samples.
+    phases : ndarray, shape (A, n_elements)
+        Complex phase correction of each element for each beam.
+    weights : ndarray, shape (n_elements,)
+        Element weights w_l, dimensionless.
+    n_taps : int
+        Lagrange points of the phases.
+    upsampling : int
+        U, phases per sample.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The complex beams, in the units of the signals.
+    """
 
     out = np.zeros((delays.shape[0], iq.shape[1]), dtype=complex)
     for l in range(iq.shape[0]):
@@ -137,9 +307,43 @@ def delay_and_sum_iq_polyphase(iq, delays, phases, weights, n_taps, upsampling):
     return out
 
 
-def envelope_peaks(beams, taps, decimation, carrier, sample_rate, start_time):
-    """Full-rate 2 |h * (b e^{-i omega t})| by np.convolve; coarse samples every D-th; the peak
-    as the full-rate maximum within D samples of the coarse maximum."""
+def envelope_peaks(
+    beams: np.ndarray,
+    taps: np.ndarray,
+    decimation: int,
+    carrier: float,
+    sample_rate: float,
+    start_time: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Twin of the fused envelope/peak kernel: the envelope and each beam's peak.
+
+    Full-rate ``2 |h * (b e^{-i omega t})|`` by np.convolve; coarse samples every D-th; the
+    peak as the full-rate maximum within D samples of the coarse maximum.
+
+    Parameters
+    ----------
+    beams : ndarray, shape (A, N)
+        Real RF beams b.
+    taps : ndarray, shape (n_taps,)
+        The low-pass filter h.
+    decimation : int
+        D, full-rate samples per coarse sample.
+    carrier : float
+        The carrier frequency omega / 2 pi, Hz.
+    sample_rate : float
+        Sample rate of the beams, Hz.
+    start_time : float
+        Time of sample 0, s.
+
+    Returns
+    -------
+    coarse : ndarray, shape (A, ceil(N / D))
+        The envelope at every D-th sample, in the units of the beams.
+    index : ndarray of int64, shape (A,)
+        Full-rate sample of each beam's peak.
+    peak : ndarray, shape (A,)
+        The full-rate envelope at the peak, in the units of the beams.
+    """
     n_samples = beams.shape[1]
     t = start_time + np.arange(n_samples) / sample_rate
     mixed = beams * np.exp(-2j * np.pi * carrier * t)[None, :]

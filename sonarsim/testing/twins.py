@@ -5,16 +5,33 @@ its twin on fresh random inputs, and the benchmarks time the twins beside the ke
 slow on purpose (loops and whole-array NumPy, no tricks). dyncov's twins are in dyncov.testing.
 """
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.ndimage import uniform_filter1d
 
 from sonarsim.acoustics.detection_timing import ECHO_FLOOR, PHASE_LIMIT
 
 
-def array_factor(psi, n_elements):
+def array_factor(psi: ArrayLike, n_elements: int) -> tuple[np.ndarray, np.ndarray]:
     """sin(n psi)/sin(psi) as the element sum: sum_l cos((n - 1 - 2l) psi), and d/dpsi.
 
     No 0/0 anywhere: this is the form the closed expression of eq. 3 comes from.
+
+    Parameters
+    ----------
+    psi : array_like
+        Half the phase difference between adjacent elements, rad.
+    n_elements : int
+        n, the number of elements.
+
+    Returns
+    -------
+    value : ndarray
+        The array factor, the shape of ``psi``, dimensionless.
+    derivative : ndarray
+        Its derivative d/dpsi, the shape of ``psi``, 1/rad.
     """
     psi = np.asarray(psi, dtype=np.float64)
     orders = (n_elements - 1 - 2 * np.arange(n_elements)).astype(np.float64)
@@ -22,16 +39,80 @@ def array_factor(psi, n_elements):
     return np.cos(phase).sum(axis=-1), -(orders * np.sin(phase)).sum(axis=-1)
 
 
-def beam_pattern(beta, theta, *, n_elements, spacing, frequency, sound_speed):
-    """BP(beta) and dBP/dbeta of eq. 3 from the element sum."""
+def beam_pattern(
+    beta: ArrayLike,
+    theta: float,
+    *,
+    n_elements: int,
+    spacing: float,
+    frequency: float,
+    sound_speed: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """BP(beta) and dBP/dbeta of eq. 3 from the element sum.
+
+    Parameters
+    ----------
+    beta : array_like
+        Arrival angles, rad.
+    theta : float
+        The steering angle, rad.
+    n_elements : int
+        Elements of the array.
+    spacing : float
+        Element pitch d, m.
+    frequency : float
+        f, Hz.
+    sound_speed : float
+        c, m/s.
+
+    Returns
+    -------
+    value : ndarray
+        BP(beta), the shape of ``beta``, dimensionless.
+    derivative : ndarray
+        dBP/dbeta, the shape of ``beta``, 1/rad.
+    """
     half_phase = np.pi * frequency * spacing / sound_speed
     psi = half_phase * (np.sin(beta) - np.sin(theta))
     value, dpsi = array_factor(psi, n_elements)
     return value, dpsi * half_phase * np.cos(beta)
 
 
-def beam_coverage_rate(vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements):
-    """S_ij = BP^2(beta_ij), beta_ij = arctan((x_j - x_i)/(z_i - z_j)), and dS_ij/dx_i."""
+def beam_coverage_rate(
+    vehicle_x: np.ndarray,
+    vehicle_z: np.ndarray,
+    point_x: np.ndarray,
+    point_z: np.ndarray,
+    sin_theta: float,
+    half_phase: float,
+    n_elements: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """S_ij = BP^2(beta_ij), beta_ij = arctan((x_j - x_i)/(z_i - z_j)), and dS_ij/dx_i.
+
+    Parameters
+    ----------
+    vehicle_x : ndarray, shape (n_vehicles,)
+        x of the vehicles, m.
+    vehicle_z : ndarray, shape (n_vehicles,)
+        z of the vehicles, m.
+    point_x : ndarray, shape (n_points,)
+        x of the points, m.
+    point_z : ndarray, shape (n_points,)
+        z of the points, m, below the vehicles.
+    sin_theta : float
+        sin of the steering angle theta.
+    half_phase : float
+        pi f d / c, rad.
+    n_elements : int
+        Elements of the array.
+
+    Returns
+    -------
+    rate : ndarray, shape (n_vehicles, n_points)
+        S_ij, 1/s.
+    gradient : ndarray, shape (n_vehicles, n_points)
+        dS_ij/dx_i, 1/s/m.
+    """
     dx = point_x[None, :] - vehicle_x[:, None]
     dz = vehicle_z[:, None] - point_z[None, :]
     beta = np.arctan2(dx, dz)
@@ -42,10 +123,43 @@ def beam_coverage_rate(vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_p
 
 
 def beam_coverage_rate_closed_form(
-    vehicle_x, vehicle_z, point_x, point_z, sin_theta, half_phase, n_elements
-):
-    """The same S_ij and dS_ij/dx_i from eq. 3's closed form, vectorised NumPy (the fair
-    baseline for speed: the element sum above does Ns times more work)."""
+    vehicle_x: np.ndarray,
+    vehicle_z: np.ndarray,
+    point_x: np.ndarray,
+    point_z: np.ndarray,
+    sin_theta: float,
+    half_phase: float,
+    n_elements: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The same S_ij and dS_ij/dx_i from eq. 3's closed form, vectorised NumPy.
+
+    The fair baseline for speed: the element sum (``beam_coverage_rate``) does Ns times more
+    work.
+
+    Parameters
+    ----------
+    vehicle_x : ndarray, shape (n_vehicles,)
+        x of the vehicles, m.
+    vehicle_z : ndarray, shape (n_vehicles,)
+        z of the vehicles, m.
+    point_x : ndarray, shape (n_points,)
+        x of the points, m.
+    point_z : ndarray, shape (n_points,)
+        z of the points, m, below the vehicles.
+    sin_theta : float
+        sin of the steering angle theta.
+    half_phase : float
+        pi f d / c, rad.
+    n_elements : int
+        Elements of the array.
+
+    Returns
+    -------
+    rate : ndarray, shape (n_vehicles, n_points)
+        S_ij, 1/s.
+    gradient : ndarray, shape (n_vehicles, n_points)
+        dS_ij/dx_i, 1/s/m.
+    """
     dx = point_x[None, :] - vehicle_x[:, None]
     dz = vehicle_z[:, None] - point_z[None, :]
     r2 = dx * dx + dz * dz
@@ -62,25 +176,64 @@ def beam_coverage_rate_closed_form(
 
 
 def analytic_echoes(
-    element_x,
-    element_z,
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
-    sound_speed,
-    absorption_db_per_m,
-    frequency,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    n_samples,
-):
-    """sum_m a_m C_m s~(t - tau_m) on every element, by direct evaluation of the analytic
-    pulse s~(u) = exp(-u^2 / 2 sigma^2 + i 2 pi f0 u) (zero beyond +-half_span) at every
-    sample: shape (n_elements, n_samples), complex."""
+    element_x: np.ndarray,
+    element_z: float,
+    source_x: float,
+    source_z: float,
+    scatterer_x: np.ndarray,
+    scatterer_z: np.ndarray,
+    reflectivity: np.ndarray,
+    sound_speed: float,
+    absorption_db_per_m: float,
+    frequency: float,
+    sigma: float,
+    half_span: float,
+    start_time: float,
+    sample_rate: float,
+    n_samples: int,
+) -> np.ndarray:
+    """sum_m a_m C_m s~(t - tau_m) on every element, by direct evaluation of the analytic pulse.
+
+    s~(u) = exp(-u^2 / 2 sigma^2 + i 2 pi f0 u) (zero beyond +-half_span) at every sample.
+
+    Parameters
+    ----------
+    element_x : ndarray, shape (n_elements,)
+        x of the receiving elements, m.
+    element_z : float
+        z of the receiving elements, m.
+    source_x : float
+        x of the transmitter, m.
+    source_z : float
+        z of the transmitter, m.
+    scatterer_x : ndarray, shape (M,)
+        x of the scatterers, m.
+    scatterer_z : ndarray, shape (M,)
+        z of the scatterers, m.
+    reflectivity : ndarray, shape (M,)
+        Complex reflectivities C_m.
+    sound_speed : float
+        c, m/s.
+    absorption_db_per_m : float
+        Absorption, dB/m.
+    frequency : float
+        The carrier f0, Hz.
+    sigma : float
+        The pulse envelope's sigma, s.
+    half_span : float
+        The pulse is zero beyond +-half_span, s.
+    start_time : float
+        Time of sample 0, s.
+    sample_rate : float
+        Hz.
+    n_samples : int
+        Samples per element.
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples)
+        The analytic element signals, complex.
+    """
     t = start_time + np.arange(n_samples) / sample_rate
     out = np.zeros((element_x.shape[0], n_samples), dtype=complex)
     r_tx = np.hypot(scatterer_x - source_x, scatterer_z - source_z)
@@ -95,30 +248,78 @@ def analytic_echoes(
     return out
 
 
-def synthesize(*args, **kwargs):
-    """Element signals at RF: the real part of ``analytic_echoes`` (same arguments)."""
+def synthesize(*args: Any, **kwargs: Any) -> np.ndarray:
+    """Element signals at RF: the real part of ``analytic_echoes`` (same arguments).
+
+    ``*args`` and ``**kwargs`` are passed to ``analytic_echoes`` as they are.
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples)
+        The element signals at RF, real.
+    """
     return analytic_echoes(*args, **kwargs).real
 
 
 def synthesize_baseband(
-    element_x,
-    element_z,
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
-    sound_speed,
-    absorption_db_per_m,
-    frequency,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    n_samples,
-):
-    """Complex-baseband element signals: ``analytic_echoes`` demodulated at the carrier
-    (times e^{-i omega t}), a C e^{-i omega tau} g(t - tau)."""
+    element_x: np.ndarray,
+    element_z: float,
+    source_x: float,
+    source_z: float,
+    scatterer_x: np.ndarray,
+    scatterer_z: np.ndarray,
+    reflectivity: np.ndarray,
+    sound_speed: float,
+    absorption_db_per_m: float,
+    frequency: float,
+    sigma: float,
+    half_span: float,
+    start_time: float,
+    sample_rate: float,
+    n_samples: int,
+) -> np.ndarray:
+    """Complex-baseband element signals: ``analytic_echoes`` demodulated at the carrier.
+
+    Times e^{-i omega t}: a C e^{-i omega tau} g(t - tau).
+
+    Parameters
+    ----------
+    element_x : ndarray, shape (n_elements,)
+        x of the receiving elements, m.
+    element_z : float
+        z of the receiving elements, m.
+    source_x : float
+        x of the transmitter, m.
+    source_z : float
+        z of the transmitter, m.
+    scatterer_x : ndarray, shape (M,)
+        x of the scatterers, m.
+    scatterer_z : ndarray, shape (M,)
+        z of the scatterers, m.
+    reflectivity : ndarray, shape (M,)
+        Complex reflectivities C_m.
+    sound_speed : float
+        c, m/s.
+    absorption_db_per_m : float
+        Absorption, dB/m.
+    frequency : float
+        The carrier f0, Hz.
+    sigma : float
+        The pulse envelope's sigma, s.
+    half_span : float
+        The pulse is zero beyond +-half_span, s.
+    start_time : float
+        Time of sample 0, s.
+    sample_rate : float
+        Hz.
+    n_samples : int
+        Samples per element.
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples)
+        The complex-baseband element signals.
+    """
     echoes = analytic_echoes(
         element_x, element_z, source_x, source_z, scatterer_x, scatterer_z, reflectivity,
         sound_speed, absorption_db_per_m, frequency, sigma, half_span, start_time,
@@ -129,24 +330,64 @@ def synthesize_baseband(
 
 
 def synthesize_windowed(
-    element_x,
-    element_z,
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
-    sound_speed,
-    absorption_db_per_m,
-    frequency,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    n_samples,
-):
-    """The same element signals, NumPy-vectorised over each scatterer's pulse window only
-    (np.add.at): the fair NumPy baseline for speed."""
+    element_x: np.ndarray,
+    element_z: float,
+    source_x: float,
+    source_z: float,
+    scatterer_x: np.ndarray,
+    scatterer_z: np.ndarray,
+    reflectivity: np.ndarray,
+    sound_speed: float,
+    absorption_db_per_m: float,
+    frequency: float,
+    sigma: float,
+    half_span: float,
+    start_time: float,
+    sample_rate: float,
+    n_samples: int,
+) -> np.ndarray:
+    """The same element signals, NumPy-vectorised over each scatterer's pulse window only.
+
+    By np.add.at: the fair NumPy baseline for speed.
+
+    Parameters
+    ----------
+    element_x : ndarray, shape (n_elements,)
+        x of the receiving elements, m.
+    element_z : float
+        z of the receiving elements, m.
+    source_x : float
+        x of the transmitter, m.
+    source_z : float
+        z of the transmitter, m.
+    scatterer_x : ndarray, shape (M,)
+        x of the scatterers, m.
+    scatterer_z : ndarray, shape (M,)
+        z of the scatterers, m.
+    reflectivity : ndarray, shape (M,)
+        Complex reflectivities C_m.
+    sound_speed : float
+        c, m/s.
+    absorption_db_per_m : float
+        Absorption, dB/m.
+    frequency : float
+        The carrier f0, Hz.
+    sigma : float
+        The pulse envelope's sigma, s.
+    half_span : float
+        The pulse is zero beyond +-half_span, s.
+    start_time : float
+        Time of sample 0, s.
+    sample_rate : float
+        Hz.
+    n_samples : int
+        Samples per element.
+
+    Returns
+    -------
+    ndarray, shape (n_elements, n_samples)
+        The element signals at RF, real.
+    """
     out = np.zeros((element_x.shape[0], n_samples))
     width = int(np.ceil(2 * half_span * sample_rate)) + 2
     offsets = np.arange(width)
@@ -166,28 +407,75 @@ def synthesize_windowed(
 
 
 def eq2_beams(
-    source_x,
-    source_z,
-    scatterer_x,
-    scatterer_z,
-    reflectivity,
-    angles,
+    source_x: float,
+    source_z: float,
+    scatterer_x: np.ndarray,
+    scatterer_z: np.ndarray,
+    reflectivity: np.ndarray,
+    angles: ArrayLike,
     *,
-    n_elements,
-    spacing,
-    frequency,
-    sound_speed,
-    centre_offset,
-    absorption_db_per_m,
-    sigma,
-    half_span,
-    start_time,
-    sample_rate,
-    n_samples,
-    baseband=False,
-):
-    """Paper eq. 2 by direct evaluation: RF beams Re{sum_m A_m C_m AF e^{i 2 psi off}
-    s~(t - tau_m)}, or their complex baseband (the analytic pulse times e^{-i omega t})."""
+    n_elements: int,
+    spacing: float,
+    frequency: float,
+    sound_speed: float,
+    centre_offset: float,
+    absorption_db_per_m: float,
+    sigma: float,
+    half_span: float,
+    start_time: float,
+    sample_rate: float,
+    n_samples: int,
+    baseband: bool = False,
+) -> np.ndarray:
+    """Paper eq. 2 by direct evaluation.
+
+    RF beams Re{sum_m A_m C_m AF e^{i 2 psi off} s~(t - tau_m)}, or their complex baseband
+    (the analytic pulse times e^{-i omega t}).
+
+    Parameters
+    ----------
+    source_x : float
+        x of the array centre, m.
+    source_z : float
+        z of the array centre, m.
+    scatterer_x : ndarray, shape (M,)
+        x of the scatterers, m.
+    scatterer_z : ndarray, shape (M,)
+        z of the scatterers, m.
+    reflectivity : ndarray, shape (M,)
+        Complex reflectivities C_m.
+    angles : array_like, shape (A,)
+        Steering angles, rad.
+    n_elements : int
+        Elements of the (sub-)array.
+    spacing : float
+        Element pitch d, m.
+    frequency : float
+        The carrier f0, Hz.
+    sound_speed : float
+        c, m/s.
+    centre_offset : float
+        off, the (sub-)array's centre from the array centre, in element pitches.
+    absorption_db_per_m : float
+        Absorption, dB/m.
+    sigma : float
+        The pulse envelope's sigma, s.
+    half_span : float
+        The pulse is zero beyond +-half_span, s.
+    start_time : float
+        Time of sample 0, s.
+    sample_rate : float
+        Hz.
+    n_samples : int
+        Samples per beam.
+    baseband : bool
+        True: complex baseband; False (the default): real RF.
+
+    Returns
+    -------
+    ndarray, shape (A, n_samples)
+        The beams, real RF or complex baseband.
+    """
     t = start_time + np.arange(n_samples) / sample_rate
     dx, dz = scatterer_x - source_x, scatterer_z - source_z
     r = np.hypot(dx, dz)
@@ -213,10 +501,38 @@ def eq2_beams(
     return out
 
 
-def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
-    """Twin of sonarsim.acoustics.detection_timing.zero_crossing_indices: the smoothed phase
-    over every sample (scipy's moving mean), then the span, fit and refusals of
-    ``zero_crossing_index``."""
+def zero_crossing_indices(
+    halves: tuple[np.ndarray, np.ndarray],
+    envelopes: np.ndarray,
+    peaks: np.ndarray,
+    smoothing: int,
+    max_gap: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Twin of sonarsim.acoustics.detection_timing.zero_crossing_indices.
+
+    The smoothed phase over every sample (scipy's moving mean), then the span, fit and
+    refusals of ``zero_crossing_index``.
+
+    Parameters
+    ----------
+    halves : tuple of ndarray
+        (left, right) complex half beams, shape (A, N) each.
+    envelopes : ndarray, shape (A, N)
+        The beams' envelopes.
+    peaks : ndarray of int, shape (A,)
+        Sample of each beam's envelope peak.
+    smoothing : int
+        Samples of the moving mean of the cross product (1: none).
+    max_gap : int
+        Samples below ECHO_FLOOR bridged inside an echo (see ``zero_crossing_index``).
+
+    Returns
+    -------
+    index : ndarray, shape (A,)
+        Where each beam's phase crosses zero, samples (NaN: no valid crossing).
+    residual : ndarray, shape (A,)
+        RMS residual of each beam's fit, rad (NaN where no line was fitted).
+    """
 
     cross = halves[1] * np.conj(halves[0])
     if smoothing > 1:
@@ -232,12 +548,15 @@ def zero_crossing_indices(halves, envelopes, peaks, smoothing, max_gap):
     return index, residual
 
 
-def zero_crossing_index(phase, row, peak, max_gap=1):
-    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad), over
-    the whole record ``phase``, ``row`` (envelope) of one beam.
+def zero_crossing_index(
+    phase: np.ndarray, row: np.ndarray, peak: int, max_gap: int = 1
+) -> tuple[float, float]:
+    """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad).
+
+    Over the whole record ``phase``, ``row`` (envelope) of one beam.
 
     The span is the echo's main lobe: the samples around the envelope peak up to the first
-    sample whose phase is outside the beam's main lobe (|phase| >= PHASE_LIMIT) while the
+    sample whose phase is outside the beam's main lobe (``abs(phase) >= PHASE_LIMIT``) while the
     envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
     ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
     echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
@@ -248,6 +567,24 @@ def zero_crossing_index(phase, row, peak, max_gap=1):
     used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
     are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
     the gridding (``Profile.nodes``) handles that.)
+
+    Parameters
+    ----------
+    phase : ndarray, shape (N,)
+        The split-aperture phase of the beam, rad.
+    row : ndarray, shape (N,)
+        The beam's envelope.
+    peak : int
+        Sample of the envelope peak.
+    max_gap : int
+        Samples below ECHO_FLOOR bridged inside an echo (about one pulse). Default 1.
+
+    Returns
+    -------
+    index : float
+        Where the phase crosses zero, samples (NaN: the triplet is invalid).
+    residual : float
+        RMS residual of the fit, rad (NaN where no line was fitted).
     """
     faint = row < ECHO_FLOOR * row[peak]
     wild = ~faint & (np.abs(phase) >= PHASE_LIMIT)
