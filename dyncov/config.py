@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass
 
 from dyncov.errors import DyncovInputError
-from dyncov.laws.table import LAWS
 
 TARGET_SELECTIONS = ("nearest", "fleet_aware")
 
@@ -57,9 +56,10 @@ class ControllerConfig:
     line_end : float, > line_start
         End of the vehicles' line, m.
     law : {"paper", "front", "lanes"}
-        "paper": laws (7) and (8) switched by the supervisor, as in the paper. "front": this
-        project's coverage-front law (dyncov.laws.front), not the paper's, on a line. "lanes": the
-        front law carried to the plane (dyncov.laws.lanes), on a SurfaceDomain only.
+        A row of dyncov.laws.LAW_TABLE (the fleet loop refuses any other name): "paper", laws
+        (7) and (8) switched by the supervisor, as in the paper; "front", this project's
+        coverage-front law (dyncov.laws.front), not the paper's, on a line; "lanes", the front
+        law carried to the plane (dyncov.laws.lanes), on a SurfaceDomain only.
     coverage_margin : float in [0, 1]
         "front" aims at C* (1 + coverage_margin) while a point is open (a point counts as
         done at C*): the margin absorbs discretisation and a wrong seabed estimate.
@@ -97,7 +97,12 @@ class ControllerConfig:
     failures: tuple[tuple[int, float], ...] = ()
 
     def __post_init__(self):
-        _require(self.law in LAWS, "law", self.law, f"must be one of {', '.join(LAWS)}")
+        _require(
+            isinstance(self.law, str) and bool(self.law),
+            "law",
+            self.law,
+            "must be the name of a law (dyncov.laws.LAW_TABLE; the fleet loop checks it)",
+        )
         _require(
             _finite(self.coverage_margin) and 0 <= self.coverage_margin <= 1,
             "coverage_margin",

@@ -121,6 +121,8 @@ def simulate_coverage(
     CoverageHistory
         The simulated mission.
     """
+    if config.law not in LAW_TABLE:
+        raise DyncovInputError(f"law = {config.law!r}: must be one of {', '.join(LAW_TABLE)}")
     law = LAW_TABLE[config.law]
 
     def build(motion, domain, sensor, config):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -23,7 +23,21 @@ from sonarsim.errors import SonarsimInputError
 
 if TYPE_CHECKING:
     from sonarsim.acoustics.array import Elements
-    from sonarsim.ping.chain import PingConfig
+
+
+class PulseSettings(Protocol):
+    """What an acquisition reads of a ping's processing (a sonarsim.ping.PingConfig has it).
+
+    Attributes
+    ----------
+    bandwidth : float
+        The tone burst's -6 dB bandwidth, Hz.
+    absorption_db_per_m : float or None
+        The absorption, dB/m (None: Francois-Garrison at the carrier).
+    """
+
+    bandwidth: float
+    absorption_db_per_m: float | None
 
 
 @dataclass(frozen=True)
@@ -65,15 +79,16 @@ class Acquisition:
         object.__setattr__(self, "absorption_db_per_m", float(absorption))
 
     @classmethod
-    def for_ping(cls, config: PingConfig, array: LineArray | None = None) -> Acquisition:
+    def for_ping(cls, config: PulseSettings, array: LineArray | None = None) -> Acquisition:
         """The acquisition of a ping processed with ``config`` by ``array``.
 
         The pulse's carrier is the array's frequency.
 
         Parameters
         ----------
-        config : PingConfig
-            The ping's processing: its pulse bandwidth (Hz) and absorption (dB/m).
+        config : PulseSettings
+            The ping's processing (a PingConfig): its pulse bandwidth (Hz) and absorption
+            (dB/m).
         array : LineArray or None
             The receiving array (None, the default: the paper's 40 elements, 1.5 mm,
             500 kHz, 1500 m/s).

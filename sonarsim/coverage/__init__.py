@@ -9,7 +9,7 @@ __getattr__, __dir__, __all__ = _lazy.attach(
     submod_attrs={
         "beam_pattern": ["BeamPatternSensor"],
         "check": ["CoverageCheck", "check_coverage"],
-        "imaging": ["EstimateModel", "ImagingSensor", "build_imaging_sensor"],
+        "imaging": ["EstimateModel", "ImagingSensor"],
         "mills_cross": ["MillsCrossSensor", "headings_from_track"],
     },
 )

@@ -34,12 +34,10 @@ from sonarsim.errors import SonarsimInputError
 from sonarsim.ping.chain import ping
 from sonarsim.products.profile import DEPTH_MARGIN, depth_uncertainty, grid_profile
 from sonarsim.products.range_image import ImageGrid, Mosaic, scan_convert
-from sonarsim.seabed.scatterers import seabed_scatterers
 
 if TYPE_CHECKING:
     from sonarsim.acoustics.array import LineArray
     from sonarsim.ping.chain import PingConfig
-    from sonarsim.scenario.line import Scenario
 
 
 class ImagingSensor:
@@ -404,56 +402,3 @@ class EstimateModel:
             vehicle_x, heights, point_x, deeper, shallower, *self._pattern,
             out_rate, out_rate_gradient,
         )  # fmt: skip
-
-
-def build_imaging_sensor(scenario: Scenario, *, seed: int) -> ImagingSensor:
-    """The ImagingSensor of a scenario with [imaging] enabled.
-
-    Parameters
-    ----------
-    scenario : sonarsim.scenario.Scenario
-        A line scenario with [imaging] enabled.
-    seed : int
-        The speckle is drawn from it (a stream apart from the initial positions').
-
-    Returns
-    -------
-    ImagingSensor
-        The scenario's imaging sensor.
-    """
-    imaging = scenario.imaging
-    array = scenario.line_array()
-    rng = np.random.default_rng([seed, 1])
-    seabed = scenario.seabed
-    scatterers = seabed_scatterers(
-        (seabed.x_start - 0.5, seabed.x_end + 0.5),
-        scenario.seabed.elevation_at,
-        spacing=imaging.scatterer_spacing,
-        rng=rng,
-    )
-    config = imaging.ping_config()
-    n_cells = max(1, int(round(seabed.length / imaging.cell_size)))
-    z_low = float(np.min(seabed.elevation_at(np.linspace(seabed.x_start, seabed.x_end, 1001))))
-    mosaic_grid = ImageGrid.covering(
-        (scenario.fleet.line_start - 2.0, scenario.fleet.line_end + 2.0),
-        (
-            min(z_low, scenario.fleet.line_height - imaging.max_range) - 1.0,
-            scenario.fleet.line_height,
-        ),
-        imaging.mosaic_resolution,
-    )
-    return ImagingSensor(
-        scatterers,
-        array=array,
-        ping_config=config,
-        line_height=scenario.fleet.line_height,
-        ping_every=max(1, int(round(imaging.ping_interval / scenario.simulation.time_step))),
-        cell_edges=np.linspace(seabed.x_start, seabed.x_end, n_cells + 1),
-        prior_elevation=imaging.prior_elevation,
-        rng=rng,
-        mosaic_grid=mosaic_grid,
-        local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
-        store_envelopes=imaging.store_envelopes,
-        steering_angle=math.radians(scenario.sensor.steering_angle_deg),
-        depth_margin=imaging.depth_margin if imaging.conservative_credit else None,
-    )

@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import h5py
 import numpy as np
@@ -16,7 +16,48 @@ from sonarsim.errors import RunFileError
 if TYPE_CHECKING:
     import xarray
 
-    from sonarsim.sweep import SweepSpec
+
+class IndexedRun(Protocol):
+    """One planned run as the index records it (a sonarsim.sweep.PlannedRun).
+
+    Attributes
+    ----------
+    run_id : str
+        The run's id (a hash of its scenario, seed and strategy).
+    file_name : str
+        Its run file's name in the sweep's folder.
+    seed : int
+        Its seed.
+    strategy : str
+        Its strategy.
+    parameters : dict
+        The swept keys' values of this run ("table.key" -> value).
+    """
+
+    run_id: str
+    file_name: str
+    seed: int
+    strategy: str
+    parameters: dict
+
+
+class IndexedSweep(Protocol):
+    """A sweep as the index records it (a sonarsim.sweep.SweepSpec).
+
+    Attributes
+    ----------
+    name : str
+        The sweep's name.
+    runs : tuple of IndexedRun
+        Every planned run.
+    grid_keys : tuple of str
+        The swept keys ("table.key").
+    """
+
+    name: str
+    runs: tuple
+    grid_keys: tuple
+
 
 INDEX_FILE = "index.h5"
 SUMMARY_UNITS = {
@@ -40,7 +81,7 @@ dimension (a dimension scale of run ids), so xarray opens it as a data set."""
 
 
 def write_index(
-    folder: Path, spec: SweepSpec, summaries: Mapping[str, Mapping[str, float]]
+    folder: Path, spec: IndexedSweep, summaries: Mapping[str, Mapping[str, float]]
 ) -> Path:
     """index.h5: the table of parameters and outcomes over a ``run`` dimension, and external
     links to the runs (/runs/<id>).
@@ -50,8 +91,8 @@ def write_index(
     folder : Path
         The sweep's output folder (holding the run files); the index is written into it,
         to a temporary name and renamed.
-    spec : SweepSpec
-        The sweep: its name, its planned runs and its grid's keys.
+    spec : IndexedSweep
+        The sweep (a SweepSpec): its name, its planned runs and its grid's keys.
     summaries : mapping of str to mapping
         Run id -> the run's outcomes by SUMMARY_UNITS name (in their units; an absent one is
         stored as NaN).

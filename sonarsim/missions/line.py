@@ -12,7 +12,6 @@ import numpy as np
 from dyncov import simulate_coverage, simulate_lawnmower
 from dyncov.dose import coverage_time_lower_bound
 from dyncov.dose.line import dwell_time_limit
-from sonarsim.coverage.imaging import build_imaging_sensor
 from sonarsim.missions.imaging import imaging_outcome
 from sonarsim.missions.result import LineMissionResult
 
@@ -48,7 +47,7 @@ def run_line_mission(
     """
     domain = scenario.domain()
     imaging = scenario.imaging.enabled and strategy == "controller"
-    sensor = build_imaging_sensor(scenario, seed=seed) if imaging else None
+    sensor = scenario.imaging_sensor(seed) if imaging else None
     config = scenario.controller_config()
     initial = scenario.initial_positions(seed)
     started = time.perf_counter()

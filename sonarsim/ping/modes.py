@@ -26,13 +26,28 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import partial
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from sonarsim.ping.elements import element_half_beams, peak_ping
 from sonarsim.ping.eq2 import eq2_half_beams
 
-if TYPE_CHECKING:
-    from sonarsim.ping.chain import PingConfig
+
+class RateSettings(Protocol):
+    """What a mode reads of the ping's configuration to give its rates (a PingConfig has it).
+
+    Attributes
+    ----------
+    sample_rate : float
+        The RF sample rate, Hz.
+    baseband_rate : float
+        The complex sample rate of the eq. 2 baseband mode, Hz.
+    decimation : int
+        RF samples per baseband sample of mode "iq".
+    """
+
+    sample_rate: float
+    baseband_rate: float
+    decimation: int
 
 
 @dataclass(frozen=True)
@@ -74,13 +89,14 @@ class PingMode:
     half_beams: object
     fast_peak: object = None
 
-    def rate(self, config: PingConfig) -> float:
+    def rate(self, config: RateSettings) -> float:
         """Sample rate of this mode's beams, Hz.
 
         Parameters
         ----------
-        config : PingConfig
-            The ping's configuration (its sample_rate, decimation and baseband_rate, Hz).
+        config : RateSettings
+            The ping's configuration (a PingConfig: its sample_rate, decimation and
+            baseband_rate, Hz).
 
         Returns
         -------
@@ -93,13 +109,13 @@ class PingMode:
             return config.sample_rate / config.decimation
         return config.baseband_rate
 
-    def rf_per_sample(self, config: PingConfig) -> int:
+    def rf_per_sample(self, config: RateSettings) -> int:
         """RF samples per beam sample (the decimation of mode "iq", else 1).
 
         Parameters
         ----------
-        config : PingConfig
-            The ping's configuration (its decimation).
+        config : RateSettings
+            The ping's configuration (a PingConfig: its decimation).
 
         Returns
         -------

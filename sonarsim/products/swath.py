@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import cv2
 import numpy as np
@@ -28,8 +28,26 @@ from numpy.typing import ArrayLike
 
 from sonarsim.errors import SonarsimInputError
 
-if TYPE_CHECKING:
-    from sonarsim.ping.strip import PlanarPing
+
+class Swath(Protocol):
+    """One ping's swath as a mosaic places it (a sonarsim.ping.PlanarPing).
+
+    Attributes
+    ----------
+    position : ndarray, shape (2,)
+        The vehicle's position, m.
+    heading : float
+        Its heading from the x axis, rad.
+    soundings : ndarray, shape (A, 3)
+        (x*, y*, z*) per beam, m (NaN where not detected).
+    strength : ndarray, shape (A,)
+        s*, the beams' envelope maxima (backscatter).
+    """
+
+    position: np.ndarray
+    heading: float
+    soundings: np.ndarray
+    strength: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -199,14 +217,14 @@ class SwathMosaic:
         }
         self._weight = np.zeros(shape, dtype=np.float32)
 
-    def add(self, planar_ping: PlanarPing, along_width: float) -> None:
+    def add(self, planar_ping: Swath, along_width: float) -> None:
         """Place one PlanarPing's swath, ``along_width`` m long along track.
 
         Parameters
         ----------
-        planar_ping : PlanarPing
-            The ping whose soundings and backscatter are placed (nothing is placed with fewer
-            than two valid soundings).
+        planar_ping : Swath
+            The ping (a PlanarPing) whose soundings and backscatter are placed (nothing is
+            placed with fewer than two valid soundings).
         along_width : float
             Length of the swath along track, m (the distance run between pings), > 0.
         """

@@ -21,7 +21,9 @@ import numpy as np
 from dyncov import ControllerConfig, Domain
 from sonarsim.acoustics.array import LineArray
 from sonarsim.coverage.beam_pattern import BeamPatternSensor
+from sonarsim.coverage.imaging import ImagingSensor, vehicle_frame_grid
 from sonarsim.errors import ScenarioError
+from sonarsim.products.range_image import ImageGrid
 from sonarsim.scenario.kinds import seabed_kind
 from sonarsim.scenario.line_rules import validate_tables
 from sonarsim.scenario.line_tables import (
@@ -35,6 +37,7 @@ from sonarsim.scenario.line_tables import (
     SimulationConfig,
 )
 from sonarsim.scenario.schema import split_tables
+from sonarsim.seabed.scatterers import seabed_scatterers
 
 
 @dataclass(frozen=True)
@@ -111,6 +114,59 @@ class Scenario:
             self.line_array(),
             line_height=self.fleet.line_height,
             steering_angle=math.radians(self.sensor.steering_angle_deg),
+        )
+
+    def imaging_sensor(self, seed: int) -> ImagingSensor:
+        """The ImagingSensor of this scenario (``[imaging] enabled``): the controller's sensor
+        when it images in the loop.
+
+        Parameters
+        ----------
+        seed : int
+            The speckle is drawn from it (a stream apart from the initial positions').
+
+        Returns
+        -------
+        ImagingSensor
+            Point scatterers on the true seabed, the ping configuration, the profile's cells,
+            the prior elevation, the mosaic's grid and the conservative crediting of
+            ``[imaging]``.
+        """
+        imaging = self.imaging
+        array = self.line_array()
+        rng = np.random.default_rng([seed, 1])
+        seabed = self.seabed
+        scatterers = seabed_scatterers(
+            (seabed.x_start - 0.5, seabed.x_end + 0.5),
+            seabed.elevation_at,
+            spacing=imaging.scatterer_spacing,
+            rng=rng,
+        )
+        config = imaging.ping_config()
+        n_cells = max(1, int(round(seabed.length / imaging.cell_size)))
+        z_low = float(np.min(seabed.elevation_at(np.linspace(seabed.x_start, seabed.x_end, 1001))))
+        mosaic_grid = ImageGrid.covering(
+            (self.fleet.line_start - 2.0, self.fleet.line_end + 2.0),
+            (
+                min(z_low, self.fleet.line_height - imaging.max_range) - 1.0,
+                self.fleet.line_height,
+            ),
+            imaging.mosaic_resolution,
+        )
+        return ImagingSensor(
+            scatterers,
+            array=array,
+            ping_config=config,
+            line_height=self.fleet.line_height,
+            ping_every=max(1, int(round(imaging.ping_interval / self.simulation.time_step))),
+            cell_edges=np.linspace(seabed.x_start, seabed.x_end, n_cells + 1),
+            prior_elevation=imaging.prior_elevation,
+            rng=rng,
+            mosaic_grid=mosaic_grid,
+            local_grid=vehicle_frame_grid(config, imaging.mosaic_resolution),
+            store_envelopes=imaging.store_envelopes,
+            steering_angle=math.radians(self.sensor.steering_angle_deg),
+            depth_margin=imaging.depth_margin if imaging.conservative_credit else None,
         )
 
     def controller_config(self) -> ControllerConfig:

@@ -18,27 +18,76 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from sonarsim.errors import ScenarioError
 
-if TYPE_CHECKING:
-    from sonarsim.scenario.line_tables import SeabedConfig
 
-SEABED_SHAPES = ("v", "flat", "slope", "step", "sine", "profile")
+class ShapeParameters(Protocol):
+    """What a seabed curve reads of its scenario table (a validated
+    sonarsim.scenario.line_tables.SeabedConfig).
+
+    Attributes
+    ----------
+    shape : str
+        One of SEABED_SHAPES.
+    elevation : float
+        z0, the shape's base level, m.
+    origin : float
+        x0, m.
+    slope : float
+        dz/dx of "v" and "slope".
+    step_height : float
+        The step of "step", m.
+    amplitude : float
+        The amplitude of "sine", m.
+    wavelength : float
+        The wavelength of "sine", m.
+    points : tuple of (float, float) or None
+        The (x, z) vertices of "profile", m.
+    """
+
+    shape: str
+    elevation: float
+    origin: float
+    slope: float
+    step_height: float
+    amplitude: float
+    wavelength: float
+    points: tuple | None
+
+
+def _profile(s, x):
+    points = np.asarray(s.points, dtype=np.float64)
+    return np.interp(x, points[:, 0], points[:, 1])
+
+
+SHAPE_TABLE = {
+    "v": lambda s, x: s.elevation + s.slope * np.abs(x - s.origin),
+    "flat": lambda s, x: np.full_like(x, s.elevation),
+    "slope": lambda s, x: s.elevation + s.slope * (x - s.origin),
+    "step": lambda s, x: np.where(x >= s.origin, s.elevation + s.step_height, s.elevation),
+    "sine": lambda s, x: (
+        s.elevation + s.amplitude * np.sin(2.0 * np.pi * (x - s.origin) / s.wavelength)
+    ),
+    "profile": _profile,
+}
+"""Each shape's curve z_b(parameters, x), m (see the module docstring)."""
+SEABED_SHAPES = tuple(SHAPE_TABLE)
 PROFILE_SUFFIXES = (".csv", ".txt", ".npy", ".nc", ".nc4", ".cdf")
 
 
-def elevation(seabed: SeabedConfig, x: ArrayLike) -> np.ndarray:
+def elevation(seabed: ShapeParameters, x: ArrayLike) -> np.ndarray:
     """z_b(x) of a validated SeabedConfig, m; x in m, any shape.
 
     Parameters
     ----------
-    seabed : SeabedConfig
-        The validated seabed: its shape (one of SEABED_SHAPES) and that shape's parameters.
+    seabed : ShapeParameters
+        The validated seabed (a SeabedConfig): its shape (one of SEABED_SHAPES) and that
+        shape's parameters.
     x : array_like
         Horizontal positions, m, any shape.
 
@@ -47,20 +96,7 @@ def elevation(seabed: SeabedConfig, x: ArrayLike) -> np.ndarray:
     ndarray
         The seabed's elevation z_b at ``x``, m, of the shape of ``x``.
     """
-    x = np.asarray(x, dtype=np.float64)
-    s = seabed
-    if s.shape == "v":
-        return s.elevation + s.slope * np.abs(x - s.origin)
-    if s.shape == "slope":
-        return s.elevation + s.slope * (x - s.origin)
-    if s.shape == "step":
-        return np.where(x >= s.origin, s.elevation + s.step_height, s.elevation)
-    if s.shape == "sine":
-        return s.elevation + s.amplitude * np.sin(2.0 * np.pi * (x - s.origin) / s.wavelength)
-    if s.shape == "profile":
-        points = np.asarray(s.points, dtype=np.float64)
-        return np.interp(x, points[:, 0], points[:, 1])
-    return np.full_like(x, s.elevation)
+    return SHAPE_TABLE[seabed.shape](seabed, np.asarray(x, dtype=np.float64))
 
 
 def checked_points(dotted, value):
