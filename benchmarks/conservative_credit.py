@@ -1,5 +1,5 @@
 """Imaging in the loop with and without conservative crediting (front law): time to cover on
-the estimate, and the least coverage on the true seabed, for the README's table.
+the estimate, and the least coverage on the true seabed, for the table of docs/imaging.md.
 
     python -m benchmarks.conservative_credit [ridge|v|v8 ...]
 """

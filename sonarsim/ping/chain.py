@@ -1,4 +1,4 @@
-"""One ping of a vehicle's sonar and its triplets, in one of four modes (see ping_modes).
+"""One ping of a vehicle's sonar and its triplets, in one of four modes (see sonarsim.ping.modes).
 
 - "signal": element signals -> delay-and-sum -> envelope -> triplets (the reference); with
   the paper's peak detector one full-array beamformer and the fused envelope/peak kernel.
@@ -9,8 +9,8 @@
 
 Every mode but "signal" with the peak detector forms the left- and right-half beams (split
 aperture); the full beam is their sum. This module holds the ping's configuration, its result
-and the one entry point; the pipelines are in ping_elements and ping_eq2, chosen by the table
-in ping_modes.
+and the one entry point; the pipelines are in ping.elements and ping.eq2, chosen by the table
+in ping.modes.
 """
 
 from __future__ import annotations

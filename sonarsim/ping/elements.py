@@ -1,4 +1,4 @@
-"""The element-level ping pipelines, modes "signal" and "iq" (see ping_modes).
+"""The element-level ping pipelines, modes "signal" and "iq" (see sonarsim.ping.modes).
 
 Echo synthesis on every element -> time-varying gain and noise -> delay-and-sum of each half
 array: at RF in mode "signal"; in mode "iq" the element signals are synthesised directly in
@@ -33,7 +33,7 @@ filter's half length, so the gated beams equal the ungated ones inside the gate.
 def echo_gate(scatterers, vehicle_x, vehicle_z, *, config, acquisition, align=1):
     """(first, count): the RF samples of the range gate where echoes can arrive.
 
-    Conservative bounds from the geometry (``ping_inputs.echo_arrivals``); GATE_MARGIN
+    Conservative bounds from the geometry (``ping.scene.echo_arrivals``); GATE_MARGIN
     samples are added on both sides and ``first`` is rounded down to a multiple of ``align``
     (so decimated samples stay on the ungated grid). Without range gating, or when no echo
     can reach the gate, the whole gate."""

@@ -1,4 +1,4 @@
-"""The beam-level ping pipelines, modes "beam" and "baseband" (see ping_modes).
+"""The beam-level ping pipelines, modes "beam" and "baseband" (see sonarsim.ping.modes).
 
 The paper's eq. 2: beams synthesised directly as sum_m q(t - 2 r_m/c) C_m BP(omega, beta_m,
 theta), with no element signals and no beamforming; mode "baseband" evaluates it in complex

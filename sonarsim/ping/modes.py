@@ -2,7 +2,7 @@
 
 Each row says how the mode synthesises, at what rate its beams come out, whether they are
 demodulated, how they are beamformed, and what the detectors receive; ``half_beams`` is the
-pipeline itself (in ping_elements or ping_eq2). Nothing else in sonarsim switches on the mode's
+pipeline itself (in ping.elements or ping.eq2). Nothing else in sonarsim switches on the mode's
 name: the ping, its config and the scenario read this table.
 
 =========  ========================  ==========================  ==================  ========

@@ -46,7 +46,7 @@ def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
     coverage : array_like, shape (M,)
         The coverage on the true surface (e.g. recomputed from the tracks with
         MillsCrossSensor.track_coverage), units of P; NaN at points not checked
-        (planar_check's sample: the credited map is drawn then).
+        (sonarsim.coverage.check_coverage's sample: the credited map is drawn then).
     c_star : float
         > 0, the required coverage C*, units of P.
     collision_distance : float or None
@@ -185,9 +185,9 @@ def plot_planar_products(
     surface : dyncov.SurfaceDomain
         The true surface (its rectangle frames the panels).
     gridded : GriddedDepth
-        The gridded soundings (swath_products.GriddedDepth), m.
+        The gridded soundings (sonarsim.products.GriddedDepth), m.
     mosaic : MosaicImages or SwathMosaic
-        The elevation (m) and backscatter (dB) mosaics (swath_products.SwathMosaic, or the
+        The elevation (m) and backscatter (dB) mosaics (sonarsim.products.SwathMosaic, or the
         finished MosaicImages a PlanarMissionResult holds).
     elevation : callable
         ``elevation(x, y) -> z``, m, the true surface.

@@ -1,5 +1,5 @@
 """The [imaging] table of a scenario file: imaging in the loop, each key declared once (see
-scenario_schema); its defaults are PingConfig's where the two share a parameter."""
+scenario.schema); its defaults are PingConfig's where the two share a parameter."""
 
 from dataclasses import dataclass
 

@@ -1,8 +1,8 @@
-"""The checks of scenario keys that need more than one rule (see scenario_tables).
+"""The checks of scenario keys that need more than one rule (see scenario.line_tables).
 
 A key whose default or bounds depend on other keys (a profile's domain, the fleet's line above
 the seabed, a failure's vehicle index, the steering fan, the recorded trace size) is checked
-here; every other key by its metadata alone (scenario_schema). ``validate_tables`` checks the
+here; every other key by its metadata alone (scenario.schema). ``validate_tables`` checks the
 tables in the order these rules need: the seabed before the fleet's line, the sensor before the
 imaging band.
 """

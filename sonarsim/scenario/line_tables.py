@@ -1,8 +1,8 @@
-"""The six tables of a scenario file, each key declared once (see scenario_schema); the
-[imaging] table is in scenario_imaging_table.
+"""The six tables of a scenario file, each key declared once (see scenario.schema); the
+[imaging] table is in scenario.imaging_table.
 
 The defaults are the paper's mission, or this project's choice where the paper is silent
-(docs/model.md). The checks that need more than one key are in scenario_rules.
+(docs/model.md). The checks that need more than one key are in scenario.line_rules.
 """
 
 from __future__ import annotations

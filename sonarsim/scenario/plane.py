@@ -1,7 +1,7 @@
 """Planar scenarios: TOML files with ``[seabed] kind = "surface"``, validated when loaded and run
 by ``sonarsim run`` like the 1-D ones.
 
-The tables and every key's default, unit and rule are in scenario_planar_tables; the reference
+The tables and every key's default, unit and rule are in scenario.plane_tables; the reference
 is the "The plane" part of docs/scenario_keys.md (``sonarsim keys``). This module holds the
 checks that need more than one key (the surface before the fleet's plane, the fleet's
 positions against the surface and d_min) and what a scenario builds: the SurfaceDomain, the
@@ -52,7 +52,7 @@ if TYPE_CHECKING:
 
 MAX_PLANAR_STEPS = 1e7
 MAX_PINGS = 1_000_000
-MAX_MOSAIC_PIXELS = 100_000_000  # swath_products.SwathMosaic's
+MAX_MOSAIC_PIXELS = 100_000_000  # sonarsim.products.SwathMosaic's
 DEPLOYMENT_TRIES = 100_000
 SHAPE_KEYS = {"slope": "v", "gradient": "slope", "height": "seamount", "width": "seamount"}
 """The [seabed] keys of one analytic shape each."""

@@ -1,5 +1,5 @@
 """The tables of a planar scenario file (``[seabed] kind = "surface"``), each key declared once
-(see scenario_schema); the checks that need more than one key are in scenario_planar.
+(see scenario.schema); the checks that need more than one key are in scenario.plane.
 
 A planar scenario surveys a seabed surface z_b(x, y) with a fleet in the plane z = line_height
 (docs/model.md §6): the lane law (dyncov.laws.lanes) or the planned lawnmower on the windowed Mills

@@ -455,8 +455,8 @@ def reference_markdown(
     lines = [
         "# Scenario keys",
         "",
-        "Generated from the scenario tables in `sonarsim/scenario_tables.py`,",
-        "`sonarsim/scenario_imaging_table.py` and `sonarsim/scenario_planar_tables.py` by",
+        "Generated from the scenario tables in `sonarsim/scenario/line_tables.py`,",
+        "`sonarsim/scenario/imaging_table.py` and `sonarsim/scenario/plane_tables.py` by",
         "`sonarsim keys --markdown`; a test checks that this file is in sync with the code.",
         "Every key is optional: an absent key takes its default (the paper's value, or this",
         "project's choice where the paper is silent: see docs/model.md). A bad value stops the run",
