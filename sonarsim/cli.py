@@ -2,20 +2,24 @@
 and prints; every input error of sonarsim and dyncov is one line and exit status 2."""
 
 import argparse
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
 from dyncov.errors import InputError
 from sonarsim._version import __version__
 from sonarsim.errors import SonarsimInputError
+from sonarsim.io.runfile import open_run
 from sonarsim.io.sweep_index import read_index
 from sonarsim.missions.run import STRATEGIES
+from sonarsim.plots.figures import write_figures
 from sonarsim.scenario.load import load_scenario
 from sonarsim.scenario.reference import keys_reference
-from sonarsim.scenario.shipped import PAPER_SCENARIO
+from sonarsim.scenario.shipped import PAPER_SCENARIO, shipped_scenario_path, shipped_scenarios
 from sonarsim.sweep import run_sweep
-from sonarsim.workflow import GEOTIFF, RUN_FILE, run
+from sonarsim.workflow import GEOTIFF, RUN_FILE, prepare_folder, run
 
 KEYS_REFERENCE = "docs/scenario_keys.md (or: sonarsim keys)"
 
@@ -44,8 +48,9 @@ def _parser():
         "scenario",
         nargs="?",
         default=None,
-        help=f"scenario TOML file (default: the paper's, {PAPER_SCENARIO.name}); every key, "
-        f"its unit, default and rule: {KEYS_REFERENCE}",
+        help=f"scenario TOML file, or the name of a shipped scenario (sonarsim list; default: "
+        f"the paper's, {PAPER_SCENARIO.stem}); every key, its unit, default and rule: "
+        f"{KEYS_REFERENCE}",
     )
     run_command.add_argument("--out", default="out", help="output folder (default: ./out)")
     run_command.add_argument(
@@ -104,7 +109,39 @@ def _parser():
     keys_command.add_argument(
         "--markdown", action="store_true", help="as the Markdown of docs/scenario_keys.md"
     )
+    commands.add_parser(
+        "list",
+        help="list the shipped scenarios (sonarsim run NAME runs one)",
+        description="The scenarios shipped with sonarsim: name, kind and what each is.",
+    )
+    plot_command = commands.add_parser(
+        "plot",
+        help="draw a saved run's figures again from its run file",
+        description="Reads a run file of either kind (sonarsim.open_run) and writes its "
+        "figures, the ones sonarsim run wrote, into a folder.",
+    )
+    plot_command.add_argument("run_file", help="a run file (mission.h5) written by sonarsim run")
+    plot_command.add_argument(
+        "--out", default=None, help="folder for the figures (default: the run file's folder)"
+    )
     return parser
+
+
+def _list(args):
+    scenarios = shipped_scenarios()
+    width = max(len(s.name) for s in scenarios)
+    for scenario in scenarios:
+        print(f"{scenario.name:{width}}  {scenario.kind:7}  {scenario.summary}")
+    return 0
+
+
+def _plot(args):
+    result = open_run(args.run_file)
+    folder = Path(args.run_file).parent if args.out is None else Path(args.out)
+    folder, _ = prepare_folder(folder, overwrite=True, files=())
+    for path in write_figures(folder, result):
+        print(f"figure:   {path}")
+    return 0
 
 
 def _keys(args):
@@ -128,8 +165,15 @@ def _sweep(args):
     return 0
 
 
+def _scenario_file(name):
+    """The scenario file ``name`` names: an existing file, else a shipped scenario's name."""
+    if name is None or Path(name).exists():
+        return name
+    return shipped_scenario_path(name) or name  # a missing file: load_scenario says so
+
+
 def _run(args):
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(_scenario_file(args.scenario))
     report = run(
         scenario, args.out, seed=args.seed, strategy=args.strategy, overwrite=args.overwrite,
         progress=not args.no_progress,
@@ -142,8 +186,14 @@ def main(argv=None):
     """Entry point; returns the exit status (2 for bad input, with a one-line message)."""
     args = _parser().parse_args(argv)
     try:
-        commands = {"run": _run, "sweep": _sweep, "keys": _keys}
-        return commands[args.command](args)
+        commands = {"run": _run, "sweep": _sweep, "keys": _keys, "list": _list, "plot": _plot}
+        status = commands[args.command](args)
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:  # the reader went away (sonarsim keys | head): stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the flush at exit does not fail too
+        return 0
     except InputError as exc:  # every input error of sonarsim and dyncov
         print(f"sonarsim: error: {exc}", file=sys.stderr)
         return 2

@@ -3,6 +3,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import sonarsim
@@ -226,3 +227,66 @@ def test_an_interrupt_inside_an_extension_module_import_is_the_same_one_line(mon
     monkeypatch.setattr(builtins, "__import__", broken)
     with pytest.raises(ImportError, match="a real missing dependency"):
         sonarsim_launcher.main(["run"])
+
+
+def test_list_names_every_shipped_scenario_and_run_takes_one_by_name(capsys, tmp_path):
+    from sonarsim.cli import _scenario_file
+    from sonarsim.scenario import SHIPPED
+
+    assert main(["list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    shipped = sorted(path.stem for path in SHIPPED.glob("*.toml"))
+    assert [line.split()[0] for line in lines] == shipped
+    kinds = {line.split()[0]: line.split()[1] for line in lines}
+    assert kinds["paper"] == "line" and kinds["plane_seamount"] == "surface"
+    assert _scenario_file("paper_efficient") == SHIPPED / "paper_efficient.toml"
+    local = tmp_path / "paper_efficient"  # an existing path wins over a shipped name
+    local.write_text('name = "mine"\n')
+    assert _scenario_file(str(local)) == str(local)
+    assert main(["run", "no_such_scenario", "--out", str(tmp_path / "o")]) == 2
+    assert "cannot read scenario 'no_such_scenario'" in capsys.readouterr().err
+
+
+def test_plot_draws_a_saved_runs_figures_again(tmp_path, small_scenario_file, capsys):
+    """The figures drawn from the run file alone are the ones the run drew."""
+    from matplotlib.image import imread
+
+    out = tmp_path / "out"
+    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 0
+    capsys.readouterr()
+    assert main(["plot", str(out / "mission.h5"), "--out", str(tmp_path / "again")]) == 0
+    drawn = [line.split()[-1] for line in capsys.readouterr().out.splitlines()]
+    assert len(drawn) == 6  # Figs. 3-7 and the summary (the comparison needs its second run)
+    for path in drawn:
+        name = path.rsplit("/", 1)[-1]
+        np.testing.assert_array_equal(imread(path), imread(out / name))
+    assert main(["plot", str(tmp_path / "nothing.h5")]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_output_into_a_closed_pipe_ends_quietly():
+    done = subprocess.run(
+        f"{sys.executable} -m sonarsim.cli keys | head -n 2", shell=True, capture_output=True,
+        text=True, check=False,
+    )  # fmt: skip
+    assert done.stdout.count("\n") == 2
+    assert done.stderr == "", done.stderr  # no BrokenPipeError traceback
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [
+        ("[simulation]\nduration = inf\n", "simulation.duration = inf: not finite; must be"),
+        ("[control]\nc_star = true\n", "control.c_star = true: must be a finite number > 0"),
+        ("[control]\nnominal_gian = 0.1\n", "(did you mean control.nominal_gain?)"),
+        ("[contrl]\nc_star = 1.0\n", "unknown key 'contrl' (did you mean control?)"),
+        ('[imaging]\ndetector = "phases"\n', 'imaging.detector = "phases": must be one of'),
+    ],
+)
+def test_messages_spell_values_as_toml_and_suggest_the_key_meant(
+    content, fragment, tmp_path, capsys
+):
+    path = tmp_path / "typo.toml"
+    path.write_text(content)
+    assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
+    assert fragment in capsys.readouterr().err

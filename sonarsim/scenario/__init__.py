@@ -19,7 +19,10 @@ __getattr__, __dir__, __all__ = _lazy.attach(
         "shipped": [
             "EFFICIENT_SCENARIO",
             "PAPER_SCENARIO",
+            "SHIPPED",
+            "ShippedScenario",
             "shipped_scenario_path",
+            "shipped_scenarios",
             "with_shipped_front_law",
         ],
     },

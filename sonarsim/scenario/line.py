@@ -36,7 +36,7 @@ from sonarsim.scenario.line_tables import (
     SensorConfig,
     SimulationConfig,
 )
-from sonarsim.scenario.schema import split_tables
+from sonarsim.scenario.schema import split_tables, toml_text
 from sonarsim.seabed.scatterers import seabed_scatterers
 
 
@@ -249,31 +249,17 @@ class Scenario:
         return _dump_tables(self)
 
 
-def _toml_value(value):
-    if isinstance(value, np.generic):  # NumPy scalars are written as the Python number
-        value = value.item()
-    if isinstance(value, np.ndarray):
-        value = value.tolist()
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, (tuple, list)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    return repr(value)
-
-
 def _dump_tables(scenario):
-    lines = [f"name = {_toml_value(scenario.name)}"]
+    lines = [f"name = {toml_text(scenario.name)}"]
     for table in TABLES:
         lines.append(f"\n[{table}]")
         for field in dataclasses.fields(TABLES[table]):
             value = getattr(getattr(scenario, table), field.name)
             if table == "seabed" and field.name == "file" and value is not None:
                 # the points are written below: the TOML stands alone, without the file
-                lines.append(f"# points read from file = {_toml_value(value)}")
+                lines.append(f"# points read from file = {toml_text(value)}")
             elif value is not None:
-                lines.append(f"{field.name} = {_toml_value(value)}")
+                lines.append(f"{field.name} = {toml_text(value)}")
     return "\n".join(lines) + "\n"
 
 

@@ -15,6 +15,7 @@ check lives in code; its rule is stated in words). A bound may be a number or a
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -239,7 +240,10 @@ def check_value(dotted: str, value: object, meta: Mapping, known: Mapping) -> ob
     else:
         raise TypeError(f"{dotted}: a custom key is checked by its table's own code")
     if not ok:
-        raise ScenarioError(f"{dotted} = {value!r}: must be {rule_text(meta)}")
+        reason = ""
+        if kind in ("real", "integer") and is_real(value) and not math.isfinite(value):
+            reason = "not finite; "
+        raise ScenarioError(f"{dotted} = {toml_text(value)}: {reason}must be {rule_text(meta)}")
     if kind == "real":
         return float(value)
     if kind == "integer":
@@ -247,6 +251,43 @@ def check_value(dotted: str, value: object, meta: Mapping, known: Mapping) -> ob
     if kind == "boolean":
         return bool(value)
     return value
+
+
+def toml_text(value: object) -> str:
+    """``value`` as TOML spells it: true/false, "text", inf, nan, [a, b] (for the scenario's
+    TOML text and for messages).
+
+    Parameters
+    ----------
+    value : object
+        A value read from a scenario's TOML.
+
+    Returns
+    -------
+    str
+        Its TOML spelling (Python's repr for anything TOML has no word for).
+    """
+    if isinstance(value, np.generic):  # NumPy scalars are written as the Python number
+        value = value.item()
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_text(v) for v in value) + "]"
+    return repr(value)
+
+
+def _did_you_mean(name, candidates, table=None):
+    """"; did you mean 'x'?" for the candidate closest to a misspelt ``name``, or ""."""
+    likely = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
+    if not likely:
+        return ""
+    return f" (did you mean {table + '.' if table else ''}{likely[0]}?)"
 
 
 def split_tables(
@@ -291,8 +332,8 @@ def split_tables(
     unknown = sorted(set(raw) - set(tables) - {"name"})
     if unknown:
         raise ScenarioError(
-            f"unknown key {unknown[0]!r}: {what} has the tables {', '.join(tables)} "
-            "and an optional name"
+            f"unknown key {unknown[0]!r}{_did_you_mean(unknown[0], [*tables, 'name'])}: "
+            f"{what} has the tables {', '.join(tables)} and an optional name"
         )
     name = raw.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
@@ -308,7 +349,8 @@ def split_tables(
         extra = sorted(set(section) - set(allowed))
         if extra:
             raise ScenarioError(
-                f"unknown key {table}.{extra[0]}: {accepts(table)} accepts {', '.join(allowed)}"
+                f"unknown key {table}.{extra[0]}{_did_you_mean(extra[0], allowed, table)}: "
+                f"{accepts(table)} accepts {', '.join(allowed)}"
             )
         sections[table] = section
     return name, sections

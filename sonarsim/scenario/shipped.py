@@ -2,8 +2,11 @@
 a checkout), by name."""
 
 import dataclasses
+import tomllib
+from dataclasses import dataclass
 from pathlib import Path
 
+from sonarsim.scenario.kinds import seabed_kind
 from sonarsim.scenario.line import Scenario, parse_line_scenario
 
 SHIPPED = Path(__file__).parent / "shipped"
@@ -31,6 +34,50 @@ def shipped_scenario_path(name: str) -> Path | None:
     """
     path = SHIPPED / f"{name}.toml"
     return path if "/" not in name and not name.endswith(".toml") and path.is_file() else None
+
+
+@dataclass(frozen=True)
+class ShippedScenario:
+    """One shipped scenario, as ``sonarsim list`` shows it.
+
+    Attributes
+    ----------
+    name : str
+        Its name (``sonarsim run NAME`` runs it).
+    path : Path
+        Its file.
+    kind : str
+        Its ``[seabed] kind``: "line" or "surface".
+    summary : str
+        The first sentence of the comment that opens the file.
+    """
+
+    name: str
+    path: Path
+    kind: str
+    summary: str
+
+
+def shipped_scenarios() -> list[ShippedScenario]:
+    """Every shipped scenario, by name.
+
+    Returns
+    -------
+    list of ShippedScenario
+        The files of SHIPPED in name order, each with its kind and the first sentence of its
+        opening comment.
+    """
+    found = []
+    for path in sorted(SHIPPED.glob("*.toml")):
+        text = path.read_text(encoding="utf-8")
+        comment = []
+        for line in text.splitlines():
+            if not line.startswith("#"):
+                break
+            comment.append(line.lstrip("#").strip())
+        sentence = " ".join(comment).split(". ")[0].rstrip(".")
+        found.append(ShippedScenario(path.stem, path, seabed_kind(tomllib.loads(text)), sentence))
+    return found
 
 
 def with_shipped_front_law(scenario: Scenario) -> Scenario:
