@@ -306,13 +306,16 @@ def _planar_report(result, comparison):
         if np.isfinite(result.min_separation)
         else "one vehicle"
     )
-    return [
+    lines = [
         f"{_headline(result)}: {covered}; true seabed min P = {result.true_min_coverage:.3f} C* "
         f"(C* = {result.c_star:g}, full sensor model on the recorded tracks, "
         f"{result.check.description()}); {separation}; depth RMSE {result.depth_rmse:.3f} m "
         f"over {100 * result.cells_filled:.1f} % of cells from {result.n_pings} pings; wall "
         f"time {result.wall_time:.1f} s"
     ]
+    if scenario.unplaced:
+        lines.append(f"note: x, y are {scenario.frame}")
+    return lines
 
 
 REPORTS = {"line": _line_report, "plane": _planar_report}

@@ -8,9 +8,10 @@ import h5py
 import numpy as np
 import pytest
 import rasterio
+import xarray as xr
 from affine import Affine
 
-from sonarsim import open_run
+from sonarsim import open_run, run_mission
 from sonarsim.cli import main
 from sonarsim.errors import ScenarioError
 from sonarsim.scenario import PlanarScenario, load_scenario, parse_line_scenario, parse_scenario
@@ -103,13 +104,13 @@ def test_tables_the_plane_lacks_and_the_line_loader_refuse_planar_files(tmp_path
     assert parse_scenario('[seabed]\nkind = "line"') == parse_scenario("")
 
 
-def write_bathymetry_geotiff(path, easting, northing, depth):
+def write_bathymetry_geotiff(path, easting, northing, depth, crs="EPSG:32633"):
     """A projected, north-up depth grid written with rasterio alone (not the package)."""
     rows, columns = depth.shape
     transform = Affine(1.0, 0.0, easting - 0.5, 0.0, -1.0, northing + 0.5)
     with rasterio.open(
         path, "w", driver="GTiff", width=columns, height=rows, count=1, dtype="float64",
-        crs="EPSG:32633", transform=transform,
+        crs=crs, transform=transform,
     ) as dataset:  # fmt: skip
         dataset.write(depth, 1)  # row 0 is the north edge
 
@@ -270,3 +271,81 @@ def test_the_seabed_kind_is_checked_before_the_keys_it_decides(tmp_path):
     write_bathymetry_geotiff(one_pixel, 500_000.0, 4_100_000.0, np.full((1, 1), 20.0))
     with pytest.raises(ScenarioError, match="seabed.file = 'dot.tif': "):
         planar(tmp_path, 'file = "dot.tif"')
+
+
+def write_netcdf_grids(path, grids):
+    """A netCDF file of several 2-D variables on CF projected coordinates, 2 m cells."""
+    east, north = 500_000.0 + 2.0 * np.arange(8), 4_100_000.0 + 2.0 * np.arange(6)
+    coords = {
+        "easting": ("easting", east, {"standard_name": "projection_x_coordinate", "units": "m"}),
+        "northing": ("northing", north, {"standard_name": "projection_y_coordinate", "units": "m"}),
+    }
+    data = {name: (("northing", "easting"), values) for name, values in grids.items()}
+    xr.Dataset(data, coords=coords).to_netcdf(path, engine="h5netcdf")
+
+
+def test_a_netcdf_of_several_grids_names_them_instead_of_taking_the_first(tmp_path):
+    depth = 20.0 + np.add.outer(np.arange(6), np.arange(8)) * 0.1
+    write_netcdf_grids(tmp_path / "bay.nc", {"quality": np.ones((6, 8)), "depth": depth})
+    base = 'file = "bay.nc"\npositive_down = true'
+    with pytest.raises(ScenarioError, match=r"2 grids could be the bathymetry \(quality, depth\)"):
+        planar(tmp_path, base)
+    scenario = planar(tmp_path, base + '\nvariable = "depth"')
+    np.testing.assert_allclose(scenario.surface.z, -depth)
+    with pytest.raises(
+        ScenarioError, match=r"no variable 'dpth' \(the file's variables: quality, depth\)"
+    ):
+        planar(tmp_path, base + '\nvariable = "dpth"')
+
+
+def test_a_bathymetry_file_without_a_crs_is_said_to_be_placed_on_no_map(tmp_path):
+    depth = np.full((6, 6), 20.0)
+    write_bathymetry_geotiff(tmp_path / "plain.tif", 0.0, 5.0, depth, crs=None)
+    scenario = planar(tmp_path, 'file = "plain.tif"\npositive_down = true')
+    assert scenario.unplaced and "NO CRS" in scenario.frame
+    placed = tmp_path / "placed"
+    placed.mkdir()
+    write_bathymetry_geotiff(placed / "utm.tif", 500_000.0, 4_100_000.0, depth)
+    scenario = planar(placed, 'file = "utm.tif"\npositive_down = true')
+    assert not scenario.unplaced and scenario.frame.endswith("in its CRS")
+    analytic = planar(tmp_path, 'shape = "flat"\nsize = [6.0, 6.0]')
+    assert not analytic.unplaced and "analytic" in analytic.frame
+
+
+@pytest.mark.parametrize(
+    ("size", "cell", "depth", "vehicles"),
+    [
+        (11.0, 1.0, 18.0, 1),  # the grid's rows (1 m) wider apart than the lanes would be
+        (6.0, 1.0, 18.0, 2),
+        (12.0, 2.0, 40.0, 1),
+        (4.0, 0.5, 3.0, 1),
+        (11.0, 1.0, 20.0, 2),
+        (3.0, 1.0, 18.0, 1),
+    ],
+)
+def test_small_and_coarse_surfaces_the_validator_accepts_run_and_are_covered(
+    tmp_path, size, cell, depth, vehicles
+):
+    scenario = planar(
+        tmp_path,
+        f'shape = "flat"\nelevation = {-depth}\nsize = [{size}, {size}]\ncell = {cell}',
+        f"n_vehicles = {vehicles}\nline_height = 0.0\nmin_separation = 1.0",
+        "[simulation]\nlower_bound = false\n[imaging]\nping_interval = 20.0\ncell = 1.0",
+    )
+    result = run_mission(scenario, seed=0)
+    assert result.covered_on_true_seabed and result.true_min_coverage >= 1.0
+    assert result.min_separation >= 1.0 - 1e-9 or vehicles == 1
+
+
+def test_a_lane_spacing_finer_than_the_grid_is_refused(tmp_path):
+    from dyncov import ControllerConfig
+    from dyncov.errors import DyncovInputError
+    from dyncov.laws import LaneController
+
+    scenario = planar(tmp_path, 'shape = "flat"\nsize = [6.0, 6.0]\ncell = 1.0')
+    config = ControllerConfig(law="lanes", c_star=100.0, time_step=0.1, duration=100.0)
+    with pytest.raises(DyncovInputError, match="finer than the surface's rows"):
+        LaneController(
+            1, config, scenario.surface, scenario.coverage_sensor(), 2.0, (-3, 3, -3, 3),
+            spacing=0.5,
+        )  # fmt: skip

@@ -121,9 +121,19 @@ class LaneController:
         self.depth = depth.ravel()
         self.dose = LaneDose(sensor, ACROSS_REACH)
         self.across_reach = ACROSS_REACH * float(depth.max())  # m
-        self.spacing = self._spacing(float(depth.min())) if spacing is None else float(spacing)
-        if not (np.isfinite(self.spacing) and self.spacing > 0):
-            raise DyncovInputError(f"spacing = {spacing!r}: must be > 0 m")
+        # no finer than the grid's rows: a lane between two rows would answer for no point
+        row_step = float(np.min(np.diff(domain.y))) if domain.y.shape[0] > 1 else 0.0
+        if spacing is None:
+            self.spacing = max(self._spacing(float(depth.min())), row_step)
+        else:
+            self.spacing = float(spacing)
+            if not (np.isfinite(self.spacing) and self.spacing > 0):
+                raise DyncovInputError(f"spacing = {spacing!r}: must be > 0 m")
+            if self.spacing < row_step:
+                raise DyncovInputError(
+                    f"spacing = {spacing!r}: finer than the surface's rows ({row_step:g} m "
+                    "apart): lanes between rows would answer for no point"
+                )
         self.reach = self._lobe_reach(float(depth.max()))
         self.collision_distance = float(collision_distance)
         self.bounds = tuple(bounds)

@@ -5,7 +5,8 @@ Layout version 2. The root attributes and /scenario are every run file's (sonars
 plus collision_distance (m: d_min, the scenario's fleet.min_separation), time_step (s),
 depth_rmse (m), n_pings, true_coverage_points (which points the full model checked, in words),
 and the georeference of the local frame: origin_easting, origin_northing (m, in crs) and crs
-(WKT or EPSG text, "" for a local frame), so that the file alone places the survey on a map.
+(WKT or EPSG text, "" for a local frame), so that the file alone places the survey on a map,
+and frame (where the local (x, y) lie, in words: says so when a bathymetry file had no CRS).
 
 /x (x), /y (y)        m, the seabed grid;  /seabed_z (y, x) m
 /time (time)          s;  /vehicle (vehicle);  /axis (axis) 0 = x, 1 = y
@@ -65,6 +66,7 @@ def _write(handle, result):
     attrs["true_coverage_points"] = result.check.description()
     attrs["origin_easting"], attrs["origin_northing"] = map(float, georeference.origin)
     attrs["crs"] = georeference.crs or ""
+    attrs["frame"] = scenario.frame
     shape = surface.shape
     n_vehicles = history.positions.shape[1]
     variables = {

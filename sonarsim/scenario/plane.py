@@ -155,6 +155,29 @@ class PlanarScenario:
     kind = "plane"
     """The mission kind (vehicles on the plane), as dyncov.laws.table.KINDS names it."""
 
+    @property
+    def frame(self) -> str:
+        """Where the survey's local (x, y) lie, in words (a planar run file's ``frame``).
+
+        Returns
+        -------
+        str
+            An analytic surface's local metres; a bathymetry file's, in its CRS; or a
+            warning that the file has no CRS, so that its survey is placed on no map.
+        """
+        if self.seabed.file is None:
+            return "local metres of an analytic surface (no CRS)"
+        where = f"local metres from the first pixel centre of {self.seabed.file}"
+        if self.unplaced:
+            return f"{where}, which has NO CRS: the survey and its mosaic are placed on no map"
+        return f"{where}, in its CRS"
+
+    @property
+    def unplaced(self) -> bool:
+        """Whether the surface is a bathymetry file that has no CRS (so its survey is placed
+        on no map)."""
+        return self.seabed.file is not None and not (self.georeference and self.georeference.crs)
+
     def coverage_sensor(self) -> MillsCrossSensor:
         """The Mills cross the controller steers by: windowed to the cross of its main lobes
         (``window_nulls=1``), which never credits more than the full model.

@@ -70,7 +70,7 @@ class SurfaceSeabedConfig:
         places the GeoTIFF (default none; a .tif/.tiff (band 1) or .nc grid in projected metres,
         instead of the shape).
     variable : str or None
-        The netCDF variable of the grid (default the first 2-D variable; seabed.file .nc only).
+        The netCDF variable of the grid (default the file's one 2-D grid; seabed.file .nc only).
     positive_down : bool
         The file holds depths (positive down), not elevations (default false; true or false).
     """
@@ -120,7 +120,7 @@ class SurfaceSeabedConfig:
         compare=False,
     )  # fmt: skip
     variable: str | None = key(
-        None, kind="custom", type_text="string", default_text="the first 2-D variable",
+        None, kind="custom", type_text="string", default_text="the file's one 2-D grid",
         rule="seabed.file .nc only", doc="the netCDF variable of the grid",
     )  # fmt: skip
     positive_down: bool = key(

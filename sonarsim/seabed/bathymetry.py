@@ -46,15 +46,16 @@ def read_bathymetry(
     density: ArrayLike | None = None,
 ) -> tuple[SurfaceDomain, Georeference]:
     """A seabed surface from a GeoTIFF (band 1) or a netCDF grid (``variable``, default the
-    first 2-D variable on y/x), in local metres.
+    file's one 2-D grid on y/x), in local metres.
 
     Parameters
     ----------
     path : str or os.PathLike
         The grid file: .tif/.tiff (GeoTIFF) or .nc/.nc4/.cdf (netCDF).
     variable : str or None
-        The netCDF variable to read (None, the default: the first 2-D variable on projected
-        y/x coordinates in metres); ignored for a GeoTIFF.
+        The netCDF variable to read (None, the default: the file's one 2-D variable on
+        projected y/x coordinates in metres; a file with several is refused, naming them);
+        ignored for a GeoTIFF.
     positive_down : bool, default False
         The file stores depths (positive down), m: they are negated into elevations (z up).
     density : array_like, shape (ny, nx), or None
@@ -128,18 +129,32 @@ def _read_netcdf(path, variable):
     except (OSError, ValueError) as exc:
         raise SonarsimInputError(f"{path}: not a readable netCDF file ({exc})") from None
     with data:
-        names = [variable] if variable is not None else list(data.data_vars)
-        for name in names:
-            if name not in data:
-                raise SonarsimInputError(f"{path}: no variable {name!r}")
-            grid = data[name]
-            axes = _metric_axes(grid)
-            if axes is not None:
-                break
+        present = ", ".join(map(str, data.data_vars)) or "none"
+        if variable is not None:
+            if variable not in data.data_vars:
+                raise SonarsimInputError(
+                    f"{path}: no variable {variable!r} (the file's variables: {present})"
+                )
+            grid, axes = data[variable], _metric_axes(data[variable])
+            if axes is None:
+                raise SonarsimInputError(
+                    f"{path}: variable {variable!r} is not a 2-D grid on projected x/y "
+                    "coordinates in metres"
+                )
         else:
-            raise SonarsimInputError(
-                f"{path}: no 2-D variable on projected x/y coordinates in metres"
-            )
+            candidates = [name for name in data.data_vars if _metric_axes(data[name])]
+            if not candidates:
+                raise SonarsimInputError(
+                    f"{path}: no 2-D variable on projected x/y coordinates in metres (the "
+                    f"file's variables: {present})"
+                )
+            if len(candidates) > 1:
+                raise SonarsimInputError(
+                    f"{path}: {len(candidates)} grids could be the bathymetry "
+                    f"({', '.join(map(str, candidates))}); name one with seabed.variable"
+                )
+            grid = data[candidates[0]]
+            axes = _metric_axes(grid)
         y_name, x_name = axes
         grid = grid.sortby(x_name).sortby(y_name).transpose(y_name, x_name)
         crs = grid.attrs.get("crs_wkt") or data.attrs.get("crs_wkt")
