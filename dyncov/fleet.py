@@ -112,7 +112,7 @@ def simulate_coverage(
         Time between stored coverage snapshots, s, > 0.
     progress : callable or None
         ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
-        once e = 0; None: no callback.
+        at the last step (e = 0 or the time limit); None: no callback.
     workspace : dyncov.PlaneWorkspace or None
         Where the vehicles may go on the plane (plane only; None: PlaneWorkspace()).
 
@@ -171,7 +171,7 @@ def simulate_lawnmower(
         Time between stored coverage snapshots, s, > 0.
     progress : callable or None
         ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
-        once e = 0; None: no callback.
+        at the last step (e = 0 or the time limit); None: no callback.
     workspace : dyncov.PlaneWorkspace or None
         Where the vehicles may go on the plane (plane only; None: PlaneWorkspace()).
 
@@ -288,7 +288,7 @@ def run_fleet(
         Time between stored coverage snapshots, s, > 0.
     progress : callable or None
         ``progress(time_s, error)``, called every few hundred steps (PROGRESS_EVERY) and
-        once e = 0; None: no callback.
+        at the last step (e = 0 or the time limit); None: no callback.
     motion : LineMotion or PlaneMotion, or None
         The kinematics, or None for the line (see :func:`make_motion`).
 
@@ -391,7 +391,8 @@ def run_fleet(
         mode_log[k] = controller.modes
         mode_log[k, failed] = Mode.FAILED
         target_log[k] = controller.targets
-        if progress is not None and (k % PROGRESS_EVERY == 0 or time_to_cover is not None):
+        last = time_to_cover is not None or k == max_steps
+        if progress is not None and (k % PROGRESS_EVERY == 0 or last):
             progress(k * dt, error[k])
         if time_to_cover is not None or k == max_steps:
             break

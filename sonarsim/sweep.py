@@ -33,8 +33,8 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from tqdm.auto import tqdm
 
+from sonarsim.display import CountDisplay
 from sonarsim.errors import RunFileError, ScenarioError, SweepSpecError
 from sonarsim.io.runfile import open_run, write_run
 from sonarsim.io.sweep_index import write_index
@@ -384,11 +384,14 @@ def _compute(pending, folder, scheduler, n_workers, progress):
             ): run
             for run in pending
         }
-        with tqdm(total=len(futures), unit="run", desc="sweep", disable=not progress) as bar:
+        shown = CountDisplay("sweep", len(futures), unit="run", enabled=progress)
+        try:
             for future in as_completed(futures):
                 run = futures[future]
                 summaries[run.run_id] = future.result()
-                bar.update(1)
+                shown.update(1)
+        finally:
+            shown.close()
     finally:
         client.close()
         if cluster is not None:

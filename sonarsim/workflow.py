@@ -19,8 +19,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from tqdm.auto import tqdm
 
+from sonarsim.display import MissionDisplay
 from sonarsim.errors import SonarsimInputError
 from sonarsim.io.geotiff import write_geotiff
 from sonarsim.io.runfile import write_run
@@ -41,6 +41,12 @@ RUN_FILE = "mission.h5"
 GEOTIFF = "mosaic.tif"
 """The planar mosaic's GeoTIFF (bands: elevation, m, z up; backscatter, dB)."""
 COMPARISON_FIGURE = "fig6_error_comparison.png"
+MOSAIC_TAGS = {
+    "elevation": "z up, m: a depth (positive down) is minus the elevation, whatever the "
+    "bathymetry file held",
+    "backscatter": "20 log10 s*, dB, of each beam's envelope maximum",
+}
+"""The GeoTIFF mosaic's metadata: what its bands mean."""
 
 
 @dataclass(frozen=True)
@@ -66,50 +72,12 @@ class RunReport:
     lines: list
 
 
-class _Bars:
-    """The mission's progress as tqdm bars: the coverage loop fills as e falls from 1 to 0;
-    each later stage (the full-model check, the bound, the pings) gets a bar of its own."""
-
-    def __init__(self, name, duration, enabled):
-        self.name, self.duration, self.enabled = name, duration, enabled
-        self.bar = tqdm(
-            total=1.0,
-            desc=f"{name} (compiling kernels unless cached)",
-            disable=None if enabled else True,
-            bar_format="{desc}: {percentage:3.0f}% of the way to e = 0 |{bar}| "
-            "[{elapsed}<~{remaining}{postfix}]",
-        )
-        self.stages = {}
-
-    def coverage(self, time_s, error):
-        bar = self.bar
-        if bar.n == 0:
-            bar.set_description_str(self.name, refresh=False)
-        bar.set_postfix_str(f"t = {time_s:.0f}/{self.duration:g} s, e = {error:.4f}", refresh=False)
-        bar.update(min(1.0, max(0.0, 1.0 - error)) - bar.n)
-
-    def stage(self, name, done, total):
-        if name not in self.stages:
-            self.bar.close()
-            self.stages[name] = tqdm(
-                total=total, desc=name, unit="", disable=None if self.enabled else True
-            )
-        bar = self.stages[name]
-        bar.total = total
-        bar.update(done - bar.n)
-
-    def close(self):
-        self.bar.close()
-        for bar in self.stages.values():
-            bar.close()
-
-
 def _simulate(scenario, seed, strategy, progress, name):
-    bars = _Bars(name, scenario.simulation.duration, progress)
+    display = MissionDisplay(name, scenario.simulation.duration, enabled=progress)
     try:
-        return run_mission(scenario, seed=seed, strategy=strategy, progress=bars)
+        return run_mission(scenario, seed=seed, strategy=strategy, progress=display)
     finally:
-        bars.close()
+        display.close()
 
 
 def prepare_folder(
@@ -222,7 +190,8 @@ def _run_into(folder, scenario, seed, strategy, overwrite, progress):
         paths["geotiff"] = write_geotiff(
             folder / GEOTIFF, mosaic.x, mosaic.y,
             {"elevation": mosaic.elevation, "backscatter": mosaic.backscatter},
-            georeference=scenario.georeference or Georeference(), overwrite=overwrite,
+            georeference=scenario.georeference or Georeference(),
+            units={"elevation": "m", "backscatter": "dB"}, tags=MOSAIC_TAGS, overwrite=overwrite,
         )  # fmt: skip
     figures = write_figures(folder, result)
     comparison = None

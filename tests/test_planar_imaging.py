@@ -244,6 +244,8 @@ def test_a_small_survey_end_to_end(tmp_path):
     assert back.true_min_coverage == result.true_min_coverage
     with rasterio.open(paths["geotiff"]) as dataset:
         assert dataset.count == 2 and dataset.transform.a == 0.25
+        assert dataset.descriptions == ("elevation", "backscatter")
+        assert dataset.units == ("m", "dB") and "z up" in dataset.tags()["elevation"]
     for figure in paths["figures"]:
         assert figure.stat().st_size > 10_000
     with pytest.raises(SonarsimInputError, match="exists"):

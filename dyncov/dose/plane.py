@@ -26,7 +26,7 @@ it where the survey is large against the footprint (the edges are then a small p
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -198,6 +198,7 @@ def planar_dose_bound(
     point_stride: int = 2,
     headings: int = 8,
     rounds: int = 4,
+    progress: Callable[[int, int], object] | None = None,
 ) -> PlanarDoseBound:
     """A lower bound on the time to cover for large surveys, from the dual y_p = w_p / H_p^2.
 
@@ -227,6 +228,9 @@ def planar_dose_bound(
         Headings checked, evenly over [0, pi).
     rounds : int
         Rounds of the multiplicative re-weighting of the dual.
+    progress : callable or None
+        ``progress(done, total)`` after each heading of each round (``total`` = rounds x
+        headings; minutes on a 100 m survey), or None.
 
     Returns
     -------
@@ -250,12 +254,16 @@ def planar_dose_bound(
         + np.clip(np.rint((points[:, 0] - x_min) / position_spacing), 0, nx - 1)
     ).astype(np.int64)
     best = None
-    for _ in range(int(rounds)):
+    steps = int(rounds) * int(headings)
+    for round_index in range(int(rounds)):
         load = np.zeros(positions.shape[0])  # max over headings of sum_p y_p R(q, psi; p)
-        for heading in np.linspace(0.0, np.pi, int(headings), endpoint=False):
+        angles = np.linspace(0.0, np.pi, int(headings), endpoint=False)
+        for k, heading in enumerate(angles):
             for start, rate in _rate_chunks(sensor, positions, heading, points):
                 part = load[start : start + rate.shape[0]]
                 np.maximum(part, rate @ dual, out=part)
+            if progress is not None:
+                progress(round_index * int(headings) + k + 1, steps)
         scale = max(float(load.max()), 1e-300)
         time = float(c_star * dual.sum() / scale / n_vehicles)
         if best is None or time > best.time:

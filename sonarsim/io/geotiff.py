@@ -24,6 +24,8 @@ def write_geotiff(
     bands: Mapping[str, ArrayLike],
     *,
     georeference: Georeference | None = None,
+    units: Mapping[str, str] | None = None,
+    tags: Mapping[str, str] | None = None,
     overwrite: bool = False,
 ) -> Path:
     """Write bands on pixel centres x (nx,), y (ny,) (m, increasing, evenly spaced).
@@ -41,6 +43,10 @@ def write_geotiff(
         float32, each band described by its name.
     georeference : Georeference or None
         Where the local frame lies (None: a local frame at the origin).
+    units : mapping of str to str or None
+        Band name -> its unit ("m", "dB"), written as the band's unit; None for none.
+    tags : mapping of str to str or None
+        Dataset metadata tags (e.g. what positive means), or None.
     overwrite : bool
         Replace an existing file; otherwise an existing file raises.
 
@@ -83,6 +89,10 @@ def write_geotiff(
             for k, (name, band) in enumerate(zip(bands, stack, strict=True), start=1):
                 dataset.write(band, k)
                 dataset.set_band_description(k, name)
+                if units and name in units:
+                    dataset.set_band_unit(k, units[name])
+            if tags:
+                dataset.update_tags(**tags)
 
     return write_atomically(path, write, overwrite=overwrite)
 

@@ -76,7 +76,6 @@ def run_planar_mission(
     )  # fmt: skip
     bound = math.nan
     if scenario.simulation.lower_bound:
-        progress.stage("dual dwell-time bound", 0, 1)
         margin = scenario.fleet.margin
         x_min, x_max, y_min, y_max = surface.bounds
         area = (x_min - margin, x_max + margin, y_min - margin, y_max + margin)
@@ -84,9 +83,9 @@ def run_planar_mission(
         bound = planar_dose_bound(
             surface, full_model, len(initial), config.c_star, area,
             point_stride=max(1, int(round(BOUND_POINT_SPACING / spacing))),
+            progress=lambda done, total: progress.stage("dual dwell-time bound", done, total),
             **BOUND_SETTINGS,
         ).time  # fmt: skip
-        progress.stage("dual dwell-time bound", 1, 1)
     every = max(1, int(round(scenario.imaging.ping_interval / time_step)))
     receive, transmit = scenario.arrays()
     pings = survey_pings(

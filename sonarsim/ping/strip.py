@@ -333,7 +333,8 @@ def survey_pings(
     beyond : str
         As elevation_on's: "edge" (the default) or "nothing".
     progress : callable or None
-        ``progress(done, total)``, called after each step pinged (in steps pinged).
+        ``progress(done, total)``, called after each step pinged, in pings (every vehicle
+        pings once a step).
 
     Returns
     -------
@@ -366,5 +367,5 @@ def survey_pings(
                 )  # fmt: skip
             )
         if progress is not None:
-            progress(count + 1, len(steps))
+            progress((count + 1) * tracks.shape[1], len(steps) * tracks.shape[1])
     return pings

@@ -283,7 +283,7 @@ def toml_text(value: object) -> str:
 
 
 def _did_you_mean(name, candidates, table=None):
-    """"; did you mean 'x'?" for the candidate closest to a misspelt ``name``, or ""."""
+    """ "; did you mean 'x'?" for the candidate closest to a misspelt ``name``, or ""."""
     likely = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
     if not likely:
         return ""
