@@ -66,3 +66,76 @@ def test_a_collapsed_fleet_is_said_so_on_thefigure_and_axes():
     figure, ax = figure_and_axes()
     draw_positions(ax, result)  # 3 s in, the real vehicles are metres apart: no note
     assert not ax.texts
+
+
+def test_the_collapse_note_gives_the_gap_in_the_reports_unit():
+    result = sonarsim.run_mission(short_paper(2), seed=0)
+    collapsed = dataclasses.replace(result, min_separation=6.92e-11)
+    figure, ax = figure_and_axes()
+    draw_positions(ax, collapsed)
+    (note,) = [text.get_text() for text in ax.texts]
+    assert "6.92e-11 m apart" in note  # as `sonarsim run` prints it, not in mm
+
+
+def test_legends_stand_off_the_data_and_the_perturbation_law_is_not_a_line_width():
+    from sonarsim.plots import draw_coverage, draw_error
+
+    result = sonarsim.run_mission(short_paper(2), seed=0)
+    for draw in (draw_deployment, draw_error, draw_coverage):
+        figure, ax = figure_and_axes()
+        draw(ax, result)
+        anchor = ax.get_legend().get_bbox_to_anchor().transformed(ax.transAxes.inverted())
+        assert anchor.x0 >= 1.0, f"{draw.__name__}: its legend lies over the data"
+    figure, ax = figure_and_axes()
+    draw_positions(ax, result)
+    if "perturbation" in ax.get_title():
+        assert "thick" not in ax.get_title() and ax.collections  # bars beneath, not widths
+
+
+def test_fig7_shows_a_deficit_below_c_star_that_its_log_axis_hides():
+    """A deficit of 0.5 % at a few points is invisible on the log axis; the linear close-up
+    marks exactly those points."""
+    from sonarsim.plots import draw_coverage
+
+    result = sonarsim.run_mission(short_paper(2), seed=0)
+    final = np.full(result.domain_x.shape, 1.2 * result.c_star)
+    final[[100, 101, 102]] = 0.995 * result.c_star
+    short = dataclasses.replace(result, history=dataclasses.replace(result.history, coverage=final))
+    figure, ax = figure_and_axes()
+    draw_coverage(ax, short)
+    (inset,) = ax.child_axes
+    marked = [line for line in inset.lines if line.get_marker() == "o"]
+    np.testing.assert_array_equal(marked[0].get_xdata(), result.domain_x[[100, 101, 102]])
+    assert inset.get_yscale() == "linear" and "3 points below C*" in inset.get_title()
+    low, high = inset.get_ylim()
+    assert low < 0.995 < 1.0 < high < 1.05
+
+
+def test_the_planar_strip_has_axes_a_colourbar_and_map_coordinates():
+    from dyncov import CoverageHistory, SurfaceDomain
+    from sonarsim.plots import planar_mission_figure
+    from sonarsim.seabed import Georeference
+
+    axis = np.linspace(-5.0, 5.0, 21)
+    surface = SurfaceDomain(axis, axis, np.zeros((21, 21)))
+    steps = 50
+    positions = np.zeros((steps, 1, 2))
+    positions[:, 0, 0] = np.linspace(-4.0, 4.0, steps)
+    history = CoverageHistory(
+        time=np.arange(steps) * 0.1, error=np.linspace(1, 0, steps), positions=positions,
+        controls=np.zeros_like(positions), modes=np.zeros((steps, 1), np.int8),
+        targets=np.full((steps, 1), -1), coverage=np.full(surface.size, 1.0),
+        snapshot_time=np.array([0.0, 2.0, 4.9]), snapshots=np.ones((3, surface.size)),
+        time_to_cover=4.9, headings=np.zeros((steps, 1)), separation=np.full(steps, np.inf),
+    )  # fmt: skip
+    place = Georeference((500_000.0, 4_100_000.0), "EPSG:32633")
+    figure = planar_mission_figure(surface, history, history.coverage, 1.0, georeference=place)
+    labels = [ax.get_xlabel() for ax in figure.axes] + [ax.get_ylabel() for ax in figure.axes]
+    assert "credited P / C*" in labels  # the strip's colourbar
+    strip = [ax for ax in figure.axes if ax.get_title().startswith("credited at t")]
+    assert strip and all(ax.get_xlabel() == "x, m" for ax in strip)
+    seabed = [ax for ax in figure.axes if ax.get_title().startswith("Seabed")][0]
+    assert any("easting" in child.get_xlabel() for child in seabed.child_axes)
+    local = planar_mission_figure(surface, history, history.coverage, 1.0)  # no CRS: none
+    seabed = [ax for ax in local.axes if ax.get_title().startswith("Seabed")][0]
+    assert not seabed.child_axes

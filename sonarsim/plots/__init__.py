@@ -27,6 +27,6 @@ __getattr__, __dir__, __all__ = _lazy.attach(
             "plot_error_comparison",
             "plot_summary",
         ],
-        "plane": ["plot_planar_mission", "plot_planar_products"],
+        "plane": ["planar_mission_figure", "plot_planar_mission", "plot_planar_products"],
     },
 )

@@ -52,6 +52,7 @@ def _planar_figures(folder, result):
             result.c_star,
             collision_distance=result.scenario.fleet.min_separation,
             time_lower_bound=result.time_lower_bound,
+            georeference=result.scenario.georeference,
         ),  # fmt: skip
         plot_planar_products(
             folder / "products.png",
@@ -59,6 +60,7 @@ def _planar_figures(folder, result):
             result.gridded,
             result.mosaic,
             elevation_on(surface),
+            georeference=result.scenario.georeference,
         ),  # fmt: skip
     ]
 

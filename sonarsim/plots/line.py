@@ -44,9 +44,11 @@ def _overlap_note(ax, result):
         else:
             what = "two of the vehicles are"
             why = "drawn widest first" if n_vehicles <= FAMILY_ABOVE else "one line seen"
+        low, high = ax.get_ylim()
+        ax.set_ylim(low, high + 0.3 * (high - low))  # a band above the traces for the note
         ax.text(
             0.5, 0.97,
-            f"{what} {gap * 1e3:.3g} mm apart after 10 s: their traces lie on one "
+            f"{what} {gap:.3g} m apart after 10 s: their traces lie on one "
             f"another\n({why})",
             transform=ax.transAxes, ha="center", va="top", fontsize=7,
             bbox=dict(facecolor="lightyellow", edgecolor="tab:red", lw=0.6),
@@ -154,7 +156,7 @@ def draw_deployment(ax: Axes, result: LineMissionResult) -> None:
             ax.plot(q, line, marker="v", ms=10, color=colours[i], ls="", label=f"vehicle {i + 1}")
     ax.set(xlabel="x (m)", ylabel="z (m)", ylim=(z.min() - 1.0, line + 2.0))
     ax.set_title("Initial deployment (beam wedge drawn 5× the -3 dB half-width)", fontsize=9)
-    ax.legend(loc="best", fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # off the data
 
 
 def plot_deployment(path: str | os.PathLike, result: LineMissionResult) -> Path:
@@ -205,13 +207,19 @@ def draw_positions(ax: Axes, result: LineMissionResult) -> None:
     vehicle_traces(ax, result.time, result.positions, widths=_collapse_widths(result), label="q")
     title = "Positions"
     perturbing = np.any(result.modes == Mode.PERTURBATION)
-    if result.positions.shape[1] <= FAMILY_ABOVE and perturbing:
-        colours = vehicle_colours(result.positions.shape[1])
-        for i in range(result.positions.shape[1]):
-            q = result.positions[:, i]
-            perturbed = np.where(result.modes[:, i] == Mode.PERTURBATION, q, np.nan)
-            ax.plot(result.time, perturbed, color=colours[i], lw=2.5, alpha=0.35)
-        title = "Positions (thick: perturbation law (8))"
+    n_vehicles = result.positions.shape[1]
+    if n_vehicles <= FAMILY_ABOVE and perturbing:
+        # one bar a vehicle beneath the traces, over the intervals of the perturbation law
+        colours = vehicle_colours(n_vehicles)
+        low, high = float(np.min(result.positions)), float(np.max(result.positions))
+        height = 0.04 * max(high - low, 1e-9)
+        dt = float(result.time[1] - result.time[0]) if result.time.size > 1 else 1.0
+        for i in range(n_vehicles):
+            on = np.diff(np.concatenate(([0], (result.modes[:, i] == Mode.PERTURBATION), [0])))
+            starts, ends = np.flatnonzero(on == 1), np.flatnonzero(on == -1)
+            spans = [(result.time[a], (b - a) * dt) for a, b in zip(starts, ends, strict=True)]
+            ax.broken_barh(spans, (low - (i + 1.5) * height * 1.3, height), color=colours[i])
+        title = "Positions (bars beneath: perturbation law (8), one a vehicle)"
     ax.set(xlabel="time (s)", ylabel="position q_i (m)")
     ax.set_title(title, fontsize=9)
     _overlap_note(ax, result)
@@ -234,6 +242,7 @@ def plot_controls(path: str | os.PathLike, result: LineMissionResult) -> Path:
     """
     figure, (top, bottom) = figure_and_axes(height=5.5, nrows=2, sharex=True)
     draw_controls(top, result)
+    top.tick_params(labelbottom=True)  # the shared time axis labelled on both panels
     draw_positions(bottom, result)
     return save(figure, path)
 
@@ -274,8 +283,9 @@ def draw_error(ax: Axes, result: LineMissionResult) -> None:
             label=f"energy bound {result.energy_bound:.1f} s",
         )
     ax.set(xlabel="time (s)", ylabel="normalised error e", ylim=(0, 1.05))
-    ax.set_title("Coverage error", fontsize=9)
-    ax.legend(loc="upper right", fontsize=7)
+    on = " (on the estimated seabed: what the controller credited)" if result.imaging else ""
+    ax.set_title(f"Coverage error{on}", fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # off the lines
 
 
 def plot_error(path: str | os.PathLike, result: LineMissionResult) -> Path:
@@ -359,7 +369,29 @@ def draw_coverage(ax: Axes, result: LineMissionResult) -> None:
     ax.set_yscale("log")
     ax.set(xlabel="x (m)", ylabel=f"P / C* (log; below {COVERAGE_FLOOR:g} drawn at it)")
     ax.set_title("Effective coverage at several times", fontsize=9)
-    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.06), fontsize=7)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)  # off the curves
+    _draw_final_close_up(ax, result.domain_x, final, result.imaging is not None)
+
+
+CLOSE_UP_SPAN = 0.02
+"""Fig. 7's linear close-up spans at least C* (1 +- this)."""
+
+
+def _draw_final_close_up(ax, x, final, on_true_seabed):
+    """A linear inset of the final P / C* around 1, where the log axis hides a deficit of a
+    fraction of a per cent; the points below C* marked (on the true seabed with imaging)."""
+    inset = ax.inset_axes([0.2, 0.12, 0.5, 0.3])
+    below = final < 1.0 - 1e-9
+    low = min(1.0 - CLOSE_UP_SPAN, float(np.min(final)) - 0.2 * CLOSE_UP_SPAN)
+    inset.plot(x, final, color="k", lw=0.7)
+    inset.axhline(1.0, color="tab:red", ls="--", lw=0.6)
+    if np.any(below):
+        inset.plot(x[below], final[below], "o", ms=2.5, color="tab:red", ls="")
+    inset.set_ylim(low, 1.0 + CLOSE_UP_SPAN)
+    inset.tick_params(labelsize=6)
+    where = "true seabed" if on_true_seabed else "seabed"
+    count = f"{np.count_nonzero(below)} points below C* (red)" if np.any(below) else "none below C*"
+    inset.set_title(f"at the end, linear, {where}: {count}", fontsize=6)
 
 
 def plot_coverage(path: str | os.PathLike, result: LineMissionResult) -> Path:

@@ -10,16 +10,19 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import matplotlib
+import matplotlib.ticker
 import numpy as np
 
 from sonarsim.errors import SonarsimInputError
 from sonarsim.plots.style import figure_and_axes, mosaic_figure, save, vehicle_colours
 
 if TYPE_CHECKING:
+    from matplotlib.figure import Figure
     from numpy.typing import ArrayLike
 
     from dyncov import CoverageHistory, SurfaceDomain
     from sonarsim.products.swath import GriddedDepth, MosaicImages, SwathMosaic
+    from sonarsim.seabed.bathymetry import Georeference
 
 TRACK_VERTICES = 4000
 """At most this many vertices per drawn track."""
@@ -30,15 +33,52 @@ SNAPSHOT_PANELS = 4
 def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
                         history: CoverageHistory, coverage: ArrayLike, c_star: float, *,
                         collision_distance: float | None = None,
-                        time_lower_bound: float | None = None) -> Path:  # fmt: skip
-    """Write the figure of a planar mission to ``path`` (PNG) and return the path: the seabed
-    and tracks, P / C* on the true surface, e(t), the least separation, and a row of the
-    controller's credited P / C* at four times (its snapshots).
+                        time_lower_bound: float | None = None,
+                        georeference: Georeference | None = None) -> Path:  # fmt: skip
+    """Write the figure of a planar mission (:func:`planar_mission_figure`) to ``path`` (PNG).
 
     Parameters
     ----------
     path : str or os.PathLike
         The PNG to write.
+    surface : dyncov.SurfaceDomain
+        The true surface.
+    history : dyncov.CoverageHistory
+        Of a planar run.
+    coverage : array_like, shape (M,)
+        The coverage on the true surface, units of P (NaN at points not checked).
+    c_star : float
+        The required coverage C*, units of P.
+    collision_distance : float or None
+        m, d_min drawn on the separation panel.
+    time_lower_bound : float or None
+        s, a lower bound on the time to cover, drawn on e(t).
+    georeference : Georeference or None
+        Where the local frame lies (map coordinates beside local metres with a CRS).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    figure = planar_mission_figure(
+        surface, history, coverage, c_star, collision_distance=collision_distance,
+        time_lower_bound=time_lower_bound, georeference=georeference,
+    )  # fmt: skip
+    return save(figure, path)
+
+
+def planar_mission_figure(surface: SurfaceDomain, history: CoverageHistory,
+                          coverage: ArrayLike, c_star: float, *,
+                          collision_distance: float | None = None,
+                          time_lower_bound: float | None = None,
+                          georeference: Georeference | None = None) -> Figure:  # fmt: skip
+    """The figure of a planar mission (on an Agg canvas): the seabed and tracks, P / C* on
+    the true surface, e(t), the least separation, and a row of the controller's credited
+    P / C* at four times (its snapshots).
+
+    Parameters
+    ----------
     surface : dyncov.SurfaceDomain
         The true surface.
     history : dyncov.CoverageHistory
@@ -53,11 +93,14 @@ def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
         m, d_min drawn on the separation panel.
     time_lower_bound : float or None
         s, a lower bound on the time to cover, drawn on e(t).
+    georeference : Georeference or None
+        Where the local frame lies; with a CRS, the seabed panel shows easting and northing
+        beside local metres.
 
     Returns
     -------
-    Path
-        ``path``.
+    matplotlib.figure.Figure
+        The figure, to show in a notebook or save.
 
     Raises
     ------
@@ -66,7 +109,7 @@ def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
         surface point.
     """
     if history.separation is None or np.ndim(history.positions) != 3:
-        raise SonarsimInputError("plot_planar_mission needs a planar run (positions (T, N, 2))")
+        raise SonarsimInputError("a planar mission figure needs a planar run (positions (T, N, 2))")
     coverage = np.asarray(coverage, dtype=np.float64)
     if coverage.shape != (surface.size,):
         raise SonarsimInputError(
@@ -147,24 +190,46 @@ def plot_planar_mission(path: str | os.PathLike, surface: SurfaceDomain,
         title=f"Separation: least {least:.2f} m" if np.any(finite) else "Separation: one vehicle",
     )
     separation.grid(True, alpha=0.3)
-    _snapshots([axes[k] for k in panels], surface, history, c_star, top)
-    return save(figure, path)
+    _snapshots(figure, [axes[k] for k in panels], surface, history, c_star, top)
+    _map_coordinates(seabed, georeference)
+    return figure
 
 
-def _snapshots(axes, surface, history, c_star, top):
+def _snapshots(figure, axes, surface, history, c_star, top):
     """The controller's credited P / C* at evenly spread snapshot times up to the end, on the
-    colour scale 0 to ``top`` of the coverage panel."""
+    colour scale 0 to ``top`` of the coverage panel, with their axes (m) and one colourbar."""
     count = history.snapshot_time.size
     chosen = np.unique(np.linspace(0, count - 1, len(axes) + 1).round().astype(int))[-len(axes) :]
-    for ax, k in zip(axes, chosen, strict=False):
-        ax.imshow(
+    image = None
+    for i, (ax, k) in enumerate(zip(axes, chosen, strict=False)):
+        image = ax.imshow(
             history.snapshots[k].reshape(surface.shape) / c_star, origin="lower",
             extent=surface.bounds, cmap="magma", vmin=0.0, vmax=top, aspect="equal",
         )  # fmt: skip
-        ax.set(title=f"t = {history.snapshot_time[k]:.1f} s", xticks=[], yticks=[])
-    axes[0].set_ylabel(f"credited P / C* (0 to {top:.2g})")
+        ax.set_title(f"credited at t = {history.snapshot_time[k]:.1f} s", fontsize=8)
+        ax.set_xlabel("x, m", fontsize=7)
+        ax.tick_params(labelsize=6, labelleft=i == 0)
+    axes[0].set_ylabel("y, m", fontsize=7)
     for ax in axes[len(chosen) :]:
         ax.set_axis_off()
+    if image is not None:
+        figure.colorbar(image, ax=list(axes), label="credited P / C*", shrink=0.8)
+
+
+def _map_coordinates(ax, georeference):
+    """Secondary axes in the survey's map coordinates (the file's CRS), beside local metres."""
+    if georeference is None or not georeference.crs:
+        return
+    east, north = (float(v) for v in georeference.origin)
+    top = ax.secondary_xaxis("top", functions=(lambda x: x + east, lambda e: e - east))
+    right = ax.secondary_yaxis("right", functions=(lambda y: y + north, lambda n: n - north))
+    top.set_xlabel("easting, m (the file's CRS)", fontsize=7)
+    right.set_ylabel("northing, m", fontsize=7)
+    whole_metres = matplotlib.ticker.FuncFormatter(lambda value, _: f"{value:.0f}")
+    top.xaxis.set_major_formatter(whole_metres)  # no offset: the coordinates as they are
+    right.yaxis.set_major_formatter(whole_metres)
+    for axis in (top, right):
+        axis.tick_params(labelsize=6)
 
 
 def plot_planar_products(
@@ -173,6 +238,8 @@ def plot_planar_products(
     gridded: GriddedDepth,
     mosaic: MosaicImages | SwathMosaic,
     elevation: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    *,
+    georeference: Georeference | None = None,
 ) -> Path:
     """Write the survey's products to ``path`` (PNG): the elevation (bathymetry) and
     backscatter mosaics and the gridded estimate's error against the true surface (m), each
@@ -191,6 +258,9 @@ def plot_planar_products(
         finished MosaicImages a PlanarMissionResult holds).
     elevation : callable
         ``elevation(x, y) -> z``, m, the true surface.
+    georeference : Georeference or None
+        Where the local frame lies; with a CRS, the mosaics show easting and northing beside
+        local metres.
 
     Returns
     -------
@@ -223,8 +293,9 @@ def plot_planar_products(
         label="gridded z* - true z_b, m",
     )  # fmt: skip
     error.set_title(
-        f"depth error (RMSE {gridded.rmse(elevation):.3f} m, largest {largest:.2f} m)\n"
-        f"grey: no sounding ({100 * np.mean(gridded.count == 0):.1f} % of cells)"
+        f"depth error: RMSE {gridded.rmse(elevation):.3f} m, largest {largest:.2f} m\n"
+        f"grey: no sounding ({100 * np.mean(gridded.count == 0):.1f} % of cells)",
+        fontsize=10,
     )
     depth.set_title("bathymetry mosaic")
     backscatter.set_title("backscatter mosaic")
@@ -233,4 +304,6 @@ def plot_planar_products(
         axis.set_ylim(extent[2], extent[3])
         axis.set_xlabel("x, m")
         axis.set_ylabel("y, m")
+    for axis in (depth, backscatter):  # the mosaics, as a GIS would place them
+        _map_coordinates(axis, georeference)
     return save(figure, path)
