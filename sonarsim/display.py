@@ -6,6 +6,7 @@ log holds no long silence and no flood of bar redraws."""
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from collections.abc import Callable
 from typing import TextIO
@@ -159,6 +160,8 @@ class CountDisplay:
         Where to write (None: standard error).
     clock : callable
         Seconds, monotonic.
+    interval : float
+        s between two lines while work goes on (LINE_INTERVAL).
     """
 
     def __init__(
@@ -170,8 +173,10 @@ class CountDisplay:
         enabled: bool = True,
         stream: TextIO | None = None,
         clock: Callable[[], float] = time.monotonic,
+        interval: float = LINE_INTERVAL,
     ):
         self.name, self.total, self.unit = name, total, unit
+        self.interval = interval
         self.stream = sys.stderr if stream is None else stream
         self.enabled = enabled
         self.terminal = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
@@ -179,16 +184,30 @@ class CountDisplay:
         self.started = self.last = clock()
         self.done = 0
         self.bar = None
+        self.lock = threading.Lock()
+        self.stopped = threading.Event()
+        self.heartbeat = None
         if self.terminal:
             self.bar = tqdm(total=total, desc=name, unit=unit, file=self.stream)
-        else:
+        elif enabled:
             self._line()
+            # a unit can take longer than the interval (a sweep's first runs compile the
+            # kernels): say that work goes on, so that a log is never silent for long
+            self.heartbeat = threading.Thread(target=self._beat, daemon=True)
+            self.heartbeat.start()
 
-    def _line(self):
+    def _beat(self):
+        while not self.stopped.wait(self.interval / 4):
+            if self.clock() - self.last >= self.interval:
+                self._line(", still working")
+
+    def _line(self, note=""):
         if self.enabled:
-            elapsed = _clock(self.clock() - self.started)
-            print(f"{self.name}: {self.done} of {self.total} {self.unit}s done [{elapsed}]",
-                  file=self.stream, flush=True)  # fmt: skip
+            with self.lock:
+                self.last = self.clock()
+                elapsed = _clock(self.last - self.started)
+                print(f"{self.name}: {self.done} of {self.total} {self.unit}s done{note} "
+                      f"[{elapsed}]", file=self.stream, flush=True)  # fmt: skip
 
     def update(self, count: int = 1) -> None:
         """``count`` more units are done.
@@ -201,11 +220,13 @@ class CountDisplay:
         self.done += count
         if self.bar is not None:
             self.bar.update(count)
-        elif self.done >= self.total or self.clock() - self.last >= LINE_INTERVAL:
-            self.last = self.clock()
+        elif self.done >= self.total or self.clock() - self.last >= self.interval:
             self._line()
 
     def close(self) -> None:
-        """Close the bar."""
+        """Close the bar, or stop the log's heartbeat."""
         if self.bar is not None:
             self.bar.close()
+        self.stopped.set()
+        if self.heartbeat is not None:
+            self.heartbeat.join()

@@ -90,3 +90,17 @@ def test_a_run_redirected_to_a_file_logs_lines_not_bars(tmp_path, small_scenario
     assert "t = 20/20 s" in first[-2] and first[-1].startswith("small seed 0: done")
     assert lines[-1].startswith("small seed 0, the same with the front law: done")
     assert len(lines) < 40
+
+
+def test_a_sweep_whose_first_run_is_slow_says_it_is_still_working():
+    """The heartbeat runs on the real clock: with no run done for a while, lines still come."""
+    import time
+
+    log = io.StringIO()
+    shown = CountDisplay("sweep", 3, unit="run", stream=log, interval=0.4)
+    time.sleep(1.0)  # the first run compiles the kernels
+    shown.update(1)
+    shown.close()
+    lines = log.getvalue().splitlines()
+    assert lines[0].startswith("sweep: 0 of 3 runs done")
+    assert any(line.startswith("sweep: 0 of 3 runs done, still working") for line in lines)
