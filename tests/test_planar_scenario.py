@@ -349,3 +349,26 @@ def test_a_lane_spacing_finer_than_the_grid_is_refused(tmp_path):
             1, config, scenario.surface, scenario.coverage_sensor(), 2.0, (-3, 3, -3, 3),
             spacing=0.5,
         )  # fmt: skip
+
+
+@pytest.mark.slow
+def test_a_survey_of_a_file_without_a_crs_says_so_in_its_report_and_run_file(tmp_path):
+    import sonarsim
+
+    rows = columns = 12  # a user's 12 x 12-pixel, 1 m grid, 18-20 m below, no CRS
+    depth = 18.0 + 2.0 * np.add.outer(np.arange(rows), np.arange(columns)) / 22.0
+    write_bathymetry_geotiff(tmp_path / "plain.tif", 0.0, 11.0, depth, crs=None)
+    scenario = planar(
+        tmp_path,
+        'file = "plain.tif"\npositive_down = true',
+        "n_vehicles = 2\nline_height = 0.0",
+        "[simulation]\nlower_bound = false\n[imaging]\nping_interval = 10.0",
+    )
+    report = sonarsim.run(scenario, tmp_path / "out", progress=False)
+    assert report.result.covered_on_true_seabed
+    (note,) = [line for line in report.lines if line.startswith("note:")]
+    assert "plain.tif, which has NO CRS" in note
+    with h5py.File(report.paths["run"], "r") as run:
+        assert run.attrs["crs"] == "" and "NO CRS" in run.attrs["frame"]
+    with rasterio.open(report.paths["geotiff"]) as mosaic:
+        assert mosaic.crs is None  # as the file: placed on no map, and said so
