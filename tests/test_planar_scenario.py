@@ -157,6 +157,8 @@ def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys)
         assert 0 < float(run.attrs["time_lower_bound"]) < float(run.attrs["time_to_cover"])
         assert 'file = "knoll.tif"' in run["scenario"].attrs["toml"]
         assert run.attrs["crs"] and run.attrs["kernel_layout"]  # placed, and its provenance
+        west, dx, _, top, _, dy = run.attrs["geotransform"]  # the grid on the map, as GDAL's
+        assert (west, dx, top, dy) == pytest.approx((east[0] - 0.5, 1.0, north[0] + 0.5, -1.0))
         assert float(np.min(run["true_coverage"][...])) / 300.0 == pytest.approx(true_min)
     assert f"true seabed min P = {true_min:.3f} C*" in last
     with rasterio.open(out / "mosaic.tif") as mosaic:  # placed by the file's georeference

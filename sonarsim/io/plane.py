@@ -6,7 +6,8 @@ plus collision_distance (m: d_min, the scenario's fleet.min_separation), time_st
 depth_rmse (m), n_pings, true_coverage_points (which points the full model checked, in words),
 and the georeference of the local frame: origin_easting, origin_northing (m, in crs) and crs
 (WKT or EPSG text, "" for a local frame), so that the file alone places the survey on a map,
-and frame (where the local (x, y) lie, in words: says so when a bathymetry file had no CRS).
+frame (where the local (x, y) lie, in words: says so when a bathymetry file had no CRS), and
+geotransform (GDAL's six numbers of the seabed grid, north-up, in map metres).
 
 /x (x), /y (y)        m, the seabed grid;  /seabed_z (y, x) m
 /time (time)          s;  /vehicle (vehicle);  /axis (axis) 0 = x, 1 = y
@@ -67,6 +68,7 @@ def _write(handle, result):
     attrs["origin_easting"], attrs["origin_northing"] = map(float, georeference.origin)
     attrs["crs"] = georeference.crs or ""
     attrs["frame"] = scenario.frame
+    attrs["geotransform"] = _geotransform(surface, georeference)
     shape = surface.shape
     n_vehicles = history.positions.shape[1]
     variables = {
@@ -107,6 +109,17 @@ def _write(handle, result):
         ),
     )  # fmt: skip
     write_variables(handle, variables)
+
+
+def _geotransform(surface, georeference):
+    """GDAL's geotransform of the seabed grid in map coordinates (north-up, as the GeoTIFF
+    mosaic): west edge, pixel width, 0, north edge, 0, -pixel height, m."""
+    east, north = (float(v) for v in georeference.origin)
+    dx = float((surface.x[-1] - surface.x[0]) / (surface.x.size - 1))
+    dy = float((surface.y[-1] - surface.y[0]) / max(surface.y.size - 1, 1))
+    west = east + float(surface.x[0]) - dx / 2
+    top = north + float(surface.y[-1]) + dy / 2
+    return np.array([west, dx, 0.0, top, 0.0, -dy])
 
 
 def _read(handle, path):
