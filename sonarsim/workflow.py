@@ -16,7 +16,6 @@ import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,12 +28,10 @@ from sonarsim.missions.result import MissionResult
 from sonarsim.missions.run import run_mission
 from sonarsim.plots.figures import write_figures
 from sonarsim.plots.line import plot_error_comparison
+from sonarsim.scenario.line import Scenario
+from sonarsim.scenario.plane import PlanarScenario
 from sonarsim.scenario.shipped import with_shipped_front_law
 from sonarsim.seabed.bathymetry import Georeference
-
-if TYPE_CHECKING:
-    from sonarsim.scenario.line import Scenario
-    from sonarsim.scenario.plane import PlanarScenario
 
 RUN_FILE = "mission.h5"
 """The run file's name in the output folder (either kind)."""
@@ -172,6 +169,11 @@ def run(
     SonarsimInputError
         The folder cannot be used (see :func:`prepare_folder`), or a bad argument.
     """
+    if not isinstance(scenario, (Scenario, PlanarScenario)):
+        raise SonarsimInputError(
+            "scenario must be a Scenario or a PlanarScenario (see sonarsim.load_scenario), "
+            f"got {type(scenario).__name__}"
+        )
     planar = scenario.kind == "plane"
     files = (RUN_FILE, GEOTIFF) if planar else (RUN_FILE,)
     folder, made = prepare_folder(out, overwrite=overwrite, files=files)

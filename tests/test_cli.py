@@ -290,3 +290,9 @@ def test_messages_spell_values_as_toml_and_suggest_the_key_meant(
     path.write_text(content)
     assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 2
     assert fragment in capsys.readouterr().err
+
+
+def test_the_workflow_refuses_what_is_not_a_scenario_before_making_a_folder(tmp_path):
+    with pytest.raises(sonarsim.SonarsimInputError, match="must be a Scenario or a Planar"):
+        sonarsim.run("data/scenarios/paper.toml", tmp_path / "never")
+    assert not (tmp_path / "never").exists()
