@@ -74,7 +74,7 @@ def test_random_deployment_is_on_the_surface_d_min_apart_and_seeded(tmp_path):
         ("cell = 30.0", "", "seabed.cell = 30.0"),
         ("cell = 0.001", "", "more than 4,000,000"),
         ("size = [10.0, -1.0]", "", "seabed.size[1] = -1.0"),
-        ('shape = "torus"', "", "seabed.shape = 'torus'"),
+        ('shape = "torus"', "", 'seabed.shape = "torus"'),
         ("height = 40.0", "", "fleet.line_height = 30.0: the seabed rises to z = 45"),
         ("", "n_vehicles = 2\ninitial_positions = [[0.0, 0.0]]", "must be a list of 2 pairs"),
         ("", "initial_positions = [[0.0, 0.0], [1.0, 0.0]]", "closer than fleet.min_separation"),
