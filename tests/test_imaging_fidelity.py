@@ -236,13 +236,79 @@ def test_phase_detector_finds_a_crossing_inside_the_echo(rng):
     assert triplets.valid[0]
     assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
     assert triplets.phase_residual[0] < 1e-9  # an exact line
-    # a phase bent off the line by a known amount: its weighted RMS residual, in closed form
-    # for a quadratic bend b u^2 under Gaussian weights envelope^2 (sd s / sqrt 2): b sqrt(2) v
-    s, bend = 4.0, rng.uniform(0.002, 0.01)
-    bent = phase + bend * (samples - centre) ** 2
-    residual = _phase_detection(envelope, bent, rate, c).phase_residual[0]
+    # a phase bent into a parabola b u^2 + k u: still the zero at the centre (a line fitted
+    # under the symmetric weights envelope^2, variance v = (s / sqrt 2)^2, would put it b v / k
+    # samples early: 1.6 samples, 2.4 mm, for b = 0.01), and nothing left over
+    s, bend = 4.0, rng.uniform(0.005, 0.01)
     variance = (s / math.sqrt(2)) ** 2
-    assert residual == pytest.approx(bend * math.sqrt(2) * variance, rel=0.05)
+    bent = phase + bend * (samples - centre) ** 2
+    curved = _phase_detection(envelope, bent, rate, c)
+    assert curved.range[0] == pytest.approx(0.5 * c * centre / rate, abs=1e-6)
+    assert curved.phase_residual[0] < 1e-9
+    assert bend * variance / 0.05 > 0.5  # the bias removed is more than half a sample
+    # a cubic bend b u^3 is what a parabola leaves: b (u^3 - 3 v u) under Gaussian weights
+    # (weighted RMS b sqrt(6) v^(3/2)); here over the samples the fit uses (the envelope at
+    # least 5 % of its peak, |u| <= 9.8), by least squares written here
+    cubic = rng.uniform(2e-4, 4e-4)
+    residual = _phase_detection(envelope, phase + cubic * (samples - centre) ** 3, rate, c)
+    u = samples[envelope >= 0.05] - centre
+    weight = np.exp(-((u / s) ** 2))
+    design = np.stack([np.ones_like(u), u, u**2], axis=1) * np.sqrt(weight)[:, None]
+    left_over = cubic * u**3 * np.sqrt(weight)
+    left_over -= design @ np.linalg.lstsq(design, left_over, rcond=None)[0]
+    expected = math.sqrt(np.sum(left_over**2) / np.sum(weight))
+    assert expected == pytest.approx(cubic * math.sqrt(6) * variance**1.5, rel=0.1)
+    assert residual.phase_residual[0] == pytest.approx(expected, rel=1e-6)
+
+
+def test_phase_detector_smoothing_window_is_centred(rng):
+    """An even moving mean (4 samples) labels sample i with the mean over [i - 2, i + 1],
+    centred at i - 1/2: the zero of a phase ramp under a long echo is read at the true time,
+    not half a sample (0.75 mm at 500 kHz) late."""
+    rate, c = 500e3, 1500.0
+    samples = np.arange(2000)
+    centre = rng.uniform(800, 1200)
+    envelope = np.exp(-0.5 * ((samples - centre) / 20.0) ** 2)
+    phase = 0.02 * (samples - centre)
+    left = 0.5 * envelope * np.exp(-0.5j * phase)
+    right = 0.5 * envelope * np.exp(0.5j * phase)
+    for smoothing in (3, 4):
+        triplets = sonarsim.acoustics.detect(
+            None, envelopes=envelope[None, :], angles=np.zeros(1), sample_rate=rate,
+            sound_speed=c, start_time=0.0, detector="phase", halves=(left[None], right[None]),
+            phase_smoothing=smoothing,
+        )  # fmt: skip
+        assert triplets.range[0] == pytest.approx(0.5 * c * centre / rate, abs=0.02 * c / rate)
+
+
+def test_phase_detector_is_unbiased_on_a_flat_seabed_away_from_nadir():
+    """A flat seabed 25 m below the array, beams from 5 to 44 deg either side, no noise,
+    16 scatterer draws: in every 10 deg band the median sounding is within 0.5 mm of the depth
+    written here (the straight line fitted over the echo read 2-7 mm deep). Below 5 deg the
+    arrival angle sweeps as the square root of time after the specular echo and the soundings
+    read up to about 1 mm deep (not tested here; see docs/imaging.md)."""
+    depth, height = 5.0, 30.0
+    angles = np.arange(-44.0, 45.0, 1.0)
+    config = PingConfig(mode="iq", detector="phase", angles_deg=(-44.0, 44.0, 1.0), noise_level=0.0)
+    errors = []
+    for seed in range(16):
+        rng = np.random.default_rng(7000 + seed)
+        scatterers = seabed_scatterers(
+            (-40.0, 40.0), lambda x: np.full_like(x, depth), spacing=ARRAY.wavelength / 2, rng=rng
+        )
+        x, z = sonarsim.ping.ping(scatterers, 0.0, height, config=config, array=ARRAY).soundings()
+        # each sounding lies on its beam's axis: x = (height - z) tan(theta) (geometry here)
+        hit = np.isfinite(x)
+        np.testing.assert_allclose(
+            x[hit], (height - z[hit]) * np.tan(np.radians(angles[hit])), atol=1e-9
+        )
+        errors.append(z - depth)
+    errors = np.array(errors)
+    for low in range(5, 45, 10):
+        band = (np.abs(angles) >= low) & (np.abs(angles) < low + 10)
+        found = errors[:, band][np.isfinite(errors[:, band])]
+        assert found.size >= 0.9 * errors[:, band].size  # nearly every beam sounds
+        assert abs(np.median(found)) <= 0.5e-3, (low, np.median(found))
 
 
 def test_mosaic_of_a_constant_envelope_is_that_constant_up_to_the_fan_border(rng):

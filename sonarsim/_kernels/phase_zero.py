@@ -72,56 +72,130 @@ def _span(left, right, row, peak, floor, limit, smoothing, max_gap):
 
 
 @njit(**JIT_OPTIONS)
-def zero_crossing(left, right, row, peak, echo_floor, limit, smoothing, max_gap):
+def window_offset(smoothing):
+    """Samples by which the moving mean labelled i is centred before i: its window
+    [i - smoothing // 2, i - smoothing // 2 + smoothing - 1] is centred at i - 1/2 when
+    ``smoothing`` is even (at i when odd)."""
+    return smoothing // 2 - 0.5 * (smoothing - 1)
+
+
+@njit(**JIT_OPTIONS)
+def nearest_quadratic_root(a, b, c, guess):
+    """The root of a + b u + c u^2 nearest ``guess`` (NaN where it has none)."""
+    if c == 0.0:
+        return -a / b if b != 0.0 else np.nan
+    discriminant = b * b - 4.0 * a * c
+    if discriminant < 0.0:
+        return np.nan
+    q = -0.5 * (b + math.copysign(math.sqrt(discriminant), b))
+    first = q / c
+    if q == 0.0:
+        return first
+    second = a / q
+    return first if abs(first - guess) <= abs(second - guess) else second
+
+
+@njit(**JIT_OPTIONS)
+def parabola_zero(times, phases, weights, centre, half_width, guess, min_quadratic):
+    """(zero, residual RMS, samples) of the weighted least-squares parabola (a line below
+    ``min_quadratic`` samples) through the (times, phases) with |time - centre| <=
+    half_width: its zero nearest ``guess`` (NaN: nearest the line's zero), NaN where the fit
+    is degenerate or has no zero."""
+    total = 0.0
+    time_sum = 0.0
+    count = 0
+    for k in range(times.shape[0]):
+        if abs(times[k] - centre) <= half_width:
+            count += 1
+            total += weights[k]
+            time_sum += weights[k] * times[k]
+    if count < 3 or total <= 0.0:
+        return np.nan, np.nan, count
+    mean = time_sum / total
+    # weighted moments of u = time - mean (the first is 0) and of the phase against them
+    s2 = s3 = s4 = t0 = t1 = t2 = 0.0
+    for k in range(times.shape[0]):
+        if abs(times[k] - centre) <= half_width:
+            w = weights[k]
+            u = times[k] - mean
+            s2 += w * u * u
+            s3 += w * u * u * u
+            s4 += w * u * u * u * u
+            t0 += w * phases[k]
+            t1 += w * u * phases[k]
+            t2 += w * u * u * phases[k]
+    if s2 <= 0.0:
+        return np.nan, np.nan, count
+    a = t0 / total  # the line a + b u
+    b = t1 / s2
+    c = 0.0
+    if np.isnan(guess):
+        if b == 0.0:
+            return np.nan, np.nan, count
+        guess = mean - a / b
+    determinant = total * (s2 * s4 - s3 * s3) - s2 * s2 * s2
+    if count >= min_quadratic and determinant > 0.0:  # the normal equations, Cramer
+        a = (t0 * (s2 * s4 - s3 * s3) + s2 * (t1 * s3 - s2 * t2)) / determinant
+        b = (total * (t1 * s4 - s3 * t2) + s2 * (s3 * t0 - s2 * t1)) / determinant
+        c = (total * (s2 * t2 - s3 * t1) - s2 * s2 * t0) / determinant
+    squares = 0.0
+    for k in range(times.shape[0]):
+        if abs(times[k] - centre) <= half_width:
+            u = times[k] - mean
+            r = phases[k] - a - b * u - c * u * u
+            squares += weights[k] * r * r
+    residual = math.sqrt(squares / total)
+    return mean + nearest_quadratic_root(a, b, c, guess - mean), residual, count
+
+
+@njit(**JIT_OPTIONS)
+def zero_crossing(left, right, row, peak, echo_floor, limit, smoothing, max_gap, min_quadratic,
+                  refinements):  # fmt: skip
     """(index, residual RMS rad) of one beam; NaN where it is refused (see module)."""
     floor = echo_floor * row[peak]
     if abs(smoothed_phase(left, right, peak, smoothing)) >= limit:  # the peak is never faint
         return np.nan, np.nan
     low, high = _span(left, right, row, peak, floor, limit, smoothing, max_gap)
     count = 0
-    total = 0.0
-    n_sum = 0.0
-    phase_sum = 0.0
     for j in range(low, high):
         if row[j] >= floor:
-            w = row[j] * row[j]
             count += 1
-            total += w
-            n_sum += w * j
-            phase_sum += w * smoothed_phase(left, right, j, smoothing)
     if count < 3:
         return np.nan, np.nan
-    n_mean = n_sum / total
-    phase_mean = phase_sum / total
-    spread = 0.0
-    covariance = 0.0
+    times = np.empty(count)  # samples, where each moving mean is centred
+    phases = np.empty(count)
+    power = np.empty(count)
+    amplitude = np.empty(count)
+    k = 0
+    offset = window_offset(smoothing)
     for j in range(low, high):
         if row[j] >= floor:
-            w = row[j] * row[j]
-            d = j - n_mean
-            spread += w * d * d
-            covariance += w * d * (smoothed_phase(left, right, j, smoothing) - phase_mean)
-    if spread <= 0.0:
-        return np.nan, np.nan
-    slope = covariance / spread
-    squares = 0.0
-    for j in range(low, high):
-        if row[j] >= floor:
-            w = row[j] * row[j]
-            r = smoothed_phase(left, right, j, smoothing) - phase_mean - slope * (j - n_mean)
-            squares += w * r * r
-    residual = math.sqrt(squares / total)
-    if slope == 0.0:
-        return np.nan, residual
-    zero = n_mean - phase_mean / slope
-    if not (low <= zero <= high - 1):
+            times[k] = j - offset
+            phases[k] = smoothed_phase(left, right, j, smoothing)
+            power[k] = row[j] * row[j]
+            amplitude[k] = row[j]
+            k += 1
+    # the span's parabola under envelope^2 (its zero nearest the line's) gives the zero's first
+    # estimate and the residual reported; then parabolas over windows centred on the zero
+    zero, residual, _ = parabola_zero(times, phases, power, times[0], np.inf, np.nan, min_quadratic)
+    for _ in range(refinements):
+        if not np.isfinite(zero):
+            break
+        half_width = min(zero - times[0], times[count - 1] - zero)
+        refined, _, used = parabola_zero(
+            times, phases, amplitude, zero, half_width, zero, min_quadratic
+        )
+        if used < min_quadratic or not np.isfinite(refined):
+            break
+        zero = refined
+    if not (low - offset <= zero <= high - 1 - offset):
         return np.nan, residual
     return zero, residual
 
 
 @njit(parallel=True, **JIT_OPTIONS)
 def zero_crossings(left, right, envelopes, peaks, echo_floor, limit, smoothing, max_gap,
-                   index, residual):  # fmt: skip
+                   min_quadratic, refinements, index, residual):  # fmt: skip
     """``zero_crossing`` of every beam (rows of the complex half beams ``left``, ``right`` and
     of ``envelopes``) into ``index`` and ``residual``; a beam whose peak is 0 gets NaN."""
     for a in prange(envelopes.shape[0]):
@@ -130,5 +204,6 @@ def zero_crossings(left, right, envelopes, peaks, echo_floor, limit, smoothing, 
             residual[a] = np.nan
             continue
         index[a], residual[a] = zero_crossing(
-            left[a], right[a], envelopes[a], peaks[a], echo_floor, limit, smoothing, max_gap
-        )
+            left[a], right[a], envelopes[a], peaks[a], echo_floor, limit, smoothing, max_gap,
+            min_quadratic, refinements,
+        )  # fmt: skip

@@ -11,7 +11,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.ndimage import uniform_filter1d
 
-from sonarsim.acoustics.detection_timing import ECHO_FLOOR, PHASE_LIMIT
+from sonarsim.acoustics.detection_timing import (
+    ECHO_FLOOR,
+    PHASE_LIMIT,
+    QUADRATIC_MIN_SAMPLES,
+    REFINEMENTS,
+)
 
 
 def array_factor(psi: ArrayLike, n_elements: int) -> tuple[np.ndarray, np.ndarray]:
@@ -544,12 +549,14 @@ def zero_crossing_indices(
     residual = np.full(envelopes.shape[0], np.nan)
     for a, peak in enumerate(peaks):
         if envelopes[a, peak] > 0:
-            index[a], residual[a] = zero_crossing_index(phase[a], envelopes[a], peak, max_gap)
+            index[a], residual[a] = zero_crossing_index(
+                phase[a], envelopes[a], peak, max_gap, smoothing
+            )
     return index, residual
 
 
 def zero_crossing_index(
-    phase: np.ndarray, row: np.ndarray, peak: int, max_gap: int = 1
+    phase: np.ndarray, row: np.ndarray, peak: int, max_gap: int = 1, smoothing: int = 1
 ) -> tuple[float, float]:
     """(index where the split-aperture phase crosses zero, RMS residual of the fit, rad).
 
@@ -560,10 +567,13 @@ def zero_crossing_index(
     envelope is at least ECHO_FLOOR of the peak, or up to the first run of more than
     ``max_gap`` samples (about one pulse) below ECHO_FLOOR: a speckle fade inside an oblique
     echo is bridged, silence is not, so isolated samples away from the echo never join the fit.
-    Over the span the phase of the samples above ECHO_FLOOR is fitted by a line, weighted by
-    envelope^2, and t* is its zero. The index is NaN (the triplet is invalid) where the peak
-    itself is outside the main lobe, fewer than 3 samples are fitted, the zero falls outside
-    the span; the residual is NaN where no line was fitted. (The residual is reported, not
+    Over the span the phase of the samples above ECHO_FLOOR, each placed at its moving
+    mean's centre, is fitted by a parabola (a line below QUADRATIC_MIN_SAMPLES samples)
+    weighted by envelope^2; its zero nearest the line's is refined REFINEMENTS times by a
+    parabola weighted by the envelope over the window centred on it that the span allows, and
+    t* is the last zero. The index is NaN (the triplet is invalid) where the peak itself is
+    outside the main lobe, fewer than 3 samples are fitted, the zero falls outside the span;
+    the residual (of the first fit) is NaN where nothing was fitted. (The residual is reported, not
     used to refuse: on flat, sloping and sine seabeds soundings with residuals of 0.3-0.8 rad
     are as good as the rest, 3-20 mm; only at the V's apex do they go with biased ones, and
     the gridding (``Profile.nodes``) handles that.)
@@ -578,6 +588,8 @@ def zero_crossing_index(
         Sample of the envelope peak.
     max_gap : int
         Samples below ECHO_FLOOR bridged inside an echo (about one pulse). Default 1.
+    smoothing : int
+        Samples of the moving mean ``phase`` was taken over (it places each). Default 1.
 
     Returns
     -------
@@ -602,21 +614,45 @@ def zero_crossing_index(
     use = ~faint[low:high]
     if np.count_nonzero(use) < 3:
         return np.nan, np.nan
-    n = np.arange(low, high, dtype=np.float64)[use]
+    offset = smoothing // 2 - 0.5 * (smoothing - 1)  # an even window is centred half early
+    times = np.arange(low, high, dtype=np.float64)[use] - offset
     fitted = phase[low:high][use]
-    weight = row[low:high][use] ** 2
-    total = np.sum(weight)
-    n_mean = np.sum(weight * n) / total
-    phase_mean = np.sum(weight * fitted) / total
-    spread = np.sum(weight * (n - n_mean) ** 2)
-    if spread <= 0:
-        return np.nan, np.nan
-    slope = np.sum(weight * (n - n_mean) * (fitted - phase_mean)) / spread
-    residual = fitted - phase_mean - slope * (n - n_mean)
-    residual_rms = float(np.sqrt(np.sum(weight * residual**2) / total))
-    if slope == 0:
-        return np.nan, residual_rms
-    zero = n_mean - phase_mean / slope
-    if not (low <= zero <= high - 1):
+    amplitude = row[low:high][use]
+    zero, residual_rms = _parabola_zero(times, fitted, amplitude**2, None)
+    for _ in range(REFINEMENTS):
+        if not np.isfinite(zero):
+            break
+        inside = np.abs(times - zero) <= min(zero - times[0], times[-1] - zero)
+        if np.count_nonzero(inside) < QUADRATIC_MIN_SAMPLES:
+            break
+        refined, _ = _parabola_zero(times[inside], fitted[inside], amplitude[inside], zero)
+        if not np.isfinite(refined):
+            break
+        zero = refined
+    if not (low - offset <= zero <= high - 1 - offset):
         return np.nan, residual_rms
     return float(zero), residual_rms
+
+
+def _parabola_zero(times, phases, weights, guess):
+    """(zero nearest ``guess``, or the line's zero where None; weighted RMS residual) of the
+    weighted least-squares parabola (a line below QUADRATIC_MIN_SAMPLES points)."""
+    root_weight = np.sqrt(weights)
+    mean = np.sum(weights * times) / np.sum(weights)
+    u = times - mean
+    if np.sum(weights * u**2) <= 0:
+        return np.nan, np.nan
+    line = np.polynomial.polynomial.polyfit(u, phases, 1, w=root_weight)
+    degree = 2 if times.size >= QUADRATIC_MIN_SAMPLES else 1
+    coefficients = np.polynomial.polynomial.polyfit(u, phases, degree, w=root_weight)
+    residual = phases - np.polynomial.polynomial.polyval(u, coefficients)
+    residual_rms = float(np.sqrt(np.sum(weights * residual**2) / np.sum(weights)))
+    if guess is None:
+        if line[1] == 0:
+            return np.nan, residual_rms
+        guess = mean - line[0] / line[1]
+    roots = np.polynomial.polynomial.polyroots(coefficients)
+    roots = roots[np.isreal(roots)].real + mean
+    if roots.size == 0:
+        return np.nan, residual_rms
+    return float(roots[np.argmin(np.abs(roots - guess))]), residual_rms
