@@ -205,6 +205,112 @@ def test_profile_line_keeps_a_kink_sharp_under_biased_soundings(apex_z, side_slo
     np.testing.assert_allclose(profile.elevation_at(at, np.nan), truth(at), atol=0.06)
 
 
+def _polyline_rmse(profile, truth):
+    """RMSE of the plain polyline through the filled cells' medians at the cell centres
+    between its ends (numpy.interp: the baseline a profile line must never lose to)."""
+    filled = profile.count > 0
+    centres = 0.5 * (profile.edges[1:] + profile.edges[:-1])
+    x = profile.x[filled]
+    scored = centres[(centres >= x[0]) & (centres <= x[-1])]
+    return float(np.sqrt(np.mean((np.interp(scored, x, profile.z[filled]) - truth(scored)) ** 2)))
+
+
+def test_profile_line_puts_no_vertex_below_a_w_ridge(rng):
+    """A W (apexes 1 m apart, a 1.25 m ridge between, walls of slope 2.5) whose middle 2.2 m
+    is sounded the way footprints that hold several walls sound it: few soundings, each off
+    by up to 0.7 m either way; the outer walls to a centimetre. The outer walls' lines meet
+    2.5 m below the ridge: that is no vertex, and the profile line is no worse than the plain
+    medians (before: a vertex at the ridge's x, 2.5 m low)."""
+
+    def seabed(x):
+        return 2.5 * np.abs(np.abs(x) - 0.5)
+
+    walls = rng.uniform(-10, 10, 3000)
+    walls = walls[np.abs(walls) > 1.1]
+    middle = rng.uniform(-1.1, 1.1, 90)
+    x = np.concatenate((walls, middle))
+    z = seabed(x) + rng.normal(0, 0.01, x.size)
+    z[walls.size :] += rng.uniform(-0.7, 0.7, middle.size)
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert profile.kinks[0].size == 0
+    assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
+    outer_meet = -1.25  # the outer walls z = 2.5 |x| - 1.25 meet at x = 0
+    assert np.all(profile.elevation_at(np.linspace(-0.4, 0.4, 9), np.nan) > outer_meet + 1.0)
+
+
+def test_profile_line_finds_a_kink_past_one_stray_cell_on_a_wall(rng):
+    """An off-centre V (apex at x = 0.37) whose apex is sounded with biased soundings, and one
+    cell of a wall 1.75 m from the apex whose soundings are all 14 cm high (a sidelobe
+    image): the wall is still one line, the kink is found within 3 cm of the apex (before:
+    the stray cell made the wall "bent" and the kink was missed, 0.10 m RMSE)."""
+    apex = 0.37
+
+    def seabed(x):
+        return 2.5 * np.abs(x - apex)
+
+    walls = rng.uniform(-10, 10, 3000)
+    walls = walls[np.abs(walls - apex) > 0.7]
+    middle = rng.uniform(apex - 0.6, apex + 0.6, 25)
+    x = np.concatenate((walls, middle))
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    z[walls.size :] += rng.uniform(0.3, 0.7, middle.size)
+    stray = (x >= 2.0) & (x < 2.25)  # one 0.25 m cell, 1.63-1.88 m from the apex
+    z[stray] += 0.14
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    kink_x, kink_z = profile.kinks
+    assert kink_x.size == 1 and abs(kink_x[0] - apex) < 0.03 and abs(kink_z[0]) < 0.05
+    assert profile.rmse(seabed) < _polyline_rmse(profile, seabed)
+
+
+@pytest.mark.parametrize("height", [0.5, 2.0, -1.0])
+def test_profile_line_stands_a_step_upright(height, rng):
+    """A step of ``height`` (vertical over 5 cm) 40-60 % into a 0.25 m cell, flat either side,
+    sounded evenly: that cell holds soundings of both levels. The profile line stands the
+    step within 5 cm of the truth and is within 2 cm of the seabed everywhere more than 6 cm
+    from it, where the plain medians' chord across the step's cell is off by a fifth of the
+    height or more. (A step further from the cell's middle leaves most of the cell's
+    soundings on one level: the cell may be trusted, and then the medians stand.)"""
+    edges = np.linspace(-10, 10, 81)
+    cell = rng.integers(28, 52)
+    at = edges[cell] + rng.uniform(0.4, 0.6) * 0.25 - 0.025  # the step's middle in the cell
+
+    def seabed(x):
+        return 5.0 + height * np.clip((np.asarray(x) - at) / 0.05, 0.0, 1.0)
+
+    x = rng.uniform(-10, 10, 3000)
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    profile = grid_profile(x, z, edges=edges)
+    kink_x, kink_z = profile.kinks
+    assert kink_x.size == 2 and np.all(np.abs(kink_x - (at + 0.025)) < 0.05)
+    assert sorted(kink_z) == pytest.approx(sorted([5.0, 5.0 + height]), abs=0.02)
+    probe = np.linspace(-5.0, 5.0, 2001)
+    probe = probe[np.abs(probe - (at + 0.025)) > 0.06]
+    assert np.max(np.abs(profile.elevation_at(probe, np.nan) - seabed(probe))) <= 0.02
+    filled = profile.count > 0
+    chord = np.interp(probe, profile.x[filled], profile.z[filled])
+    assert np.max(np.abs(chord - seabed(probe))) >= 0.2 * abs(height)
+
+
+def test_profile_line_keeps_a_trench_wall_a_wall(rng):
+    """A trench 1 m deep with 45 deg walls 1 m wide, whose corner cells are sounded 2-5 cm
+    off (as footprints across an obtuse corner sound them): parallel flats either side of a
+    wall, but no cell holds both levels: no step is stood up, and the line is no worse than
+    the medians (before the mixed-cell rule: a step 0.25 m into the wall, RMSE 0.087 m
+    against 0.045 m)."""
+
+    def seabed(x):
+        return 5.0 - np.clip(1.5 - np.abs(np.asarray(x)), 0.0, 1.0)
+
+    x = rng.uniform(-10, 10, 2000)
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    for corner in (-1.5, -0.5, 0.5, 1.5):
+        near = np.abs(x - corner) < 0.2
+        z[near] += rng.choice([-1.0, 1.0]) * rng.uniform(0.02, 0.05)
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert profile.kinks[0].size == 0
+    assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
+
+
 def test_profile_line_of_a_smooth_seabed_has_no_kinks(rng):
     """A sine (amplitude 1 m, 10 m long) sounded everywhere but a 1 m gap: no kink vertex, and
     a chord across the gap."""

@@ -29,6 +29,7 @@ IMAGING_VARIABLES = {
     "profile_z": ("profile.z", ("cell",), "m"),
     "profile_count": ("profile.count", ("cell",), "1"),
     "profile_spread": ("profile.spread", ("cell",), "m"),
+    "profile_split_x": ("profile.split_x", ("cell",), "m"),
     "true_coverage": ("true_coverage", ("x",), "1"),
     "mosaic_x": ("mosaic_x", ("mosaic_x",), "m"),
     "mosaic_z": ("mosaic_z", ("mosaic_z",), "m"),
@@ -58,6 +59,8 @@ def write_imaging(handle: h5py.File, outcome: ImagingOutcome) -> None:
     group.attrs["profile_rmse"] = outcome.profile_rmse
     for name, (field, _dims, units) in IMAGING_VARIABLES.items():
         data = _attribute(outcome, field)
+        if data is None:  # a profile read from a file written before split_x was kept
+            data = np.full(outcome.profile.x.shape, np.nan)
         big = data.ndim == 2
         dataset = group.create_dataset(
             name, data=data, chunks=True if big else None, compression="gzip" if big else None
@@ -108,13 +111,14 @@ def read_imaging(group: h5py.Group) -> ImagingOutcome:
     ImagingOutcome
         As it was written (envelopes and their ranges None when not stored).
     """
-    data = {name: group[name][()] for name in IMAGING_VARIABLES}
+    data = {name: group[name][()] for name in IMAGING_VARIABLES if name in group}
     profile = Profile(
         edges=data["profile_edges"],
         x=data["profile_x"],
         z=data["profile_z"],
         count=data["profile_count"],
         spread=data["profile_spread"],
+        split_x=data.get("profile_split_x"),  # files from before it was kept have none
     )
     return ImagingOutcome(
         sounding_x=data["sounding_x"],

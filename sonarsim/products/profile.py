@@ -31,6 +31,18 @@ the scale of a cell median's error at the paper's noise, a few soundings per cel
 KINK_MIN_SLOPE_CHANGE = 1.0
 """The two sides' slopes (dz/dx) differ by at least this at a kink (the V's: 5); tangents of a
 smooth seabed across a short gap differ by less."""
+KINK_MAX_BIAS = 1.2
+"""m: at a kink no median between the two sides' lines that the vertex drops is further than
+this from them: footprints that hold both sides bias the medians by a bounded amount (the
+V's apex, 30 m below, tuning seeds 0-2 of benchmarks.profile_line: at most 0.47-0.88 m),
+while two kinks closer than the footprint (a W: apexes 1 m apart, a 1.25 m ridge between) put
+medians 1.5-1.9 m above the lines of the outer walls."""
+STEP_MAX_GAP_CELLS = 2
+"""Cells at most between the two levels of a step (the cell that holds it, and one more)."""
+STEP_MAX_SLOPE_CHANGE = 0.25
+"""A step's two sides are parallel: their slopes differ by less than this."""
+STEP_HALF_WIDTH = 0.005
+"""m: a step's two vertices stand this far either side of its x (a vertical line has two z)."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,12 @@ class Profile:
         Median absolute deviation of z* about the cell's line through the medians, m (its
         slope from the medians of the two halves of the cell, so that outliers do not tilt
         it; NaN where empty).
+    split_x : ndarray, shape (K,), or None
+        Where along x each cell's soundings change level most, m: the split of the soundings,
+        in order of x, into two runs whose absolute deviations from their own medians sum
+        least (midway between the two soundings either side; NaN with fewer than 4). Where a
+        cell holds a step, that is where it stands. None: not known (a run file from before
+        it was kept).
     """
 
     edges: np.ndarray
@@ -63,6 +81,7 @@ class Profile:
     z: np.ndarray
     count: np.ndarray
     spread: np.ndarray
+    split_x: np.ndarray | None = None
 
     @cached_property
     def trusted(self) -> np.ndarray:
@@ -83,31 +102,40 @@ class Profile:
     def nodes(self) -> tuple[np.ndarray, np.ndarray]:
         """(x, z) of the profile line's vertices, m, increasing x.
 
-        The filled cells' medians, except across a kink. Where untrusted or empty cells lie
-        between two trusted ones, each side's line through the medians of up to
+        The filled cells' medians, except across a kink or a step. Where untrusted or empty
+        cells lie between two trusted ones, each side's line through the medians of up to
         KINK_LINE_CELLS trusted cells beyond the one next to the gap (within KINK_REACH_CELLS
-        cells; slope = median of the pairwise slopes) is extended towards the other; if their
-        slopes differ by at least KINK_MIN_SLOPE_CHANGE, each side's medians lie on its line
-        (within the tolerance below: a side that holds another corner is no straight wall), and
-        they meet between the cells that made them, their meeting point is a vertex, and the
-        medians in between that are further than KINK_FIT_TOLERANCE (or 3 of the sides'
-        spreads) from the two lines are dropped. This is the V's apex: beams whose footprint
-        (1.3 m wide at 30 m) holds both sides of the kink give few soundings and biased ones
-        (0.3-0.7 m above a valley's floor), while the sides either side are sounded to a
-        centimetre.
+        cells; slope = median of the pairwise slopes; one stray cell is left out, two mean the
+        side is no straight wall) is extended towards the other. Two hypotheses are tried
+        against the medians between them, which are kept where neither holds:
+
+        - a kink, where the slopes differ by at least KINK_MIN_SLOPE_CHANGE and the lines meet
+          between the cells that made them: their meeting point is a vertex, and the medians
+          in between further than KINK_FIT_TOLERANCE (or 3 of the sides' spreads) from the
+          two lines are dropped, if they are explained by it (none beyond KINK_MAX_BIAS).
+          This is the V's apex: beams whose footprint (1.3 m wide at 30 m) holds both sides
+          of the kink give few soundings and biased ones (0.3-0.9 m off the walls), while the
+          walls are sounded to a centimetre. Two kinks closer than the footprint (a W, apexes
+          1 m apart) bias every median between the outer walls, whose lines meet far below
+          the ridge: the medians are kept.
+        - a step, where the lines are parallel (slopes within STEP_MAX_SLOPE_CHANGE) and more
+          than twice the tolerance apart, the last cell on one line at most
+          STEP_MAX_GAP_CELLS + 1 cells from the first on the other, and the medians between
+          lie between the lines: two vertices STEP_HALF_WIDTH either side of where the cell
+          that holds it changes level (``split_x``), one on each line.
         """
         xs, zs, _ = self._line
         return xs, zs
 
     @property
     def kinks(self) -> tuple[np.ndarray, np.ndarray]:
-        """(x, z) of the vertices ``nodes`` put at kinks, m (empty where there are none)."""
+        """(x, z) of the vertices ``nodes`` put at kinks and steps, m (empty where none)."""
         xs, zs, at_kink = self._line
         return xs[at_kink], zs[at_kink]
 
     @cached_property
     def _line(self):
-        """The vertices of ``nodes`` and whether each is a kink's."""
+        """The vertices of ``nodes`` and whether each is one a hypothesis placed."""
         keep = self.count > 0
         trusted = np.flatnonzero(self.trusted)
         vertices = []
@@ -115,47 +143,127 @@ class Profile:
             a, b = trusted[i], trusted[i + 1]
             if b - a < 2:  # no gap
                 continue
-            # each side's line from the trusted cells beyond the one next to the gap (that one
-            # may hold only one side's biased soundings: few at a V's apex, yet trusted)
-            left = trusted[max(0, i - KINK_LINE_CELLS) : i]
-            right = trusted[i + 2 : i + 2 + KINK_LINE_CELLS]
-            left = left[a - left <= KINK_REACH_CELLS]
-            right = right[right - b <= KINK_REACH_CELLS]
-            if left.shape[0] < 2 or right.shape[0] < 2:
+            sides = self._gap_sides(trusted, i)
+            if sides is None:
                 continue
-            slope_l, at_l = _median_line(self.x[left], self.z[left])
-            slope_r, at_r = _median_line(self.x[right], self.z[right])
-            if abs(slope_l - slope_r) < KINK_MIN_SLOPE_CHANGE:
-                continue
-            sides_spread = np.median(self.spread[np.concatenate((left, right))])
-            tolerance = max(KINK_FIT_TOLERANCE, 3.0 * sides_spread)
-            bent = [
-                np.max(np.abs(self.z[side] - (slope * self.x[side] + at))) > tolerance
-                for side, slope, at in ((left, slope_l, at_l), (right, slope_r, at_r))
-            ]
-            if any(bent):  # a side is not one straight wall (another corner lies in it)
-                continue
-            x_meet = (at_r - at_l) / (slope_l - slope_r)  # z = slope x + at on both lines
+            (left, slope_l, at_l), (right, slope_r, at_r), tolerance = sides
             outer_l, outer_r = left[-1], right[0]
-            if not (self.x[outer_l] < x_meet < self.x[outer_r]):
-                continue
-            if any(abs(x_meet - v[0]) < self._cell_width for v in vertices):
-                continue  # the same kink, seen from the next gap
-            z_meet = slope_l * x_meet + at_l
             between = np.arange(outer_l + 1, outer_r)
-            line = np.where(
-                self.x[between] < x_meet,
-                slope_l * self.x[between] + at_l,
-                slope_r * self.x[between] + at_r,
-            )
+            if abs(slope_l - slope_r) >= KINK_MIN_SLOPE_CHANGE:
+                placed = self._vertex(between, sides, vertices, tolerance)
+            else:
+                placed = self._step(between, sides, vertices, tolerance)
+            if placed is None:
+                continue
+            new_vertices, line = placed
             off_line = ~(np.abs(self.z[between] - line) <= tolerance)  # NaN (empty) is off
             keep[between[off_line]] = False
-            vertices.append((x_meet, z_meet))
+            vertices.extend(new_vertices)
         xs = np.concatenate((self.x[keep], [v[0] for v in vertices]))
         zs = np.concatenate((self.z[keep], [v[1] for v in vertices]))
         at_kink = np.arange(xs.shape[0]) >= np.count_nonzero(keep)
         order = np.argsort(xs, kind="stable")
         return xs[order], zs[order], at_kink[order]
+
+    def _gap_sides(self, trusted, i):
+        """((cells, slope, intercept) of the left and the right side, tolerance) of the gap
+        after ``trusted[i]``, or None where a side has too few cells or is not one straight
+        line (more than one of its cells off it by more than the tolerance)."""
+        a, b = trusted[i], trusted[i + 1]
+        # each side's line from the trusted cells beyond the one next to the gap (that one may
+        # hold only one side's biased soundings: few at a V's apex, yet trusted)
+        left = trusted[max(0, i - KINK_LINE_CELLS) : i]
+        right = trusted[i + 2 : i + 2 + KINK_LINE_CELLS]
+        left = left[a - left <= KINK_REACH_CELLS]
+        right = right[right - b <= KINK_REACH_CELLS]
+        if left.shape[0] < 2 or right.shape[0] < 2:
+            return None
+        tolerance = max(
+            KINK_FIT_TOLERANCE, 3.0 * np.median(self.spread[np.concatenate((left, right))])
+        )
+        sides = []
+        for cells in (left, right):
+            slope, at = _median_line(self.x[cells], self.z[cells])
+            off = np.abs(self.z[cells] - (slope * self.x[cells] + at)) > tolerance
+            if np.count_nonzero(off) > 1 or np.count_nonzero(~off) < 2:
+                return None  # not one straight wall (another corner lies in it)
+            if np.any(off):  # one stray cell: the line through the others
+                cells = cells[~off]
+                slope, at = _median_line(self.x[cells], self.z[cells])
+            sides.append((cells, slope, at))
+        return sides[0], sides[1], tolerance
+
+    def _vertex(self, between, sides, vertices, tolerance):
+        """([vertex], line over ``between``) where the two sides meet at a kink that explains
+        the medians between them it would drop, else None.
+
+        The lines meet between the cells that made them; and the medians off both lines are
+        explained by footprints that hold both sides: none is further than KINK_MAX_BIAS
+        from them (a W's ridge, whose medians lie up to 1.9 m above the lines of its outer
+        walls, is no kink of theirs)."""
+        (left, slope_l, at_l), (right, slope_r, at_r), _ = sides
+        x_meet = (at_r - at_l) / (slope_l - slope_r)  # z = slope x + at on both lines
+        if not (self.x[left[-1]] < x_meet < self.x[right[0]]):
+            return None
+        if any(abs(x_meet - v[0]) < self._cell_width for v in vertices):
+            return None  # the same kink, seen from the next gap
+        line = np.where(
+            self.x[between] < x_meet,
+            slope_l * self.x[between] + at_l,
+            slope_r * self.x[between] + at_r,
+        )
+        residual = self.z[between] - line
+        dropped = residual[np.abs(residual) > tolerance]  # NaN (empty) is neither
+        if dropped.size and np.max(np.abs(dropped)) > KINK_MAX_BIAS:
+            return None
+        return [(x_meet, slope_l * x_meet + at_l)], line
+
+    def _step(self, between, sides, vertices, tolerance):
+        """(the step's two vertices, line over ``between``) where the two sides are parallel
+        lines (slopes within STEP_MAX_SLOPE_CHANGE) more than twice the tolerance apart, else
+        None. The step stands where the widest cell from the last cell on the left line to the
+        first on the right one, those included, changes level (``split_x``; where unknown,
+        midway between those two medians). Those two (cells of MIN_TRUSTED_COUNT soundings at
+        least: a lone sounding at a trench's corner lies on the other level too) are at most
+        STEP_MAX_GAP_CELLS cells apart, and the medians between them lie between the lines
+        (a cell that holds the step may have its median on either level). The widest cell's
+        median, a mixture of the levels, is dropped."""
+        (left, slope_l, at_l), (right, slope_r, at_r), _ = sides
+        if abs(slope_l - slope_r) >= STEP_MAX_SLOPE_CHANGE:
+            return None
+        span = np.arange(left[-1], right[0] + 1)
+        counted = self.count[span] >= MIN_TRUSTED_COUNT
+        on_left = counted & (np.abs(self.z[span] - (slope_l * self.x[span] + at_l)) <= tolerance)
+        on_right = counted & (np.abs(self.z[span] - (slope_r * self.x[span] + at_r)) <= tolerance)
+        last_left = span[np.flatnonzero(on_left)[-1]]
+        first_right = span[np.flatnonzero(on_right)[0]]
+        if not (0 < first_right - last_left <= STEP_MAX_GAP_CELLS + 1):
+            return None
+        inside = np.arange(last_left + 1, first_right)
+        inside = inside[self.count[inside] > 0]
+        x_step = 0.5 * (self.x[last_left] + self.x[first_right])
+        around = np.arange(last_left, first_right + 1)
+        around = around[self.count[around] > 0]
+        widest = around[np.argmax(self.spread[around])]  # holds both levels, even if on a line
+        if self.split_x is not None and np.isfinite(self.split_x[widest]):
+            x_step = float(self.split_x[widest])
+        low, high = slope_l * x_step + at_l, slope_r * x_step + at_r
+        if abs(high - low) <= 2.0 * tolerance:
+            return None
+        if any(abs(x_step - v[0]) < self._cell_width for v in vertices):
+            return None  # the same step, seen from the next gap
+        z = self.z[inside]
+        if np.any((z < min(low, high) - tolerance) | (z > max(low, high) + tolerance)):
+            return None
+        line = np.where(
+            self.x[between] < x_step,
+            slope_l * self.x[between] + at_l,
+            slope_r * self.x[between] + at_r,
+        )
+        line[between == widest] = np.nan  # its median mixes the levels: dropped
+        half = STEP_HALF_WIDTH
+        return [(x_step - half, slope_l * (x_step - half) + at_l),
+                (x_step + half, slope_r * (x_step + half) + at_r)], line  # fmt: skip
 
     @property
     def _cell_width(self):
@@ -327,6 +435,7 @@ def grid_profile(x: ArrayLike, z: ArrayLike, *, edges: ArrayLike) -> Profile:
     out_x = np.full(n_cells, np.nan)
     out_z = np.full(n_cells, np.nan)
     spread = np.full(n_cells, np.nan)
+    split_x = np.full(n_cells, np.nan)
     count = np.bincount(cell, minlength=n_cells)
     order = np.argsort(cell, kind="stable")
     bounds = np.concatenate(([0], np.cumsum(count)))
@@ -337,7 +446,36 @@ def grid_profile(x: ArrayLike, z: ArrayLike, *, edges: ArrayLike) -> Profile:
         out_z[k] = np.median(cz)
         residual = cz - out_z[k] - _robust_slope(cx, cz, out_x[k]) * (cx - out_x[k])
         spread[k] = np.median(np.abs(residual - np.median(residual)))
-    return Profile(edges=edges, x=out_x, z=out_z, count=count, spread=spread)
+        split_x[k] = _level_split(cx, cz)
+    return Profile(edges=edges, x=out_x, z=out_z, count=count, spread=spread, split_x=split_x)
+
+
+def _level_split(x, z):
+    """x where soundings (x, z) change level: the soundings are split into two levels by z
+    (the threshold with the least within-level sum of squares), and the split along x is the
+    one that the fewest soundings contradict (a low one on the high side or the reverse;
+    midway between the soundings either side, the middle of a tie). NaN with fewer than 4."""
+    n = x.shape[0]
+    if n < 4:
+        return np.nan
+    by_z = np.sort(z)
+    total, squares = np.cumsum(by_z), np.cumsum(by_z**2)
+    k = np.arange(1, n)  # the k lowest against the n - k highest
+    low_ss = squares[k - 1] - total[k - 1] ** 2 / k
+    high_ss = (squares[-1] - squares[k - 1]) - (total[-1] - total[k - 1]) ** 2 / (n - k)
+    k_best = k[np.argmin(low_ss + high_ss)]
+    threshold = 0.5 * (by_z[k_best - 1] + by_z[k_best])
+    order = np.argsort(x, kind="stable")
+    x, high = x[order], z[order] > threshold
+    # contradictions of a split before sounding j (j = 0..n): high ones before, low ones after
+    high_before = np.concatenate(([0], np.cumsum(high)))
+    low_after = (n - high.sum()) - np.concatenate(([0], np.cumsum(~high)))
+    rising = high_before + low_after
+    falling = (np.arange(n + 1) - high_before) + (high.sum() - high_before)
+    contradictions = np.minimum(rising, falling)[1:n]  # a split between two soundings
+    best = np.flatnonzero(contradictions == contradictions.min())
+    j = 1 + best[best.size // 2]
+    return float(0.5 * (x[j - 1] + x[j]))
 
 
 def _robust_slope(x, z, x_median):
