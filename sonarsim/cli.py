@@ -24,6 +24,11 @@ from sonarsim.workflow import GEOTIFF, RUN_FILE, prepare_folder, run
 KEYS_REFERENCE = "docs/scenario_keys.md (or: sonarsim keys)"
 
 
+GOAL_MISSED_STATUS = 3
+"""``sonarsim run``'s exit status when the mission ran but did not cover the seabed within its
+duration, or covered it only on the estimate (not on the true seabed)."""
+
+
 def _seed(text):
     """--seed: an integer >= 0, refused before anything is created."""
     try:
@@ -179,11 +184,19 @@ def _run(args):
         progress=not args.no_progress,
     )  # fmt: skip
     print("\n".join(report.lines))
+    if not report.reached_goal:
+        print(
+            "sonarsim: the mission did not reach its goal (see the report above): exit status "
+            f"{GOAL_MISSED_STATUS}",
+            file=sys.stderr,
+        )
+        return GOAL_MISSED_STATUS
     return 0
 
 
 def main(argv=None):
-    """Entry point; returns the exit status (2 for bad input, with a one-line message)."""
+    """Entry point; returns the exit status: 0, 2 for bad input (with a one-line message), 3
+    (GOAL_MISSED_STATUS) for a run that did not reach its goal, 130 when interrupted."""
     args = _parser().parse_args(argv)
     try:
         commands = {"run": _run, "sweep": _sweep, "keys": _keys, "list": _list, "plot": _plot}

@@ -68,6 +68,13 @@ class RunReport:
     paths: dict
     lines: list
 
+    @property
+    def reached_goal(self) -> bool:
+        """The mission covered the seabed within its duration, checked on the true seabed
+        (``MissionResult.covered_on_true_seabed``); ``sonarsim run`` exits with
+        GOAL_MISSED_STATUS where it did not."""
+        return bool(self.result.covered_on_true_seabed)
+
 
 def _simulate(scenario, seed, strategy, progress, name):
     display = MissionDisplay(name, scenario.simulation.duration, enabled=progress)
@@ -255,8 +262,10 @@ def _line_report(result, comparison):
     line = f"{_headline(result)}: {covered}; dwell-time limit {result.time_lower_bound:.2f} s"
     if result.time_to_cover is not None:
         line += f" ({result.time_to_cover / result.time_lower_bound:.2f}x)"
-    if np.isfinite(result.min_separation):
+    if np.isfinite(result.min_separation) and result.time[-1] > SEPARATION_AFTER:
         line += f"; least separation after {SEPARATION_AFTER:g} s {result.min_separation:.3g} m"
+    elif np.isfinite(result.min_separation):  # shorter than the settling time
+        line += f"; least separation at the end {result.min_separation:.3g} m"
     lines = [line + f"; wall time {result.wall_time:.1f} s"]
     if comparison is not None:
         front = comparison.time_to_cover

@@ -11,8 +11,10 @@ from sonarsim.cli import main
 
 
 def test_run_writes_figures_and_run_file(tmp_path, small_scenario_file, capsys):
+    """The small mission ends at its 20 s limit uncovered: everything is written, and the exit
+    status says the goal was missed (3)."""
     out = tmp_path / "out"
-    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 0
+    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 3
     names = sorted(p.name for p in out.iterdir())
     assert names == [
         "fig3_beam_pattern.png",
@@ -29,17 +31,52 @@ def test_run_writes_figures_and_run_file(tmp_path, small_scenario_file, capsys):
             assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     result = sonarsim.open_run(out / "mission.h5")
     assert result.scenario.name == "small"
-    assert "small, seed 0, controller" in capsys.readouterr().out
+    assert result.time_to_cover is None
+    shown = capsys.readouterr()
+    assert "small, seed 0, controller" in shown.out and "NOT covered within 20 s" in shown.out
+    assert "did not reach its goal" in shown.err and "exit status 3" in shown.err
+
+
+COVERED_SCENARIO = """
+name = "short"
+[seabed]
+length = 4.0
+n_points = 401
+[fleet]
+initial_positions = [-1.0, 1.5]
+[control]
+law = "front"
+[simulation]
+time_step = 0.05
+duration = 30.0
+"""
+
+
+def test_a_covered_run_exits_0_and_a_short_one_reports_its_final_separation(tmp_path, capsys):
+    """A 4 m seabed that the front law covers in 8 s: exit status 0, nothing on stderr, and
+    the separation is the final one (the "after 10 s" figure needs a mission past 10 s)."""
+    path = tmp_path / "short.toml"
+    path.write_text(COVERED_SCENARIO)
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--no-progress"]) == 0
+    shown = capsys.readouterr()
+    assert shown.err == ""
+    first = shown.out.splitlines()[0]
+    covered_at = float(first.split("covered at t = ")[1].split(" s")[0])
+    assert covered_at < 10.0
+    assert "least separation at the end" in first and "after 10 s" not in first
 
 
 def test_second_run_needs_overwrite(tmp_path, small_scenario_file, capsys):
     args = ["run", str(small_scenario_file), "--out", str(tmp_path), "--no-progress"]
-    assert main(args) == 0
+    assert main(args) == 3  # written, but not covered within its 20 s
     before = (tmp_path / "mission.h5").read_bytes()
     assert main(args) == 2
     assert "--overwrite" in capsys.readouterr().err
     assert (tmp_path / "mission.h5").read_bytes() == before
-    assert main(args + ["--overwrite", "--strategy", "lawnmower"]) == 0
+    status = main(args + ["--overwrite", "--strategy", "lawnmower"])
+    replaced = sonarsim.open_run(tmp_path / "mission.h5")
+    assert replaced.strategy == "lawnmower"
+    assert status == (0 if replaced.covered_on_true_seabed else 3)
 
 
 @pytest.mark.parametrize(
@@ -188,7 +225,7 @@ def test_the_progress_bar_fills_toward_e_zero_in_a_terminal(tmp_path, small_scen
             break
         chunks.append(chunk)
     os.close(leader)
-    assert process.wait(timeout=300) == 0
+    assert process.wait(timeout=300) == 3  # the small mission ends uncovered
     text = b"".join(chunks).decode("utf-8", "replace")
     assert "compiling kernels unless cached" in text
     assert "of the way to e = 0" in text
@@ -252,7 +289,7 @@ def test_plot_draws_a_saved_runs_figures_again(tmp_path, small_scenario_file, ca
     from matplotlib.image import imread
 
     out = tmp_path / "out"
-    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 0
+    assert main(["run", str(small_scenario_file), "--out", str(out), "--no-progress"]) == 3
     capsys.readouterr()
     assert main(["plot", str(out / "mission.h5"), "--out", str(tmp_path / "again")]) == 0
     drawn = [line.split()[-1] for line in capsys.readouterr().out.splitlines()]

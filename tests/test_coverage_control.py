@@ -162,12 +162,13 @@ def test_imaging_in_the_loop_reports_coverage_on_the_true_seabed(tmp_path, capsy
             ]
         )
     )
-    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"]) == 0
+    status = main(["run", str(path), "--out", str(tmp_path / "out"), "--no-progress"])
     line = capsys.readouterr().out.splitlines()[0]
     back = sonarsim.open_run(tmp_path / "out" / "mission.h5")
     truth = recomputed_coverage(back).min() / 6000.0
     assert back.true_min_coverage == pytest.approx(truth, rel=1e-9)
     assert back.covered_on_true_seabed == (back.time_to_cover is not None and truth >= 1.0)
+    assert status == (0 if back.time_to_cover is not None and truth >= 1.0 else 3)
     assert f"true seabed min P = {truth:.3f} C*" in line
     assert ("NOT covered on the true seabed" in line) == (not back.covered_on_true_seabed)
     # every vehicle (2) pings at t = 0, 2, 4, ... s up to the last step

@@ -79,7 +79,7 @@ def test_a_run_redirected_to_a_file_logs_lines_not_bars(tmp_path, small_scenario
              str(tmp_path / "out")],
             stdout=subprocess.DEVNULL, stderr=err, check=False,
         )  # fmt: skip
-    assert done.returncode == 0
+    assert done.returncode == 3  # the small mission ends uncovered at its time limit
     text = log.read_text()
     assert "\r" not in text  # no bar redraws in a file
     lines = text.splitlines()
@@ -88,7 +88,8 @@ def test_a_run_redirected_to_a_file_logs_lines_not_bars(tmp_path, small_scenario
     # the comparison with the front law follows, logged the same way
     first = [line for line in lines if line.startswith("small seed 0: ")]
     assert "t = 20/20 s" in first[-2] and first[-1].startswith("small seed 0: done")
-    assert lines[-1].startswith("small seed 0, the same with the front law: done")
+    assert lines[-2].startswith("small seed 0, the same with the front law: done")
+    assert lines[-1].startswith("sonarsim: the mission did not reach its goal")
     assert len(lines) < 40
 
 
