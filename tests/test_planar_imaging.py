@@ -64,6 +64,72 @@ def test_equivalent_scatterers_have_the_element_distances_of_the_3d_ones(rng):
     assert np.all(np.isfinite(reflectivity))
 
 
+@pytest.mark.parametrize(
+    ("settings", "named"),
+    [({"projector": "laser"}, "projector = 'laser'"), ({"nulls": 0}, "nulls")],
+)
+def test_strip_settings_are_checked(settings, named, rng):
+    with pytest.raises(SonarsimInputError, match=named):
+        strip_scatterers(
+            elevation_on(_slope()), (0.0, 0.0), 0.0, HEIGHT, config=PingConfig(max_range=32.0),
+            receive=LineArray(), transmit=LineArray(), rng=rng, **settings,
+        )  # fmt: skip
+
+
+@pytest.mark.parametrize("nulls", [1, 2])
+def test_the_broadband_projector_is_a_physical_one(nulls):
+    """The element signals of a strip (10 m below, a slope) against those of a physical
+    40-element along-track projector, written here: every scatterer echoes the pulse of each
+    element at q + e h (z = z_line) with the delay of its exact distance from it, and the
+    element's share 1/N of the amplitude. The "carrier" projector (its pattern BP_tx(alpha)
+    at the carrier, per scatterer) is 6-9 % RMS off; the "broadband" one (8 sub-arrays, each
+    pulse with its own delay) within 0.5 %. ``nulls`` = 2 takes in the first sidelobe, whose
+    phase is flipped."""
+    from sonarsim.acoustics.echoes import synthesize_echoes
+
+    height, max_range = 10.0, 13.0
+    axis = np.arange(-15.0, 15.001, 0.25)
+    surface = analytic_surface("slope", axis, axis, elevation=0.0, gradient=(0.05, -0.08))
+    array = LineArray()
+    q, heading = np.array([0.5, -1.0]), 0.6
+    h = np.array([math.cos(heading), math.sin(heading)])
+
+    def draw(projector):
+        return strip_scatterers(
+            elevation_on(surface), q, heading, height, config=PingConfig(max_range=max_range),
+            receive=array, transmit=array, rng=np.random.default_rng(3), projector=projector,
+            nulls=nulls,
+        )  # fmt: skip
+
+    def signals(scatterers):
+        s, z, c = scatterers
+        return synthesize_echoes(
+            s, z, c, vehicle_x=0.0, vehicle_z=height, array=array, sample_rate=5e6,
+            start_time=2 * height / 1500.0 - 2e-4, n_samples=12_000, tvg=False, noise_level=0.0,
+        )  # fmt: skip
+
+    (s, z, c), xyz = draw("carrier")
+    offset = np.column_stack((xyz[:, :2] - q, xyz[:, 2] - height))
+    distance = np.linalg.norm(offset, axis=1)
+    sin_alpha = (offset[:, :2] @ h) / distance
+    assert np.max(np.abs(sin_alpha)) > (nulls - 0.1) * array.wavelength / (40 * array.spacing)
+    psi = math.pi * array.spacing * sin_alpha / array.wavelength
+    pattern = np.sin(40 * psi) / np.sin(psi)  # eq. 3, signed; no scatterer lies at psi = 0
+    unweighted = c / (pattern / 40)  # the area each stands for x its speckle
+    copies = []
+    for e in array.element_x:
+        path = np.linalg.norm(xyz - np.array([*(q + e * h), height]), axis=1)
+        scale = 1.0 + (path - distance) / (2.0 * distance)  # the copy's two-way delay
+        copies.append((s * scale, height - (height - z) * scale, unweighted / 40))
+    physical = signals(tuple(np.concatenate(part) for part in zip(*copies, strict=True)))
+
+    def off(projector_signals):
+        return np.sqrt(np.mean((projector_signals - physical) ** 2) / np.mean(physical**2))
+
+    assert 0.03 < off(signals((s, z, c))) < 0.15
+    assert off(signals(draw("broadband")[0])) < 0.005
+
+
 @pytest.mark.parametrize("mode", ["signal", "baseband"])
 def test_a_ping_sounds_the_surface_across_track(rng, mode):
     surface = _slope()

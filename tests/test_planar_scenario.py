@@ -187,7 +187,7 @@ def test_sonarsim_run_lawnmower_on_the_plane_keeps_d_min_and_covers_the_true_sur
         'name = "patch"\n[seabed]\nkind = "surface"\nshape = "v"\nslope = 0.2\n'
         "size = [8.0, 6.0]\n[fleet]\nn_vehicles = 3\nmin_separation = 1.0\n"
         "[control]\nc_star = 300.0\n[simulation]\nlower_bound = false\n"
-        '[imaging]\nping_interval = 1.0\ncell = 1.0\nmode = "beam"\n',
+        '[imaging]\nping_interval = 1.0\ncell = 1.0\nmode = "baseband"\n',
     )
     out = tmp_path / "out"
     argv = ["run", str(path), "--out", str(out), "--no-progress", "--strategy", "lawnmower"]

@@ -171,7 +171,8 @@ def test_bad_profile_files_name_the_file(tmp_path):
 
 def test_profile_from_csv_runs_end_to_end(tmp_path):
     """A new user's seabed: the shipped CSV profile, imaging in the loop, through the command
-    line (mission, imaging, figures, run file). Shortened to 12 s of mission."""
+    line (mission, imaging, figures, run file). Shortened to 12 s of mission: too short to
+    cover, so the command says so with exit status 3, having written everything."""
     scenario = tmp_path / "mine.toml"
     scenario.write_text(
         "[seabed]\nshape = 'profile'\n"
@@ -185,7 +186,8 @@ def test_profile_from_csv_runs_end_to_end(tmp_path):
          "--no-progress"],
         capture_output=True, text=True, timeout=600,
     )  # fmt: skip
-    assert done.returncode == 0, done.stderr
+    assert done.returncode == 3, done.stderr
+    assert "did not reach its goal" in done.stderr
     for name in ("mission.h5", "fig8_profile.png", "mosaic.png", "fig7_coverage.png"):
         assert (out / name).stat().st_size > 1000
     with h5py.File(out / "mission.h5") as handle:

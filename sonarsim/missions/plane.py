@@ -93,6 +93,7 @@ def run_planar_mission(
         every=every, config=scenario.ping_config(), receive=receive, transmit=transmit,
         rng=np.random.default_rng(seed),
         progress=lambda done, total: progress.stage("pings", done, total),
+        projector=scenario.imaging.projector, nulls=scenario.imaging.along_track_nulls,
     )  # fmt: skip
     soundings = np.concatenate([p.soundings for p in pings])
     x_min, x_max, y_min, y_max = surface.bounds

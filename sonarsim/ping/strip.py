@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import RegularGridInterpolator
 
 from sonarsim.acoustics.array import LineArray
+from sonarsim.checks import integer_at_least
 from sonarsim.errors import SonarsimInputError
 from sonarsim.ping.chain import PingConfig, ping
 
@@ -115,8 +116,22 @@ def strip_scatterers(
     receive: LineArray,
     transmit: LineArray,
     rng: np.random.Generator,
+    projector: str = "carrier",
+    nulls: int = 1,
 ) -> tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """The insonified strip's scatterers, as the 1-D chain's equivalent ones.
+
+    The projector (``projector``): "carrier" (the default) weights each scatterer by its
+    one-way pattern at the carrier, BP_tx(alpha) / N_tx; "broadband" splits the projector into
+    PROJECTOR_SUBARRAYS sub-arrays and gives each scatterer one copy per sub-array, weighted by
+    the sub-array's carrier pattern and moved along its ray by half the difference between its
+    distance from the sub-array's centre and from the array's, so the pulse each sends
+    arrives with its own delay: the projector's pattern
+    acts over the pulse's whole band, as a physical along-track array's does (the
+    approximation left: each sub-array of N_tx / PROJECTOR_SUBARRAYS elements is narrowband;
+    it costs PROJECTOR_SUBARRAYS times the scatterers). Scatterers are drawn along track out
+    to the transmit beam's ``nulls``-th null (1: the main lobe only; 2 or more: its
+    sidelobes too: about 10 % of the echo power lies beyond the first null).
 
     Parameters
     ----------
@@ -137,6 +152,10 @@ def strip_scatterers(
         The along-track projector.
     rng : numpy.random.Generator
         Draws the along-track offsets and the speckle.
+    projector : {"carrier", "broadband"}
+        How the projector's pattern is applied (see above). Default "carrier".
+    nulls : int
+        The along-track extent: out to this null of the transmit beam, at least 1. Default 1.
 
     Returns
     -------
@@ -146,14 +165,19 @@ def strip_scatterers(
     xyz : ndarray, shape (K, 3)
         The scatterers' (x, y, z), m.
     """
+    if projector not in PROJECTORS:
+        raise SonarsimInputError(
+            f"projector = {projector!r}: must be one of {', '.join(PROJECTORS)}"
+        )
+    integer_at_least("nulls", nulls, 1)
     elevation = elevation if callable(elevation) else elevation_on(elevation)
     qx, qy = (float(v) for v in position)
     c, s_ = math.cos(heading), math.sin(heading)
     spacing = receive.sound_speed / (2.0 * config.bandwidth) / SCATTERERS_PER_CELL
     reach = config.max_range
     across = np.arange(-reach, reach + 0.5 * spacing, spacing)
-    first_null = transmit.wavelength / (transmit.n_elements * transmit.spacing)  # sin alpha_1
-    tan_null = math.tan(math.asin(min(1.0, first_null)))
+    last_null = nulls * transmit.wavelength / (transmit.n_elements * transmit.spacing)  # sin
+    tan_null = math.tan(math.asin(min(1.0, last_null)))
     depth_under = line_height - elevation(np.array([qx]), np.array([qy]))[0]
     depth_under = reach if not np.isfinite(depth_under) else depth_under
     half_along = tan_null * np.sqrt(across**2 + depth_under**2)
@@ -166,16 +190,59 @@ def strip_scatterers(
     height = line_height - z
     radial = np.hypot(along, height)
     keep = np.hypot(across, radial) <= reach
-    across, along, x, y, z, radial, half_along = (
-        v[keep] for v in (across, along, x, y, z, radial, half_along)
+    across, along, x, y, z, radial, half_along, height = (
+        v[keep] for v in (across, along, x, y, z, radial, half_along, height)
     )
     rho = np.hypot(across, radial)
-    pattern, _ = transmit.pattern(np.arcsin(along / rho))
+    sin_alpha = along / rho
     # E|C|^2 = 2 (area / 2): the area each stands for, spacing x the strip's width 2 half_along
-    amplitude = pattern / transmit.n_elements * np.sqrt(spacing * half_along)
+    area = np.sqrt(spacing * half_along)
     speckle = rng.standard_normal(x.shape[0]) + 1j * rng.standard_normal(x.shape[0])
-    equivalent = (across, line_height - radial, amplitude * speckle)
-    return equivalent, np.column_stack((x, y, z))
+    xyz = np.column_stack((x, y, z))
+    if projector == "carrier":
+        pattern, _ = transmit.pattern(np.arcsin(sin_alpha))
+        amplitude = pattern / transmit.n_elements * area
+        return (across, line_height - radial, amplitude * speckle), xyz
+    parts = _subarrays(transmit)
+    part = LineArray(
+        n_elements=transmit.n_elements // parts, spacing=transmit.spacing,
+        frequency=transmit.frequency, sound_speed=transmit.sound_speed,
+    )  # fmt: skip
+    pattern, _ = part.pattern(np.arcsin(sin_alpha))
+    amplitude = pattern / transmit.n_elements * area * speckle  # each part: N_tx / parts of it
+    centres = (np.arange(parts) - 0.5 * (parts - 1)) * part.n_elements * transmit.spacing
+    # the part at e along track is |p - (q + e h)| from the scatterer, not rho (about
+    # rho - e sin(alpha)): its echo arrives as from a copy moved half the difference along the
+    # ray (exact distances: the near-field term e^2 cos^2(alpha) / 2 rho, 0.03 rad of phase
+    # over the paper's projector at 10 m, is kept)
+    offset_x, offset_y = x - qx, y - qy
+    path = np.sqrt(
+        (offset_x[None, :] - centres[:, None] * c) ** 2
+        + (offset_y[None, :] - centres[:, None] * s_) ** 2
+        + height[None, :] ** 2
+    )
+    scale = 1.0 + (path - rho[None, :]) / (2.0 * rho[None, :])
+    equivalent = (
+        (across[None, :] * scale).ravel(),
+        (line_height - radial[None, :] * scale).ravel(),
+        np.broadcast_to(amplitude, scale.shape).ravel(),
+    )
+    return equivalent, xyz
+
+
+PROJECTORS = ("carrier", "broadband")
+"""How strip_scatterers applies the projector's pattern."""
+
+PROJECTOR_SUBARRAYS = 8
+"""Sub-arrays of the "broadband" projector (fewer where N_tx is not a multiple, see
+_subarrays)."""
+
+
+def _subarrays(transmit):
+    """The parts of the "broadband" projector: the largest divisor of N_tx up to
+    PROJECTOR_SUBARRAYS that leaves each part 2 elements at least (1: the whole array)."""
+    n = transmit.n_elements
+    return max(k for k in range(1, PROJECTOR_SUBARRAYS + 1) if n % k == 0 and n // k >= 2)
 
 
 def gate_for(
@@ -229,6 +296,8 @@ def planar_ping(
     transmit: LineArray | None = None,
     rng: np.random.Generator,
     allow_miss: bool = False,
+    projector: str = "carrier",
+    nulls: int = 1,
 ) -> PlanarPing:
     """Simulate and process one ping of a Mills-cross vehicle over a SurfaceDomain.
 
@@ -255,6 +324,11 @@ def planar_ping(
     allow_miss : bool
         True: a ping whose strip misses the surface (a vehicle beyond its edge, heading
         along it) has no soundings; False (the default): it raises.
+    projector : {"carrier", "broadband"}
+        As strip_scatterers's. Default "carrier".
+    nulls : int
+        As strip_scatterers's: the along-track extent, in nulls of the transmit beam.
+        Default 1.
 
     Returns
     -------
@@ -275,7 +349,7 @@ def planar_ping(
         config = gate_for(surface, line_height)
     equivalent, _ = strip_scatterers(
         elevation, position, heading, line_height, config=config, receive=receive,
-        transmit=transmit, rng=rng,
+        transmit=transmit, rng=rng, projector=projector, nulls=nulls,
     )  # fmt: skip
     if equivalent[0].size == 0:
         if allow_miss:
@@ -307,6 +381,8 @@ def survey_pings(
     rng: np.random.Generator,
     beyond: str = "edge",
     progress: Callable[[int, int], object] | None = None,
+    projector: str = "carrier",
+    nulls: int = 1,
 ) -> list[PlanarPing]:
     """Ping each vehicle every ``every`` steps of recorded tracks.
 
@@ -335,6 +411,10 @@ def survey_pings(
     progress : callable or None
         ``progress(done, total)``, called after each step pinged, in pings (every vehicle
         pings once a step).
+    projector : {"carrier", "broadband"}
+        As strip_scatterers's. Default "carrier".
+    nulls : int
+        As strip_scatterers's. Default 1.
 
     Returns
     -------
@@ -364,6 +444,8 @@ def survey_pings(
                     transmit=transmit,
                     rng=rng,
                     allow_miss=True,
+                    projector=projector,
+                    nulls=nulls,
                 )  # fmt: skip
             )
         if progress is not None:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from dyncov.laws.table import laws_for
 from sonarsim.acoustics.array import LineArray
 from sonarsim.ping.modes import MODES
+from sonarsim.ping.strip import PROJECTORS
 from sonarsim.scenario.imaging_table import key_value
 from sonarsim.scenario.kinds import SEABED_KINDS
 from sonarsim.scenario.schema import field_default, key, law_docs
@@ -282,6 +283,13 @@ class PlanarImagingConfig:
         surface).
     mosaic_resolution : float
         Mosaic pixels (m; default 0.25; > 0; at most 100,000,000 pixels on the surface).
+    projector : str
+        The along-track projector's pattern: at the carrier per scatterer, or over the pulse's
+        band by 8 sub-arrays (8x the scatterers) (default "carrier"; one of carrier,
+        broadband).
+    along_track_nulls : int
+        Scatterers out to this null of the transmit beam along track (1: the main lobe; more:
+        its sidelobes too, about 10 % of the echo power) (default 1; 1-10).
     """
 
     mode: str = key(
@@ -301,6 +309,16 @@ class PlanarImagingConfig:
     mosaic_resolution: float = key(
         0.25, kind="real", unit="m", low=0.0, low_open=True,
         rule="> 0; at most 100,000,000 pixels on the surface", doc="mosaic pixels",
+    )  # fmt: skip
+    projector: str = key(
+        "carrier", kind="choice", choices=PROJECTORS,
+        doc="the along-track projector's pattern: at the carrier per scatterer, or over the "
+        "pulse's band by 8 sub-arrays (8x the scatterers)",
+    )  # fmt: skip
+    along_track_nulls: int = key(
+        1, kind="integer", low=1, high=10,
+        doc="scatterers out to this null of the transmit beam along track (1: the main lobe; "
+        "more: its sidelobes too, about 10 % of the echo power)",
     )  # fmt: skip
 
 
