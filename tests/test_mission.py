@@ -43,7 +43,7 @@ def check_covering_run(result):
     np.testing.assert_allclose(result.coverage[index], recomputed, rtol=1e-9)
 
 
-@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("seed", range(3))  # seeds 3 and 4 (100 s of CI) added nothing new
 def test_paper_mission_covers_every_point(paper, seed):
     result = sonarsim.run_mission(paper, seed=seed)
     check_covering_run(result)
