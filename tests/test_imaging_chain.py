@@ -291,6 +291,28 @@ def test_profile_line_stands_a_step_upright(height, rng):
     assert np.max(np.abs(chord - seabed(probe))) >= 0.2 * abs(height)
 
 
+def test_profile_line_keeps_a_bump_between_parallel_sides(rng):
+    """A slope of 0.12 with a 1 m bump (Gaussian, sd 0.5 m) whose top 1.8 m is sounded
+    sparsely and 10 cm noisy (untrusted cells): the sides either side are one line, parallel;
+    a flank's median can meet one of them, but the bump above both lines is no step: no
+    vertex, and the line no worse than the medians (before: 40 of 200 such seabeds got a step
+    that dropped the bump; a user's stepped profile lost its bump that way, RMSE 0.18 m)."""
+    x0 = rng.uniform(-3.0, 3.0)
+
+    def seabed(x):
+        return 0.12 * np.asarray(x) + np.exp(-0.5 * ((np.asarray(x) - x0) / 0.5) ** 2)
+
+    dense = rng.uniform(-10, 10, 3000)
+    dense = dense[np.abs(dense - x0) > 0.9]
+    sparse = rng.uniform(x0 - 0.9, x0 + 0.9, 20)
+    x = np.concatenate((dense, sparse))
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    z[dense.size :] += rng.normal(0, 0.1, sparse.size)
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert profile.kinks[0].size == 0
+    assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
+
+
 def test_profile_line_keeps_a_trench_wall_a_wall(rng):
     """A trench 1 m deep with 45 deg walls 1 m wide, whose corner cells are sounded 2-5 cm
     off (as footprints across an obtuse corner sound them): parallel flats either side of a

@@ -225,9 +225,9 @@ class Profile:
         first on the right one, those included, changes level (``split_x``; where unknown,
         midway between those two medians). Those two (cells of MIN_TRUSTED_COUNT soundings at
         least: a lone sounding at a trench's corner lies on the other level too) are at most
-        STEP_MAX_GAP_CELLS cells apart, and the medians between them lie between the lines
-        (a cell that holds the step may have its median on either level). The widest cell's
-        median, a mixture of the levels, is dropped."""
+        STEP_MAX_GAP_CELLS cells apart, and every median between the sides lies between the
+        lines (a cell that holds the step may have its median on either level; a bump is no
+        step). The widest cell's median, a mixture of the levels, is dropped."""
         (left, slope_l, at_l), (right, slope_r, at_r), _ = sides
         if abs(slope_l - slope_r) >= STEP_MAX_SLOPE_CHANGE:
             return None
@@ -239,8 +239,6 @@ class Profile:
         first_right = span[np.flatnonzero(on_right)[0]]
         if not (0 < first_right - last_left <= STEP_MAX_GAP_CELLS + 1):
             return None
-        inside = np.arange(last_left + 1, first_right)
-        inside = inside[self.count[inside] > 0]
         x_step = 0.5 * (self.x[last_left] + self.x[first_right])
         around = np.arange(last_left, first_right + 1)
         around = around[self.count[around] > 0]
@@ -252,8 +250,14 @@ class Profile:
             return None
         if any(abs(x_step - v[0]) < self._cell_width for v in vertices):
             return None  # the same step, seen from the next gap
-        z = self.z[inside]
-        if np.any((z < min(low, high) - tolerance) | (z > max(low, high) + tolerance)):
+        # every median between the sides lies between the two lines (a bump between parallel
+        # sides that one flank's median happens to meet is no step, and is kept)
+        filled = between[self.count[between] > 0]
+        on_l, on_r = slope_l * self.x[filled] + at_l, slope_r * self.x[filled] + at_r
+        z = self.z[filled]
+        if np.any(
+            (z < np.minimum(on_l, on_r) - tolerance) | (z > np.maximum(on_l, on_r) + tolerance)
+        ):
             return None
         line = np.where(
             self.x[between] < x_step,
