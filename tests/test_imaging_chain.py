@@ -313,6 +313,26 @@ def test_profile_line_keeps_a_bump_between_parallel_sides(rng):
     assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
 
 
+def test_profile_line_leaves_out_a_lone_sounding_off_its_neighbours(rng):
+    """A slope sounded everywhere but two cells, one holding a single sounding 0.3 m off the
+    seabed, the other a single one on it: the first is left out of the line (it has no spread
+    to judge it by, and its neighbours disagree), the second kept."""
+
+    def seabed(x):
+        return 5.0 + 0.3 * np.asarray(x)
+
+    x = rng.uniform(-10, 10, 3000)
+    x = x[~((x >= 1.0) & (x < 1.25)) & ~((x >= -2.0) & (x < -1.75))]
+    x = np.concatenate((x, [1.1, -1.9]))
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    z[-2] += 0.3
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    xs, zs = profile.nodes
+    assert not np.any(np.isclose(xs, 1.1)) and np.any(np.isclose(xs, -1.9))
+    assert abs(profile.elevation_at(1.1, np.nan) - seabed(1.1)) < 0.01
+    assert profile.rmse(seabed) < _polyline_rmse(profile, seabed)
+
+
 def test_profile_line_keeps_a_trench_wall_a_wall(rng):
     """A trench 1 m deep with 45 deg walls 1 m wide, whose corner cells are sounded 2-5 cm
     off (as footprints across an obtuse corner sound them): parallel flats either side of a

@@ -159,11 +159,32 @@ class Profile:
             off_line = ~(np.abs(self.z[between] - line) <= tolerance)  # NaN (empty) is off
             keep[between[off_line]] = False
             vertices.extend(new_vertices)
+        keep &= ~self._lone_outliers(keep, vertices)
         xs = np.concatenate((self.x[keep], [v[0] for v in vertices]))
         zs = np.concatenate((self.z[keep], [v[1] for v in vertices]))
         at_kink = np.arange(xs.shape[0]) >= np.count_nonzero(keep)
         order = np.argsort(xs, kind="stable")
         return xs[order], zs[order], at_kink[order]
+
+    def _lone_outliers(self, keep, vertices):
+        """bool, shape (K,): kept medians of fewer than MIN_TRUSTED_COUNT soundings that lie
+        further than KINK_FIT_TOLERANCE from the line between the nearest kept medians of
+        MIN_TRUSTED_COUNT soundings or more either side (within KINK_REACH_CELLS cells, no
+        vertex between): one or two soundings have no spread to judge them by, and a lone
+        one off its neighbours by 0.1-0.4 m (at a trench's corner) is the line's largest
+        error there."""
+        counted = np.flatnonzero(keep & (self.count >= MIN_TRUSTED_COUNT))
+        lone = np.zeros(keep.shape, dtype=bool)
+        for k in np.flatnonzero(keep & (self.count < MIN_TRUSTED_COUNT)):
+            place = np.searchsorted(counted, k)
+            if place == 0 or place == counted.size:
+                continue
+            a, b = counted[place - 1], counted[place]
+            if b - a > KINK_REACH_CELLS or any(self.x[a] < v[0] < self.x[b] for v in vertices):
+                continue
+            chord = np.interp(self.x[k], self.x[[a, b]], self.z[[a, b]])
+            lone[k] = abs(self.z[k] - chord) > KINK_FIT_TOLERANCE
+        return lone
 
     def _gap_sides(self, trusted, i):
         """((cells, slope, intercept) of the left and the right side, tolerance) of the gap
@@ -505,5 +526,4 @@ def _cell_index(edges, x):
     """Index of the cell holding each ``x`` (the last edge closes the last cell: the domain's
     last point lies on it); -1 before the first edge, K after the last."""
     cell = np.searchsorted(edges, x, side="right") - 1
-    cell[x == edges[-1]] = edges.shape[0] - 2
-    return cell
+    return np.where(x == edges[-1], edges.shape[0] - 2, cell)  # a scalar x too
