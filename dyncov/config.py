@@ -75,6 +75,10 @@ class ControllerConfig:
     failures : tuple of (int, float)
         (vehicle index, time in s) pairs: vehicles lost at those times, from then on they
         neither move nor cover.
+    stalls : tuple of (int, float, float)
+        (vehicle index, start in s, end in s) triples, start < end: the vehicle holds still
+        from start until end (its commands are zero; its sensor still pings where it sits),
+        then moves on. The windows of one vehicle must not overlap.
     """
 
     c_star: float = 6000.0
@@ -95,6 +99,7 @@ class ControllerConfig:
     min_separation: float = 0.2
     partition_interval: float = 2.0
     failures: tuple[tuple[int, float], ...] = ()
+    stalls: tuple[tuple[int, float, float], ...] = ()
 
     def __post_init__(self):
         _require(
@@ -134,6 +139,23 @@ class ControllerConfig:
             _require(
                 ok, "failures", self.failures, "must be (vehicle index >= 0, time >= 0 s) pairs"
             )
+        rule = "must be (vehicle index >= 0, start >= 0 s, end > start s) triples"
+        for stall in self.stalls:
+            ok = (
+                isinstance(stall, tuple)
+                and len(stall) == 3
+                and isinstance(stall[0], int)
+                and not isinstance(stall[0], bool)
+                and stall[0] >= 0
+                and _finite(stall[1])
+                and _finite(stall[2])
+                and 0 <= stall[1] < stall[2]
+            )
+            _require(ok, "stalls", self.stalls, rule)
+        for vehicle in {stall[0] for stall in self.stalls}:
+            windows = sorted(stall[1:] for stall in self.stalls if stall[0] == vehicle)
+            overlapping = any(b[0] < a[1] for a, b in zip(windows, windows[1:], strict=False))
+            _require(not overlapping, "stalls", self.stalls, f"vehicle {vehicle}'s windows overlap")
         _require(_finite(self.c_star) and self.c_star > 0, "c_star", self.c_star, "must be > 0")
         _require(
             _finite(self.exponent) and self.exponent > 1, "exponent", self.exponent, "must be > 1"

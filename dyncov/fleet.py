@@ -260,8 +260,12 @@ def run_fleet(
     or on the plane through the collision filter: dyncov.motion), and
     P_{k+1} = P_k + dt sum_i S_i(q_k). A vehicle listed in ``config.failures`` is lost
     from its failure time on: its rate and command are zero (the controller is told through
-    ``fail(i)`` where it has one). On the plane, a sensor with ``windowed`` true gives its
-    rates on each vehicle's footprint only (``footprints(q, psi, domain)``, a
+    ``fail(i)`` where it has one). A vehicle in one of ``config.stalls``'s windows holds still
+    (its command is zero, its sensor still gives its rate where it sits; the controller is told
+    through ``stall(i)`` when the window opens and ``resume(i)`` when it closes, where it has
+    them). P is kept as a snapshot at every failure and stall start (the remaining-work
+    limits of dyncov.dose.faults start from it). On the plane, a sensor with ``windowed``
+    true gives its rates on each vehicle's footprint only (``footprints(q, psi, domain)``, a
     dyncov.coverage.Footprints), and P is stepped there (the same sums, cost proportional to
     the footprints' size rather than to N M). A sensor that learns the seabed (it has
     ``estimate_version`` and ``coverage_model()``; on a line only) has P re-credited on its
@@ -283,7 +287,8 @@ def run_fleet(
     controller : object
         An object with ``command(positions, integrals, coverage) -> ndarray``, ``stop()``,
         and arrays ``modes`` and ``targets`` of shape (n_vehicles,); ``fail(vehicle)``
-        where it re-plans for a lost vehicle.
+        where it re-plans for a lost vehicle, ``stall(vehicle)`` and ``resume(vehicle)``
+        where it re-plans around a stalled one.
     snapshot_interval : float
         Time between stored coverage snapshots, s, > 0.
     progress : callable or None
@@ -307,6 +312,8 @@ def run_fleet(
             )
         fail_time[vehicle] = min(fail_time[vehicle], when)
     failed = np.zeros(positions.shape[0], dtype=bool)
+    stall_windows = _stall_windows(config.stalls, positions.shape[0])
+    stalled = np.zeros(positions.shape[0], dtype=bool)
     if not (np.isfinite(snapshot_interval) and snapshot_interval > 0):
         raise DyncovInputError(f"snapshot_interval = {snapshot_interval!r}: must be > 0 s")
     n_vehicles = positions.shape[0]
@@ -366,6 +373,16 @@ def run_fleet(
             failed[vehicle] = True
             if hasattr(controller, "fail"):
                 controller.fail(vehicle)
+        now_stalled = _stalled_at(stall_windows, k * dt) & ~failed
+        stall_starts = now_stalled & ~stalled
+        for vehicle in np.flatnonzero(stall_starts):
+            if hasattr(controller, "stall"):
+                controller.stall(vehicle)
+        for vehicle in np.flatnonzero(stalled & ~now_stalled & ~failed):
+            if hasattr(controller, "resume"):
+                controller.resume(vehicle)
+        stalled = now_stalled
+        fault_event = bool(np.any(newly_failed) or np.any(stall_starts))
         if on_footprints:
             footprints.silence(failed)
             integrals = accumulator.step_footprints(footprints, dt)
@@ -378,7 +395,7 @@ def run_fleet(
         if planar:
             heading_log[k] = motion.heading
             separation_log[k] = motion.separation(positions)
-        if k % snapshot_every == 0:
+        if k % snapshot_every == 0 or fault_event:
             snapshot_time.append(k * dt)
             snapshots.append(accumulator.coverage.copy())
         if integrals.error == 0.0:
@@ -387,9 +404,10 @@ def run_fleet(
         else:
             command = controller.command(positions, integrals, accumulator.coverage)
             control_log[k] = saturate(command, config.max_speed)
-            control_log[k, failed] = 0.0
+            control_log[k, failed | stalled] = 0.0
         mode_log[k] = controller.modes
         mode_log[k, failed] = Mode.FAILED
+        mode_log[k, stalled] = Mode.STALLED
         target_log[k] = controller.targets
         last = time_to_cover is not None or k == max_steps
         if progress is not None and (k % PROGRESS_EVERY == 0 or last):
@@ -419,4 +437,25 @@ def run_fleet(
         time_to_cover=time_to_cover,
         headings=None if heading_log is None else heading_log[:rows],
         separation=None if separation_log is None else separation_log[:rows],
+    )
+
+
+def _stall_windows(stalls, n_vehicles):
+    """Each vehicle's stall windows, a list of (start, end) pairs in s, from config.stalls."""
+    windows = [[] for _ in range(n_vehicles)]
+    for vehicle, start, end in stalls:
+        if vehicle >= n_vehicles:
+            raise DyncovInputError(
+                f"stalls: vehicle {vehicle} does not exist ({n_vehicles} vehicles)"
+            )
+        windows[vehicle].append((start, end))
+    return windows
+
+
+def _stalled_at(windows, t):
+    """Which vehicles are in a stall window at time t (s): start <= t < end, to within a
+    picosecond of the step's time."""
+    return np.array(
+        [any(start - 1e-12 <= t < end - 1e-12 for start, end in own) for own in windows],
+        dtype=bool,
     )

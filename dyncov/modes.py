@@ -14,6 +14,7 @@ class Mode(IntEnum):
     SWEEP = 4  # the coverage-front law (dyncov.laws.front)
     FAILED = 5  # a vehicle lost at its failure time (ControllerConfig.failures)
     TRANSIT = 6  # the coverage-front law, on its way to the start of a sweep at full speed
+    STALLED = 7  # a vehicle held still during a stall window (ControllerConfig.stalls)
 
 
 NO_TARGET = -1

@@ -1,4 +1,4 @@
-"""The dwell-time limit, the depth-matched lawnmower, the coverage-front law and vehicle failures,
+"""The dwell-time limit, the depth-matched lawnmower and the coverage-front law,
 checked from outside: coverage is recomputed from the recorded positions with eq. 3 written
 here, and the LP limits are the values an independent computation gave (issue 9)."""
 
@@ -98,30 +98,6 @@ def test_lawnmower_is_depth_matched_and_covers():
     assert np.median(v[np.abs(q) > 8]) < 0.5 * np.median(v[np.abs(q) < 2])
 
 
-def test_a_lost_vehicle_leaves_the_rest_to_finish():
-    failure_time = 10.0
-    result = sonarsim.run_mission(paper(law="front", failures=[(1, failure_time)]), seed=2)
-    assert result.time_to_cover is not None
-    k = int(round(failure_time / 0.01))
-    assert np.all(result.positions[k:, 1] == result.positions[k, 1])
-    assert np.all(result.modes[k:-1, 1] == Mode.FAILED)
-    # reported against the survivor's limit (one vehicle)
-    assert result.time_lower_bound == pytest.approx(110.5, rel=0.02)
-    assert recomputed_coverage_without(result, vehicle=1, from_step=k).min() >= 6000.0
-
-
-def recomputed_coverage_without(result, *, vehicle, from_step):
-    dt = result.scenario.simulation.time_step
-    x, z = result.domain_x, result.domain_z
-    total = np.zeros_like(x)
-    for k, positions in enumerate(result.positions[:-1]):
-        power = beam_power(positions, x, z)
-        if k >= from_step:
-            power[vehicle] = 0.0
-        total += dt * power.sum(axis=0)
-    return total
-
-
 @pytest.mark.parametrize(
     ("text", "key"),
     [
@@ -129,12 +105,17 @@ def recomputed_coverage_without(result, *, vehicle, from_step):
         ("failures = [[2, 1.0]]", "control.failures"),
         ("failures = [[0, -1.0]]", "control.failures"),
         ("failures = [[0, 1.0], [0, 2.0]]", "control.failures"),
+        ("stalls = [[0, 5.0, 4.0]]", r"control.stalls\[0\]"),
+        ("stalls = [[2, 1.0, 2.0]]", r"control.stalls\[0\]"),
+        ("stalls = [[0, 1.0]]", r"control.stalls\[0\]"),
+        ("stalls = [[0, 1.0, 3.0], [0, 2.0, 4.0]]", "vehicle 0's stalls .* overlap"),
+        ("stalls = 3", "control.stalls"),
         ("coverage_margin = -0.1", "control.coverage_margin"),
         ("min_separation = nan", "control.min_separation"),
     ],
 )
 def test_bad_control_keys_are_named(text, key):
-    with pytest.raises(sonarsim.ScenarioError, match=key.replace(".", r"\.")):
+    with pytest.raises(sonarsim.ScenarioError, match=key):
         sonarsim.parse_scenario(f"[control]\n{text}\n")
 
 

@@ -1,6 +1,7 @@
 """What a sensor delivers where, and the limits that follow: the line's pass doses, one-pass
 pace and dwell-time LP (``line``), the plane's pass-dose table (``lanes``) and dwell-time
-bounds (``plane``), and the energy bound (``energy``)."""
+bounds (``plane``), the energy bound (``energy``) and the remaining-work limits of missions
+with faults (``faults``)."""
 
 import lazy_loader as _lazy
 
@@ -8,6 +9,7 @@ __getattr__, __dir__, __all__ = _lazy.attach(
     __name__,
     submod_attrs={
         "energy": ["coverage_time_lower_bound", "delivery_rate"],
+        "faults": ["remaining_work_limit"],
         "lanes": ["LaneDose"],
         "line": ["DwellLimit", "PassDose", "dwell_time_limit", "one_pass_speed"],
         "plane": [

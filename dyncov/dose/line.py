@@ -399,8 +399,15 @@ def dwell_time_limit(
     *,
     position_spacing: float | None = None,
     max_constraints: int = 800,
+    delivered: ArrayLike | None = None,
 ) -> DwellLimit:
-    """T_LP, the least time in which ``n_vehicles`` can deliver C* to every point of ``domain``.
+    """T_LP, the least time in which ``n_vehicles`` can deliver C* to every point of ``domain``
+    (or, with ``delivered``, what C* still needs beyond a dose already delivered).
+
+    Transit is free in this programme (a vehicle dwells anywhere at once), so T_LP is a lower
+    bound on any mission's time to cover; with ``delivered`` it bounds the time still to go
+    (the remaining-work limit after a fault: the dose P(t_f) the fleet had delivered when a
+    vehicle was lost).
 
     Parameters
     ----------
@@ -417,11 +424,14 @@ def dwell_time_limit(
         0.01 m).
     max_constraints : int
         The points are subsampled to at most about this many.
+    delivered : array_like, shape (M,), or None
+        Dose already delivered at each domain point (units of P, finite, >= 0); the
+        programme asks for max(C* - delivered, 0) there. None: nothing delivered.
 
     Returns
     -------
     DwellLimit
-        T_LP and the optimal dwell.
+        T_LP and the optimal dwell (all zero when nothing is left to deliver).
     """
     if isinstance(n_vehicles, bool) or not isinstance(n_vehicles, (int, np.integer)):
         raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
@@ -430,7 +440,18 @@ def dwell_time_limit(
     length = config.line_end - config.line_start
     spacing = position_spacing or max(0.01, length / 400)
     positions = line_grid(config.line_start, config.line_end, spacing)
-    needed = np.flatnonzero(domain.weights > 0)
+    need = np.full(domain.x.shape[0], float(config.c_star))
+    if delivered is not None:
+        delivered = np.asarray(delivered, dtype=np.float64)
+        if delivered.shape != domain.x.shape or not np.all(np.isfinite(delivered)):
+            raise DyncovInputError(
+                f"delivered: must be a finite array of shape {domain.x.shape} (one dose per "
+                f"domain point), got shape {delivered.shape}"
+            )
+        need = np.maximum(need - delivered, 0.0)
+    needed = np.flatnonzero((domain.weights > 0) & (need > 0))
+    if needed.size == 0:
+        return DwellLimit(0.0, 0.0, int(n_vehicles), positions, np.zeros(positions.shape[0]))
     stride = max(1, int(np.ceil(needed.shape[0] / max_constraints)))
     rows = needed[::stride]
     if rows[-1] != needed[-1]:
@@ -439,7 +460,7 @@ def dwell_time_limit(
     solution = linprog(
         np.ones(positions.shape[0]),
         A_ub=-table.T,
-        b_ub=-np.full(rows.shape[0], config.c_star),
+        b_ub=-need[rows],
         bounds=(0, None),
         method="highs",
     )

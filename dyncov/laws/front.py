@@ -19,9 +19,10 @@ sectors and legs below are recomputed from them).
    programme over the directions inside a bisection on the time, refined so that slack ground
    goes to the vehicle that finishes it soonest). The cut is made twice, the second time with
    d less the dose the first cut's crossings at u_max will deliver on the way; it is
-   recomputed when a vehicle fails and, no sooner than ``partition_interval`` after the last
-   cut, as soon as some vehicle's sector has no open point left (a cut while every vehicle is
-   still busy only moves the seams under passes that are half done).
+   recomputed when a vehicle fails, stalls or resumes and, no sooner than
+   ``partition_interval`` after the last cut, as soon as some vehicle's sector has no open
+   point left (a cut while every vehicle is still busy only moves the seams under passes that
+   are half done).
 3. Legs, over the open points [lo, hi] of the sector. A vehicle without a leg after a cut
    crosses at u_max to its sweep's start (lo or hi, as the cut chose) and sweeps from there.
    Later legs: from outside, cross at u_max to the near end; from an end, sweep across; from
@@ -51,6 +52,11 @@ sectors and legs below are recomputed from them).
    later pass instead of being finished by crawling. Ground that is done is crossed at u_max.
 5. Separation: no vehicle is commanded past the midpoint of its gap to a neighbour less half
    of ``min_separation``, so gaps never close below it.
+6. Faults. A lost vehicle leaves the line: the survivors are cut again at once. A stalled
+   vehicle stays where it is and still senses, but it sweeps nothing and nobody can pass it:
+   while it stalls the line is cut at it, the open points left of it shared among the working
+   vehicles on its left and those right of it among those on its right (a side with no
+   working vehicle waits for it); when it moves again it takes a sector in a fresh cut.
 """
 
 from __future__ import annotations
@@ -143,6 +149,7 @@ class FrontController:
         self._dose = None
         self._steps_to_partition = 0
         self.active = np.ones(n_vehicles, dtype=bool)
+        self.stalled = np.zeros(n_vehicles, dtype=bool)
 
     def _pass_dose(self):
         version = getattr(self.sensor, "estimate_version", None)
@@ -172,9 +179,48 @@ class FrontController:
         """
         self.active[vehicle] = False
         self.modes[vehicle] = Mode.FAILED
+        self._drop_leg(vehicle)
+
+    def stall(self, vehicle: int) -> None:
+        """Vehicle ``vehicle`` holds still until :meth:`resume`: the others share its work.
+
+        It stays an obstacle (nobody passes it) and its dose still counts through P; the
+        sectors are cut again at the next command, on each side of it (step 6).
+
+        Parameters
+        ----------
+        vehicle : int
+            Index of the stalled vehicle.
+        """
+        self.stalled[vehicle] = True
+        self._drop_leg(vehicle)
+
+    def resume(self, vehicle: int) -> None:
+        """Vehicle ``vehicle`` moves again: it takes a sector in a fresh cut.
+
+        Parameters
+        ----------
+        vehicle : int
+            Index of the vehicle whose stall ended.
+        """
+        self.stalled[vehicle] = False
+        self._drop_leg(vehicle)
+
+    def _drop_leg(self, vehicle):
+        """Vehicle ``vehicle`` has no plan or sector any more, no vehicle keeps its leg, and
+        the sectors are cut again at the next command, busy or not."""
         self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
+        self.direction[vehicle] = 0
+        self.transit[vehicle] = False
+        self.preferred[vehicle] = 0
+        self.sector[vehicle] = (0, -1)
         self._steps_to_partition = 0
-        self.makespan = float("nan")  # cut at once, busy or not
+        self.makespan = float("nan")
+        # every leg starts afresh from the new cut, in its direction (a leg kept from the old
+        # cut sweeps on the way it was going: N = 4 / 8, a vehicle lost at 5 s, seeds 10-12:
+        # 1.15-1.26x / 1.21-1.42x the remaining-work limit kept, 1.11-1.14x / 1.21-1.28x afresh)
+        self.direction[:] = 0
+        self.transit[:] = False
 
     def command(
         self, positions: np.ndarray, integrals: StepIntegrals, coverage: np.ndarray
@@ -200,10 +246,10 @@ class FrontController:
         dose = self._pass_dose()
         need = config.c_star * (1.0 + config.coverage_margin) - coverage
         is_open = (coverage < config.c_star) & self.needed
+        working = np.flatnonzero(self.active & ~self.stalled)
         if self._steps_to_partition <= 0 and np.isfinite(self.makespan):
-            alive = np.flatnonzero(self.active)
             # every vehicle still has work: keep the seams
-            if all(open_ground(is_open, self.sector[i]).size for i in alive):
+            if all(open_ground(is_open, self.sector[i]).size for i in working):
                 self._steps_to_partition = 1
         if self._steps_to_partition <= 0:
             self._partition(positions, dose, need, is_open)
@@ -212,16 +258,16 @@ class FrontController:
             )
         self._steps_to_partition -= 1
         command = np.zeros(positions.shape[0])
-        for i in np.flatnonzero(self.active):
+        for i in working:
             command[i] = self._vehicle_command(i, positions, dose, need, is_open)
         return self._keep_apart(positions, command)
 
     def _partition(self, positions, dose, need, is_open):
         """Step 2 of the module docstring, twice: the second time with the dose that the
         crossings of the first partition (each vehicle's way at full speed to where its sweep
-        starts) will deliver on the way taken off the need."""
+        starts) will deliver on the way taken off the need. With stalled vehicles, each
+        stretch between them is cut among the working vehicles in it (step 6)."""
         x = self.domain.x
-        alive = np.flatnonzero(self.active)
         expected = need
         for _ in range(2):
             # what sweeping costs per metre, in each direction (dyncov.laws.front_plan)
@@ -235,26 +281,46 @@ class FrontController:
                 scale_cap=SCALE_CAP,
             )
             density = np.array([np.interp(x, dose.positions, row) for row in on_grid])
-            order, ends, directions, self.makespan = partition(
-                positions[alive],
-                x,
-                density,
-                is_open,
-                self.speed,
-                separation=self.config.min_separation,
-            )
-            starts = np.concatenate(([0], ends[:-1] + 1))
+            self.makespan = 0.0
             crossing = np.zeros(x.shape[0])
-            for k, vehicle in enumerate(alive[order]):
-                self.sector[vehicle] = (starts[k], ends[k])
-                self.preferred[vehicle] = directions[k]
-                own = open_ground(is_open, self.sector[vehicle])
-                if own.size:
-                    goal = x[own[0]] if directions[k] > 0 else x[own[-1]]
-                    crossing += dose.between(positions[vehicle], goal) / self.speed
+            for vehicles, first, last in self._stretches(positions):
+                span = slice(first, last + 1)
+                order, ends, directions, makespan = partition(
+                    positions[vehicles],
+                    x[span],
+                    density[:, span],
+                    is_open[span],
+                    self.speed,
+                    separation=self.config.min_separation,
+                )
+                self.makespan = max(self.makespan, makespan)
+                starts = np.concatenate(([0], ends[:-1] + 1)) + first
+                for k, vehicle in enumerate(vehicles[order]):
+                    self.sector[vehicle] = (starts[k], ends[k] + first)
+                    self.preferred[vehicle] = directions[k]
+                    own = open_ground(is_open, self.sector[vehicle])
+                    if own.size:
+                        goal = x[own[0]] if directions[k] > 0 else x[own[-1]]
+                        crossing += dose.between(positions[vehicle], goal) / self.speed
             expected = need - crossing
         # the dwell scale the cut expects a sweep to go at, for the crossings' predictions
         self.cut_scale = density.mean(axis=0) * np.interp(x, dose.positions, dose.pace_speed)
+
+    def _stretches(self, positions):
+        """(working vehicles, first, last domain index) of each stretch of the line between
+        stalled vehicles that has a working vehicle in it; a point exactly at a stalled
+        vehicle's position belongs to the stretch on its right."""
+        x = self.domain.x
+        walls = np.sort(positions[self.active & self.stalled])
+        working = np.flatnonzero(self.active & ~self.stalled)
+        bounds = np.concatenate(([-np.inf], walls, [np.inf]))
+        stretches = []
+        for low, high in zip(bounds[:-1], bounds[1:], strict=True):
+            vehicles = working[(positions[working] >= low) & (positions[working] < high)]
+            points = np.flatnonzero((x >= low) & (x < high))
+            if vehicles.size and points.size:
+                stretches.append((vehicles, int(points[0]), int(points[-1])))
+        return stretches
 
     def _vehicle_command(self, i, positions, dose, need, is_open):
         x = self.domain.x

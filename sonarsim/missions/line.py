@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dyncov import simulate_coverage, simulate_lawnmower
-from dyncov.dose import coverage_time_lower_bound
+from dyncov.dose import coverage_time_lower_bound, remaining_work_limit
 from dyncov.dose.line import dwell_time_limit
 from sonarsim.missions.imaging import imaging_outcome
 from sonarsim.missions.result import LineMissionResult
@@ -62,7 +62,14 @@ def run_line_mission(
     )
     wall_time = time.perf_counter() - started
     survivors = initial.shape[0] - len(config.failures)
-    limit = dwell_time_limit(domain, beam_sensor, config, max(survivors, 1))
+    if config.failures or config.stalls:
+        limit = remaining_work_limit(
+            domain, beam_sensor, config, initial.shape[0], history.snapshot_time,
+            history.snapshots, history.positions,
+        )  # fmt: skip
+        limit = float("nan") if limit is None else limit
+    else:
+        limit = dwell_time_limit(domain, beam_sensor, config, initial.shape[0]).time
     energy_bound, _, _ = coverage_time_lower_bound(domain, beam_sensor, config, max(survivors, 1))
     return LineMissionResult(
         scenario=scenario,
@@ -71,7 +78,7 @@ def run_line_mission(
         history=history,
         domain_x=np.array(domain.x),
         domain_z=np.array(domain.z),
-        time_lower_bound=limit.time,
+        time_lower_bound=limit,
         wall_time=wall_time,
         imaging=imaging_outcome(sensor, scenario, history.positions) if imaging else None,
         energy_bound=energy_bound,

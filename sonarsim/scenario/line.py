@@ -193,6 +193,7 @@ class Scenario:
             coverage_margin=c.coverage_margin,
             min_separation=c.min_separation,
             failures=c.failures,
+            stalls=c.stalls,
             time_step=self.simulation.time_step,
             duration=self.simulation.duration,
             line_start=self.fleet.line_start,

@@ -183,6 +183,34 @@ def _failures(dotted, value, known):
     return tuple(pairs)
 
 
+def _stalls(dotted, value, known):
+    value = () if value is None else value
+    n_vehicles = known["fleet.n_vehicles"]
+    rule = (
+        f"must be a list of [vehicle, start, end] triples: an integer index from 0 to "
+        f"{n_vehicles - 1}, then 0 <= start < end in s"
+    )
+    if not isinstance(value, (list, tuple)):
+        raise ScenarioError(f"{dotted} = {value!r}: {rule}")
+    triples = []
+    for i, triple in enumerate(value):
+        ok = isinstance(triple, (list, tuple)) and len(triple) == 3
+        ok = ok and is_integer(triple[0]) and 0 <= triple[0] < n_vehicles
+        ok = ok and all(is_real(t) and math.isfinite(t) for t in triple[1:])
+        if not (ok and 0 <= triple[1] < triple[2]):
+            raise ScenarioError(f"{dotted}[{i}] = {triple!r}: {rule}")
+        triples.append((int(triple[0]), float(triple[1]), float(triple[2])))
+    for vehicle in {t[0] for t in triples}:
+        windows = sorted(t[1:] for t in triples if t[0] == vehicle)
+        for a, b in zip(windows, windows[1:], strict=False):
+            if b[0] < a[1]:
+                raise ScenarioError(
+                    f"{dotted}: vehicle {vehicle}'s stalls [{a[0]:g}, {a[1]:g}] and "
+                    f"[{b[0]:g}, {b[1]:g}] s overlap"
+                )
+    return tuple(triples)
+
+
 def _angles(dotted, value, known):
     angles = field_default(ImagingConfig, "angles_deg") if value is None else value
     if not (isinstance(angles, (list, tuple)) and len(angles) == 3):
@@ -252,7 +280,11 @@ def validate_tables(
     )
     _check_recording(known)
     control = validate_table(
-        "control", ControlConfig, tables["control"], known, {"failures": _failures}
+        "control",
+        ControlConfig,
+        tables["control"],
+        known,
+        {"failures": _failures, "stalls": _stalls},
     )
     imaging = validate_table(
         "imaging", ImagingConfig, tables["imaging"], known, {"angles_deg": _angles}

@@ -294,6 +294,9 @@ class ControlConfig:
     failures : tuple of (int, float)
         Vehicles lost at those times (vehicle index, s; default []; vehicle index 0..N-1 listed
         once, time >= 0).
+    stalls : tuple of (int, float, float)
+        Vehicles held still from start to end (vehicle index, s, s; default []; vehicle index
+        0..N-1, 0 <= start < end, one vehicle's windows apart).
     """
 
     c_star: float = key(
@@ -388,6 +391,11 @@ class ControlConfig:
     failures: tuple = key(
         _control("failures"), kind="custom", type_text="list of [vehicle, time]", unit="–, s",
         rule="vehicle index 0..N-1 listed once, time >= 0", doc="vehicles lost at those times",
+    )  # fmt: skip
+    stalls: tuple = key(
+        _control("stalls"), kind="custom", type_text="list of [vehicle, start, end]",
+        unit="–, s, s", rule="vehicle index 0..N-1, 0 <= start < end, one vehicle's windows apart",
+        doc="vehicles held still from start to end",
     )  # fmt: skip
 
 
