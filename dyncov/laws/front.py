@@ -19,7 +19,7 @@ sectors and legs below are recomputed from them).
    programme over the directions inside a bisection on the time, refined so that slack ground
    goes to the vehicle that finishes it soonest). The cut is made twice, the second time with
    d less the dose the first cut's crossings at u_max will deliver on the way; it is
-   recomputed when a vehicle fails, stalls or resumes and, no sooner than
+   recomputed when a vehicle fails or moves again after a stall and, no sooner than
    ``partition_interval`` after the last cut, as soon as some vehicle's sector has no open
    point left (a cut while every vehicle is still busy only moves the seams under passes that
    are half done).
@@ -170,7 +170,11 @@ class FrontController:
     def fail(self, vehicle: int) -> None:
         """Vehicle ``vehicle`` has stopped for good: the others take over its sector.
 
-        The sectors are cut again at the next command, busy or not.
+        The sectors are cut again at the next command, busy or not, and every leg starts
+        afresh from that cut, in its direction (a leg kept from the old cut sweeps on the way
+        it was going; N = 4 / 8, a vehicle lost at 5 s, seeds 10-12: 1.15-1.26x / 1.21-1.42x
+        the remaining-work limit with the legs kept, 1.11-1.14x / 1.21-1.28x afresh, and
+        1.11-1.19x / 1.21-1.28x afresh only where the cut's direction differs).
 
         Parameters
         ----------
@@ -179,13 +183,24 @@ class FrontController:
         """
         self.active[vehicle] = False
         self.modes[vehicle] = Mode.FAILED
-        self._drop_leg(vehicle)
+        self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
+        self.sector[vehicle] = (0, -1)
+        self.direction[:] = 0
+        self.transit[:] = False
+        self._cut_now()
 
     def stall(self, vehicle: int) -> None:
-        """Vehicle ``vehicle`` holds still until :meth:`resume`: the others share its work.
+        """Vehicle ``vehicle`` holds still until :meth:`resume` (step 6).
 
-        It stays an obstacle (nobody passes it) and its dose still counts through P; the
-        sectors are cut again at the next command, on each side of it (step 6).
+        It stays an obstacle (nobody passes it) and its dose still counts through P. No cut
+        is forced (a stall may be short, and a cut reverses sweeps): the next cut, when some
+        vehicle runs out of work, is made on each side of it and shares its open ground.
+        Measured on N = 2 / 4 / 8 with a 10 / 5 / 3 s stall from 2 s, seeds 10-12 (times the
+        remaining-work limit): a cut at the stall and at the resume with every leg afresh
+        1.08-1.10x / 1.12-1.15x / 1.22-1.23x; no cut forced at either 1.08-1.12x (N = 2) and
+        1.19-1.20x (N = 8); the cut at the resume only, legs kept, 1.06-1.10x / 1.09-1.12x /
+        1.15-1.20x (this law); the same with every leg afresh 1.15-1.20x (N = 4) and
+        1.21-1.30x (N = 8).
 
         Parameters
         ----------
@@ -193,10 +208,11 @@ class FrontController:
             Index of the stalled vehicle.
         """
         self.stalled[vehicle] = True
-        self._drop_leg(vehicle)
+        self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
 
     def resume(self, vehicle: int) -> None:
-        """Vehicle ``vehicle`` moves again: it takes a sector in a fresh cut.
+        """Vehicle ``vehicle`` moves again: the sectors are cut again at the next command
+        with it among the working vehicles (the others keep their legs; its own starts afresh).
 
         Parameters
         ----------
@@ -204,23 +220,14 @@ class FrontController:
             Index of the vehicle whose stall ended.
         """
         self.stalled[vehicle] = False
-        self._drop_leg(vehicle)
-
-    def _drop_leg(self, vehicle):
-        """Vehicle ``vehicle`` has no plan or sector any more, no vehicle keeps its leg, and
-        the sectors are cut again at the next command, busy or not."""
-        self.scale[vehicle] = self.plan_scale[vehicle] = 0.0
         self.direction[vehicle] = 0
         self.transit[vehicle] = False
-        self.preferred[vehicle] = 0
-        self.sector[vehicle] = (0, -1)
+        self._cut_now()
+
+    def _cut_now(self):
+        """The sectors are cut again at the next command, busy or not."""
         self._steps_to_partition = 0
         self.makespan = float("nan")
-        # every leg starts afresh from the new cut, in its direction (a leg kept from the old
-        # cut sweeps on the way it was going: N = 4 / 8, a vehicle lost at 5 s, seeds 10-12:
-        # 1.15-1.26x / 1.21-1.42x the remaining-work limit kept, 1.11-1.14x / 1.21-1.28x afresh)
-        self.direction[:] = 0
-        self.transit[:] = False
 
     def command(
         self, positions: np.ndarray, integrals: StepIntegrals, coverage: np.ndarray
@@ -269,6 +276,7 @@ class FrontController:
         stretch between them is cut among the working vehicles in it (step 6)."""
         x = self.domain.x
         expected = need
+        self.sector[self.stalled] = (0, -1)
         for _ in range(2):
             # what sweeping costs per metre, in each direction (dyncov.laws.front_plan)
             on_grid = sweep_time_density(
