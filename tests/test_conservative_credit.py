@@ -4,6 +4,7 @@ depths of each point, with the plausible depth error taken from the soundings.""
 import math
 
 import numpy as np
+import pytest
 
 import sonarsim
 from sonarsim.acoustics import LineArray
@@ -33,6 +34,26 @@ def test_depth_uncertainty_from_spread_gaps_and_floor():
     assert bound[4] == bound[0] and bound[5] == 0.02  # beyond the cells: the end cells'
     empty = grid_profile(np.empty(0), np.empty(0), edges=edges)
     assert np.all(depth_uncertainty(empty, points, floor=0.03) == 0.03)
+
+
+@pytest.mark.parametrize("height", [0.5, 1.0, 2.0, 3.0])
+def test_an_unsounded_gap_over_a_step_bounds_either_level(height):
+    """A step somewhere inside an unsounded gap (cells 3-4 of 0.5 m): wherever the step lies,
+    the truth in the gap is one of the two levels; the estimate +- bound must hold both."""
+    rng = np.random.default_rng(int(10 * height))
+    edges = np.linspace(0.0, 4.0, 9)
+    low, high = 2.0, 2.0 + height
+    x, z = [], []
+    for cell in (0, 1, 2, 5, 6, 7):
+        centre = 0.25 + 0.5 * cell
+        x.append(rng.uniform(centre - 0.2, centre + 0.2, 200))
+        z.append((low if cell < 3 else high) + rng.normal(0.0, 0.003, 200))
+    profile = grid_profile(np.concatenate(x), np.concatenate(z), edges=edges)
+    gap = rng.uniform(1.5, 2.5, 50)
+    estimate = profile.elevation_at(gap, fallback=np.nan)
+    bound = depth_uncertainty(profile, gap, floor=0.02)
+    for level in (low, high):
+        assert np.all(np.abs(estimate - level) <= bound + 0.01)  # the medians' own noise
 
 
 def _sensor_with_estimate(point_x, estimate_z, delta, array, line_height, rng):

@@ -392,7 +392,9 @@ def depth_uncertainty(profile: Profile, x: ArrayLike, *, floor: float = DEPTH_MA
     Per filled cell: the largest of ``floor``, the cell's spread and the distance of its median
     from the profile line (non-zero where a kink's vertex replaced biased medians). An empty
     cell takes the larger of its nearest filled neighbours' bounds plus half a cell (the line
-    is interpolated across it); a point outside the cells, the bound of the nearest end cell.
+    is interpolated across it) and the jump between their medians (a step may lie anywhere in
+    the gap, so the truth there may be at either side's level); a point outside the cells, the
+    bound of the nearest end cell.
     With no sounding at all, ``floor``.
 
     Parameters
@@ -422,7 +424,10 @@ def depth_uncertainty(profile: Profile, x: ArrayLike, *, floor: float = DEPTH_MA
     left = known[np.clip(np.searchsorted(known, index, side="right") - 1, 0, known.size - 1)]
     right = known[np.clip(np.searchsorted(known, index, side="left"), 0, known.size - 1)]
     neighbours = np.maximum(bound[left], bound[right]) + 0.5 * profile._cell_width
-    bound = np.where(filled, bound, neighbours)
+    # across an unsounded gap the truth may hold either side's level up to the other side
+    # (a step inside the gap): the line interpolated there is off by up to the jump
+    jump = np.abs(profile.z[right] - profile.z[left])
+    bound = np.where(filled, bound, np.maximum(neighbours, jump))
     cell = np.clip(_cell_index(profile.edges, x), 0, bound.shape[0] - 1)
     return bound[cell]
 
