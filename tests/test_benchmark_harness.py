@@ -122,3 +122,26 @@ def test_a_time_below_its_floor_is_flagged(capsys):
     table.add("problem", "impl", 3.0, floor=2.0)
     assert "counted wrong" in table.rows[0]["note"]
     assert "counted wrong" not in table.rows[1]["note"]
+
+
+def test_the_generalisation_benchmark_names_an_unknown_case_and_builds_its_faults():
+    from benchmarks import controller_generalisation as bench
+
+    with pytest.raises(SystemExit, match="unknown case 'N3x'"):
+        bench.main(["--cases", "N3x", "--seeds", "0:1"])
+    front, lawnmower = bench.scenario_for("stall4", 21)
+    assert front.control.stalls == ((1, 2.0, 7.0),) and lawnmower is None
+    front, lawnmower = bench.scenario_for("lost8", 13)
+    assert front.control.failures == ((5, 5.0),) and front.fleet.n_vehicles == 8
+
+
+def test_the_step_benchmark_seabed_rises_by_the_height_over_five_centimetres():
+    from benchmarks import step_honesty as bench
+
+    for height in (0.5, 3.0):
+        scenario = bench.scenario_for(height)
+        z = scenario.seabed.elevation_at(np.array([2.45, 2.5, 2.55, 2.6]))
+        slope = 0.12
+        np.testing.assert_allclose(z[2] - z[1], height + slope * 0.05, atol=1e-12)
+        np.testing.assert_allclose(z[3] - z[2], slope * 0.05, atol=1e-12)
+        assert scenario.fleet.n_vehicles == 3 and scenario.imaging.enabled
