@@ -11,11 +11,15 @@ Cases (the front law as paper_efficient.toml ships it; the paper's sensor, C* an
   lost4, lost8        N = 4 / 8, vehicle (seed mod N) lost at 5 s    the remaining-work limit
   stall2, stall4,     N = 2 / 4 / 8, vehicle (seed mod N) held still the remaining-work limit
   stall8              from 2 s for 10 / 5 / 3 s                      (dyncov.dose.faults)
+  cluster4, cluster8  N = 4 / 8 deployed 0.5 m apart from the line's  T_LP, and the
+                      left end (x = -9.5 m on)                        travel-aware limit
 
 Each run's coverage is the fleet loop's own P on the true seabed (no imaging here); the row's
 "true min" is the least P / C* at the end. The limits are lower bounds (transit free), so a
 ratio near 1 is at the limit; the fault limits start from the dose the run had delivered
-when the fault struck.
+when the fault struck. For the clusters and the losses the travel-aware limit
+(dyncov.dose.travel_aware_limit: the LP with each vehicle's reach at u_max; for a loss from
+the survivors' positions and the dose at the failure) is printed beside it.
 
     python -m benchmarks.controller_generalisation [--cases N8,lost4] [--seeds 10:20]
                                                    [--jobs 2] [--json FILE]
@@ -46,7 +50,10 @@ CASES = (
     ["N2", "N4", "N8", "N16", "umax1", *SEABEDS]
     + ["lost4", "lost8"]
     + [f"stall{n}" for n in STALLS]
+    + ["cluster4", "cluster8"]
 )
+CLUSTER_START, CLUSTER_GAP = -9.5, 0.5
+"""m: where a clustered deployment starts on the line, and its vehicles' spacing."""
 
 
 def seed_range(text):
@@ -71,14 +78,19 @@ def scenario_for(case, seed):
     elif case.startswith("lost"):
         n = int(case[4:])
         control, lawnmower = {"failures": ((seed % n, 5.0),)}, False
+    elif case.startswith("cluster"):
+        n = int(case[7:])
     elif case.startswith("stall"):
         n = int(case[5:])
         control = {"stalls": ((seed % n, 2.0, 2.0 + STALLS[n]),)}
         lawnmower = False
     else:
         raise SystemExit(f"unknown case {case!r}: one of {', '.join(CASES)}")
+    initial = None
+    if case.startswith("cluster"):
+        initial = tuple(CLUSTER_START + CLUSTER_GAP * i for i in range(n))
     scenario = paper.replace(
-        fleet=dataclasses.replace(paper.fleet, n_vehicles=n),
+        fleet=dataclasses.replace(paper.fleet, n_vehicles=n, initial_positions=initial),
         simulation=dataclasses.replace(paper.simulation, duration=400.0),
     )
     if seabed is not None:
@@ -106,11 +118,34 @@ def run_case(case, seed):
         "wall": time.perf_counter() - started,
         "lawnmower": None,
     }
+    if case.startswith(("cluster", "lost")):
+        row["travel_limit"] = travel_limit(front, result)
     if lawnmower is not None:
         row["lawnmower"] = sonarsim.run_mission(
             lawnmower, seed=seed, strategy="lawnmower"
         ).time_to_cover
     return row
+
+
+def travel_limit(scenario, result):
+    """The travel-aware limit of the run: from t = 0, or for a loss from the failure on (the
+    survivors' positions and the fleet's dose then)."""
+    from dyncov.dose import travel_aware_limit
+
+    config = scenario.controller_config()
+    history = result.history
+    if not config.failures:
+        start, at, delivered = history.positions[0], 0.0, None
+    else:
+        (lost, at), *_ = config.failures
+        row = int(round(at / config.time_step))
+        survivors = [i for i in range(history.positions.shape[1]) if i != lost]
+        start = history.positions[row, survivors]
+        delivered = history.snapshots[int(np.argmin(np.abs(history.snapshot_time - at)))]
+    return travel_aware_limit(
+        scenario.domain(), scenario.coverage_sensor(), config, start,
+        start_time=at, delivered=delivered,
+    ).time  # fmt: skip
 
 
 def ratio(t, limit):
@@ -134,6 +169,12 @@ def main(argv=None):
         for row in pool.map(run_case, *zip(*work, strict=True)):
             rows.append(row)
             front = "not covered" if row["front"] is None else f"{row['front']:.2f} s"
+            travel = (
+                ""
+                if row.get("travel_limit") is None
+                else f", {ratio(row['front'], row['travel_limit']):.3f}x of the travel-aware "
+                f"{row['travel_limit']:.2f} s"
+            )
             mower = (
                 ""
                 if row["lawnmower"] is None
@@ -141,12 +182,16 @@ def main(argv=None):
             )
             print(
                 f"{row['case']:>7} seed {row['seed']:>3}: front {front} "
-                f"({ratio(row['front'], row['limit']):.3f}x of {row['limit']:.2f} s){mower}, "
+                f"({ratio(row['front'], row['limit']):.3f}x of {row['limit']:.2f} s{travel})"
+                f"{mower}, "
                 f"true min {row['true_min']:.4f} C*, [{row['wall']:.0f} s wall]",
                 flush=True,
             )
-    print("\n| case | seeds | front law median (worst) x limit | lawnmower median (worst) |")
-    print("| --- | --- | --- | --- |")
+    print(
+        "\n| case | seeds | front law median (worst) x limit | x the travel-aware limit "
+        "| lawnmower median (worst) |"
+    )
+    print("| --- | --- | --- | --- | --- |")
     for case in cases:
         own = [r for r in rows if r["case"] == case]
         front = np.array([ratio(r["front"], r["limit"]) for r in own])
@@ -157,7 +202,14 @@ def main(argv=None):
             if all(r["lawnmower"] is None for r in own)
             else f"{np.median(mower):.3f} ({np.max(mower):.3f})"
         )
-        print(f"| {case} | {seeds} | {np.median(front):.3f} ({np.max(front):.3f}) | {mower_text} |")
+        travel = np.array([ratio(r["front"], r.get("travel_limit") or np.nan) for r in own])
+        travel_text = (
+            "-" if np.all(np.isnan(travel)) else f"{np.median(travel):.3f} ({np.max(travel):.3f})"
+        )
+        print(
+            f"| {case} | {seeds} | {np.median(front):.3f} ({np.max(front):.3f}) | {travel_text} "
+            f"| {mower_text} |"
+        )
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
 

@@ -1,7 +1,7 @@
 """What a sensor delivers where, and the limits that follow: the line's pass doses, one-pass
 pace and dwell-time LP (``line``), the plane's pass-dose table (``lanes``) and dwell-time
-bounds (``plane``), the energy bound (``energy``) and the remaining-work limits of missions
-with faults (``faults``)."""
+bounds (``plane``), the energy bound (``energy``), the remaining-work limits of missions
+with faults (``faults``) and the travel-aware limit (``travel``)."""
 
 import lazy_loader as _lazy
 
@@ -12,6 +12,7 @@ __getattr__, __dir__, __all__ = _lazy.attach(
         "faults": ["remaining_work_limit"],
         "lanes": ["LaneDose"],
         "line": ["DwellLimit", "PassDose", "dwell_time_limit", "one_pass_speed"],
+        "travel": ["TravelLimit", "travel_aware_limit"],
         "plane": [
             "PlanarDoseBound",
             "PlanarDwellLimit",

@@ -367,6 +367,81 @@ class PassDose:
 
 
 @dataclass(frozen=True)
+class DoseProgramme:
+    """The data of a dwell-time programme: what each grid position gives each point that still
+    needs dose, and what it needs.
+
+    Attributes
+    ----------
+    positions : ndarray, shape (J,)
+        The grid of the dwell positions, m.
+    rates : ndarray, shape (J, K)
+        S(q_j, x_k) at the constraint points, P per s.
+    need : ndarray, shape (K,)
+        What each constraint point still needs, units of P (> 0; K = 0 when nothing does).
+    """
+
+    positions: np.ndarray
+    rates: np.ndarray
+    need: np.ndarray
+
+
+def dose_programme(
+    domain: Domain,
+    sensor: SensorModel,
+    config: ControllerConfig,
+    *,
+    position_spacing: float | None = None,
+    max_constraints: int = 800,
+    delivered: ArrayLike | None = None,
+) -> DoseProgramme:
+    """The positions, rates and needs of the dwell-time programme (module docstring).
+
+    Parameters
+    ----------
+    domain : dyncov.Domain
+        The seabed curve; its points of positive weight are the constraints.
+    sensor : dyncov.SensorModel
+        The sensor model on the line.
+    config : dyncov.ControllerConfig
+        The controller settings read: c_star, line_start, line_end.
+    position_spacing : float or None
+        Grid of the dwell positions, m (None: line length / 400, at least 0.01 m).
+    max_constraints : int
+        The points are subsampled to at most about this many.
+    delivered : array_like, shape (M,), or None
+        Dose already delivered at each domain point (units of P, finite, >= 0); the
+        programme asks for max(C* - delivered, 0) there. None: nothing delivered.
+
+    Returns
+    -------
+    DoseProgramme
+        The programme's data (no constraint point when nothing is left to deliver).
+    """
+    length = config.line_end - config.line_start
+    spacing = position_spacing or max(0.01, length / 400)
+    positions = line_grid(config.line_start, config.line_end, spacing)
+    need = np.full(domain.x.shape[0], float(config.c_star))
+    if delivered is not None:
+        delivered = np.asarray(delivered, dtype=np.float64)
+        if delivered.shape != domain.x.shape or not np.all(np.isfinite(delivered)):
+            raise DyncovInputError(
+                f"delivered: must be a finite array of shape {domain.x.shape} (one dose per "
+                f"domain point), got shape {delivered.shape}"
+            )
+        need = np.maximum(need - delivered, 0.0)
+    needed = np.flatnonzero((domain.weights > 0) & (need > 0))
+    if needed.size == 0:
+        return DoseProgramme(positions, np.zeros((positions.shape[0], 0)), np.zeros(0))
+    stride = max(1, int(np.ceil(needed.shape[0] / max_constraints)))
+    rows = needed[::stride]
+    if rows[-1] != needed[-1]:
+        rows = np.append(rows, needed[-1])
+    table = rate_table(sensor, domain.x[rows], domain.z[rows], positions)
+    return DoseProgramme(positions, table, need[rows])
+
+
+@dataclass(frozen=True)
 class DwellLimit:
     """The dwell-time limit of the module docstring.
 
@@ -437,30 +512,21 @@ def dwell_time_limit(
         raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
     if n_vehicles < 1:
         raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be >= 1")
-    length = config.line_end - config.line_start
-    spacing = position_spacing or max(0.01, length / 400)
-    positions = line_grid(config.line_start, config.line_end, spacing)
-    need = np.full(domain.x.shape[0], float(config.c_star))
-    if delivered is not None:
-        delivered = np.asarray(delivered, dtype=np.float64)
-        if delivered.shape != domain.x.shape or not np.all(np.isfinite(delivered)):
-            raise DyncovInputError(
-                f"delivered: must be a finite array of shape {domain.x.shape} (one dose per "
-                f"domain point), got shape {delivered.shape}"
-            )
-        need = np.maximum(need - delivered, 0.0)
-    needed = np.flatnonzero((domain.weights > 0) & (need > 0))
-    if needed.size == 0:
+    programme = dose_programme(
+        domain,
+        sensor,
+        config,
+        position_spacing=position_spacing,
+        max_constraints=max_constraints,
+        delivered=delivered,
+    )
+    positions, table, need = programme.positions, programme.rates, programme.need
+    if need.size == 0:
         return DwellLimit(0.0, 0.0, int(n_vehicles), positions, np.zeros(positions.shape[0]))
-    stride = max(1, int(np.ceil(needed.shape[0] / max_constraints)))
-    rows = needed[::stride]
-    if rows[-1] != needed[-1]:
-        rows = np.append(rows, needed[-1])
-    table = rate_table(sensor, domain.x[rows], domain.z[rows], positions)
     solution = linprog(
         np.ones(positions.shape[0]),
         A_ub=-table.T,
-        b_ub=-need[rows],
+        b_ub=-need,
         bounds=(0, None),
         method="highs",
     )
