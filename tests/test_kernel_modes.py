@@ -1,38 +1,15 @@
 """The kernel tests once more as plain Python (NUMBA_DISABLE_JIT=1) and with bounds checks.
 
-Each runs ``pytest -m kernel`` in a subprocess, since Numba reads these settings at import.
+Each runs ``pytest -m kernel`` in a subprocess, since Numba reads these settings at import;
+tests/conftest.py starts both when the session is collected, so that they run beside the
+rest of the suite, and these tests (run last) read their results.
 """
-
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-
 
 @pytest.mark.parametrize("setting", ["NUMBA_DISABLE_JIT", "NUMBA_BOUNDSCHECK"])
-def test_kernel_suite_under(setting, tmp_path):
-    env = dict(os.environ, **{setting: "1"}, NUMBA_CACHE_DIR=str(tmp_path / "numba-cache"))
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "pytest",
-            "-m",
-            "kernel",
-            "-q",
-            "-p",
-            "no:cacheprovider",
-            str(ROOT / "tests"),
-        ],
-        cwd=ROOT,
-        env=env,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    assert " passed" in done.stdout
+def test_kernel_suite_under(setting, kernel_suite_run):
+    code, output = kernel_suite_run(setting)
+    assert code == 0, output[-6000:]
+    assert " passed" in output
