@@ -45,7 +45,7 @@ if TYPE_CHECKING:
     from dyncov.domain import Domain
     from dyncov.sensor import SensorModel
 
-SLOTS_AT_THE_LP = 40
+SLOTS_AT_THE_LP = 20
 """Default slot length: the transit-free limit T_LP cut into this many slots."""
 MAX_SLOTS = 2000
 """The search for K* gives up beyond this many slots."""
@@ -209,10 +209,13 @@ def _last_slot_share(programme, start, max_speed, spacing, h, k_slots):
     )
     capacity_bound = np.full(n_vehicles * k_slots, h)
     capacity_bound[last] = 0.0
+    # each point's row divided by its need (right-hand side 1): HiGHS meets rates of order
+    # 1e2 against needs of order 1e4 otherwise, and can end without a status
+    scaled = programme.rates / programme.need[None, :]
     coverage = sparse.hstack(
         [
             sparse.csr_matrix((programme.need.shape[0], n_tau)),
-            sparse.csr_matrix(-programme.rates.T),
+            sparse.csr_matrix(-scaled.T),
             sparse.csr_matrix((programme.need.shape[0], 1)),
         ]
     )
@@ -233,7 +236,7 @@ def _last_slot_share(programme, start, max_speed, spacing, h, k_slots):
     solution = linprog(
         cost,
         A_ub=sparse.vstack([capacity, coverage], format="csr"),
-        b_ub=np.concatenate([capacity_bound, -programme.need]),
+        b_ub=np.concatenate([capacity_bound, -np.ones(programme.need.shape[0])]),
         A_eq=totals.tocsr(),
         b_eq=np.zeros(n_positions),
         bounds=bounds,
