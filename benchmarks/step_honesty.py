@@ -23,12 +23,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.controller_generalisation import seed_range  # noqa: E402
+
 HEIGHTS = (0.5, 1.0, 2.0, 3.0)
-
-
-def seed_range(text):
-    low, _, high = text.partition(":")
-    return list(range(int(low), int(high) if high else int(low) + 1))
 
 
 def stepped_points(height):

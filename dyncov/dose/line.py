@@ -520,13 +520,36 @@ def dwell_time_limit(
         max_constraints=max_constraints,
         delivered=delivered,
     )
-    positions, table, need = programme.positions, programme.rates, programme.need
-    if need.size == 0:
+    positions = programme.positions
+    if programme.need.size == 0:
         return DwellLimit(0.0, 0.0, int(n_vehicles), positions, np.zeros(positions.shape[0]))
+    total, dwell = least_dwell(programme)
+    return DwellLimit(
+        time=total / int(n_vehicles),
+        total_dwell=total,
+        n_vehicles=int(n_vehicles),
+        positions=positions,
+        dwell=dwell,
+    )
+
+
+def least_dwell(programme: DoseProgramme) -> tuple[float, np.ndarray]:
+    """The transit-free programme's optimum: the least total dwell that delivers the need.
+
+    Parameters
+    ----------
+    programme : DoseProgramme
+        The positions, rates and needs (at least one constraint point).
+
+    Returns
+    -------
+    tuple of (float, ndarray)
+        The least total dwell, s, and the dwell at each grid position, s.
+    """
     solution = linprog(
-        np.ones(positions.shape[0]),
-        A_ub=-table.T,
-        b_ub=-need,
+        np.ones(programme.positions.shape[0]),
+        A_ub=-programme.rates.T,
+        b_ub=-programme.need,
         bounds=(0, None),
         method="highs",
     )
@@ -535,14 +558,7 @@ def dwell_time_limit(
             f"the dwell-time programme has no solution ({solution.message}): some point "
             "receives no coverage from any position on the line"
         )
-    total = float(solution.fun)
-    return DwellLimit(
-        time=total / int(n_vehicles),
-        total_dwell=total,
-        n_vehicles=int(n_vehicles),
-        positions=positions,
-        dwell=np.asarray(solution.x),
-    )
+    return float(solution.fun), np.asarray(solution.x)
 
 
 def one_pass_speed(

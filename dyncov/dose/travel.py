@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike
 from scipy import sparse
 from scipy.optimize import linprog
 
-from dyncov.dose.line import dose_programme
+from dyncov.dose.line import dose_programme, least_dwell
 from dyncov.errors import DyncovInputError
 
 if TYPE_CHECKING:
@@ -139,19 +139,7 @@ def travel_aware_limit(
     n_vehicles = start.size
     if programme.need.size == 0:
         return TravelLimit(start_time, start_time, start_time, slot or 0.0, 0)
-    lp = linprog(
-        np.ones(programme.positions.shape[0]),
-        A_ub=-programme.rates.T,
-        b_ub=-programme.need,
-        bounds=(0, None),
-        method="highs",
-    )
-    if lp.status != 0:
-        raise DyncovInputError(
-            f"the dwell-time programme has no solution ({lp.message}): some point "
-            "receives no coverage from any position on the line"
-        )
-    lp_time = float(lp.fun) / n_vehicles
+    lp_time = least_dwell(programme)[0] / n_vehicles
     h = float(slot) if slot is not None else lp_time / SLOTS_AT_THE_LP
     spacing = programme.positions[1] - programme.positions[0]
 
