@@ -12,7 +12,12 @@ A sweep spec is a TOML file:
     [set]                            # fixed overrides for every run
     "simulation.duration" = 600.0
 
-Every run is checked (its scenario validated) before any work starts. Each run is stored as
+The base may be a line scenario or a planar survey (``[seabed] kind = "surface"``, e.g.
+``base = "plane_seamount"`` with ``"fleet.n_vehicles" = [2, 4]``); the keys are those of the
+base's kind (docs/scenario_keys.md). A planar run's scenario is the base's TOML tables with the
+overrides applied, its ``seabed.file`` (a bathymetry grid) made absolute, so every run's text
+stands alone on this machine. Every run is checked (its scenario validated) before any work
+starts. Each run is stored as
 ``run_<id>.h5`` where id hashes the scenario text, the seed and the strategy, written to a
 temporary name and renamed by the worker, so a sweep killed at any moment loses only the
 runs in flight. Running the same sweep again skips the finished runs after verifying them
@@ -21,6 +26,8 @@ a file under a run's name that is not that finished run stops the sweep with an 
 overwritten. ``index.h5`` holds a table of parameters and outcomes and an HDF5 external link
 to every run file.
 """
+
+from __future__ import annotations
 
 import dataclasses
 import difflib
@@ -39,9 +46,11 @@ from sonarsim.errors import RunFileError, ScenarioError, SweepSpecError
 from sonarsim.io.runfile import open_run, write_run
 from sonarsim.io.sweep_index import write_index
 from sonarsim.missions.run import STRATEGIES, run_mission
-from sonarsim.scenario.line import Scenario, parse_line_scenario
 from sonarsim.scenario.line_tables import TABLES
-from sonarsim.scenario.load import load_scenario
+from sonarsim.scenario.load import load_scenario, parse_scenario
+from sonarsim.scenario.plane import PlanarScenario
+from sonarsim.scenario.plane_tables import PLANAR_TABLES
+from sonarsim.scenario.schema import toml_text
 from sonarsim.scenario.shipped import shipped_scenario_path
 
 SPEC_KEYS = ("name", "base", "seeds", "strategy", "grid", "set")
@@ -101,28 +110,73 @@ class SweepSpec:
 
 
 def _base_scenario(base, spec_dir):
-    scenario = load_scenario(shipped_scenario_path(base) or spec_dir / base)
-    if not isinstance(scenario, Scenario):
-        raise ScenarioError(
-            f'base = {base!r} is a planar survey (seabed.kind = "surface"): sweeps take line '
-            "scenarios only so far"
-        )
+    path = shipped_scenario_path(base) or spec_dir / base
+    scenario = load_scenario(path)
+    if isinstance(scenario, PlanarScenario):
+        return PlanarBase.of(scenario, Path(path).parent)
     return scenario
 
 
-def _scenario_keys():
+@dataclass(frozen=True)
+class PlanarBase:
+    """A planar sweep's base: the survey's TOML tables, to which a run's overrides are
+    applied before the whole text is validated (a PlanarScenario is built from its tables,
+    so the overrides are made on them).
+
+    Attributes
+    ----------
+    name : str
+        The base scenario's name.
+    tables : dict
+        Its TOML tables (``tomllib.loads`` of its text), ``seabed.file`` made absolute.
+    """
+
+    name: str
+    tables: dict
+
+    @classmethod
+    def of(cls, scenario: PlanarScenario, folder: Path) -> PlanarBase:
+        """The base of a planar survey read from a file in ``folder``."""
+        tables = tomllib.loads(scenario.text)
+        tables.pop("name", None)
+        seabed = tables.setdefault("seabed", {})
+        if isinstance(seabed.get("file"), str) and not Path(seabed["file"]).is_absolute():
+            seabed["file"] = str((folder / seabed["file"]).resolve())
+        return cls(scenario.name, tables)
+
+    def replace_key(self, table: str, key: str, value: object) -> PlanarBase:
+        """A copy with ``[table] key = value`` (checked when the text is validated)."""
+        tables = {name: dict(section) for name, section in self.tables.items()}
+        tables.setdefault(table, {})[key] = list(value) if isinstance(value, tuple) else value
+        return PlanarBase(self.name, tables)
+
+    def to_toml(self) -> str:
+        """The survey's TOML text, validated (a bad value raises ScenarioError)."""
+        lines = [f"name = {toml_text(self.name)}"]
+        for table, section in self.tables.items():
+            lines.append(f"\n[{table}]")
+            lines.extend(f"{key} = {toml_text(value)}" for key, value in section.items())
+        text = "\n".join(lines) + "\n"
+        parse_scenario(text)
+        return text
+
+
+def _scenario_keys(scenario):
+    tables = PLANAR_TABLES if isinstance(scenario, PlanarBase) else TABLES
     return [
-        f"{table}.{f.name}" for table, config in TABLES.items() for f in dataclasses.fields(config)
+        f"{table}.{f.name}" for table, config in tables.items() for f in dataclasses.fields(config)
     ]
 
 
 def _override(scenario, dotted, value):
-    keys = _scenario_keys()
+    keys = _scenario_keys(scenario)
     if dotted not in keys:
         likely = difflib.get_close_matches(dotted, keys, n=1, cutoff=0.6)
         hint = f"; did you mean {likely[0]!r}?" if likely else " (table.key, e.g. fleet.n_vehicles)"
         raise SweepSpecError(f"{dotted!r}: not a scenario key{hint}")
     table, _, key = dotted.partition(".")
+    if isinstance(scenario, PlanarBase):
+        return scenario.replace_key(table, key, value)
     if isinstance(value, list):
         value = tuple(value)
     section = dataclasses.replace(getattr(scenario, table), **{key: value})
@@ -146,7 +200,7 @@ def load_sweep_spec(path: str | os.PathLike) -> SweepSpec:
     ------
     SweepSpecError
         The spec cannot be read, is not TOML, holds an unknown or bad key, a base or an
-        override that is not a valid line scenario, or more than 100,000 runs.
+        override that is not a valid scenario, or more than 100,000 runs.
     """
     path = Path(path)
     try:
@@ -201,9 +255,9 @@ def load_sweep_spec(path: str | os.PathLike) -> SweepSpec:
         try:
             for key, value in parameters.items():
                 variant = _override(variant, key, value)
+            text = variant.to_toml()
         except (ScenarioError, SweepSpecError, TypeError) as exc:
             raise SweepSpecError(f"{path.name}: grid {parameters}: {exc}") from None
-        text = variant.to_toml()
         for seed in seeds:
             runs.append(PlannedRun(parameters, text, seed, strategy))
     if len(runs) > 100_000:
@@ -220,7 +274,7 @@ def run_one(
     Parameters
     ----------
     scenario_toml : str
-        The line scenario's TOML.
+        The scenario's TOML (a line scenario or a planar survey).
     seed : int
         >= 0: the deployment, speckle and noise.
     strategy : str
@@ -235,24 +289,25 @@ def run_one(
         units).
     """
     numba.set_num_threads(1)
-    result = run_mission(parse_line_scenario(scenario_toml), seed=seed, strategy=strategy)
+    result = run_mission(parse_scenario(scenario_toml), seed=seed, strategy=strategy)
     write_run(path, result)
     return _summary(result)
 
 
 def _summary(result):
     """A run's outcomes as the index keeps them (SUMMARY_UNITS names them)."""
-    imaging = result.imaging
+    imaging = getattr(result, "imaging", None)  # the line's imaging outcome
     cover = np.nan if result.time_to_cover is None else result.time_to_cover
     return {
         "time_to_cover": cover,
         "time_lower_bound": result.time_lower_bound,
         "cover_over_limit": cover / result.time_lower_bound,
-        "energy_bound": result.energy_bound,
+        "energy_bound": getattr(result, "energy_bound", np.nan),  # the line's only
         "min_separation": result.min_separation,
         "true_min_coverage": result.true_min_coverage,
         "covered_on_true_seabed": float(result.covered_on_true_seabed),
         "profile_rmse": np.nan if imaging is None else imaging.profile_rmse,
+        "depth_rmse": getattr(result, "depth_rmse", np.nan),
         "wall_time": result.wall_time,
     }
 
@@ -279,8 +334,15 @@ def verify_run(path: str | os.PathLike, run: PlannedRun) -> dict[str, float]:
         strategy differ).
     """
     result = open_run(path)
+    planned = parse_scenario(run.scenario_toml)
+    stored, expected = (
+        (result.scenario.text, run.scenario_toml)
+        if isinstance(planned, PlanarScenario)  # a planar run file keeps the text it ran
+        else (result.scenario.to_toml(), planned.to_toml())
+    )
     if (
-        result.scenario.to_toml() != parse_line_scenario(run.scenario_toml).to_toml()
+        result.kind != planned.kind
+        or stored != expected
         or result.seed != run.seed
         or result.strategy != run.strategy
     ):

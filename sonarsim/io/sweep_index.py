@@ -69,10 +69,13 @@ SUMMARY_UNITS = {
     "true_min_coverage": "1",
     "covered_on_true_seabed": "1",
     "profile_rmse": "m",
+    "depth_rmse": "m",
     "wall_time": "s",
 }
 """The outcomes of every run the index keeps, with their units (cover_over_limit: time to
-cover / the dwell-time limit; true_min_coverage: least P / C* on the true seabed)."""
+cover / the dwell-time limit; true_min_coverage: least P / C* on the true seabed; profile_rmse:
+a line run's imaged profile, depth_rmse: a planar run's gridded estimate, each NaN for the other
+kind)."""
 
 
 INDEX_LAYOUT_VERSION = 2
