@@ -1,7 +1,8 @@
 """What a sensor delivers where, and the limits that follow: the line's pass doses, one-pass
-pace and dwell-time LP (``line``), the plane's pass-dose table (``lanes``) and dwell-time
-bounds (``plane``), the energy bound (``energy``), the remaining-work limits of missions
-with faults (``faults``) and the travel-aware limit (``travel``)."""
+pace and dwell-time LP (``line``), the plane's pass-dose table (``lanes``), dwell-time bounds
+(``plane``), certified column-generation limit (``plane_columns``) and check of a dual
+(``plane_dual``), the energy bound (``energy``), the remaining-work limits of missions with
+faults (``faults``) and the travel-aware limit (``travel``)."""
 
 import lazy_loader as _lazy
 
@@ -13,6 +14,8 @@ __getattr__, __dir__, __all__ = _lazy.attach(
         "lanes": ["LaneDose"],
         "line": ["DwellLimit", "PassDose", "dwell_time_limit", "one_pass_speed"],
         "travel": ["TravelLimit", "travel_aware_limit"],
+        "plane_columns": ["PlanarColumnLimit", "planar_column_limit"],
+        "plane_dual": ["DualCertificate", "certify_dual"],
         "plane": [
             "PlanarDoseBound",
             "PlanarDwellLimit",

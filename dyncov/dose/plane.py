@@ -31,19 +31,22 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import linprog
-from scipy.sparse import csc_matrix
 
+from dyncov.dose.plane_columns import column_matrix, solve_dwell_programme
+from dyncov.dose.plane_dual import (
+    CERTIFY_LEVELS,
+    DualCertificate,
+    certify_dual,
+    check_grid,
+    dual_load,
+    position_grid,
+    strided_points,
+)
 from dyncov.errors import DyncovInputError
 
 if TYPE_CHECKING:
     from dyncov.sensor import PlanarSensorModel
     from dyncov.surface import SurfaceDomain
-
-CHUNK = 512
-"""Positions evaluated per sensor call (fewer where the points are many: CHUNK_PAIRS)."""
-CHUNK_PAIRS = 2_000_000
-"""Largest position-point pairs per sensor call (memory: three float64 per pair)."""
 
 
 @dataclass(frozen=True)
@@ -63,7 +66,16 @@ class PlanarDwellLimit:
     headings : ndarray, shape (n_headings,)
         The headings psi_k of the programme, rad.
     dual_scale : float
-        The largest entry of A^T y (1 when nothing dropped mattered).
+        The largest load sum_p y_p R(q, psi; p) of the LP's dual y over every position and
+        heading checked (the certificate's scale; 1 when nothing dropped or unchecked
+        mattered).
+    dual : ndarray, shape (n_points,)
+        The LP's dual y on the constraint points (y >= 0), before scaling.
+    points : ndarray, shape (n_points,), int
+        The constraint points' indices in the domain.
+    certificate : DualCertificate
+        How the dual's largest load was checked (positions and headings refined until it
+        converged).
     """
 
     time: float
@@ -72,6 +84,9 @@ class PlanarDwellLimit:
     positions: np.ndarray
     headings: np.ndarray
     dual_scale: float
+    dual: np.ndarray
+    points: np.ndarray
+    certificate: DualCertificate
 
 
 def planar_dwell_time_limit(
@@ -86,6 +101,7 @@ def planar_dwell_time_limit(
     headings: int = 8,
     check_headings: int = 16,
     threshold: float = 1e-4,
+    certify_levels: int = CERTIFY_LEVELS,
 ) -> PlanarDwellLimit:
     """T_LP of ``n_vehicles`` over a SurfaceDomain; see the module docstring.
 
@@ -109,59 +125,43 @@ def planar_dwell_time_limit(
         Headings of the programme, evenly over [0, pi) (the rate of a Mills cross is the
         same at psi + pi).
     check_headings : int, >= 1
-        Headings (evenly over [0, pi)) the dual is checked against.
+        Headings (evenly over [0, pi)) the dual is first checked against, at the positions
+        of the programme (:func:`certify_dual` refines both).
     threshold : float, >= 0
         Fraction of the peak rate below which entries are dropped.
+    certify_levels : int, >= 0
+        The most refinements of the dual's check (:func:`certify_dual`).
 
     Returns
     -------
     PlanarDwellLimit
         The bound, the thinned programme's optimum and its dwell.
     """
-    _check_grid(n_vehicles, position_spacing, point_stride)
-    positions, _ = _position_grid(bounds, position_spacing)
+    check_grid(n_vehicles, position_spacing, point_stride)
+    positions, _ = position_grid(bounds, position_spacing)
     headings = np.linspace(0.0, np.pi, int(headings), endpoint=False)
-    chosen = _strided_points(domain, point_stride)
+    chosen = strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
 
-    cut = threshold * sensor.peak_rate
-    row_index, column_index, values = [], [], []
-    for k, heading in enumerate(headings):
-        for start, rate in _rate_chunks(sensor, positions, heading, points):
-            keep = np.nonzero(rate >= cut)
-            row_index.append(keep[1])
-            column_index.append((start + keep[0]) * headings.shape[0] + k)
-            values.append(rate[keep])
-    n_columns = positions.shape[0] * headings.shape[0]
-    matrix = csc_matrix(
-        (np.concatenate(values), (np.concatenate(row_index), np.concatenate(column_index))),
-        shape=(points.shape[0], n_columns),
-    )
-    if np.any(np.diff(matrix.tocsr().indptr) == 0):
-        raise DyncovInputError("some constraint point is out of reach of every position")
-    result = linprog(
-        np.ones(n_columns),
-        A_ub=-matrix,
-        b_ub=-np.full(points.shape[0], float(c_star)),
-        bounds=(0, None),
-        method="highs",
-    )
-    if result.status != 0:
-        raise DyncovInputError(f"the planar dwell-time programme failed: {result.message}")
-    dual = -np.asarray(result.ineqlin.marginals)  # y >= 0 for A tau >= C*
-    support = dual > 0
-    scale = 0.0
-    for heading in np.linspace(0.0, np.pi, check_headings, endpoint=False):
-        for _, rate in _rate_chunks(sensor, positions, heading, points[support]):
-            scale = max(scale, float((rate @ dual[support]).max()))
-    scale = max(scale, 1e-300)
+    # columns position-major, heading-minor: column j K + k is position j at heading k
+    xy = np.repeat(positions, headings.shape[0], axis=0)
+    column_heading = np.tile(headings, positions.shape[0])
+    matrix = column_matrix(sensor, xy, column_heading, points, threshold * sensor.peak_rate)
+    tau, optimum, dual = solve_dwell_programme(matrix, c_star)
+    certificate = certify_dual(
+        sensor, points, dual, bounds, position_spacing=position_spacing,
+        headings=check_headings, levels=certify_levels,
+    )  # fmt: skip
     return PlanarDwellLimit(
-        time=float(c_star * dual.sum() / scale / n_vehicles),
-        primal_time=float(result.fun / n_vehicles),
-        dwell=result.x.reshape(positions.shape[0], headings.shape[0]),
+        time=float(c_star * dual.sum() / certificate.scale / n_vehicles),
+        primal_time=float(optimum / n_vehicles),
+        dwell=tau.reshape(positions.shape[0], headings.shape[0]),
         positions=positions,
         headings=headings,
-        dual_scale=scale,
+        dual_scale=certificate.scale,
+        dual=dual,
+        points=chosen,
+        certificate=certificate,
     )
 
 
@@ -178,13 +178,17 @@ class PlanarDoseBound:
     points : ndarray, shape (n_points,), int
         Their indices in the domain.
     dual_scale : float
-        The largest sum_p y_p R(q, psi; p) over the positions checked.
+        The largest sum_p y_p R(q, psi; p) over every position and heading checked (of the
+        dual scaled at the rounds' positions).
+    certificate : DualCertificate
+        How that largest load was checked (certify_dual: finer than the rounds' positions).
     """
 
     time: float
     dual: np.ndarray
     points: np.ndarray
     dual_scale: float
+    certificate: DualCertificate
 
 
 def planar_dose_bound(
@@ -198,6 +202,7 @@ def planar_dose_bound(
     point_stride: int = 2,
     headings: int = 8,
     rounds: int = 4,
+    certify_levels: int = CERTIFY_LEVELS,
     progress: Callable[[int, int], object] | None = None,
 ) -> PlanarDoseBound:
     """A lower bound on the time to cover for large surveys, from the dual y_p = w_p / H_p^2.
@@ -228,20 +233,23 @@ def planar_dose_bound(
         Headings checked, evenly over [0, pi).
     rounds : int
         Rounds of the multiplicative re-weighting of the dual.
+    certify_levels : int, >= 0
+        Refinements of the check of the first round's dual and of the best round's
+        (certify_dual: each halves the position step and doubles the headings, 8x the work).
     progress : callable or None
-        ``progress(done, total)`` after each heading of each round (``total`` = rounds x
-        headings; minutes on a 100 m survey), or None.
+        ``progress(done, total)`` after each heading of each round and each candidate's
+        check (minutes on a 100 m survey), or None.
 
     Returns
     -------
     PlanarDoseBound
-        The best bound of the rounds.
+        The better certified bound of the first round's dual and the best round's.
     """
-    _check_grid(n_vehicles, position_spacing, point_stride)
+    check_grid(n_vehicles, position_spacing, point_stride)
     if getattr(sensor, "windowed", False):
         raise DyncovInputError("planar_dose_bound needs the full sensor model, not a window")
-    positions, (ny, nx) = _position_grid(bounds, position_spacing)
-    chosen = _strided_points(domain, point_stride)
+    positions, (ny, nx) = position_grid(bounds, position_spacing)
+    chosen = strided_points(domain, point_stride)
     points = np.ascontiguousarray(domain.points[chosen])
     depth = sensor.line_height - points[:, 2]
     dual = domain.weights[chosen] / depth**2
@@ -253,62 +261,47 @@ def planar_dose_bound(
         np.clip(np.rint((points[:, 1] - y_min) / position_spacing), 0, ny - 1) * nx
         + np.clip(np.rint((points[:, 0] - x_min) / position_spacing), 0, nx - 1)
     ).astype(np.int64)
-    best = None
-    steps = int(rounds) * int(headings)
+    angles = np.linspace(0.0, np.pi, int(headings), endpoint=False)
+    levels = max(0, int(certify_levels))
+    steps = int(rounds) * int(headings) + 2 * levels
+    first, best = None, None
     for round_index in range(int(rounds)):
         load = np.zeros(positions.shape[0])  # max over headings of sum_p y_p R(q, psi; p)
-        angles = np.linspace(0.0, np.pi, int(headings), endpoint=False)
-        for k, heading in enumerate(angles):
-            for start, rate in _rate_chunks(sensor, positions, heading, points):
-                part = load[start : start + rate.shape[0]]
-                np.maximum(part, rate @ dual, out=part)
+        for k in range(angles.shape[0]):
+            part = dual_load(sensor, positions, angles[k : k + 1], points, dual)[:, 0]
+            np.maximum(load, part, out=load)
             if progress is not None:
                 progress(round_index * int(headings) + k + 1, steps)
         scale = max(float(load.max()), 1e-300)
-        time = float(c_star * dual.sum() / scale / n_vehicles)
-        if best is None or time > best.time:
-            best = PlanarDoseBound(time, dual / scale, chosen, scale)
+        candidate = (
+            c_star * dual.sum() / scale,
+            dual / scale,
+            (position_spacing, int(headings), 1.0),
+        )
+        first = candidate if first is None else first
+        if best is None or candidate[0] > best[0]:
+            best = candidate
         # multiplicative re-weighting: points whose vehicles above them deliver less (edges:
         # part of their dose falls outside) weigh more, flattening the load
         dual = dual * scale / np.maximum(load[nearest], 1e-300 * scale)
-    return best
-
-
-def _check_grid(n_vehicles, position_spacing, point_stride):
-    if not (isinstance(n_vehicles, (int, np.integer)) and n_vehicles >= 1):
-        raise DyncovInputError(f"n_vehicles = {n_vehicles!r}: must be an integer >= 1")
-    if not (np.isfinite(position_spacing) and position_spacing > 0):
-        raise DyncovInputError(f"position_spacing = {position_spacing!r}: must be > 0 m")
-    if not (isinstance(point_stride, (int, np.integer)) and point_stride >= 1):
-        raise DyncovInputError(f"point_stride = {point_stride!r}: must be an integer >= 1")
-
-
-def _position_grid(bounds, spacing):
-    """Vehicle positions ``spacing`` apart over bounds (x_min, x_max, y_min, y_max), row-major
-    (y, then x), and the grid's shape (ny, nx)."""
-    x_min, x_max, y_min, y_max = (float(b) for b in bounds)
-    mesh_x, mesh_y = np.meshgrid(
-        np.arange(x_min, x_max + 1e-9, spacing), np.arange(y_min, y_max + 1e-9, spacing)
-    )
-    return np.column_stack((mesh_x.ravel(), mesh_y.ravel())), mesh_x.shape
-
-
-def _strided_points(domain, point_stride):
-    """Indices of every ``point_stride``-th grid point in x and y (the constraint points)."""
-    ny, nx = domain.shape
-    rows = np.arange(0, ny, point_stride)
-    columns = np.arange(0, nx, point_stride)
-    return (rows[:, None] * nx + columns[None, :]).ravel()
-
-
-def _rate_chunks(sensor, positions, heading, points):
-    """Yield (first index, R) for chunks of positions at one heading; R (chunk, n_points)."""
-    size = max(1, min(CHUNK, CHUNK_PAIRS // max(1, points.shape[0])))
-    for start in range(0, positions.shape[0], size):
-        chunk = np.ascontiguousarray(positions[start : start + size])
-        rate = np.empty((chunk.shape[0], points.shape[0]))
-        gradient = np.empty((chunk.shape[0], 2, points.shape[0]))
-        sensor.evaluate(
-            chunk, np.full(chunk.shape[0], heading), points, out_rate=rate, out_gradient=gradient
-        )
-        yield start, rate
+    # the re-weighted duals peak between the positions of the rounds (loads 6-7x were found
+    # between 2 m positions): the smooth first dual and the best one are both checked finer,
+    # and the better certified bound is kept
+    done = int(rounds) * int(headings)
+    certified = None
+    for _, scaled, level in (first,) if best is first else (first, best):
+        certificate = certify_dual(
+            sensor, points, scaled, bounds, position_spacing=position_spacing,
+            headings=int(headings), levels=levels, first_level=level,
+        )  # fmt: skip
+        done += levels
+        if progress is not None:
+            progress(done, steps)
+        time = float(c_star * scaled.sum() / certificate.scale / n_vehicles)
+        if certified is None or time > certified.time:
+            certified = PlanarDoseBound(
+                time, scaled / certificate.scale, chosen, certificate.scale, certificate
+            )
+    if progress is not None:
+        progress(steps, steps)
+    return certified

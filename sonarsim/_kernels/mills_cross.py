@@ -125,3 +125,30 @@ def mills_cross_dose(track_xy, track_heading, dt, line_height, point_xyz, arrays
                 step += rate
             total += dt * step
         out_coverage[j] += total
+
+
+@njit(parallel=True, **JIT_OPTIONS)
+def mills_cross_load(vehicle_xy, headings, line_height, point_xyz, weight, arrays, out_load):
+    """out_load[i, k] = sum_j weight[j] R(vehicle_xy[i], headings[k]; point j): a weighted
+    point set's total rate under every position and heading (points of zero weight skipped;
+    the dual load of dyncov.dose.plane), without storing R."""
+    n_headings = headings.shape[0]
+    for ik in prange(vehicle_xy.shape[0] * n_headings):
+        i = ik // n_headings
+        k = ik - i * n_headings
+        c = math.cos(headings[k])
+        s = math.sin(headings[k])
+        total = 0.0
+        for j in range(point_xyz.shape[0]):
+            if weight[j] == 0.0:
+                continue
+            rate, _, _ = pair_rate(
+                point_xyz[j, 0] - vehicle_xy[i, 0],
+                point_xyz[j, 1] - vehicle_xy[i, 1],
+                point_xyz[j, 2] - line_height,
+                c,
+                s,
+                arrays,
+            )
+            total += weight[j] * rate
+        out_load[i, k] = total

@@ -34,7 +34,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dyncov.coverage import Footprints
-from sonarsim._kernels.mills_cross import Arrays, mills_cross_dose, mills_cross_rate
+from sonarsim._kernels.mills_cross import (
+    Arrays,
+    mills_cross_dose,
+    mills_cross_load,
+    mills_cross_rate,
+)
 from sonarsim._kernels.mills_cross_footprint import (
     band_rectangles,
     footprint_counts,
@@ -223,6 +228,38 @@ class MillsCrossSensor:
             out_rate,
             out_gradient,
         )
+
+    def weighted_load(
+        self, vehicle_xy: ArrayLike, headings: ArrayLike, point_xyz: ArrayLike, weight: ArrayLike
+    ) -> np.ndarray:
+        """sum_j weight_j R(q_i, psi_k; p_j) for every position q_i and every heading psi_k,
+        without storing R (one parallel kernel; the load of a dual in dyncov.dose.plane).
+
+        Parameters
+        ----------
+        vehicle_xy : array_like, shape (N, 2)
+            Positions q_i, m.
+        headings : array_like, shape (K,)
+            Headings psi_k, rad, each tried at every position.
+        point_xyz : array_like, shape (M, 3)
+            Seabed points below the plane, m.
+        weight : array_like, shape (M,)
+            A finite weight per point (points of weight 0 are skipped).
+
+        Returns
+        -------
+        ndarray, shape (N, K)
+            The weighted sums, in the units of the weight times 1/s.
+        """
+        vehicle_xy = _finite("vehicle_xy", vehicle_xy, (None, 2))
+        headings = _finite("headings", headings, (None,))
+        point_xyz = self._points(point_xyz)
+        weight = _finite("weight", weight, (point_xyz.shape[0],))
+        out = np.empty((vehicle_xy.shape[0], headings.shape[0]))
+        mills_cross_load(
+            vehicle_xy, headings, self.line_height, point_xyz, weight, self._arrays(), out
+        )
+        return out
 
     def rate(
         self, vehicle_xy: ArrayLike, heading: ArrayLike, point_xyz: ArrayLike

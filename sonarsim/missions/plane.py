@@ -27,10 +27,14 @@ if TYPE_CHECKING:
 
 SIMULATORS = {"controller": simulate_coverage, "lawnmower": simulate_lawnmower}
 """Strategy -> the dyncov simulation that runs it."""
-BOUND_POINT_SPACING = 0.5
-"""m, constraint points of the lower bound: samples the 2.5 m main lobes without aliasing"""
-BOUND_SETTINGS = {"position_spacing": 2.0, "headings": 8, "rounds": 3}
-"""the bound's vehicle positions (m apart), headings over [0, pi) and re-weighting rounds"""
+BOUND_POINT_SPACING = 1.0
+"""m, constraint points of the lower bound (fewer points only lower it: any subset of the
+constraints is a relaxation); its certificate checks the aliasing of the 2.5 m main lobes"""
+BOUND_SETTINGS = {"position_spacing": 2.0, "headings": 8, "rounds": 1, "certify_levels": 1}
+"""the bound's vehicle positions (m apart), headings over [0, pi), re-weighting rounds (the
+re-weighted duals peak between positions, so their certified bounds came out lower than the
+smooth first dual's) and the refinements of its check (1: positions 1 m apart, 16 headings;
+the check's last change is added to the scale as a margin when it is not converged)"""
 SNAPSHOT_BYTES = 64e6
 """The coverage snapshots kept (in memory and in the run file) over the whole time limit."""
 
