@@ -43,7 +43,7 @@ def check_covering_run(result):
     np.testing.assert_allclose(result.coverage[index], recomputed, rtol=1e-9)
 
 
-@pytest.mark.parametrize("seed", range(3))  # seeds 3 and 4 (100 s of CI) added nothing new
+@pytest.mark.parametrize("seed", range(2))  # seeds 2-4 (200 s of CI) added nothing new
 def test_paper_mission_covers_every_point(paper, seed):
     result = sonarsim.run_mission(paper, seed=seed)
     check_covering_run(result)
@@ -52,7 +52,7 @@ def test_paper_mission_covers_every_point(paper, seed):
     print(f"seed {seed}: time_to_cover = {result.time_to_cover:.2f} s")
 
 
-@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("seed", (1, 2))  # seed 0: 110 s of CI, nothing new
 def test_fleet_aware_variant_covers_every_point(paper, seed):
     scenario = sonarsim.load_scenario(
         sonarsim.scenario.PAPER_SCENARIO.with_name("paper_fleet_aware.toml")

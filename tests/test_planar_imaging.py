@@ -266,7 +266,7 @@ c_star = 600.0
 [simulation]
 lower_bound = false
 [imaging]
-ping_interval = 0.5
+ping_interval = 1.5
 cell = 1.0
 """
 

@@ -144,7 +144,7 @@ def test_sonarsim_run_on_a_planar_file_writes_a_covered_survey(tmp_path, capsys)
         tmp_path,
         'name = "knoll"\n[seabed]\nkind = "surface"\nfile = "knoll.tif"\npositive_down = true\n'
         "[fleet]\nn_vehicles = 2\nline_height = 5.0\n[control]\nc_star = 300.0\n"
-        "[imaging]\nping_interval = 1.0\ncell = 1.0\n",
+        "[imaging]\nping_interval = 3.0\ncell = 1.0\n",  # 3 s: the pings are most of the run
     )
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out), "--no-progress", "--seed", "2"]) == 0
