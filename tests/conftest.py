@@ -1,7 +1,9 @@
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import zlib
 from pathlib import Path
 
@@ -61,37 +63,67 @@ KERNEL_MODE_SETTINGS = ("NUMBA_DISABLE_JIT", "NUMBA_BOUNDSCHECK")
 """The Numba settings the kernel tests run under once more (tests/test_kernel_modes.py
 parametrizes its test by the same names)."""
 _CHILD = "SONARSIM_KERNEL_MODE_CHILD"
-_kernel_runs = {}
+_kernel_runs = {}  # setting -> its subprocess, in the process that started it
+_RESULTS = {"folder": None}  # where every process of the session finds the results
+
+
+def _results_folder(config):
+    """One folder per test session, the same in every pytest-xdist worker (named by the run's
+    testrunuid), or a fresh one without xdist."""
+    run = getattr(config, "workerinput", {}).get("testrunuid")
+    if run is None:
+        return Path(tempfile.mkdtemp(prefix="sonarsim-kernel-modes-")), True
+    folder = Path(tempfile.gettempdir()) / f"sonarsim-kernel-modes-{run}"
+    try:
+        folder.mkdir()  # atomic: the first worker to get here starts the subprocesses
+    except FileExistsError:
+        return folder, False
+    return folder, True
 
 
 def pytest_collection_modifyitems(session, config, items):
     """When the session holds tests/test_kernel_modes.py, start its two ``pytest -m kernel``
-    subprocesses now, so that they run beside the rest of the suite (most of it keeps one
-    of two cores busy), and put their tests last, where they only collect the results."""
+    subprocesses now, so that they run beside the rest of the suite, and put their tests last,
+    where they only collect the results. Under pytest-xdist every worker collects; the first
+    one starts the subprocesses and each writes its return code beside its log, where the
+    worker that runs the tests reads them."""
     modes = [item for item in items if "test_kernel_modes.py::" in item.nodeid]
     if not modes or os.environ.get(_CHILD):
         return
     items[:] = [item for item in items if item not in modes] + modes
+    folder, starter = _results_folder(config)
+    _RESULTS["folder"] = folder
+    if not starter:
+        return
     root = Path(__file__).resolve().parent.parent
-    folder = Path(tempfile.mkdtemp(prefix="sonarsim-kernel-modes-"))
     for setting in KERNEL_MODE_SETTINGS:
         env = dict(os.environ, **{setting: "1", _CHILD: "1"})
+        env.pop("PYTEST_XDIST_WORKER", None)
         env["NUMBA_CACHE_DIR"] = str(folder / f"{setting}-cache")
-        log = open(folder / f"{setting}.log", "w+")  # noqa: SIM115 (read by the test)
+        log = folder / f"{setting}.log"
+        code = folder / f"{setting}.rc"
+        suite = [sys.executable, "-m", "pytest", "-m", "kernel", "-q", "-p", "no:cacheprovider",
+                 "-n", "0", str(root / "tests")]  # fmt: skip
+        script = (
+            "import subprocess, sys, os\n"
+            f"with open({str(log)!r}, 'w') as log:\n"
+            f"    rc = subprocess.call({suite!r}, stdout=log, stderr=subprocess.STDOUT)\n"
+            f"open({str(code) + '.part'!r}, 'w').write(str(rc))\n"
+            f"os.replace({str(code) + '.part'!r}, {str(code)!r})\n"
+        )
         process = subprocess.Popen(
-            [sys.executable, "-m", "pytest", "-m", "kernel", "-q", "-p", "no:cacheprovider",
-             str(root / "tests")],
-            cwd=root, env=env, stdout=log, stderr=subprocess.STDOUT,
-        )  # fmt: skip
-        _kernel_runs[setting] = (process, log)
+            [sys.executable, "-c", script], cwd=root, env=env, start_new_session=True
+        )
+        _kernel_runs[setting] = process
 
 
 def pytest_sessionfinish(session, exitstatus):
-    for process, log in _kernel_runs.values():
-        if process.poll() is None:
-            process.kill()
+    if hasattr(session.config, "workerinput"):
+        return  # a worker leaves its subprocesses to the worker that reads them
+    for process in _kernel_runs.values():
+        if process.poll() is None:  # the session ended early: the suite and its wrapper go
+            os.killpg(process.pid, signal.SIGKILL)
             process.wait()
-        log.close()
 
 
 @pytest.fixture
@@ -100,11 +132,14 @@ def kernel_suite_run():
     subprocess is started at collection (pytest_collection_modifyitems)."""
 
     def finished(setting):
-        if setting not in _kernel_runs:
+        if setting not in KERNEL_MODE_SETTINGS or _RESULTS["folder"] is None:
             raise KeyError(f"{setting}: not one of KERNEL_MODE_SETTINGS started at collection")
-        process, log = _kernel_runs[setting]
-        code = process.wait()
-        log.seek(0)
-        return code, log.read()
+        code = _RESULTS["folder"] / f"{setting}.rc"
+        deadline = time.monotonic() + 1800
+        while not code.exists():
+            assert time.monotonic() < deadline, f"{setting}: the kernel suite did not finish"
+            time.sleep(0.5)
+        log = _RESULTS["folder"] / f"{setting}.log"
+        return int(code.read_text()), log.read_text()
 
     return finished

@@ -26,7 +26,6 @@ from scipy.optimize import linprog
 from scipy.sparse import csc_matrix, hstack
 
 from dyncov.dose.plane_dual import (
-    CERTIFY_LEVELS,
     CHUNK,
     CHUNK_PAIRS,
     DualCertificate,
@@ -194,7 +193,7 @@ def planar_column_limit(
     max_rounds: int = 12,
     columns_per_round: int = COLUMNS_PER_ROUND,
     tolerance: float = PRICING_TOLERANCE,
-    certify_levels: int = CERTIFY_LEVELS,
+    certify_levels: int = 1,
     progress: Callable[[int, int], object] | None = None,
 ) -> PlanarColumnLimit:
     """The planar dwell-time programme by column generation (module docstring).
@@ -233,7 +232,8 @@ def planar_column_limit(
     tolerance : float, > 0
         Stop once no priced load exceeds 1 + tolerance.
     certify_levels : int, >= 0
-        Refinements of the last dual's check beyond the pricing grid (certify_dual).
+        Refinements of the last dual's check beyond the pricing grid (certify_dual; each is
+        8x the pricing's work).
     progress : callable or None
         ``progress(round, max_rounds)`` after each round, or None.
 
