@@ -93,7 +93,15 @@ def parameters_of(function):
     ]
 
 
-@pytest.mark.parametrize(("dotted", "function", "method"), callables(), ids=lambda v: str(v))
+def stable_id(value):
+    """A test id that is the same in every process (pytest-xdist workers compare them): the
+    dotted name and flags as they are, an object by its qualified name, not its address."""
+    if isinstance(value, (str, bool)):
+        return str(value)
+    return getattr(value, "__qualname__", type(value).__name__)
+
+
+@pytest.mark.parametrize(("dotted", "function", "method"), callables(), ids=stable_id)
 def test_public_signatures_have_type_hints(dotted, function, method):
     missing = [p.name for p in parameters_of(function) if p.annotation is inspect.Parameter.empty]
     assert not missing, f"{dotted}: parameters without a type hint: {missing}"
@@ -144,7 +152,7 @@ def returns_something(function):
     return annotation not in (None, "None", inspect.Parameter.empty)
 
 
-@pytest.mark.parametrize(("dotted", "obj"), public_objects(), ids=lambda v: str(v))
+@pytest.mark.parametrize(("dotted", "obj"), public_objects(), ids=stable_id)
 def test_public_docstrings_follow_numpydoc(dotted, obj):
     doc = docstring(dotted, obj)
     if inspect.isclass(obj):
