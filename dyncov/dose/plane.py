@@ -9,19 +9,23 @@ per second, so no mission ends before
 
 travel ignored (scipy.optimize.linprog, HiGHS). To keep it sparse, entries below
 ``threshold`` times the peak rate are dropped and every ``point_stride``-th grid point in each
-axis is a constraint. Dropping entries could raise the optimum, so the value reported is the
-dual's: the LP's dual solution y (y >= 0, A'^T y <= 1 for the thinned A') is scaled by the
-largest entry of A^T y over every grid position and ``check_headings`` headings with the full
-rates, which makes it feasible for the full programme on that grid, and C* sum y / scale / N
-is a lower bound of its optimum (weak duality). Fewer constraint points can only lower it.
+axis is a constraint. Dropping entries could raise the optimum, and a vehicle between the
+grid's positions or headings may do better than any of them (the grid's optimum is a plan on
+that grid, not a lower bound: 0.5-1.7 % above plans found off it), so the value reported is the
+dual's: the LP's dual solution y (y >= 0) divided by its largest load sum_p y_p R(q, psi; p)
+with the full rates, searched on positions and headings refined until it converges
+(dyncov.dose.plane_dual.certify_dual), which makes it feasible at every position and heading,
+and C* sum y / scale / N is a lower bound on the time to cover (weak duality). Fewer
+constraint points can only lower it. dyncov.dose.plane_columns closes the gap between the two
+by column generation.
 
 On large surveys the programme is too big to solve (100 m x 100 m: some 10^5 positions times
 headings), but weak duality needs only a feasible dual, not the optimal one:
 :func:`planar_dose_bound` takes y_p = w_p / H_p^2 (area weight over depth squared: a pass's
 dose scales like H and its width like H, so this y makes sum_p y_p R(q, psi; p) nearly the
-same at every q), scales it by its largest sum over a grid of positions and headings with the
-full rates, and reports C* sum y / scale / N. It is below T_LP on the same grid, and close to
-it where the survey is large against the footprint (the edges are then a small part).
+same at every q), scales it by its largest load, certified as above, and reports
+C* sum y / scale / N. It is below the programme's optimum, and closest to it where the survey
+is large against the footprint (the edges are then a small part).
 """
 
 from __future__ import annotations
