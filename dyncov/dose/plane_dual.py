@@ -6,6 +6,9 @@ Weak duality: for any y >= 0 with sum_p y_p R(q, psi; p) <= 1 at every (q, psi),
 is a lower bound on the time to cover. A dual is made feasible by dividing it by its largest
 load, so the bound is only as good as the search for that largest load: positions and headings
 finer than the main lobe, refined until the largest load stops changing (DualCertificate).
+The check is a search, not a proof: a peak narrower than its finest level could still hide,
+so every level's largest load is kept for the reader (and the last change is added to the
+scale when it did not converge).
 """
 
 from __future__ import annotations
