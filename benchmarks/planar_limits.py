@@ -13,7 +13,7 @@ For each seabed (the scenes of benchmarks.planar_strategies: flat, the V, a seam
 
 Times are per vehicle: T = optimum / N (N = 2 here; every limit scales as 1 / N).
 
-    python -m benchmarks.planar_limits [--size 12] [--shapes flat,v,seamount]
+    python -m benchmarks.planar_limits [--size 12] [--shapes flat,v,seamount] [--pricing 0.125,64]
 """
 
 import argparse
@@ -38,7 +38,13 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=float, default=12.0, help="side of the square, m")
     parser.add_argument("--shapes", default="flat,v,seamount")
+    parser.add_argument(
+        "--pricing", default="0.125,64",
+        help="the column generation's pricing grid: position step (m), headings (the default's "
+        "work per round is 4 x that of 0.25,32)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
+    pricing_spacing, pricing_headings = args.pricing.split(",")
     from dyncov.dose.plane import planar_dose_bound, planar_dwell_time_limit
     from dyncov.dose.plane_columns import planar_column_limit
     from dyncov.dose.plane_dual import certify_dual
@@ -57,7 +63,10 @@ def main(argv=None):
         )
         grid_s = time.perf_counter() - started
         started = time.perf_counter()
-        columns = planar_column_limit(surface, sensor, N_VEHICLES, C_STAR, bounds)
+        columns = planar_column_limit(
+            surface, sensor, N_VEHICLES, C_STAR, bounds, pricing_spacing=float(pricing_spacing),
+            pricing_headings=int(pricing_headings),
+        )  # fmt: skip
         columns_s = time.perf_counter() - started
         started = time.perf_counter()
         stride = max(1, int(round(BOUND_POINT_SPACING / CELL)))
