@@ -7,10 +7,16 @@ import time
 import zlib
 from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 
 import sonarsim
+
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # one Numba thread per worker: the workers are the parallelism (with each worker's
+    # kernels on every core as well, two workers on two cores ran slower than one process)
+    numba.set_num_threads(1)
 
 
 @pytest.fixture
@@ -59,6 +65,13 @@ def right_slope():
     )
 
 
+LONGEST_FILES = (
+    "test_readme.py", "test_mission.py", "test_planar_scenario.py", "test_docs.py",
+    "test_faults.py", "test_coverage_control.py", "test_planar_imaging.py", "test_sweep.py",
+    "test_planar_sweep.py", "test_array_arguments.py", "test_cli.py", "test_planar_laws.py",
+    "test_planar_certified_limit.py",
+)  # fmt: skip
+"""Test files that take a minute or more (a sorted run's durations), run first."""
 KERNEL_MODE_SETTINGS = ("NUMBA_DISABLE_JIT", "NUMBA_BOUNDSCHECK")
 """The Numba settings the kernel tests run under once more (tests/test_kernel_modes.py
 parametrizes its test by the same names)."""
@@ -87,6 +100,10 @@ def pytest_collection_modifyitems(session, config, items):
     where they only collect the results. Under pytest-xdist every worker collects; the first
     one starts the subprocesses and each writes its return code beside its log, where the
     worker that runs the tests reads them."""
+    # the longest files first (pytest-xdist hands out whole files in this order, so the long
+    # ones start at once and the short ones fill in at the end); the order within a file kept
+    rank = {name: i for i, name in enumerate(LONGEST_FILES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
     modes = [item for item in items if "test_kernel_modes.py::" in item.nodeid]
     if not modes or os.environ.get(_CHILD):
         return
@@ -100,6 +117,7 @@ def pytest_collection_modifyitems(session, config, items):
         env = dict(os.environ, **{setting: "1", _CHILD: "1"})
         env.pop("PYTEST_XDIST_WORKER", None)
         env["NUMBA_CACHE_DIR"] = str(folder / f"{setting}-cache")
+        env["NUMBA_NUM_THREADS"] = "1"  # beside the suite's own processes
         log = folder / f"{setting}.log"
         code = folder / f"{setting}.rc"
         suite = [sys.executable, "-m", "pytest", "-m", "kernel", "-q", "-p", "no:cacheprovider",
