@@ -124,3 +124,22 @@ def test_the_dose_bound_is_certified_and_below_the_column_limit(column_limit):
     assert bound.time <= limit.primal_time
     assert bound.time > 0.5 * limit.primal_time
     assert [level[0] for level in bound.certificate.levels][:2] == [1.0, 0.5]
+
+
+def test_bad_settings_of_the_column_limit_are_refused():
+    from dyncov.errors import DyncovInputError
+
+    surface = small_seamount(half=1.0)
+    sensor = MillsCrossSensor(line_height=HEIGHT)
+    for settings, fragment in (
+        ({"max_rounds": 0}, "max_rounds"),
+        ({"columns_per_round": 0}, "columns_per_round"),
+        ({"tolerance": 0.0}, "tolerance"),
+        ({"position_spacing": -1.0}, "position_spacing"),
+    ):
+        with pytest.raises(DyncovInputError, match=fragment):
+            planar_column_limit(surface, sensor, 1, C_STAR, (-2, 2, -2, 2), **settings)
+    with pytest.raises(DyncovInputError, match="full sensor model"):
+        planar_column_limit(
+            surface, MillsCrossSensor(line_height=HEIGHT, window_nulls=1), 1, C_STAR, (-2, 2, -2, 2)
+        )

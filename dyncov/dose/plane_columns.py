@@ -241,10 +241,21 @@ def planar_column_limit(
     -------
     PlanarColumnLimit
         The certified bound, the restricted optimum, the columns and the rounds.
+
+    Raises
+    ------
+    DyncovInputError
+        A windowed sensor, or a fleet size, step, stride, round count, column count or
+        tolerance out of range.
     """
     check_grid(n_vehicles, position_spacing, point_stride)
     if getattr(sensor, "windowed", False):
         raise DyncovInputError("planar_column_limit needs the full sensor model, not a window")
+    for name, value in (("max_rounds", max_rounds), ("columns_per_round", columns_per_round)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise DyncovInputError(f"{name} = {value!r}: must be an integer >= 1")
+    if not (np.isfinite(tolerance) and tolerance > 0):
+        raise DyncovInputError(f"tolerance = {tolerance!r}: must be > 0")
     pricing_spacing = 0.25 * position_spacing if pricing_spacing is None else pricing_spacing
     pricing_headings = 8 * int(headings) if pricing_headings is None else int(pricing_headings)
     chosen = strided_points(domain, point_stride)
@@ -279,6 +290,7 @@ def planar_column_limit(
     certificate = certify_dual(
         sensor, points, dual, bounds, position_spacing=pricing_spacing,
         headings=pricing_headings, levels=certify_levels,
+        first_level=(pricing_spacing, pricing_headings, largest),  # the last pricing
     )  # fmt: skip
     time = float(c_star * dual.sum() / certificate.scale / n_vehicles)
     primal = optimum / n_vehicles
