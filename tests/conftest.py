@@ -100,8 +100,9 @@ def pytest_collection_modifyitems(session, config, items):
     where they only collect the results. Under pytest-xdist every worker collects; the first
     one starts the subprocesses and each writes its return code beside its log, where the
     worker that runs the tests reads them."""
-    # the longest files first (pytest-xdist hands out whole files in this order, so the long
-    # ones start at once and the short ones fill in at the end); the order within a file kept
+    # the longest files first (pytest-xdist hands out whole files in this order, with
+    # --no-loadscope-reorder in addopts: it would otherwise put the files of most tests first,
+    # and the README's few long tests last); the order within a file kept
     rank = {name: i for i, name in enumerate(LONGEST_FILES)}
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
     modes = [item for item in items if "test_kernel_modes.py::" in item.nodeid]
