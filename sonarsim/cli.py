@@ -87,8 +87,9 @@ def _parser():
         "sweep",
         help="run a grid of scenarios x seeds on Dask; resumable; writes index.h5",
         description='A sweep spec is TOML: name = "..."; base = "paper" (a shipped scenario, '
-        'line or planar, or a path relative to the spec); seeds = [0, 1, 2]; strategy = "controller"; a [grid] '
-        'table of "table.key" = [values...] (every combination is run) and a [set] table of '
+        "line or planar, or a path relative to the spec); seeds = [0, 1, 2]; "
+        'strategy = "controller"; a [grid] table of "table.key" = [values...] (every '
+        "combination is run) and a [set] table of "
         '"table.key" = value for every run. Keys as in docs/scenario_keys.md (sonarsim keys). '
         "Open the result with sonarsim.open_sweep(OUT).",
     )

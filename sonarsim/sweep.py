@@ -426,7 +426,12 @@ def _compute(pending, folder, scheduler, n_workers, progress):
     if scheduler is None:
         workers = n_workers or os.cpu_count() or 1
         cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+            # ":0": any free port (None still starts its HTTP server, on 8787, and a second
+            # cluster on the machine then warns that the port is taken)
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",
         )
         client = Client(cluster)
     else:

@@ -207,7 +207,7 @@ def test_sweep_on_an_existing_scheduler(tmp_path):
         '"simulation.duration" = 2.0\n"simulation.time_step" = 0.05\n',
     )
     with LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as cluster:
         index = run_sweep(
             spec, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False
