@@ -162,3 +162,25 @@ def kernel_suite_run():
         return int(code.read_text()), log.read_text()
 
     return finished
+
+
+def sweep_killed_after(spec, out, finished, least, timeout):
+    """Start ``sonarsim sweep spec --out out --workers 2`` as a user would, SIGKILL its
+    process group once ``finished(out)`` lists at least ``least`` run files, and return
+    {file name: (inode, mtime)} of the run files left (the sweep must still be running)."""
+    import signal
+
+    process = subprocess.Popen(
+        [sys.executable, "-m", "sonarsim.cli", "sweep", str(spec), "--out", str(out),
+         "--workers", "2", "--no-progress"],
+        start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )  # fmt: skip
+    deadline = time.monotonic() + timeout
+    while len(finished(out)) < least:
+        assert process.poll() is None, "the sweep ended before it could be killed"
+        assert time.monotonic() < deadline, "no run finished in time"
+        time.sleep(0.1)
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+    time.sleep(0.5)
+    return {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished(out)}

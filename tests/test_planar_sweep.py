@@ -1,11 +1,6 @@
 """Sweeps of planar surveys on Dask: a 2 values x 2 seeds grid over a planar base, killed
 part-way and resumed without recomputing, indexed, and opened with open_sweep."""
 
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +11,7 @@ from affine import Affine
 import sonarsim
 from sonarsim import SweepSpecError, read_index
 from sonarsim.sweep import load_sweep_spec, run_sweep
+from tests.conftest import sweep_killed_after
 
 BASE = """
 name = "tiny-knoll"
@@ -118,20 +114,7 @@ def test_a_planar_base_from_a_bathymetry_file_runs_from_any_folder(tmp_path, mon
 def test_a_killed_planar_sweep_resumes_and_opens_as_one_data_set(tmp_path):
     spec = write_spec(tmp_path)
     out = tmp_path / "out"
-    command = [sys.executable, "-m", "sonarsim.cli", "sweep", str(spec), "--out", str(out),
-               "--workers", "2", "--no-progress"]  # fmt: skip
-    process = subprocess.Popen(
-        command, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    deadline = time.monotonic() + 400
-    while not finished_runs(out):
-        assert process.poll() is None, "the sweep ended before it could be killed"
-        assert time.monotonic() < deadline, "no run finished in time"
-        time.sleep(0.1)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
-    time.sleep(0.5)
-    before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
+    before = sweep_killed_after(spec, out, finished_runs, least=1, timeout=400)
     assert 1 <= len(before) < 4, "the kill should land part-way"
     index = run_sweep(spec, out, n_workers=2, progress=False)
     after = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}

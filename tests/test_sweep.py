@@ -1,10 +1,5 @@
 """Sweeps on Dask: a 12-run grid completes; a SIGKILLed sweep resumes without recomputing."""
 
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import h5py
@@ -13,6 +8,7 @@ import pytest
 import sonarsim
 from sonarsim import SweepSpecError, read_index
 from sonarsim.sweep import load_sweep_spec, run_sweep
+from tests.conftest import sweep_killed_after
 
 pytestmark = pytest.mark.slow
 
@@ -99,32 +95,7 @@ def check_xarray_views(folder, table, runs):
 def test_killed_sweep_resumes_without_recomputing_finished_runs(tmp_path):
     spec = write_spec(tmp_path, duration=150.0)
     out = tmp_path / "out"
-    process = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "sonarsim.cli",
-            "sweep",
-            str(spec),
-            "--out",
-            str(out),
-            "--workers",
-            "2",
-            "--no-progress",
-        ],
-        start_new_session=True,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    deadline = time.monotonic() + 240
-    while len(finished_runs(out)) < 3:
-        assert process.poll() is None, "the sweep ended before it could be killed"
-        assert time.monotonic() < deadline, "no run finished in time"
-        time.sleep(0.2)
-    os.killpg(process.pid, signal.SIGKILL)
-    process.wait()
-    time.sleep(0.5)
-    before = {p.name: (p.stat().st_ino, p.stat().st_mtime_ns) for p in finished_runs(out)}
+    before = sweep_killed_after(spec, out, finished_runs, least=3, timeout=240)
     assert 3 <= len(before) < 12, "the kill should land half-way"
     for path in before:
         sonarsim.open_run(out / path)  # every file left under a final name is complete
