@@ -353,6 +353,71 @@ def test_profile_line_keeps_a_trench_wall_a_wall(rng):
     assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
 
 
+def test_profile_line_stands_no_step_across_a_sloping_wall(rng):
+    """A trench's wall (slope 1, 1 m wide) between flats at 4 and 5 m, each of its four
+    0.25 m cells sounded by three soundings 5 cm noisy (untrusted): the corner cells at the
+    flats' levels (as footprints over an obtuse corner sound them), the two middle ones on the
+    wall. The flats are parallel and their last and first cells 3 cells apart, but two medians
+    stand between the levels: a slope, no step (before: a step at the first corner that
+    dropped the wall, 0.13 m RMSE on one scatterer draw of the benchmark's trench)."""
+
+    def seabed(x):
+        return 4.0 + np.clip(np.asarray(x) - 0.5, 0.0, 1.0)
+
+    flats = rng.uniform(-10, 10, 3000)
+    flats = flats[(flats < 0.5) | (flats >= 1.5)]
+    wall = np.concatenate([rng.uniform(lo, lo + 0.25, 3) for lo in (0.5, 0.75, 1.0, 1.25)])
+    x = np.concatenate((flats, wall))
+    z = seabed(x) + rng.normal(0, 0.005, x.size)
+    z[flats.size :] += rng.normal(0, 0.05, wall.size)
+    z[flats.size : flats.size + 3] = 4.0 + rng.normal(0, 0.05, 3)  # the lower corner's cell
+    z[-3:] = 5.0 + rng.normal(0, 0.05, 3)  # the upper corner's cell
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert not np.any(profile.trusted[42:46])  # the wall's cells [0.5, 1.5)
+    assert profile.kinks[0].size == 0
+    assert profile.rmse(seabed) <= _polyline_rmse(profile, seabed) + 1e-12
+    assert abs(profile.elevation_at(1.0, np.nan) - 4.5) < 0.15  # a step puts 4 or 5 m there
+
+
+def test_profile_line_outvotes_one_wide_cell_between_trusted_ones(rng):
+    """A slope z = 5 + 0.3 x sounded densely but for one cell holding four soundings, two on
+    the seabed and two 0.6 m below it (its median 0.3 m low, its spread wide: untrusted):
+    the line runs along the chord of its trusted neighbours, within 1 cm of the seabed.
+    Where the seabed bends there (a ridge whose slope turns from +0.4 to -0.4, too gentle for
+    a kink), a median 10 cm off the chord but on the seabed is kept: the chord across the
+    bend is that far off itself."""
+
+    def slope(x):
+        return 5.0 + 0.3 * np.asarray(x)
+
+    x = rng.uniform(-10, 10, 3000)
+    x = x[~((x >= 1.0) & (x < 1.25))]
+    cell = rng.uniform(1.0, 1.25, 4)
+    x = np.concatenate((x, cell))
+    z = slope(x) + rng.normal(0, 0.005, x.size)
+    z[-2:] -= 0.6
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert not profile.trusted[44] and profile.trusted[43] and profile.trusted[45]
+    assert abs(profile.elevation_at(1.125, np.nan) - slope(1.125)) < 0.01
+    assert profile.rmse(slope) < _polyline_rmse(profile, slope)
+
+    def ridge(x):
+        return 5.0 - 0.4 * np.abs(np.asarray(x) - 1.125)
+
+    x = rng.uniform(-10, 10, 3000)
+    x = x[~((x >= 1.0) & (x < 1.25))]
+    x = np.concatenate((x, [1.01, 1.06, 1.19, 1.24, 1.125]))
+    z = ridge(x) + rng.normal(0, 0.005, x.size)
+    z[-5:-1] += np.array([-0.2, 0.15, 0.15, -0.2])  # wide, median on the ridge's top
+    z[-1] = ridge(1.125)
+    profile = grid_profile(x, z, edges=np.linspace(-10, 10, 81))
+    assert not profile.trusted[44]
+    chord = np.interp(profile.x[44], profile.x[[43, 45]], profile.z[[43, 45]])
+    assert abs(profile.z[44] - chord) > 0.05  # off the chord by more than the tolerance
+    assert np.any(np.isclose(profile.nodes[0], profile.x[44]))  # yet kept
+    assert profile.rmse(ridge) <= _polyline_rmse(profile, ridge) + 1e-12
+
+
 def test_profile_line_of_a_smooth_seabed_has_no_kinks(rng):
     """A sine (amplitude 1 m, 10 m long) sounded everywhere but a 1 m gap: no kink vertex, and
     a chord across the gap."""

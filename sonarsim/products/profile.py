@@ -121,8 +121,15 @@ class Profile:
         - a step, where the lines are parallel (slopes within STEP_MAX_SLOPE_CHANGE) and more
           than twice the tolerance apart, the last cell on one line at most
           STEP_MAX_GAP_CELLS + 1 cells from the first on the other, and the medians between
-          lie between the lines: two vertices STEP_HALF_WIDTH either side of where the cell
-          that holds it changes level (``split_x``), one on each line.
+          lie between the lines, at most one of them off both (the cell that holds the step
+          mixes the levels; two or more between them are a slope, a trench's wall), and the
+          levels more than twice the tolerance apart normal to them: two vertices
+          STEP_HALF_WIDTH either side of where the cell that holds it changes level
+          (``split_x``), one on each line.
+
+        Last, a median that the chord between its neighbours outvotes is left out
+        (``_lone_outliers``): of one or two soundings, or untrusted between two trusted cells,
+        and further from that chord than the chord can be from the seabed.
         """
         xs, zs, _ = self._line
         return xs, zs
@@ -167,24 +174,65 @@ class Profile:
         return xs[order], zs[order], at_kink[order]
 
     def _lone_outliers(self, keep, vertices):
-        """bool, shape (K,): kept medians of fewer than MIN_TRUSTED_COUNT soundings that lie
-        further than KINK_FIT_TOLERANCE from the line between the nearest kept medians of
-        MIN_TRUSTED_COUNT soundings or more either side (within KINK_REACH_CELLS cells, no
-        vertex between): one or two soundings have no spread to judge them by, and a lone
-        one off its neighbours by 0.1-0.4 m (at a trench's corner) is the line's largest
-        error there."""
+        """bool, shape (K,): kept medians outvoted by the chord between their neighbours
+        (``_outvoted``), no vertex between:
+
+        - of fewer than MIN_TRUSTED_COUNT soundings, against the nearest kept medians of
+          MIN_TRUSTED_COUNT soundings or more either side (within KINK_REACH_CELLS cells),
+          tolerance KINK_FIT_TOLERANCE: one or two soundings have no spread to judge them by,
+          and a lone one off its neighbours by 0.1-0.4 m (at a trench's corner) is the line's
+          largest error there;
+        - untrusted ones of MIN_TRUSTED_COUNT soundings or more (too few or too widely spread
+          to be trusted) whose two neighbouring cells are both kept and trusted, tolerance
+          KINK_FIT_TOLERANCE or 3 times the neighbours' wider spread: a trench's wall cell 1 m
+          from two corners, four soundings 0.24 m apart, its median 0.35 m below the wall
+          where the chord is 1 cm off. Runs of two or more untrusted cells are left to the
+          kink and step hypotheses (a V's apex, a W).
+        """
         counted = np.flatnonzero(keep & (self.count >= MIN_TRUSTED_COUNT))
         lone = np.zeros(keep.shape, dtype=bool)
         for k in np.flatnonzero(keep & (self.count < MIN_TRUSTED_COUNT)):
             place = np.searchsorted(counted, k)
-            if place == 0 or place == counted.size:
+            if place < 2 or place > counted.size - 2:
                 continue
             a, b = counted[place - 1], counted[place]
-            if b - a > KINK_REACH_CELLS or any(self.x[a] < v[0] < self.x[b] for v in vertices):
+            if b - a > KINK_REACH_CELLS:
                 continue
-            chord = np.interp(self.x[k], self.x[[a, b]], self.z[[a, b]])
-            lone[k] = abs(self.z[k] - chord) > KINK_FIT_TOLERANCE
+            lone[k] = self._outvoted(
+                k, counted[place - 2 : place + 2], vertices, KINK_FIT_TOLERANCE
+            )
+        trusted = np.flatnonzero(self.trusted & keep)
+        for k in np.flatnonzero(keep & ~self.trusted & (self.count >= MIN_TRUSTED_COUNT)):
+            place = np.searchsorted(trusted, k)
+            if place < 2 or place > trusted.size - 2:
+                continue
+            around = trusted[place - 2 : place + 2]
+            if around[1] != k - 1 or around[2] != k + 1:
+                continue
+            tolerance = max(KINK_FIT_TOLERANCE, 3.0 * max(self.spread[k - 1], self.spread[k + 1]))
+            lone[k] = self._outvoted(k, around, vertices, tolerance)
         return lone
+
+    def _outvoted(self, k, around, vertices, tolerance):
+        """Whether the median of cell ``k`` is further from the chord between the medians of
+        ``around[1]`` and ``around[2]`` (the cells either side of it; ``around[0]`` and
+        ``around[3]`` the next ones out) than that chord can be from the seabed: the
+        ``tolerance``, or where the seabed bends, |ds| d / 2 (ds: the change of slope from
+        the two cells left of ``k`` to the two right of it, d: the chord's length; a corner on
+        the chord puts it at most |ds| d / 4 off, and the slopes of sparse cells are loose).
+        A median on a bump's flank or next to a trench's corner, 5-60 cm off the chord across
+        the bend, is kept. (The corner's own distance, f (1 - f) |ds| d at its fraction f of
+        the chord, drops more on the benchmark's trench but loses a bump's flank to noisy
+        slopes: 13 of 40 draws of the bump test against 1.) Never across a vertex (the
+        hypotheses' lines rule there)."""
+        x, z = self.x[around], self.z[around]
+        if any(x[0] < v[0] < x[3] for v in vertices):
+            return False
+        slope_in = (z[1] - z[0]) / (x[1] - x[0])
+        slope_out = (z[3] - z[2]) / (x[3] - x[2])
+        bend = 0.5 * abs(slope_out - slope_in) * (x[2] - x[1])
+        chord = np.interp(self.x[k], x[1:3], z[1:3])
+        return bool(abs(self.z[k] - chord) > max(tolerance, bend))
 
     def _gap_sides(self, trusted, i):
         """((cells, slope, intercept) of the left and the right side, tolerance) of the gap
@@ -267,7 +315,9 @@ class Profile:
         if self.split_x is not None and np.isfinite(self.split_x[widest]):
             x_step = float(self.split_x[widest])
         low, high = slope_l * x_step + at_l, slope_r * x_step + at_r
-        if abs(high - low) <= 2.0 * tolerance:
+        # the levels' distance normal to them: two parallel lines on a wall of slope 2.5,
+        # 0.13 m apart in z, are 5 cm apart across it (a misregistration, no step)
+        if abs(high - low) / np.hypot(1.0, 0.5 * (slope_l + slope_r)) <= 2.0 * tolerance:
             return None
         if any(abs(x_step - v[0]) < self._cell_width for v in vertices):
             return None  # the same step, seen from the next gap
@@ -279,6 +329,12 @@ class Profile:
         if np.any(
             (z < np.minimum(on_l, on_r) - tolerance) | (z > np.maximum(on_l, on_r) + tolerance)
         ):
+            return None
+        # a step explains one median off both levels (the cell that holds it mixes them); two
+        # or more in between are a slope: a trench's wall 1 m wide, sounded at 4.5 and 4.7 m
+        # between flats at 4 and 5 m, is no step
+        between_levels = (np.abs(z - on_l) > tolerance) & (np.abs(z - on_r) > tolerance)
+        if np.count_nonzero(between_levels) > 1:
             return None
         line = np.where(
             self.x[between] < x_step,
