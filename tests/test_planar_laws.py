@@ -112,14 +112,16 @@ def test_lane_law_covers_the_true_surface_and_keeps_its_distance(small_survey):
 
 
 @pytest.mark.slow
-def test_no_mission_beats_the_planar_limit_and_the_law_beats_the_lawnmower(small_survey):
-    """T_LP bounds every mission from below (here by 1.5x: travel and edges); the feedback law
-    finishes before the planned lawnmower (139.4 s against 195.3 s when written; T_LP 111.6 s)."""
+def test_no_mission_beats_the_planar_limit_and_the_planned_lanes_beat_the_law(small_survey):
+    """T_LP bounds every mission from below; the planned lawnmower, its lane speeds from the
+    lane-speed programme (dyncov.dose.lane_programme), finishes before the feedback lane law
+    (126.7 s against 139.4 s when written, T_LP 111.6 s; with its speeds estimated lane by
+    lane it took 195.3 s)."""
     _, _, _, lanes, mower, limit = small_survey
     assert mower.time_to_cover is not None and mower.error[-1] == 0.0
     assert limit.time <= limit.primal_time * (1 + 1e-9)
     assert limit.dual_scale < 1.1  # the thinned programme's dual is nearly feasible as it is
-    assert limit.time < lanes.time_to_cover < mower.time_to_cover
+    assert limit.time < mower.time_to_cover < lanes.time_to_cover
     assert np.all(lanes.modes[:-1] != dyncov.Mode.LAWNMOWER)
     assert np.any(mower.modes == dyncov.Mode.LAWNMOWER)
 

@@ -9,8 +9,9 @@ gives every point at least C*: starting from v = D(q) / C* (D the dose of one pa
 inverse speed, dyncov.dose.line), v(q) is corrected by P(q) / C* a few times and finally
 scaled so that min P = C* (by quadrature on the grid).
 
-On the plane: the planned boustrophedon on the lane law's lanes and blocks (PlannedLawnmower),
-each lane swept at a speed fixed in advance.
+On the plane: the planned boustrophedon on the lane law's lanes (PlannedLawnmower), each lane
+swept once at speeds per column fixed in advance by one linear programme
+(dyncov.dose.lane_programme).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dyncov.dose.lane_programme import lane_programme
 from dyncov.dose.line import one_pass_speed
 from dyncov.laws.lanes import LaneController
 from dyncov.laws.sectors import partition
@@ -34,6 +36,10 @@ if TYPE_CHECKING:
     from dyncov.sensor import PlanarSensorModel, SensorModel
     from dyncov.surface import SurfaceDomain
 
+PROGRAMME_BUDGET = 3.0e6
+"""Constraint entries (points x lanes x columns within the beam's reach) up to which the
+planar lawnmower solves the lane-speed programme: a 12 m survey at 0.25 m cells holds 1.3e6
+(6 s); a 20 m one, 9e6, did not finish in 15 minutes, and takes the lane-by-lane estimate."""
 DEFAULT_TRANSIT_SPEED = 2.0
 """m/s, used for transit when the configuration is unsaturated."""
 PROFILE_ITERATIONS = 50
@@ -182,26 +188,58 @@ def plan_lawnmower(
 
 
 class PlannedLawnmower(LaneController):
-    """The planned boustrophedon baseline on the lane law's lanes and blocks: each lane is
-    swept across the whole workspace, [x_min, x_max] (a survey line runs past the area), at a
-    speed fixed in advance per column so that every point receives C*(1 + margin) if every
-    lane is swept once at its planned speed,
+    """The planned boustrophedon baseline on the lane law's lanes: each lane is swept across
+    the whole workspace, [x_min, x_max] (a survey line runs past the area), once, at speeds
+    fixed in advance per grid column by the lane-speed programme
+    (dyncov.dose.lane_programme: the least total sweep time in which every point receives
+    C*(1 + margin) from one sweep of every lane), with no feedback from P but one: a lane
+    left with open points is swept again at its planned speed, as a survey re-runs a line
+    with gaps. The lane law's spacing is narrowed to make the lane count a multiple of N,
+    the lanes are cut into N contiguous blocks of as many lanes, one per vehicle in the order
+    of their y, and the programme minimises the longest block's sweep time (without a
+    multiple of N: the least total time, cut into blocks of equal planned time, each lane's
+    sweep plus the step to the next lane at u_max).
+
+    Where the programme would exceed PROGRAMME_BUDGET constraint entries (points x lanes x
+    columns in reach: a 20 m survey at 0.25 m cells), the speeds are the single-lane
+    estimate instead:
 
         v_l(x) = min(u_max, min over lane l's strip points p in column x of
                      sum_m [C(x_p - x_min, a_pm, H_p) - C(x_p - x_max, a_pm, H_p)]
                      / (C* (1 + margin))),
 
-    (depth-matched: faster where the beam is wide; slower near the ends, where a pass is cut
-    short), with no feedback from P; a lane left with open points (a neighbour swept at
-    another speed) is swept again at its planned speed, as a survey re-runs a line with gaps.
+    (every lane assumed swept at lane l's speed there), and the blocks are the lane law's.
 
     It is built with the arguments of :class:`LaneController` (config.max_speed must be set).
+    The solved programme is the attribute ``programme`` (None for the estimate).
     """
 
     def __init__(self, *args: Any, **kwargs: Any):
         super().__init__(*args, **kwargs)
+        n_vehicles = int(args[0] if args else kwargs["n_vehicles"])
+        lanes = self.lane_y.shape[0]
+        given = kwargs.get("spacing", args[6] if len(args) > 6 else None)
+        if given is None and lanes > 1 and lanes % n_vehicles:
+            # as many lanes as a multiple of N, so that equal blocks hold whole lanes (11
+            # lanes for 2 vehicles left one 43 s lane over, 1.09x the makespan)
+            width = float(self.lane_y[-1] - self.lane_y[0])
+            spacing = width / (lanes + (-lanes) % n_vehicles - 1)
+            if len(self.domain.y) < 2 or spacing >= float(np.min(np.diff(self.domain.y))):
+                super().__init__(*args[:6], **{**kwargs, "spacing": spacing})
         target = self.config.c_star * (1.0 + self.config.coverage_margin)
         x_min, x_max = self.bounds[:2]
+        depth = self.depth.reshape(self.domain.y.shape[0], self.domain.x.shape[0])
+        self.programme = None
+        if self._programme_size(depth) <= PROGRAMME_BUDGET:
+            lanes = self.lane_y.shape[0]
+            self.lane_block = None
+            if lanes % n_vehicles == 0:  # equal blocks of whole lanes, their makespan least
+                self.lane_block = np.arange(lanes) // (lanes // n_vehicles)
+            self.programme = lane_programme(
+                self.dose, self.lane_y, self.domain.x, self.domain.y, depth, target,
+                self.config.max_speed, (x_min, x_max), blocks=self.lane_block,
+            )  # fmt: skip
+            return
         x = self.domain.x[None, :]
         self.planned_speed = []
         for rows, points in zip(self.lane_rows, self.lane_points, strict=True):
@@ -213,6 +251,27 @@ class PlannedLawnmower(LaneController):
                     x - x_max, across, depth
                 )
             self.planned_speed.append(np.minimum(self.config.max_speed, total.min(axis=0) / target))
+
+    def _programme_size(self, depth):
+        """Constraint entries of the lane-speed programme: every grid point against the
+        lanes within the table's across reach and the columns within its along reach."""
+        deepest = float(depth.max())
+        lanes = min(self.lane_y.size, 1 + 2 * self.dose.across[-1] * deepest / self.spacing)
+        x = self.domain.x
+        columns = min(x.size, 1 + 2 * self.dose.reach * deepest / float(np.min(np.diff(x))))
+        return depth.size * lanes * columns
+
+    def _blocks(self, positions, need, lane_open):
+        if self.programme is None:
+            return super()._blocks(positions, need, lane_open)
+        alive = np.flatnonzero(~self.failed)
+        order = alive[np.argsort(positions[alive, 1])]
+        if self.lane_block is not None and order.size == np.unique(self.lane_block).size:
+            return order[self.lane_block]  # the programme's blocks, in the order of y
+        work = self.programme.lane_time + self.spacing / self.config.max_speed
+        cumulative = np.cumsum(work) / work.sum()
+        share = np.minimum(np.floor(cumulative * order.size - 1e-9), order.size - 1)
+        return order[np.maximum(share, 0).astype(np.int64)]
 
     def _take_lane(self, i, positions, lane_open, is_open):
         super()._take_lane(i, positions, lane_open, is_open)
@@ -228,6 +287,10 @@ class PlannedLawnmower(LaneController):
         return command
 
     def _front_speed(self, i, q, need, lane_open, lane_open_all):
+        if self.programme is not None:
+            return self.programme.step_speed(
+                int(self.lane[i]), float(q[0]), self.direction[i], self.config.time_step
+            )
         column = int(np.clip(np.searchsorted(self.domain.x, q[0]), 0, self.domain.x.size - 1))
         return float(self.planned_speed[self.lane[i]][column])
 
