@@ -259,7 +259,6 @@ def lane_programme(
             (widths, (np.searchsorted(names, blocks[lane_of]), np.arange(n_w))),
             shape=(names.size, n_w),
         )
-    inverse_speed = None
     for _ in range(ROW_ROUNDS):
         inverse_speed = _solve(matrix[active], widths, member, float(target), max_speed)
         delivered = matrix @ inverse_speed

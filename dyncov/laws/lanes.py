@@ -101,6 +101,9 @@ class LaneController:
         (x_min, x_max, y_min, y_max), m: where the vehicles may go (sweeps are clipped).
     spacing : float or None
         The lane spacing s, m, > 0 (None: chosen as in step 1).
+    lane_multiple : int
+        With ``spacing`` None, the spacing is narrowed so that the lane count is a multiple
+        of this (as long as it stays no finer than the surface's rows; default 1).
     """
 
     def __init__(
@@ -112,6 +115,7 @@ class LaneController:
         collision_distance: float,
         bounds: Sequence[float],
         spacing: float | None = None,
+        lane_multiple: int = 1,
     ):
         if config.max_speed is None:
             raise DyncovInputError('law = "lanes" needs a speed limit: max_speed must be set')
@@ -141,6 +145,12 @@ class LaneController:
         # lanes on both edges and between them at most s apart: an edge point lies under a
         # lane (the surface's edge has no lanes beyond it to share its dose)
         n_gaps = max(1, int(np.ceil((y_max - y_min) / self.spacing - 1e-9)))
+        lanes = n_gaps + 1
+        if spacing is None and y_max > y_min and lanes % lane_multiple:
+            narrowed = (y_max - y_min) / (lanes + (-lanes) % lane_multiple - 1)
+            if narrowed >= row_step:
+                self.spacing = narrowed
+                n_gaps = int(round((y_max - y_min) / narrowed))
         self.lane_y = np.linspace(y_min, y_max, n_gaps + 1) if y_max > y_min else np.array([y_min])
         half = 0.5 * (y_max - y_min) / n_gaps
         rows = [
@@ -295,14 +305,16 @@ class LaneController:
             dwell = np.max(np.where(o, np.maximum(need[p], 0) / total, 0.0), axis=0)
             # the sweep's overshoot, one reach beyond each end, at the end columns' dwell
             work.append(np.sum(dwell * dx) + self.reach * (dwell[0] + dwell[-1]))
-        work = np.array(work)
+        return self._equal_work_blocks(np.array(work), positions)
+
+    def _equal_work_blocks(self, work, positions):
+        """Each lane's vehicle: contiguous blocks of lanes of equal ``work``, one per vehicle
+        still alive, in the order of their y."""
         alive = np.flatnonzero(~self.failed)
         order = alive[np.argsort(positions[alive, 1])]
         cumulative = np.cumsum(work) / max(work.sum(), 1e-300)
         share = np.minimum(np.floor(cumulative * order.size - 1e-9), order.size - 1)
-        block = np.full(self.lane_y.shape[0], NO_TARGET, dtype=np.int64)
-        block[:] = order[np.maximum(share, 0).astype(np.int64)]
-        return block
+        return order[np.maximum(share, 0).astype(np.int64)].astype(np.int64)
 
     def _common_progression(self, positions, lane_open):
         """Whether every block is gone through towards +y (else -y): the direction whose

@@ -215,17 +215,10 @@ class PlannedLawnmower(LaneController):
     """
 
     def __init__(self, *args: Any, **kwargs: Any):
-        super().__init__(*args, **kwargs)
         n_vehicles = int(args[0] if args else kwargs["n_vehicles"])
-        lanes = self.lane_y.shape[0]
-        given = kwargs.get("spacing", args[6] if len(args) > 6 else None)
-        if given is None and lanes > 1 and lanes % n_vehicles:
-            # as many lanes as a multiple of N, so that equal blocks hold whole lanes (11
-            # lanes for 2 vehicles left one 43 s lane over, 1.09x the makespan)
-            width = float(self.lane_y[-1] - self.lane_y[0])
-            spacing = width / (lanes + (-lanes) % n_vehicles - 1)
-            if len(self.domain.y) < 2 or spacing >= float(np.min(np.diff(self.domain.y))):
-                super().__init__(*args[:6], **{**kwargs, "spacing": spacing})
+        # as many lanes as a multiple of N, so that equal blocks hold whole lanes (11 lanes for
+        # 2 vehicles left one 43 s lane over, 1.09x the makespan)
+        super().__init__(*args, **{"lane_multiple": n_vehicles, **kwargs})
         target = self.config.c_star * (1.0 + self.config.coverage_margin)
         x_min, x_max = self.bounds[:2]
         depth = self.depth.reshape(self.domain.y.shape[0], self.domain.x.shape[0])
@@ -269,9 +262,7 @@ class PlannedLawnmower(LaneController):
         if self.lane_block is not None and order.size == np.unique(self.lane_block).size:
             return order[self.lane_block]  # the programme's blocks, in the order of y
         work = self.programme.lane_time + self.spacing / self.config.max_speed
-        cumulative = np.cumsum(work) / work.sum()
-        share = np.minimum(np.floor(cumulative * order.size - 1e-9), order.size - 1)
-        return order[np.maximum(share, 0).astype(np.int64)]
+        return self._equal_work_blocks(work, positions)
 
     def _take_lane(self, i, positions, lane_open, is_open):
         super()._take_lane(i, positions, lane_open, is_open)
